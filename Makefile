@@ -1,0 +1,21 @@
+# The suite's entry points (shared/DESIGN.md, Names). Each target does the set-up it needs.
+SHELL := /bin/bash
+.PHONY: build demo test bench lint clean
+
+build:
+	scripts/setup.sh
+
+demo: build
+	scripts/demo.sh
+
+test: build
+	scripts/test.sh
+
+bench: build
+	scripts/bench.sh
+
+lint: build
+	scripts/with_env.sh python -m pytest -q test/test_style.py
+
+clean:
+	rm -rf build install log out

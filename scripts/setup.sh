@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Idempotent set-up: project venv with pinned packages, the minimal `ros2` front end, colcon build.
+# Usage: scripts/setup.sh [--no-build]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+venv="$root/.venv"
+py="${PYTHON:-}"
+if [ -z "$py" ]; then
+  for cand in python3.11 python3; do
+    if command -v "$cand" >/dev/null 2>&1; then py="$cand"; break; fi
+  done
+fi
+if [ ! -x "$venv/bin/python" ]; then
+  echo "setup: creating $venv with $($py --version 2>&1)"
+  "$py" -m venv "$venv"
+fi
+stamp="$venv/.requirements.sha256"
+want="$(sha256sum requirements.txt | cut -d' ' -f1)"
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+  echo "setup: installing pinned requirements"
+  "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r requirements.txt
+  echo "$want" > "$stamp"
+fi
+# The minimal `ros2` front end (ros2 run); it defers to a real ros2cli when one is installed.
+install -m 0755 tools/ros2 "$venv/bin/ros2"
+if [ "${1:-}" != "--no-build" ]; then
+  mkdir -p log
+  # shellcheck disable=SC1091
+  source "$venv/bin/activate"
+  colcon --log-base log build --base-paths src --event-handlers console_cohesion- summary- \
+    > log/colcon-build.txt 2>&1 || { mkdir -p log; cat log/colcon-build.txt; exit 1; }
+  echo "setup: colcon build ok ($(ls install | grep -cv -E '\.(sh|bash|zsh|ps1|py|dsv)$|COLCON_IGNORE') packages in install/)"
+fi

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Every test: the packages' unit and node tests through colcon test, then the system tests in
+# test/ with pytest. Fails when any test fails or when no test ran.
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+env="$root/scripts/with_env.sh"
+status=0
+
+"$env" colcon --log-base log test --base-paths src --return-code-on-test-failure \
+  --event-handlers console_cohesion+ summary+ --pytest-args -q -p no:cacheprovider || status=1
+summary="$("$env" colcon test-result --test-result-base build --all | tail -n 1)"
+echo "colcon test-result: $summary"
+pkg_total=$(sed -n 's/^Summary: \([0-9]*\) tests, \([0-9]*\) errors, \([0-9]*\) failures.*/\1/p' <<<"$summary")
+pkg_bad=$(sed -n 's/^Summary: \([0-9]*\) tests, \([0-9]*\) errors, \([0-9]*\) failures.*/\2 \3/p' <<<"$summary" | awk '{print $1+$2}')
+if [ -z "$pkg_total" ] || [ "$pkg_total" -eq 0 ]; then
+  echo "test.sh: colcon test ran no test" >&2
+  status=1; pkg_total=0; pkg_bad=${pkg_bad:-0}
+fi
+
+sys_log="$(mktemp)"
+"$env" python -m pytest -q -p no:cacheprovider test 2>&1 | tee "$sys_log"
+rc=${PIPESTATUS[0]}
+[ "$rc" -eq 0 ] || status=1
+last="$(grep -E '[0-9]+ (passed|failed)' "$sys_log" | tail -n 1)"
+sys_pass=$(grep -oE '[0-9]+ passed' <<<"$last" | grep -oE '[0-9]+' || echo 0)
+sys_fail=$(grep -oE '[0-9]+ failed' <<<"$last" | grep -oE '[0-9]+' || echo 0)
+sys_err=$(grep -oE '[0-9]+ error' <<<"$last" | grep -oE '[0-9]+' || echo 0)
+rm -f "$sys_log"
+if [ "${sys_pass:-0}" -eq 0 ]; then
+  echo "test.sh: the system tests ran no test" >&2
+  status=1
+fi
+passed=$(( pkg_total - pkg_bad + sys_pass ))
+failed=$(( pkg_bad + sys_fail + sys_err ))
+echo "package tests: $pkg_total run, $pkg_bad failed; system tests: $sys_pass passed, $((sys_fail + sys_err)) failed"
+echo "$passed passed, $failed failed"
+exit $status

@@ -1,0 +1,1 @@
+"""Sliding-mode heading autopilot (paper section 4)."""

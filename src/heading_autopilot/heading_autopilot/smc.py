@@ -1,0 +1,169 @@
+"""
+Sliding-mode heading autopilot on a Nomoto model (paper eqs. 20-24) and its reference filter.
+
+NED notation: heading psi clockwise from North [rad], yaw rate r [rad/s], rudder delta [rad]
+positive to starboard (a positive rudder turns the ship to starboard, K > 0 in eq. 20).
+
+Nomoto model (20): T r_dot + r = K delta + b_0. Sliding variable (21) with wrapped error
+psi~ = wrap(psi - psi_d)::
+
+    s = r~ + 2 lambda psi~ + lambda^2 z,     z = integral of psi~ dt
+    r_r = r - s,  r_r_dot = a_d - 2 lambda r~ - lambda^2 psi~                       (23)
+    delta = (T r_r_dot + r_r - K_d s - eta tanh(s / phi)) / K                      (24)
+
+tanh(s / phi) replaces sgn(s), as the paper does (phi = 1 there). The rudder is limited to
++-delta_max; z is not integrated while the rudder is saturated in the direction the integral
+would push further (conditional integration), and is clamped to +-integral_limit.
+
+psi_d, r_d = psi_d_dot and a_d = psi_d_ddot come from a third-order reference filter (Fossen
+2011, ch. 10): psi_d''' = w^3 (psi_ref - psi_d) - (2 zeta + 1) w^2 r_d - (2 zeta + 1) w a_d,
+with a wrapped input error and |r_d| <= ref_max_rate, so that a step in the guidance's
+heading at a waypoint switch does not kick the rudder. The acceleration feed-forward T a_d / K
+makes the kick scale with w^3: on the paper's straight legs w = 0.5 rad/s keeps the command's
+largest change after a switch at 8 deg per 0.1 s step (w = 1: 38 deg, to saturation), for a
+cross-track RMS of 0.72 m instead of 0.39 m. A spline has no heading steps, so the curved
+scenario uses w = 1 (README, Reference filter).
+"""
+
+import math
+from dataclasses import dataclass, replace
+
+from ship_common.angles import wrap_to_pi
+from ship_common.params import param, validate_fields
+
+
+@dataclass(frozen=True)
+class AutopilotParams:
+    """Parameters of the autopilot core; gains default to the paper's (section 6)."""
+
+    nomoto_k: float = param(0.19, 'Nomoto gain K of eq. (20), identified from the plant', '1/s',
+                            0.0, 100.0, low_open=True)
+    nomoto_t: float = param(8.9, 'Nomoto time constant T of eq. (20), identified from the plant',
+                            's', 0.0, 1e4, low_open=True)
+    k_d: float = param(0.4, 'Feedback gain K_d of eq. (24)', '1', 0.0, 1e3, low_open=True)
+    eta: float = param(1.0, 'Switching gain eta of eq. (24)', 'rad/s', 0.0, 1e3)
+    lam: float = param(0.1, 'Bandwidth lambda of the sliding surface, eq. (21)', 'rad/s',
+                       0.0, 10.0, low_open=True)
+    phi: float = param(1.0, 'Boundary layer phi of eta tanh(s / phi) in place of sgn(s)',
+                       'rad/s', 0.0, 1e3, low_open=True)
+    delta_max: float = param(math.radians(35.0), 'Rudder command limit (paper: 35 deg)', 'rad',
+                             0.0, 1.5, low_open=True)
+    integral_limit: float = param(30.0, 'Clamp of the heading-error integral z of eq. (21)',
+                                  'rad s', 0.0, 1e6, low_open=True)
+    ref_omega: float = param(0.5, 'Natural frequency of the third-order reference filter',
+                             'rad/s', 0.0, 100.0, low_open=True)
+    ref_zeta: float = param(1.0, 'Relative damping of the reference filter', '1', 0.0, 10.0,
+                            low_open=True)
+    ref_max_rate: float = param(0.15, 'Limit of the reference heading rate r_d', 'rad/s', 0.0,
+                                10.0, low_open=True)
+
+    def __post_init__(self) -> None:
+        """Validate every field (finite, in range)."""
+        validate_fields(self)
+
+
+@dataclass(frozen=True)
+class ReferenceState:
+    """Third-order reference filter state: psi_d [rad], r_d [rad/s], a_d [rad/s^2]."""
+
+    psi: float
+    r: float
+    a: float
+
+
+@dataclass(frozen=True)
+class AutopilotState:
+    """Controller state: the heading-error integral z [rad s] and the reference filter."""
+
+    z: float = 0.0
+    ref: ReferenceState | None = None
+
+
+@dataclass(frozen=True)
+class AutopilotOutput:
+    """One controller step."""
+
+    delta_c: float      #: rudder command, limited [rad]
+    delta_u: float      #: rudder command before the limit [rad]
+    s: float            #: sliding variable of eq. (21) [rad/s]
+    psi_tilde: float    #: wrapped heading error psi - psi_d [rad]
+    psi_d: float        #: filtered desired heading [rad]
+    r_d: float          #: desired yaw rate [rad/s]
+    saturated: bool     #: the rudder command hit the limit
+
+
+def reference_filter_step(ref: ReferenceState, psi_ref: float, dt: float,
+                          p: AutopilotParams) -> ReferenceState:
+    """
+    Advance the third-order reference filter by dt [s].
+
+    RK4 in substeps of at most 0.5 / ref_omega, so a fast filter stays stable at any control
+    period; r_d is limited to +-ref_max_rate.
+    """
+    if dt <= 0.0:
+        return ref
+    w, z2 = p.ref_omega, 2.0 * p.ref_zeta + 1.0
+    w3, w2 = w ** 3, w * w
+    rmax = p.ref_max_rate
+
+    def f(psi: float, r: float, a: float) -> tuple[float, float, float]:
+        r = min(max(r, -rmax), rmax)
+        return r, a, w3 * wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
+
+    n = max(int(math.ceil(dt * w / 0.5)), 1)
+    h = dt / n
+    psi, r, a = ref.psi, ref.r, ref.a
+    for _ in range(n):
+        k1 = f(psi, r, a)
+        k2 = f(psi + 0.5 * h * k1[0], r + 0.5 * h * k1[1], a + 0.5 * h * k1[2])
+        k3 = f(psi + 0.5 * h * k2[0], r + 0.5 * h * k2[1], a + 0.5 * h * k2[2])
+        k4 = f(psi + h * k3[0], r + h * k3[1], a + h * k3[2])
+        psi += h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        r += h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        a += h / 6.0 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
+        if abs(r) >= rmax:
+            r = math.copysign(rmax, r)
+            if a * r > 0.0:
+                a = 0.0
+    return ReferenceState(wrap_to_pi(psi), r, a)
+
+
+def smc_law(psi: float, r: float, ref: ReferenceState, z: float,
+            p: AutopilotParams) -> AutopilotOutput:
+    """Evaluate eqs. (21)-(24) for a given reference and integral state (no state update)."""
+    psi_t = wrap_to_pi(psi - ref.psi)
+    r_t = r - ref.r
+    lam = p.lam
+    s = r_t + 2.0 * lam * psi_t + lam * lam * z
+    r_r = r - s
+    r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
+    delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * math.tanh(s / p.phi)) / p.nomoto_k
+    delta_c = min(max(delta_u, -p.delta_max), p.delta_max)
+    return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
+
+
+def autopilot_step(state: AutopilotState, psi: float, r: float, psi_ref: float, dt: float,
+                   p: AutopilotParams) -> tuple[AutopilotOutput, AutopilotState]:
+    """
+    One autopilot step: filter the guidance heading, evaluate the SMC law, integrate.
+
+    :param state: controller state; a fresh state starts the filter at the measured heading
+    :param psi: measured heading [rad]
+    :param r: measured yaw rate [rad/s]
+    :param psi_ref: desired heading from the guidance, eq. (43) [rad]
+    :param dt: time since the previous step [s]; 0 on the first step
+    :returns: the output and the new state
+    """
+    ref = state.ref if state.ref is not None else ReferenceState(wrap_to_pi(psi), r, 0.0)
+    ref = reference_filter_step(ref, psi_ref, dt, p)
+    out = smc_law(psi, r, ref, state.z, p)
+    z = state.z
+    if dt > 0.0:
+        dz = out.psi_tilde * dt
+        # dz > 0 lowers delta: skip it when the command is already at the lower limit, and
+        # likewise the other way round.
+        windup = (out.delta_u > p.delta_max and dz < 0.0) or (
+            out.delta_u < -p.delta_max and dz > 0.0)
+        if not windup:
+            z = min(max(z + dz, -p.integral_limit), p.integral_limit)
+    return out, replace(state, z=z, ref=ref)

@@ -1,0 +1,1 @@
+"""Mission tools: batch runner, bring-up, bag recorder, player and analysis."""

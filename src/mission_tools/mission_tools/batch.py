@@ -1,0 +1,117 @@
+"""
+In-process closed loop: the four cores chained without ROS (``batch_run SCENARIO``).
+
+Each control step does what the nodes do over DDS, in the same order and with the same
+functions: the plant state at t_k is measured (velocity over ground), the waypoint manager
+projects it (eqs. 5-7), the guidance gives psi_d (eqs. 6, 13, 43), the autopilot filters it and
+computes the rudder (eqs. 21-24), the governor sets the shaft speed, and the plant is
+integrated to t_{k+1}. The result is a table of time series (:class:`TimeSeries`) with the
+columns of :data:`COLUMNS`, the same table :mod:`mission_tools.bag_io` reads out of a bag.
+"""
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from heading_autopilot.smc import AutopilotState, autopilot_step
+from mission_tools.mission import SuiteConfig, load_config
+from ship_sim.esso_osaka import EssoOsaka, GovernorState, governor_step, initial_state
+from vf_guidance.guidance import guidance
+from waypoint_manager.path import PathState, make_path
+
+#: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
+COLUMNS = ('t', 'x', 'y', 'psi', 'u', 'v', 'r', 'delta_c', 'delta', 'y_e', 'chi_d', 'psi_d',
+           'beta', 'leg', 'theta', 'progress', 'u_r', 'n', 's', 'saturated')
+
+
+@dataclass
+class TimeSeries:
+    """Time series of one mission, one numpy array per column, plus what ended it."""
+
+    data: dict[str, np.ndarray]
+    complete: bool
+    end_time: float
+    meta: dict = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        """Return column ``key``."""
+        return self.data[key]
+
+    def __len__(self) -> int:
+        """Return the number of samples."""
+        return len(self.data['t'])
+
+
+def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
+    """Run a scenario to completion (or the time limit) in-process; return its time series."""
+    plant = EssoOsaka(cfg.ship, cfg.ship.u0)
+    path = make_path(cfg.waypoints)
+    dt = cfg.mission.control_period
+    limit = cfg.mission.time_limit if time_limit is None else time_limit
+    x = initial_state(cfg.ship)
+    pstate = PathState()
+    astate = AutopilotState()
+    gstate = GovernorState()
+    rows: list[tuple] = []
+    k = 0
+    complete = False
+    t_prev = None
+    while True:
+        t = k * dt
+        u, v = plant.over_ground(x)
+        ref, pstate = path.query(x.x, x.y, pstate)
+        g = guidance(t, x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, cfg.guidance)
+        out, astate = autopilot_step(astate, x.psi, x.r, g.psi_d,
+                                     0.0 if t_prev is None else t - t_prev, cfg.autopilot)
+        t_prev = t
+        n, gstate = governor_step(gstate, x.u_r, dt, plant)
+        rows.append((t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d,
+                     g.psi_d, g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s,
+                     float(out.saturated)))
+        if ref.complete:
+            complete = True
+            break
+        if t >= limit:
+            break
+        x = plant.step(x, out.delta_c, n, dt)
+        k += 1
+    arr = np.array(rows, dtype=float)
+    data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}
+    return TimeSeries(data, complete, float(arr[-1, 0]),
+                      {'scenario': cfg.name, 'title': cfg.mission.title})
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: run scenarios in-process and print their metrics."""
+    from mission_tools.metrics import compute_metrics, format_metrics
+    ap = argparse.ArgumentParser(prog='batch_run', description=__doc__.splitlines()[1])
+    ap.add_argument('scenarios', nargs='+', help='scenario names or YAML paths')
+    ap.add_argument('--json', help='write the metrics of all scenarios to this file')
+    args = ap.parse_args(argv)
+    results = {}
+    ok = True
+    for name in args.scenarios:
+        cfg = load_config(name)
+        t0 = time.perf_counter()
+        ts = run_batch(cfg)
+        wall = time.perf_counter() - t0
+        m = compute_metrics(ts)
+        m['wall_time_s'] = wall
+        results[cfg.name] = m
+        print('== %s: %s' % (cfg.name, cfg.mission.title))
+        print(format_metrics(m))
+        print('  in-process run: %.2f s wall for %.1f s simulated (%.0fx real time)'
+              % (wall, ts.end_time, ts.end_time / wall))
+        ok = ok and ts.complete
+    if args.json:
+        with open(args.json, 'w', encoding='utf-8') as f:
+            json.dump(results, f, indent=2, sort_keys=True)
+    return 0 if ok else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

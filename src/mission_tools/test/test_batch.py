@@ -1,0 +1,66 @@
+"""Closed loop without ROS: the paper's scenarios reach the last waypoint, with thresholds."""
+
+import math
+
+import pytest
+
+from mission_tools.batch import run_batch
+from mission_tools.metrics import compute_metrics, format_metrics
+from mission_tools.mission import load_config
+
+
+@pytest.fixture(scope='module')
+def results():
+    out = {}
+    for name in ('paper_straight', 'paper_curved'):
+        ts = run_batch(load_config(name))
+        out[name] = (ts, compute_metrics(ts))
+        print('\n%s\n%s' % (name, format_metrics(out[name][1])))
+    return out
+
+
+@pytest.mark.parametrize('name, rms_max, max_max', [
+    ('paper_straight', 1.0, 3.0),
+    ('paper_curved', 0.5, 1.5),
+])
+def test_paper_scenarios_reach_the_last_waypoint(results, name, rms_max, max_max):
+    ts, m = results[name]
+    assert ts.complete
+    assert m['time_to_complete_s'] < 700.0
+    assert m['cte_rms_after_approach_m'] < rms_max
+    assert m['cte_max_after_approach_m'] < max_max
+    assert m['rudder_saturated_share'] < 0.10
+    assert m['surge_through_water_mean_m_s'] == pytest.approx(0.41, abs=0.01)
+    # The ship starts 17.5 m (straight) / 12.4 m (curved) to port of the first leg.
+    assert ts['y_e'][0] < -10.0
+    assert all(abs(d) <= math.radians(35.0) + 1e-12 for d in ts['delta_c'])
+
+
+def test_curved_path_follows_more_closely_than_straight_legs(results):
+    # The paper's finding (section 6, Fig. 8): smaller cross-track errors on the spline.
+    assert (results['paper_curved'][1]['cte_rms_after_approach_m']
+            < results['paper_straight'][1]['cte_rms_after_approach_m'])
+    assert (results['paper_curved'][1]['cte_max_after_approach_m']
+            < results['paper_straight'][1]['cte_max_after_approach_m'])
+
+
+def test_crab_compensation_matters_in_a_cross_current():
+    with_beta = compute_metrics(run_batch(load_config('cross_current')))
+    without = compute_metrics(run_batch(load_config(
+        'cross_current', {'vf_guidance': {'crab_compensation': False}})))
+    assert with_beta['complete'] and without['complete']
+    # Without eq. (43)'s beta the ship settles off the path, down-current.
+    assert without['cte_rms_after_approach_m'] > 1.5 * with_beta['cte_rms_after_approach_m']
+
+
+def test_course_unstable_variant_is_held_on_the_path():
+    ts = run_batch(load_config('paper_straight', {'ship_sim': {'model_variant': 'consistent'}}))
+    m = compute_metrics(ts)
+    assert ts.complete
+    assert m['cte_rms_after_approach_m'] < 1.5
+
+
+def test_time_limit_stops_an_unfinished_mission():
+    ts = run_batch(load_config('paper_straight'), time_limit=50.0)
+    assert not ts.complete
+    assert ts.end_time == pytest.approx(50.0)

@@ -1,0 +1,105 @@
+"""
+The one module converting between REP 103 (ENU / FLU) and the paper's NED / FRD notation.
+
+World frames
+    ``map`` (REP 103, ENU): x east, y north, yaw counter-clockwise from East.
+    NED (paper, Fossen): x north, y east, psi clockwise from North.
+Body frames
+    ``base_link`` (REP 103, FLU): x forward, y left, z up.
+    body (paper, FRD): u forward, v starboard, r clockwise (about z down).
+Rudder
+    Topics and cores share one sign: positive rudder turns the ship to starboard (REP 103
+    rotation about body z-up of the rudder, paper's Nomoto convention, eq. 20 with K > 0).
+    Only the hydrodynamic model of ``ship_sim`` uses the SNAME sign, through
+    :func:`rudder_to_sname`.
+
+All functions are pure and work on floats; message conversion lives in
+:mod:`ship_common.ros_conversions`, which calls these.
+"""
+
+import math
+from typing import NamedTuple
+
+from ship_common.angles import wrap_to_pi
+
+
+class PoseNED(NamedTuple):
+    """Planar pose in NED: north x [m], east y [m], heading psi [rad] clockwise from North."""
+
+    x: float
+    y: float
+    psi: float
+
+
+class PoseENU(NamedTuple):
+    """Planar pose in ENU ``map``: east x [m], north y [m], yaw [rad] ccw from East."""
+
+    x: float
+    y: float
+    yaw: float
+
+
+class TwistFRD(NamedTuple):
+    """Body velocity in FRD: surge u [m/s], sway v [m/s] (starboard), yaw rate r [rad/s] (cw)."""
+
+    u: float
+    v: float
+    r: float
+
+
+class TwistFLU(NamedTuple):
+    """Body velocity in FLU ``base_link``: vx [m/s], vy [m/s] (left), wz [rad/s] (ccw)."""
+
+    vx: float
+    vy: float
+    wz: float
+
+
+def yaw_enu_from_psi_ned(psi: float) -> float:
+    """Convert heading psi (NED, cw from North) [rad] to ENU yaw (ccw from East) [rad]."""
+    return wrap_to_pi(0.5 * math.pi - psi)
+
+
+def psi_ned_from_yaw_enu(yaw: float) -> float:
+    """Convert ENU yaw (ccw from East) [rad] to heading psi (NED, cw from North) [rad]."""
+    return wrap_to_pi(0.5 * math.pi - yaw)
+
+
+def pose_enu_from_ned(pose: PoseNED) -> PoseENU:
+    """Convert a NED pose to the ENU ``map`` frame."""
+    return PoseENU(pose.y, pose.x, yaw_enu_from_psi_ned(pose.psi))
+
+
+def pose_ned_from_enu(pose: PoseENU) -> PoseNED:
+    """Convert an ENU ``map`` pose to NED."""
+    return PoseNED(pose.y, pose.x, psi_ned_from_yaw_enu(pose.yaw))
+
+
+def twist_flu_from_frd(tw: TwistFRD) -> TwistFLU:
+    """Convert a body twist from FRD to FLU (y and z axes flip)."""
+    return TwistFLU(tw.u, -tw.v, -tw.r)
+
+
+def twist_frd_from_flu(tw: TwistFLU) -> TwistFRD:
+    """Convert a body twist from FLU to FRD (y and z axes flip)."""
+    return TwistFRD(tw.vx, -tw.vy, -tw.wz)
+
+
+def rudder_to_sname(delta: float) -> float:
+    """Map the suite's rudder angle (positive turns to starboard) [rad] to SNAME's sign [rad]."""
+    return -delta
+
+
+def rudder_from_sname(delta_sname: float) -> float:
+    """Map an SNAME rudder angle (positive turns to port) [rad] to the suite's sign [rad]."""
+    return -delta_sname
+
+
+def quaternion_from_yaw(yaw: float) -> tuple[float, float, float, float]:
+    """Return the unit quaternion (x, y, z, w) of a rotation by yaw [rad] about z."""
+    return (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw))
+
+
+def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """Return the yaw [rad] of a quaternion (the z-y-x Euler angle), wrapped to [-pi, pi)."""
+    return wrap_to_pi(math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))

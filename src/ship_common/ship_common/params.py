@@ -1,0 +1,147 @@
+"""
+Parameter specifications shared by the cores and the nodes (no rclpy here).
+
+A core's parameters are a frozen dataclass whose fields are made with :func:`param`. The field
+metadata (description, unit, range, choices) is the single source from which
+
+* the core validates itself (:func:`validate_fields`, called from ``__post_init__``), and
+* the node declares its ROS parameters with descriptors and refuses bad values
+  (:mod:`ship_common.node_support`).
+
+Ranges are inclusive unless ``low_open``/``high_open`` is set. NaN and inf are always refused.
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any, Sequence, TypeVar
+
+T = TypeVar('T')
+
+
+class ParameterError(ValueError):
+    """A parameter value was refused; ``name`` is the offending parameter."""
+
+    def __init__(self, name: str, reason: str) -> None:
+        super().__init__('%s: %s' % (name, reason))
+        self.name = name
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class Spec:
+    """What a parameter means and which values it takes."""
+
+    description: str
+    unit: str = ''
+    low: float | None = None
+    high: float | None = None
+    low_open: bool = False
+    high_open: bool = False
+    choices: tuple[str, ...] | None = None
+    min_length: int = 0
+
+    def text(self) -> str:
+        """Human-readable description with unit and range, for ParameterDescriptor."""
+        out = self.description
+        if self.unit:
+            out += ' [%s]' % self.unit
+        if self.low is not None or self.high is not None:
+            lo = '-inf' if self.low is None else '%g' % self.low
+            hi = 'inf' if self.high is None else '%g' % self.high
+            opening = '(' if self.low_open else '['
+            closing = ')' if self.high_open else ']'
+            out += ', range %s%s, %s%s' % (opening, lo, hi, closing)
+        if self.choices:
+            out += ', one of: ' + ', '.join(self.choices)
+        return out
+
+
+def param(default: Any, description: str, unit: str = '', low: float | None = None,
+          high: float | None = None, *, low_open: bool = False, high_open: bool = False,
+          choices: Sequence[str] | None = None, min_length: int = 0) -> Any:
+    """Make a dataclass field carrying a :class:`Spec`."""
+    spec = Spec(description, unit, low, high, low_open, high_open,
+                tuple(choices) if choices else None, min_length)
+    if isinstance(default, (list, tuple)):
+        default = tuple(default)
+    return dataclasses.field(default=default, metadata={'spec': spec})
+
+
+def spec_of(cls: type, name: str) -> Spec:
+    """Return the :class:`Spec` of field ``name`` of a params dataclass."""
+    for f in dataclasses.fields(cls):
+        if f.name == name:
+            return f.metadata['spec']
+    raise KeyError(name)
+
+
+def check_number(name: str, value: Any, spec: Spec) -> float:
+    """Check one numeric value against its spec; return it as float or raise ParameterError."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(name, 'must be a number, got %r' % (value,))
+    v = float(value)
+    if not math.isfinite(v):
+        raise ParameterError(name, 'must be finite, got %r' % (value,))
+    if spec.low is not None:
+        if spec.low_open and not v > spec.low:
+            raise ParameterError(name, 'must be > %g, got %g' % (spec.low, v))
+        if not spec.low_open and not v >= spec.low:
+            raise ParameterError(name, 'must be >= %g, got %g' % (spec.low, v))
+    if spec.high is not None:
+        if spec.high_open and not v < spec.high:
+            raise ParameterError(name, 'must be < %g, got %g' % (spec.high, v))
+        if not spec.high_open and not v <= spec.high:
+            raise ParameterError(name, 'must be <= %g, got %g' % (spec.high, v))
+    return v
+
+
+def check_value(name: str, value: Any, default: Any, spec: Spec) -> None:
+    """Check a value against the type of its default and its spec; raise ParameterError."""
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise ParameterError(name, 'must be true or false, got %r' % (value,))
+    elif isinstance(default, (int, float)):
+        check_number(name, value, spec)
+        if isinstance(default, int) and not float(value).is_integer():
+            raise ParameterError(name, 'must be a whole number, got %r' % (value,))
+    elif isinstance(default, str):
+        if not isinstance(value, str):
+            raise ParameterError(name, 'must be a string, got %r' % (value,))
+        if spec.choices and value not in spec.choices:
+            raise ParameterError(name, 'must be one of %s, got %r'
+                                 % (', '.join(spec.choices), value))
+    elif isinstance(default, tuple):
+        if not isinstance(value, (list, tuple)):
+            raise ParameterError(name, 'must be a list of numbers, got %r' % (value,))
+        if len(value) < spec.min_length:
+            raise ParameterError(name, 'needs at least %d values, got %d'
+                                 % (spec.min_length, len(value)))
+        for i, item in enumerate(value):
+            check_number('%s[%d]' % (name, i), item, spec)
+
+
+def validate_fields(obj: Any) -> None:
+    """Validate every field of a params dataclass against its :class:`Spec`."""
+    for f in dataclasses.fields(obj):
+        spec = f.metadata.get('spec')
+        if spec is not None:
+            check_value(f.name, getattr(obj, f.name), f.default, spec)
+
+
+def from_mapping(cls: type[T], values: dict[str, Any], *, strict: bool = False) -> T:
+    """
+    Build a params dataclass from a mapping, taking the keys that are its fields.
+
+    :param strict: refuse keys that are not fields (with ParameterError naming the key)
+    """
+    names = {f.name for f in dataclasses.fields(cls)}
+    if strict:
+        for key in values:
+            if key not in names:
+                raise ParameterError(key, 'unknown parameter of %s' % cls.__name__)
+    kwargs = {}
+    for key in names & set(values):
+        v = values[key]
+        kwargs[key] = tuple(v) if isinstance(v, list) else v
+    return cls(**kwargs)

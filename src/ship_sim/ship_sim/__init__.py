@@ -1,0 +1,1 @@
+"""Simulated Esso Osaka (1:100), 3-DOF, with ocean current."""

@@ -1,0 +1,297 @@
+"""
+3-DOF (surge, sway, yaw) Esso Osaka model, Abkowitz (1980), Froude-scaled (default 1:100).
+
+The equations, coefficients and the two variants are those of ``shared/esso_osaka_model.md``.
+The state is the velocity relative to the water and the pose in NED::
+
+    x = (u_r [m/s], v_r [m/s], r [rad/s], x_n [m], y_e [m], psi [rad], delta [rad])
+
+with the body velocity in FRD (v starboard, r clockwise) and delta the actual rudder angle in
+the suite's sign (positive turns to starboard); the hydrodynamics use the SNAME sign through
+:func:`ship_common.frames.rudder_to_sname`. The inputs, held over a step, are the rudder
+command delta_c [rad] and the shaft speed n [rev/s].
+
+Plant as a function (python-control's ``updfcn``, Fossen's PythonVehicleSimulator): ``rhs`` is
+pure, ``step`` integrates it with fixed-step RK4 at ``integration_step`` (finer than the
+control period), and nothing is global.
+"""
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from ship_common.angles import wrap_to_pi
+from ship_common.frames import rudder_to_sname
+from ship_common.params import param, validate_fields
+
+KNOT = 0.5144  # [m/s]
+
+
+class ShipState(NamedTuple):
+    """Plant state; velocities relative to the water, pose in NED, rudder in the suite's sign."""
+
+    u_r: float    #: surge speed through the water [m/s]
+    v_r: float    #: sway speed through the water [m/s], positive to starboard
+    r: float      #: yaw rate [rad/s], positive clockwise (to starboard)
+    x: float      #: north [m]
+    y: float      #: east [m]
+    psi: float    #: heading [rad], clockwise from North, wrapped
+    delta: float  #: actual rudder angle [rad], positive turns to starboard
+
+
+@dataclass(frozen=True)
+class ShipParams:
+    """Parameters of the simulated ship; defaults are the paper's scenario at 1:100."""
+
+    model_variant: str = param('literal', 'Model variant (esso_osaka_model.md): literal is the '
+                               'course-stable source model, consistent is course-unstable',
+                               choices=('literal', 'consistent'))
+    scale: float = param(100.0, 'Froude scale ratio of the model (full scale / model)', '1',
+                         1.0, 1000.0)
+    current_speed: float = param(0.0, 'Ocean current speed V_c', 'm/s', 0.0, 10.0)
+    current_direction_deg: float = param(
+        0.0, 'Direction the current flows toward, beta_c, clockwise from North', 'deg',
+        -360.0, 360.0)
+    rudder_limit: float = param(math.radians(35.0), 'Rudder angle limit', 'rad', 0.0, 1.5,
+                                low_open=True)
+    rudder_rate_limit: float = param(math.radians(23.3), 'Rudder rate limit (2.33 deg/s full '
+                                     'scale)', 'rad/s', 0.0, 100.0, low_open=True)
+    rudder_time_constant: float = param(0.1, 'Rudder servo time constant', 's', 0.0, 100.0,
+                                        low_open=True)
+    integration_step: float = param(0.05, 'Internal RK4 step of the plant', 's', 0.0, 1.0,
+                                    low_open=True)
+    thrust_nn: float = param(0.0309e-5, "Propeller coefficient T'_nn", '1', 0.0, 1.0,
+                             low_open=True)
+    x0: float = param(0.0, 'Initial position north', 'm', -1e7, 1e7)
+    y0: float = param(0.0, 'Initial position east', 'm', -1e7, 1e7)
+    psi0_deg: float = param(26.0, 'Initial heading, clockwise from North', 'deg', -360.0, 360.0)
+    u0: float = param(0.41, 'Initial surge speed through the water', 'm/s', 0.0, 5.0)
+    desired_speed: float = param(0.41, 'Surge speed through the water held by the governor',
+                                 'm/s', 0.0, 5.0, low_open=True)
+    speed_kp: float = param(50.0, 'Governor proportional gain', '(rev/s)/(m/s)', 0.0, 1e4)
+    speed_ki: float = param(5.0, 'Governor integral gain', '(rev/s)/m', 0.0, 1e4)
+    shaft_speed_max: float = param(15.0, 'Shaft speed limit', 'rev/s', 0.0, 1e3, low_open=True)
+    wake_fraction: float = param(0.2, 'Wake fraction w', '1', 0.0, 0.9)
+    thrust_coefficient: float = param(0.59, 'K_T, used for the slipstream only', '1', 0.0, 5.0,
+                                      low_open=True)
+    slipstream_factor: float = param(0.95, 'Slipstream factor k', '1', 0.0, 5.0)
+
+    def __post_init__(self) -> None:
+        """Validate every field (finite, in range)."""
+        validate_fields(self)
+
+
+# Prime coefficients (esso_osaka_model.md, Abkowitz 1980).
+M_P = 0.0181
+M_XUDOT = 0.0188     # m' - X'_udot
+M_YVDOT = 0.0352     # m' - Y'_vdot
+I_NRDOT = 0.00222    # I'_z - N'_rdot
+Y_RDOT = 0.0
+N_VDOT = 0.0
+X_VR_M = 0.0266      # X'_vr + m'
+X_VV = -0.006
+X_RR = 0.00515
+X_EE = -0.00224
+X_VVRR = -0.00715
+Y_0 = 1.90e-6
+N_0 = -0.00028
+Y_V = -0.0261
+Y_R = 0.00365
+Y_D = 0.00508
+Y_VRR = -0.0450
+Y_EEE = -0.00185
+N_V = -0.0105
+N_R = -0.00480
+N_D = -0.00283
+N_VRR = 0.00611
+N_EEE = 0.00116
+T_UU = -0.962e-5
+T_UN = -0.446e-5
+C_R = 0.00226
+RHO = 1025.0
+U_EPS = 1e-3  # [m/s] floor of U and c in divisions
+
+
+class EssoOsaka:
+    """The plant: derived constants of one :class:`ShipParams`, pure ``rhs`` and ``step``."""
+
+    def __init__(self, p: ShipParams, u_equilibrium: float) -> None:
+        """Derive the constants; c0 is taken at straight-ahead equilibrium at u_equilibrium."""
+        self.p = p
+        lam = p.scale
+        self.L = L = 325.0 / lam
+        self.B = 53.0 / lam
+        self.T = 21.73 / lam
+        self.Cb = 0.831
+        self.xg = (10.30 / lam) / L
+        self.A_R = 119.817 / lam ** 2
+        self.D = 9.10 / lam
+        self.A_P = math.pi * (self.D / 2.0) ** 2
+        self.U_max = 16.0 * KNOT / math.sqrt(lam)
+        self.S = L * (1.7 * self.T + self.B * self.Cb)
+        rp = 0.5 * RHO
+        self.rp = rp
+        self.m11 = M_XUDOT * rp * L ** 3
+        a = M_YVDOT * rp * L ** 3
+        b = (M_P * self.xg - Y_RDOT) * rp * L ** 4
+        c = (M_P * self.xg - N_VDOT) * rp * L ** 4
+        d = I_NRDOT * rp * L ** 5
+        det = a * d - b * c
+        self.inv = (d / det, -b / det, -c / det, a / det)
+        self.literal = p.model_variant == 'literal'
+        self.beta_c = math.radians(p.current_direction_deg)
+        self.Vc = p.current_speed
+        self._k = self._constants()
+        #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
+        self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
+
+    # --- auxiliaries --------------------------------------------------------------------------
+    def induced_velocity(self, u: float, n: float) -> float:
+        """Induced axial velocity uA behind the propeller disk [m/s]."""
+        w = self.p.wake_fraction
+        return -(1 - w) * u + math.sqrt((1 - w) ** 2 * u * u
+                                        + (8.0 / math.pi) * self.p.thrust_coefficient
+                                        * (n * self.D) ** 2)
+
+    def rudder_inflow(self, u: float, n: float) -> tuple[float, float]:
+        """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
+        w, k = self.p.wake_fraction, self.p.slipstream_factor
+        uA = self.induced_velocity(u, n)
+        ratio = self.A_P / self.A_R
+        if self.literal:
+            c2 = (ratio * ((1 - w) * u + k * uA)) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
+        else:
+            c2 = ratio * ((1 - w) * u + k * uA) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
+        return math.sqrt(c2), uA
+
+    def shaft_speed_for(self, u: float) -> float:
+        """Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion."""
+        L = self.L
+        a = self.p.thrust_nn * L ** 4
+        b = T_UN * L ** 3 * u
+        c = (T_UU * L * L - C_R * self.S) * u * u
+        return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+
+    def current_body(self, psi: float) -> tuple[float, float]:
+        """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
+        return (self.Vc * math.cos(self.beta_c - psi), self.Vc * math.sin(self.beta_c - psi))
+
+    # --- dynamics -----------------------------------------------------------------------------
+    def forces(self, u: float, v: float, r: float, delta: float,
+               n: float) -> tuple[float, float, float]:
+        """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
+        k = self._k
+        U = max(math.sqrt(u * u + v * v), U_EPS)
+        c, uA = self.rudder_inflow(u, n)
+        c = max(c, U_EPS)
+        dc = c - self.c0
+        L = self.L
+        if self.literal:
+            e = delta * (v / c) + r * L / (2.0 * c)
+            C = u * U / self.U_max
+            sy = 1.0
+        else:
+            e = delta - v / c + 0.5 * L * r / c
+            C = u
+            sy = -1.0
+        c2 = c * c
+        ua2 = 0.25 * uA * uA
+        vr = v * r
+        rr = r * r
+        X = (k['uu'] * u * u + k['un'] * u * n + k['nn'] * n * n + k['vv'] * v * v
+             + k['ee'] * c2 * e * e + k['rr'] * rr + k['vr'] * vr + k['vvrr'] * vr * vr / (U * U))
+        Y = (k['y0'] * ua2 + k['yv'] * U * v + sy * k['yd2'] * dc * v
+             + (Y_R * U - M_P * C) * k['l3'] * r - sy * 0.5 * k['yd3'] * dc * r
+             + k['yd2'] * c2 * delta + k['yvrr'] * v * rr / U + k['yeee'] * c2 * e ** 3)
+        N = (k['n0'] * ua2 + k['nv'] * U * v - k['nd3'] * dc * v
+             + (N_R * U - M_P * self.xg * C) * k['l4'] * r + 0.5 * k['nd4'] * dc * r
+             + k['nd3'] * c2 * delta + k['nvrr'] * v * rr / U + k['neee'] * c2 * e ** 3)
+        return X, Y, N
+
+    def _constants(self) -> dict[str, float]:
+        """Products of prime coefficients, rho' and powers of L used by :meth:`forces`."""
+        L, rp = self.L, self.rp
+        L2, L3, L4, L5 = L ** 2, L ** 3, L ** 4, L ** 5
+        return {
+            'uu': rp * (T_UU * L2 - C_R * self.S), 'un': rp * T_UN * L3,
+            'nn': rp * self.p.thrust_nn * L4, 'vv': X_VV * rp * L2, 'ee': X_EE * rp * L2,
+            'rr': (X_RR + M_P * self.xg) * rp * L4, 'vr': X_VR_M * rp * L3,
+            'vvrr': X_VVRR * rp * L4,
+            'y0': Y_0 * rp * L2, 'yv': Y_V * rp * L2, 'yd2': Y_D * rp * L2, 'yd3': Y_D * rp * L3,
+            'l3': rp * L3, 'l4': rp * L4, 'yvrr': Y_VRR * rp * L4, 'yeee': Y_EEE * rp * L2,
+            'n0': N_0 * rp * L3, 'nv': N_V * rp * L3, 'nd3': N_D * rp * L3, 'nd4': N_D * rp * L4,
+            'nvrr': N_VRR * rp * L5, 'neee': N_EEE * rp * L3,
+        }
+
+    def rhs(self, t: float, x: tuple[float, ...], delta_c: float, n: float) -> tuple[float, ...]:
+        """State derivative of ``x`` (see module docstring) for inputs delta_c [rad], n [rev/s]."""
+        del t
+        u, v, r, _xn, _ye, psi, delta = x
+        X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n)
+        i11, i12, i21, i22 = self.inv
+        p = self.p
+        lim = p.rudder_limit
+        target = min(max(delta_c, -lim), lim)
+        ddelta = min(max((target - delta) / p.rudder_time_constant, -p.rudder_rate_limit),
+                     p.rudder_rate_limit)
+        cpsi, spsi = math.cos(psi), math.sin(psi)
+        return (X / self.m11,
+                i11 * Y + i12 * N,
+                i21 * Y + i22 * N,
+                u * cpsi - v * spsi + self.Vc * math.cos(self.beta_c),
+                u * spsi + v * cpsi + self.Vc * math.sin(self.beta_c),
+                r,
+                ddelta)
+
+    def step(self, x: ShipState, delta_c: float, n: float, dt: float) -> ShipState:
+        """Integrate over dt [s] with RK4 substeps no longer than ``integration_step``."""
+        steps = max(int(math.ceil(dt / self.p.integration_step - 1e-9)), 1)
+        h = dt / steps
+        s = tuple(x)
+        f = self.rhs
+        for _ in range(steps):
+            k1 = f(0.0, s, delta_c, n)
+            k2 = f(0.0, tuple(a + 0.5 * h * b for a, b in zip(s, k1)), delta_c, n)
+            k3 = f(0.0, tuple(a + 0.5 * h * b for a, b in zip(s, k2)), delta_c, n)
+            k4 = f(0.0, tuple(a + h * b for a, b in zip(s, k3)), delta_c, n)
+            s = tuple(a + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+                      for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
+        lim = self.p.rudder_limit
+        return ShipState(s[0], s[1], s[2], s[3], s[4], wrap_to_pi(s[5]),
+                         min(max(s[6], -lim), lim))
+
+    def over_ground(self, x: ShipState) -> tuple[float, float]:
+        """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
+        uc, vc = self.current_body(x.psi)
+        return x.u_r + uc, x.v_r + vc
+
+
+@dataclass(frozen=True)
+class GovernorState:
+    """Surge-speed governor state: integral of the speed error [m]."""
+
+    integral: float = 0.0
+
+
+def governor_step(state: GovernorState, u_r: float, dt: float, plant: EssoOsaka
+                  ) -> tuple[float, GovernorState]:
+    """
+    Shaft speed n [rev/s] holding ``desired_speed`` through the water: feed-forward + PI.
+
+    n = n_ss(u_d) + kp (u_d - u_r) + ki integral(u_d - u_r), limited to [0, shaft_speed_max];
+    the integral stops while the limit is active in the direction it would push.
+    """
+    p = plant.p
+    err = p.desired_speed - u_r
+    n_ff = plant.shaft_speed_for(p.desired_speed)
+    n_u = n_ff + p.speed_kp * err + p.speed_ki * state.integral
+    n = min(max(n_u, 0.0), p.shaft_speed_max)
+    integral = state.integral
+    if dt > 0.0 and not ((n_u > p.shaft_speed_max and err > 0) or (n_u < 0.0 and err < 0)):
+        integral += err * dt
+    return n, GovernorState(integral)
+
+
+def initial_state(p: ShipParams) -> ShipState:
+    """Return the scenario's initial state: at (x0, y0), heading psi0, surge u0, at rest in yaw."""
+    return ShipState(p.u0, 0.0, 0.0, p.x0, p.y0, wrap_to_pi(math.radians(p.psi0_deg)), 0.0)

@@ -1,0 +1,1 @@
+"""Time-varying vector-field guidance (paper section 3)."""

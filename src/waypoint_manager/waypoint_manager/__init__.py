@@ -1,0 +1,1 @@
+"""Waypoint manager: the path and the ship's place on it."""

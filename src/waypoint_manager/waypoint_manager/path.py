@@ -1,0 +1,416 @@
+"""
+Paths through waypoints and the ship's place on them (paper sections 2.1 and 6).
+
+Two paths share one interface, :class:`Path`:
+
+* :class:`StraightPath`, straight legs between consecutive waypoints with a circle of acceptance
+  of radius R around each leg's end (Fossen 2011, used in the paper with R = 2 Lpp), and a
+  passed-the-end rule so that a ship that misses the circle does not stall;
+* :class:`HermitePath`, a C1 cubic Hermite spline through the waypoints (the paper's CHSI),
+  parametrised by chord length so the path variable theta is close to arc length [m].
+
+Both are pure and pass state explicitly: ``ref, state = path.query(x, y, state)``. Coordinates
+are NED (x north, y east) [m]; gamma_p is eq. (2), clockwise from North [rad].
+"""
+
+import bisect
+import math
+from dataclasses import dataclass
+from typing import Protocol, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from ship_common.params import ParameterError, param, validate_fields
+
+#: The paper's waypoints (section 6), (north, east) [m].
+PAPER_WAYPOINTS: tuple[tuple[float, float], ...] = (
+    (40.0, 20.0), (120.0, 25.0), (160.0, 18.0), (200.0, 22.0), (280.0, 5.0), (360.0, 20.0),
+    (440.0, 18.0))
+
+
+def _flat(points: Sequence[tuple[float, float]]) -> tuple[float, ...]:
+    return tuple(float(c) for p in points for c in p)
+
+
+@dataclass(frozen=True)
+class PathParams:
+    """Parameters of the waypoint manager core; defaults are the paper's (section 6)."""
+
+    waypoints_ned: tuple[float, ...] = param(
+        _flat(PAPER_WAYPOINTS), 'Waypoints as a flat list of (north, east) pairs in NED', 'm',
+        -1e7, 1e7, min_length=4)
+    path_type: str = param('straight', 'Path between the waypoints: straight legs or a cubic '
+                           'Hermite spline', choices=('straight', 'hermite'))
+    acceptance_radius: float = param(
+        6.5, 'Radius R of the circle of acceptance around each waypoint (paper: 2 Lpp)', 'm',
+        0.0, 1e4, low_open=True)
+    tangents_ned: tuple[float, ...] = param(
+        (), 'Hermite only: user tangents as (north, east) pairs, one per waypoint, any length '
+        '(scaled to the chord parametrisation); empty for PCHIP-style tangents', '1', -1e7, 1e7)
+    search_window: float = param(
+        20.0, 'Hermite only: arc length ahead of the previous theta* searched for the '
+        'projection (eq. 7); behind, a quarter of it', 'm', 0.0, 1e4, low_open=True)
+
+    def __post_init__(self) -> None:
+        """Validate ranges, then the waypoint list (see :func:`check_waypoints`)."""
+        validate_fields(self)
+        wps = self.waypoints()
+        check_waypoints(wps, self.acceptance_radius)
+        if self.tangents_ned:
+            if len(self.tangents_ned) != len(self.waypoints_ned):
+                raise ParameterError('tangents_ned', 'needs one (north, east) pair per waypoint'
+                                     ' (%d values), got %d values'
+                                     % (len(self.waypoints_ned), len(self.tangents_ned)))
+            tan = np.asarray(self.tangents_ned, dtype=float).reshape(-1, 2)
+            for i, t in enumerate(tan):
+                if math.hypot(t[0], t[1]) == 0.0:
+                    raise ParameterError('tangents_ned', 'tangent %d is zero' % (i + 1))
+
+    def waypoints(self) -> npt.NDArray[np.float64]:
+        """Return the waypoints as an (N, 2) array of (north, east) [m]."""
+        if len(self.waypoints_ned) % 2:
+            raise ParameterError('waypoints_ned', 'needs (north, east) pairs: got an odd number'
+                                 ' of values (%d)' % len(self.waypoints_ned))
+        return np.asarray(self.waypoints_ned, dtype=float).reshape(-1, 2)
+
+
+def check_waypoints(wps: npt.NDArray[np.float64], radius: float) -> None:
+    """
+    Refuse waypoint lists the paths cannot follow.
+
+    At least two finite waypoints, no two consecutive equal, an open path (first != last, as
+    section 2.1 requires for a unique theta*), and no leg shorter than the circle of acceptance.
+    """
+    name = 'waypoints_ned'
+    if wps.ndim != 2 or wps.shape[1] != 2 or len(wps) < 2:
+        raise ParameterError(name, 'needs at least two waypoints')
+    if not np.all(np.isfinite(wps)):
+        raise ParameterError(name, 'waypoints must be finite')
+    for i in range(len(wps) - 1):
+        length = float(math.hypot(*(wps[i + 1] - wps[i])))
+        if length == 0.0:
+            raise ParameterError(name, 'waypoints %d and %d are equal' % (i + 1, i + 2))
+        if length < radius:
+            raise ParameterError(name, 'leg %d (waypoint %d to %d) is %.3g m long, shorter than'
+                                 ' the circle of acceptance R = %.3g m'
+                                 % (i + 1, i + 1, i + 2, length, radius))
+    if np.array_equal(wps[0], wps[-1]):
+        raise ParameterError(name, 'the path must be open: first and last waypoint are equal')
+
+
+@dataclass(frozen=True)
+class PathState:
+    """Where the ship was on the path at the previous query."""
+
+    leg: int = 0            #: active leg (straight) or spline segment (Hermite), 0-based
+    theta: float = 0.0      #: path variable theta* [m] (arc length along the path)
+    complete: bool = False  #: the last waypoint was reached (latched)
+
+
+@dataclass(frozen=True)
+class PathReference:
+    """Answer to one query: the path-tangential frame for the ship's position."""
+
+    x_p: float          #: origin of the path-tangential frame, north [m]
+    y_p: float          #: origin of the path-tangential frame, east [m]
+    gamma_p: float      #: path-tangential angle, eq. (2) [rad], clockwise from North
+    leg: int            #: active leg or segment, 0-based
+    theta: float        #: path variable theta* [m]
+    progress: float     #: share of the path's length behind the ship, 0..1
+    complete: bool      #: mission complete
+    switched: str = ''  #: '' or the rule that switched leg in this query: 'circle' or 'passed'
+
+
+class Path(Protocol):
+    """What the guidance needs of a path."""
+
+    length: float
+
+    def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
+        """Project the ship's position (north x, east y) [m] onto the path."""
+
+    def sample(self, step: float) -> npt.NDArray[np.float64]:
+        """Return points (north, east) [m] along the path, about ``step`` apart."""
+
+
+class StraightPath:
+    """Straight legs between waypoints, switched by circle of acceptance or passed end."""
+
+    def __init__(self, waypoints: npt.NDArray[np.float64], radius: float) -> None:
+        check_waypoints(waypoints, radius)
+        self.wps = np.asarray(waypoints, dtype=float)
+        self.radius = float(radius)
+        d = np.diff(self.wps, axis=0)
+        self.leg_len = np.hypot(d[:, 0], d[:, 1])
+        self.unit = d / self.leg_len[:, None]
+        self.gamma = np.arctan2(d[:, 1], d[:, 0])
+        self.cum = np.concatenate(([0.0], np.cumsum(self.leg_len)))
+        self.length = float(self.cum[-1])
+        self.n_legs = len(self.leg_len)
+
+    def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
+        """Project onto the active leg, switching legs by the circle or passed-end rules."""
+        k = min(max(state.leg, 0), self.n_legs - 1)
+        complete = state.complete
+        switched = ''
+        while not complete:
+            ex, ey = self.wps[k + 1]
+            s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
+            if math.hypot(x - ex, y - ey) <= self.radius:
+                rule = 'circle'
+            elif s >= self.leg_len[k]:
+                rule = 'passed'
+            else:
+                break
+            if k == self.n_legs - 1:
+                complete = True
+                switched = rule
+                break
+            k += 1
+            switched = rule
+        s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
+        x_p = float(self.wps[k, 0] + s * self.unit[k, 0])
+        y_p = float(self.wps[k, 1] + s * self.unit[k, 1])
+        theta = float(self.cum[k] + s)
+        progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
+        ref = PathReference(x_p, y_p, float(self.gamma[k]), k, theta, progress, complete,
+                            switched)
+        return ref, PathState(k, theta, complete)
+
+    def sample(self, step: float) -> npt.NDArray[np.float64]:
+        """Return the waypoints and points about ``step`` apart on each leg."""
+        pts = [self.wps[:1]]
+        for k in range(self.n_legs):
+            n = max(int(math.ceil(self.leg_len[k] / step)), 1)
+            t = np.linspace(0.0, 1.0, n + 1)[1:, None]
+            pts.append(self.wps[k] + t * (self.wps[k + 1] - self.wps[k]))
+        return np.vstack(pts)
+
+
+def pchip_slopes(h: npt.NDArray[np.float64],
+                 y: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """
+    Shape-preserving (PCHIP, Fritsch-Carlson / Fritsch-Butland) slopes of one coordinate.
+
+    :param h: knot spacings, length N-1 (> 0)
+    :param y: knot values, length N
+    :returns: dy/dtheta at each knot, length N
+    """
+    n = len(y)
+    delta = np.diff(y) / h
+    m = np.zeros(n)
+    if n == 2:
+        m[:] = delta[0]
+        return m
+    for k in range(1, n - 1):
+        d0, d1 = delta[k - 1], delta[k]
+        if d0 * d1 > 0.0:
+            w1 = 2.0 * h[k] + h[k - 1]
+            w2 = h[k] + 2.0 * h[k - 1]
+            m[k] = (w1 + w2) / (w1 / d0 + w2 / d1)
+
+    def end(h0: float, h1: float, d0: float, d1: float) -> float:
+        s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1)
+        if np.sign(s) != np.sign(d0):
+            return 0.0
+        if np.sign(d0) != np.sign(d1) and abs(s) > abs(3.0 * d0):
+            return 3.0 * d0
+        return float(s)
+
+    m[0] = end(h[0], h[1], delta[0], delta[1])
+    m[-1] = end(h[-1], h[-2], delta[-1], delta[-2])
+    return m
+
+
+class HermitePath:
+    """
+    C1 cubic Hermite spline through the waypoints (CHSI), theta in [0, length] [m].
+
+    Knots are at the cumulative chord lengths. Tangents are PCHIP-style per coordinate by
+    default; where both coordinates' slopes vanish at one knot (a cusp), the Catmull-Rom chord
+    tangent is used there so that gamma_p (eq. 2) stays defined. User tangents are scaled to
+    unit length, which matches the chord parametrisation (|p'| is close to 1).
+    """
+
+    def __init__(self, waypoints: npt.NDArray[np.float64],
+                 tangents: npt.NDArray[np.float64] | None = None,
+                 radius: float = 6.5, search_window: float = 20.0) -> None:
+        check_waypoints(waypoints, radius)
+        self.wps = np.asarray(waypoints, dtype=float)
+        self.radius = float(radius)
+        self.window = float(search_window)
+        chord = np.hypot(*np.diff(self.wps, axis=0).T)
+        self.knots = np.concatenate(([0.0], np.cumsum(chord)))
+        self.h = chord
+        n = len(self.wps)
+        if tangents is None:
+            m = np.column_stack([pchip_slopes(chord, self.wps[:, i]) for i in range(2)])
+            for k in range(n):
+                if math.hypot(*m[k]) < 1e-12:
+                    lo, hi = max(k - 1, 0), min(k + 1, n - 1)
+                    m[k] = (self.wps[hi] - self.wps[lo]) / (self.knots[hi] - self.knots[lo])
+        else:
+            tan = np.asarray(tangents, dtype=float).reshape(n, 2)
+            m = tan / np.hypot(tan[:, 0], tan[:, 1])[:, None]
+        self.m = m
+        self._wps_list = [tuple(map(float, w)) for w in self.wps]
+        self._knots_list = [float(k) for k in self.knots]
+        self._h_list = [float(h) for h in self.h]
+        self._m_list = [tuple(map(float, t)) for t in m]
+        self.length = float(self.knots[-1])
+        self.n_seg = n - 1
+        end_t = self.derivative(self.length)
+        self.end_unit = end_t / math.hypot(*end_t)
+
+    def _segment(self, theta: npt.ArrayLike) -> tuple[npt.NDArray[np.int64], npt.NDArray]:
+        th = np.clip(np.asarray(theta, dtype=float), 0.0, self.length)
+        j = np.clip(np.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
+        t = (th - self.knots[j]) / self.h[j]
+        return j, t
+
+    def point(self, theta: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Return (x_p, y_p)(theta) [m], shape (..., 2)."""
+        j, t = self._segment(theta)
+        t = t[..., None]
+        hj = self.h[j][..., None]
+        t2, t3 = t * t, t * t * t
+        return ((2 * t3 - 3 * t2 + 1) * self.wps[j] + (t3 - 2 * t2 + t) * hj * self.m[j]
+                + (-2 * t3 + 3 * t2) * self.wps[j + 1] + (t3 - t2) * hj * self.m[j + 1])
+
+    def derivative(self, theta: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Return (x_p', y_p')(theta), the tangent of eqs. (1)-(2), shape (..., 2)."""
+        j, t = self._segment(theta)
+        t = t[..., None]
+        hj = self.h[j][..., None]
+        t2 = t * t
+        return ((6 * t2 - 6 * t) * (self.wps[j] - self.wps[j + 1]) / hj
+                + (3 * t2 - 4 * t + 1) * self.m[j] + (3 * t2 - 2 * t) * self.m[j + 1])
+
+    def gamma(self, theta: float) -> float:
+        """Path-tangential angle gamma_p(theta), eq. (2) [rad]."""
+        d = self.derivative(theta)
+        return float(math.atan2(d[1], d[0]))
+
+    def segment_of(self, theta: float) -> int:
+        """Index of the spline segment that holds theta (0-based)."""
+        th = min(max(theta, 0.0), self.length)
+        return min(max(bisect.bisect_right(self._knots_list, th) - 1, 0), self.n_seg - 1)
+
+    def eval_scalar(self, theta: float) -> tuple[float, float, float, float, float, float]:
+        """Return (x, y, x', y', x'', y'') at theta, in plain floats (hot path of project)."""
+        th = min(max(theta, 0.0), self.length)
+        j = self.segment_of(th)
+        h = self._h_list[j]
+        t = (th - self._knots_list[j]) / h
+        (x0, y0), (x1, y1) = self._wps_list[j], self._wps_list[j + 1]
+        (mx0, my0), (mx1, my1) = self._m_list[j], self._m_list[j + 1]
+        t2, t3 = t * t, t * t * t
+        h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
+        d00, d10, d11 = (6 * t2 - 6 * t) / h, 3 * t2 - 4 * t + 1, 3 * t2 - 2 * t
+        e00, e10, e11 = (12 * t - 6) / (h * h), (6 * t - 4) / h, (6 * t - 2) / h
+        return (h00 * x0 + h10 * h * mx0 + h01 * x1 + h11 * h * mx1,
+                h00 * y0 + h10 * h * my0 + h01 * y1 + h11 * h * my1,
+                d00 * (x0 - x1) + d10 * mx0 + d11 * mx1,
+                d00 * (y0 - y1) + d10 * my0 + d11 * my1,
+                e00 * (x0 - x1) + e10 * mx0 + e11 * mx1,
+                e00 * (y0 - y1) + e10 * my0 + e11 * my1)
+
+    def _normal(self, theta: float, x: float, y: float) -> tuple[float, float]:
+        """f(theta) = (p - P) . p' of eq. (5) (zero on the normal line) and its derivative."""
+        px, py, dx, dy, ddx, ddy = self.eval_scalar(theta)
+        return ((px - x) * dx + (py - y) * dy,
+                dx * dx + dy * dy + (px - x) * ddx + (py - y) * ddy)
+
+    def project(self, x: float, y: float, theta_prev: float, step: float = 0.5) -> float:
+        """
+        Solve eq. (5)-(7) for theta*: the solution reached from the previous theta*.
+
+        f(theta) = (p(theta) - P) . p'(theta) is half the derivative of the squared distance.
+        From theta_prev the search moves the way the distance falls, in steps of ``step`` [m],
+        until f changes sign (a local minimum of the distance, i.e. a solution of eq. 5) or the
+        window ends (``search_window`` ahead, a quarter of it behind): so the candidate closest
+        to the previous theta* is chosen and progress cannot jump to another part of a path
+        that passes near itself. The bracket is refined by safeguarded Newton steps.
+        """
+        lo = max(theta_prev - 0.25 * self.window, 0.0)
+        hi = min(theta_prev + self.window, self.length)
+        th = min(max(theta_prev, lo), hi)
+        f0, _ = self._normal(th, x, y)
+        if f0 == 0.0:
+            return th
+        direction = -1.0 if f0 > 0.0 else 1.0
+        a = th
+        while True:
+            b = min(max(a + direction * step, lo), hi)
+            if b == a:
+                return a              # window or path end: the minimum lies beyond it
+            fb, _ = self._normal(b, x, y)
+            if fb == 0.0:
+                return b
+            if (fb > 0.0) == (f0 < 0.0):
+                break                 # sign change between a and b
+            a = b
+        lo_b, hi_b = (a, b) if a < b else (b, a)
+        th = 0.5 * (lo_b + hi_b)
+        for _ in range(30):
+            f, df = self._normal(th, x, y)
+            if f == 0.0:
+                break
+            # Keep the bracket: f < 0 below the root, f > 0 above it.
+            if f < 0.0:
+                lo_b = th
+            else:
+                hi_b = th
+            new = th - f / df if df > 0.0 else 0.5 * (lo_b + hi_b)
+            if not lo_b < new < hi_b:
+                new = 0.5 * (lo_b + hi_b)
+            if abs(new - th) < 1e-10:
+                th = new
+                break
+            th = new
+        return th
+
+    def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
+        """
+        Project onto the spline; complete at the last circle or past the end line.
+
+        The end line (normal to the path at the last waypoint) counts only while theta* is on
+        the last segment, so a path that ends near its start does not end at once.
+        """
+        complete = state.complete
+        theta = state.theta if complete else self.project(x, y, state.theta)
+        switched = ''
+        if not complete:
+            ex, ey = self.wps[-1]
+            on_last = self.segment_of(theta) == self.n_seg - 1
+            if math.hypot(x - ex, y - ey) <= self.radius:
+                complete, switched = True, 'circle'
+            elif on_last and (x - ex) * self.end_unit[0] + (y - ey) * self.end_unit[1] >= 0.0:
+                complete, switched = True, 'passed'
+        px, py, dx, dy, _, _ = self.eval_scalar(theta)
+        seg = self.segment_of(theta)
+        progress = 1.0 if complete else theta / self.length
+        ref = PathReference(px, py, math.atan2(dy, dx), seg, float(theta),
+                            float(progress), complete, switched)
+        return ref, PathState(seg, float(theta), complete)
+
+    def sample(self, step: float) -> npt.NDArray[np.float64]:
+        """Return points about ``step`` apart in theta, waypoints included."""
+        n = max(int(math.ceil(self.length / step)), 1)
+        th = np.union1d(np.linspace(0.0, self.length, n + 1), self.knots)
+        return self.point(th)
+
+
+def make_path(params: PathParams) -> Path:
+    """Build the path a :class:`PathParams` describes."""
+    wps = params.waypoints()
+    if params.path_type == 'straight':
+        return StraightPath(wps, params.acceptance_radius)
+    tangents = (np.asarray(params.tangents_ned, dtype=float).reshape(-1, 2)
+                if params.tangents_ned else None)
+    return HermitePath(wps, tangents, params.acceptance_radius, params.search_window)
+
+
+__all__ = ['PAPER_WAYPOINTS', 'HermitePath', 'Path', 'PathParams', 'PathReference', 'PathState',
+           'StraightPath', 'check_waypoints', 'make_path', 'pchip_slopes']

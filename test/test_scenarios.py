@@ -1,0 +1,44 @@
+"""Scenario files: they load, they are valid, and they equal the code defaults where they may."""
+
+import dataclasses
+import glob
+import os
+
+import pytest
+
+from mission_tools.mission import load_config
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENARIOS = sorted(glob.glob(os.path.join(ROOT, 'config', 'scenarios', '*.yaml')))
+# Keys that are the scenario's choice, not a default: they may differ from the code.
+CHOICES = {'current_speed', 'current_direction_deg', 'path_type', 'model_variant', 'title',
+           'time_limit'}
+# Deliberate, commented departures from a default, per scenario.
+DEPARTURES = {'paper_curved': {'ref_omega'}}
+
+
+def test_there_are_the_four_scenarios():
+    names = {os.path.basename(p)[:-5] for p in SCENARIOS}
+    assert {'paper_straight', 'paper_curved', 'no_current', 'cross_current'} <= names
+
+
+@pytest.mark.parametrize('path', SCENARIOS, ids=lambda p: os.path.basename(p))
+def test_scenario_values_equal_code_defaults(path):
+    cfg = load_config(path)
+    name = os.path.basename(path)[:-5]
+    allowed = CHOICES | DEPARTURES.get(name, set())
+    for section in (cfg.mission, cfg.ship, cfg.waypoints, cfg.guidance, cfg.autopilot):
+        for f in dataclasses.fields(section):
+            if f.name in allowed:
+                continue
+            assert getattr(section, f.name) == pytest.approx(f.default), (
+                '%s: %s = %r differs from the code default %r'
+                % (name, f.name, getattr(section, f.name), f.default))
+
+
+def test_paper_current_interpretation_is_written_in_the_file():
+    with open(os.path.join(ROOT, 'config', 'scenarios', 'paper_straight.yaml')) as f:
+        text = f.read()
+    assert 'beta_c = 180 deg' in text and 'toward 0 deg' in text
+    cfg = load_config('paper_straight')
+    assert cfg.ship.current_speed == 0.4 and cfg.ship.current_direction_deg == 0.0
