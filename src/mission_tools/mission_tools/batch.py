@@ -19,6 +19,7 @@ import numpy as np
 
 from heading_autopilot.smc import AutopilotState, autopilot_step
 from mission_tools.mission import SuiteConfig, load_config
+from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import EssoOsaka, GovernorState, governor_step, initial_state
 from vf_guidance.guidance import guidance
 from waypoint_manager.path import PathState, make_path
@@ -50,7 +51,8 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     """Run a scenario to completion (or the time limit) in-process; return its time series."""
     plant = EssoOsaka(cfg.ship, cfg.ship.u0)
     path = make_path(cfg.waypoints)
-    dt = cfg.mission.control_period
+    period_ns = seconds_to_ns(cfg.mission.control_period)
+    dt = period_ns * 1e-9
     limit = cfg.mission.time_limit if time_limit is None else time_limit
     x = initial_state(cfg.ship)
     pstate = PathState()
@@ -61,7 +63,7 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     complete = False
     t_prev = None
     while True:
-        t = k * dt
+        t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         u, v = plant.over_ground(x)
         ref, pstate = path.query(x.x, x.y, pstate)
         g = guidance(t, x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, cfg.guidance)

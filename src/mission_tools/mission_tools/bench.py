@@ -2,6 +2,9 @@
 Benchmarks as ``name: value unit`` lines (``make bench``); numbers, not assertions.
 
 batch: the in-process closed loop on ``paper_straight`` (best of three runs).
+suite: ``paper_straight`` in lockstep through the four node processes over DDS; a probe node
+in this process timestamps each /odom and the /rudder_cmd that answers it (wall clock), and
+reads each node's memory and CPU time before stopping them.
 """
 
 import argparse
@@ -26,15 +29,117 @@ def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str,
             'batch_step_us': best / len(ts) * 1e6}
 
 
+def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) -> dict:
+    """Run the suite in lockstep and measure steps/s, real-time factor, latency, memory."""
+    import os
+    import tempfile
+
+    import numpy as np
+    import psutil
+    import rclpy
+    from nav_msgs.msg import Odometry
+    from rclpy.node import Node
+    from rclpy.qos import DurabilityPolicy, QoSProfile
+    from rclpy.signals import SignalHandlerOptions
+    from std_msgs.msg import Bool, Float64
+
+    from mission_tools import processes
+    from mission_tools.mission import SUITE_NODES
+    from mission_tools.run_mission import NODE_EXES, STOP_ORDER
+
+    cfg = load_config(scenario)
+    log_dir = tempfile.mkdtemp(prefix='vf-bench-')
+    env = processes.local_dds_env(processes.claim_domain_id(), log_dir)
+    os.environ.update({k: env[k] for k in ('ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_DOMAIN_ID',
+                                           'ROS_LOG_DIR')})
+    ctx = rclpy.Context()
+    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    node = Node('bench_probe', context=ctx)
+    odom_rx: list[float] = []
+    cmd_rx: list[float] = []
+    state = {'done': False, 't': 0.0}
+
+    def on_odom(msg: Odometry) -> None:
+        odom_rx.append(time.perf_counter())
+        state['t'] = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+    node.create_subscription(Odometry, '/odom', on_odom, 100)
+    node.create_subscription(Float64, '/rudder_cmd', lambda m: cmd_rx.append(time.perf_counter()),
+                             100)
+    node.create_subscription(Bool, '/mission_complete',
+                             lambda m: state.__setitem__('done', state['done'] or m.data),
+                             QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    children = []
+    try:
+        for name in SUITE_NODES:
+            pkg, exe = NODE_EXES[name]
+            cmd = [processes.executable(pkg, exe), '--ros-args', '--params-file', cfg.path]
+            if name == 'ship_sim':
+                cmd += ['-p', 'lockstep_min_subscribers:=4']
+            children.append(processes.start(name, cmd, env, log_dir))
+        while not odom_rx:
+            ex.spin_once(timeout_sec=0.1)
+        while not state['done'] and state['t'] < time_limit:
+            ex.spin_once(timeout_sec=0.1)
+        wall = odom_rx[-1] - odom_rx[0]
+        procs = {c.name: psutil.Process(c.proc.pid) for c in children}
+        mem = {n: p.memory_info().rss / 2 ** 20 for n, p in procs.items()}
+        cpu = {n: sum(p.cpu_times()[:2]) for n, p in procs.items()}
+    finally:
+        processes.stop(sorted(children, key=lambda c: STOP_ORDER.index(c.name)))
+        ex.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    steps = len(odom_rx) - 1
+    lat = []
+    j = 0
+    for t in odom_rx:
+        while j < len(cmd_rx) and cmd_rx[j] < t:
+            j += 1
+        if j < len(cmd_rx):
+            lat.append(cmd_rx[j] - t)
+    lat_ms = np.array(lat) * 1e3
+    if os.environ.get('VF_BENCH_DEBUG'):
+        worst = np.argsort(lat_ms)[-10:]
+        print('worst latencies (step, ms):', [(int(i), round(float(lat_ms[i]), 1)) for i in worst])
+        gaps = np.diff(odom_rx) * 1e3
+        print('worst step gaps (step, ms):', [(int(i), round(float(gaps[i]), 1))
+                                              for i in np.argsort(gaps)[-10:]])
+        print('odom', len(odom_rx), 'cmd', len(cmd_rx))
+    out = {'suite_steps_per_s': steps / wall, 'suite_real_time_factor': state['t'] / wall,
+           'suite_latency_p50_ms': float(np.percentile(lat_ms, 50)),
+           'suite_latency_p99_ms': float(np.percentile(lat_ms, 99)),
+           'suite_sim_time_s': state['t'], 'suite_wall_s': wall}
+    for n in mem:
+        out['suite_rss_%s_mb' % n] = mem[n]
+        out['suite_cpu_%s_s' % n] = cpu[n]
+    return out
+
+
+UNITS = {'steps_per_s': 'steps/s', 'real_time_factor': 'x', 'ms': 'ms', 'mb': 'MiB', '_s': 's'}
+
+
+def _unit(name: str) -> str:
+    for suffix, unit in UNITS.items():
+        if name.endswith(suffix):
+            return unit
+    return ''
+
+
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmarks selected on the command line (default: all available)."""
     ap = argparse.ArgumentParser(prog='bench')
-    ap.add_argument('parts', nargs='*', default=['batch'])
+    ap.add_argument('parts', nargs='*', default=['batch', 'suite'])
     args = ap.parse_args(argv)
     if 'batch' in args.parts:
         r = bench_batch()
         print('batch_real_time_factor: %.0f x' % r['batch_real_time_factor'])
         print('batch_step_us: %.1f us' % r['batch_step_us'])
+    if 'suite' in args.parts:
+        for name, value in bench_suite().items():
+            print('%s: %.2f %s' % (name, value, _unit(name)))
     return 0
 
 

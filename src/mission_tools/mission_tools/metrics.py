@@ -3,7 +3,8 @@ Path-following metrics of one mission's time series (pure; numpy only).
 
 Input: a mapping of column name to array with at least ``t, y_e, psi, psi_d, delta, leg``;
 optional ``u, v, u_r, beta, delta_c, chi_d``. Output: a flat dict of floats (JSON-ready; NaN
-where a metric is undefined, e.g. settling that never happened).
+where a metric is undefined, e.g. settling that never happened). Missing samples (NaN, e.g. a
+topic that ended one step early in a bag) are left out of each metric.
 
 Definitions (README, Metrics):
 
@@ -31,10 +32,12 @@ def _wrap(a: np.ndarray) -> np.ndarray:
 
 
 def _rms(a: np.ndarray) -> float:
+    a = a[np.isfinite(a)]
     return float(np.sqrt(np.mean(a * a))) if len(a) else float('nan')
 
 
 def _max_abs(a: np.ndarray) -> float:
+    a = a[np.isfinite(a)]
     return float(np.max(np.abs(a))) if len(a) else float('nan')
 
 
@@ -76,10 +79,12 @@ def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
         m['heading_error_rms_deg'] = math.degrees(
             _rms(_wrap(np.asarray(data['psi'], float) - np.asarray(data['psi_d'], float))))
     delta = np.asarray(data['delta'], dtype=float)
-    m['rudder_mean_abs_deg'] = math.degrees(float(np.mean(np.abs(delta)))) if len(t) else 0.0
+    m['rudder_mean_abs_deg'] = (math.degrees(float(np.nanmean(np.abs(delta))))
+                                if np.isfinite(delta).any() else float('nan'))
     if len(t) > 1:
         rate = np.diff(delta) / np.maximum(np.diff(t), 1e-12)
-        m['rudder_rate_mean_abs_deg_s'] = math.degrees(float(np.mean(np.abs(rate))))
+        m['rudder_rate_mean_abs_deg_s'] = (math.degrees(float(np.nanmean(np.abs(rate))))
+                                           if np.isfinite(rate).any() else float('nan'))
     else:
         m['rudder_rate_mean_abs_deg_s'] = 0.0
     sat_src = np.asarray(data.get('delta_c', delta), dtype=float)

@@ -1,0 +1,155 @@
+"""
+heading_autopilot node: the sliding-mode heading autopilot, eqs. (21)-(24).
+
+Subscribes
+    ``/odom`` (nav_msgs/Odometry): heading and yaw rate (ENU yaw, FLU angular z).
+    ``/heading_ref`` (std_msgs/Float64): desired heading, ENU yaw [rad].
+Publishes
+    ``/rudder_cmd`` (std_msgs/Float64): commanded rudder angle [rad], positive turns the ship to
+    starboard, limited to +-delta_max (35 deg).
+    ``/diagnostics``: sliding variable s, heading error, integral, saturation, stale inputs.
+
+Each command pairs one fresh odometry message with one fresh heading reference, whichever
+arrives second, so that in lockstep the command answers exactly the state it was computed for;
+the step dt comes from odometry stamps. Safe output: when odometry or the heading reference is
+NaN, or older than ``input_timeout`` (sim time; /heading_ref has no stamp, so its receive time
+on the node's sim clock is used), the node publishes 0.0 (rudder amidships), says so on
+/diagnostics, and restarts the controller from the measured heading when inputs return.
+"""
+
+import math
+from dataclasses import dataclass
+
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock
+from rclpy.node import Node
+from std_msgs.msg import Float64
+
+from heading_autopilot.smc import autopilot_step, AutopilotParams, AutopilotState
+from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription, OK,
+                                      ParamBinding, run_node, STEADY, WARN)
+from ship_common.params import param, validate_fields
+from ship_common.ros_conversions import heading_from_topic, Measurement, odometry_to_measurement
+
+
+@dataclass(frozen=True)
+class AutopilotNodeSettings:
+    """Node-level settings of heading_autopilot."""
+
+    input_timeout: float = param(1.0, 'Inputs older than this (sim time) are stale', 's',
+                                 0.0, 3600.0, low_open=True)
+    safe_output_period: float = param(0.1, 'Wall-clock period of the safe-output check', 's',
+                                      0.0, 10.0, low_open=True)
+
+    def __post_init__(self) -> None:
+        """Validate every field."""
+        validate_fields(self)
+
+
+class AutopilotNode(Node):
+    """Thin node around :func:`heading_autopilot.smc.autopilot_step`."""
+
+    def __init__(self) -> None:
+        super().__init__('heading_autopilot')
+        self.settings = ParamBinding(self, AutopilotNodeSettings)
+        self.params = ParamBinding(self, AutopilotParams)
+        self.state = AutopilotState()
+        self.odom: Measurement | None = None
+        self.odom_fresh = False
+        self.heading: float | None = None
+        self.heading_fresh = False
+        self.heading_rx: float | None = None     # sim time the heading arrived [s]
+        self.t_prev: float | None = None
+        self.first_odom_t: float | None = None
+        self.safe_reason = ''
+        self.pub = fast_publisher(self, Float64, '/rudder_cmd')
+        self.diag = Diagnostics(self, 'heading_autopilot: SMC')
+        fast_subscription(self, Odometry, '/odom', self.on_odom)
+        fast_subscription(self, Float64, '/heading_ref', self.on_heading)
+        self.create_timer(self.settings.value.safe_output_period, self.check_inputs,
+                          clock=Clock(clock_type=STEADY))
+        self.diag.set(OK, 'waiting for /odom and /heading_ref')
+
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def on_odom(self, msg: Odometry) -> None:
+        """Take a fresh state; compute if a fresh heading reference is waiting."""
+        m = odometry_to_measurement(msg)
+        if not (math.isfinite(m.psi) and math.isfinite(m.r)):
+            self.hold_safe('non-finite odometry')
+            return
+        self.odom, self.odom_fresh = m, True
+        if self.first_odom_t is None:
+            self.first_odom_t = m.t
+        self._try_compute()
+
+    def on_heading(self, msg: Float64) -> None:
+        """Take a fresh heading reference; compute if a fresh state is waiting."""
+        if not math.isfinite(msg.data):
+            self.hold_safe('non-finite heading reference')
+            return
+        self.heading, self.heading_fresh = heading_from_topic(msg.data), True
+        self.heading_rx = self._now()
+        self._try_compute()
+
+    def _try_compute(self) -> None:
+        if not (self.odom_fresh and self.heading_fresh):
+            return
+        m = self.odom
+        assert m is not None and self.heading is not None
+        self.odom_fresh = self.heading_fresh = False
+        dt = 0.0 if self.t_prev is None else max(m.t - self.t_prev, 0.0)
+        self.t_prev = m.t
+        p = self.params.value
+        out, self.state = autopilot_step(self.state, m.psi, m.r, self.heading, dt, p)
+        cmd = out.delta_c
+        if not math.isfinite(cmd):
+            self.hold_safe('non-finite command (controller reset)')
+            return
+        if self.safe_reason:
+            self.get_logger().info('inputs good again: control resumed (%s cleared)'
+                                   % self.safe_reason)
+            self.safe_reason = ''
+        self.pub.publish(Float64(data=min(max(cmd, -p.delta_max), p.delta_max)))
+        self.diag.set(WARN if out.saturated else OK,
+                      'rudder saturated' if out.saturated else 'steering',
+                      s=out.s, heading_error_rad=out.psi_tilde, psi_d_filtered_rad=out.psi_d,
+                      r_d_rad_s=out.r_d, integral_rad_s=self.state.z, rudder_cmd_rad=cmd,
+                      saturated=str(out.saturated).lower(), safe_output='false')
+
+    def hold_safe(self, reason: str) -> None:
+        """Publish rudder amidships, reset the controller, and report why."""
+        if reason != self.safe_reason:
+            self.get_logger().warn('holding rudder amidships: %s' % reason)
+        self.safe_reason = reason
+        self.state = AutopilotState()
+        self.t_prev = None
+        self.odom_fresh = self.heading_fresh = False
+        self.pub.publish(Float64(data=0.0))
+        self.diag.set(ERROR if 'command' in reason else WARN, 'safe output: %s' % reason,
+                      safe_output='true', rudder_cmd_rad=0.0)
+
+    def check_inputs(self) -> None:
+        """Hold the safe output while odometry or the heading reference is stale."""
+        now = self._now()
+        limit = self.settings.value.input_timeout
+        if self.odom is None and self.heading is None:
+            return
+        if self.odom is None or now - self.odom.t > limit:
+            self.hold_safe('stale odometry')
+        else:
+            # Never received: count from the first odometry, in sim time, so that a lockstep
+            # start (sim time standing still) is never taken for a dead guidance.
+            since = self.heading_rx if self.heading_rx is not None else self.first_odom_t
+            if since is not None and now - since > limit:
+                self.hold_safe('stale heading reference')
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run heading_autopilot autopilot_node``."""
+    return run_node(AutopilotNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,73 @@
+"""The supervisor's own node: watches the graph, progress and completion of a mission."""
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from std_msgs.msg import Bool, Float64
+
+from ship_common.timeutil import to_seconds
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class Monitor:
+    """A small rclpy node in the supervisor process (its own context)."""
+
+    def __init__(self) -> None:
+        self.context = rclpy.Context()
+        rclpy.init(args=[], context=self.context,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = Node('mission_monitor', context=self.context)
+        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.sim_time = 0.0
+        self.y_e = float('nan')
+        self.leg = '-'
+        self.complete = False
+        self.node.create_subscription(Odometry, '/odom', self._odom, 10)
+        self.node.create_subscription(Float64, '/cross_track_error', self._cte, 10)
+        self.node.create_subscription(Bool, '/mission_complete', self._done, LATCHED)
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 10)
+
+    def _odom(self, msg: Odometry) -> None:
+        self.sim_time = to_seconds(msg.header.stamp.sec, msg.header.stamp.nanosec)
+
+    def _cte(self, msg: Float64) -> None:
+        self.y_e = msg.data
+
+    def _done(self, msg: Bool) -> None:
+        self.complete = self.complete or msg.data
+
+    def _diag(self, msg: DiagnosticArray) -> None:
+        for st in msg.status:
+            if st.name.startswith('waypoint_manager'):
+                vals = {kv.key: kv.value for kv in st.values}
+                if 'leg' in vals:
+                    self.leg = '%s/%s' % (vals['leg'], vals.get('legs', '?'))
+
+    def spin(self, timeout: float) -> None:
+        """Process callbacks for up to ``timeout`` seconds."""
+        self.executor.spin_once(timeout_sec=timeout)
+
+    def missing(self, names: tuple[str, ...]) -> list[str]:
+        """Nodes of ``names`` not (yet) in the graph."""
+        present = set(self.node.get_node_names())
+        return [n for n in names if n not in present]
+
+    def graph_ready(self, names: tuple[str, ...]) -> bool:
+        """Return True when every node of ``names`` is in the graph."""
+        return not self.missing(names)
+
+    def progress_line(self) -> str:
+        """One line: sim time, leg, cross-track error."""
+        return 't = %7.1f s   leg %-5s   y_e = %+7.2f m' % (self.sim_time, self.leg, self.y_e)
+
+    def close(self) -> None:
+        """Destroy the node and shut its context down."""
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)

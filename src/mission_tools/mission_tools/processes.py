@@ -1,0 +1,123 @@
+"""
+Child processes of a bring-up: lookup like ``ros2 run``, DDS kept local, no orphans.
+
+Each node runs as its own process in its own session (so a terminal's Ctrl-C reaches only the
+supervisor, which stops the children in order) with PR_SET_PDEATHSIG, so that even a
+supervisor killed with SIGKILL takes its children with it.
+"""
+
+import ctypes
+import fcntl
+import os
+import signal
+import subprocess
+import time
+from dataclasses import dataclass, field
+from typing import IO
+
+PR_SET_PDEATHSIG = 1
+_LOCKS: list[IO] = []
+
+
+def executable(package: str, name: str) -> str:
+    """Find ``<prefix>/lib/<package>/<name>`` through the ament index, as ros2 run does."""
+    from ament_index_python.packages import get_package_prefix, PackageNotFoundError
+    try:
+        prefix = get_package_prefix(package)
+    except PackageNotFoundError:
+        raise FileNotFoundError("Package '%s' not found (is install/setup.bash sourced?)"
+                                % package) from None
+    path = os.path.join(prefix, 'lib', package, name)
+    if not os.access(path, os.X_OK):
+        raise FileNotFoundError('No executable found: %s' % path)
+    return path
+
+
+def claim_domain_id(first: int = 10, last: int = 101) -> int:
+    """Claim a ROS_DOMAIN_ID no other bring-up on this machine holds (a flock per id)."""
+    for dom in range(first, last + 1):
+        f = open('/tmp/vf-path-following-domain-%d.lock' % dom, 'w')
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            f.close()
+            continue
+        _LOCKS.append(f)   # held until this process exits
+        return dom
+    raise RuntimeError('no free ROS_DOMAIN_ID in %d..%d' % (first, last))
+
+
+def local_dds_env(domain_id: int, log_dir: str) -> dict[str, str]:
+    """Environment that keeps DDS on this machine: LOCALHOST discovery, domain, log folder."""
+    env = dict(os.environ)
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    env['ROS_DOMAIN_ID'] = str(domain_id)
+    env['ROS_LOG_DIR'] = log_dir
+    env['RCUTILS_COLORIZED_OUTPUT'] = '0'
+    env['PYTHONUNBUFFERED'] = '1'
+    return env
+
+
+def _child_setup() -> None:
+    libc = ctypes.CDLL('libc.so.6', use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)   # not inherited as ignored
+
+
+@dataclass
+class Child:
+    """One started process and its log file."""
+
+    name: str
+    proc: subprocess.Popen
+    log_path: str
+    log: IO = field(repr=False)
+
+    def tail(self, lines: int = 15) -> str:
+        """Return the last lines of the process's output."""
+        self.log.flush()
+        try:
+            with open(self.log_path, encoding='utf-8', errors='replace') as f:
+                return ''.join(f.readlines()[-lines:])
+        except OSError:
+            return ''
+
+
+def start(name: str, cmd: list[str], env: dict[str, str], log_dir: str) -> Child:
+    """Start a child in its own session, output to ``<log_dir>/<name>.log``."""
+    log_path = os.path.join(log_dir, name + '.log')
+    log = open(log_path, 'w', encoding='utf-8')
+    proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
+                            stdin=subprocess.DEVNULL, start_new_session=True,
+                            preexec_fn=_child_setup)
+    return Child(name, proc, log_path, log)
+
+
+def stop(children: list[Child], deadline: float = 5.0) -> None:
+    """SIGINT each child (in the given order), then SIGTERM, then SIGKILL past the deadline."""
+    for c in children:
+        if c.proc.poll() is None:
+            try:
+                os.killpg(c.proc.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        end = time.monotonic() + deadline
+        while c.proc.poll() is None and time.monotonic() < end:
+            time.sleep(0.02)
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        alive = [c for c in children if c.proc.poll() is None]
+        for c in alive:
+            try:
+                os.killpg(c.proc.pid, sig)
+            except ProcessLookupError:
+                pass
+        end = time.monotonic() + 2.0
+        while any(c.proc.poll() is None for c in alive) and time.monotonic() < end:
+            time.sleep(0.02)
+    for c in children:
+        try:
+            os.killpg(c.proc.pid, signal.SIGKILL)   # whatever the child itself started
+        except (ProcessLookupError, PermissionError):
+            pass
+        c.proc.wait()
+        c.log.close()

@@ -1,0 +1,235 @@
+"""
+rclpy helpers shared by the nodes: parameters from specs, diagnostics, the main function.
+
+Parameters: every field of a core's params dataclass (and of a node's own settings dataclass)
+is declared with a ParameterDescriptor carrying the description, unit and range of its
+:class:`ship_common.params.Spec`. Values from ``--params-file`` are validated at start-up (a bad
+one ends the node with a clear message and exit code 2); at run time the pre-set check refuses
+bad values with ``SetParametersResult(successful=False, reason=...)`` and the post-set callback
+swaps the new validated object in one step (validate, then apply).
+"""
+
+import dataclasses
+import os
+import signal
+import sys
+from typing import Any, Callable, Generic, TypeVar
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType, SetParametersResult)
+from rclpy.clock import Clock, ClockType
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from ship_common.params import ParameterError, Spec
+
+T = TypeVar('T')
+
+OK = DiagnosticStatus.OK
+WARN = DiagnosticStatus.WARN
+ERROR = DiagnosticStatus.ERROR
+STEADY = ClockType.STEADY_TIME
+
+
+def _descriptor(name: str, default: Any, spec: Spec) -> ParameterDescriptor:
+    d = ParameterDescriptor(name=name, description=spec.text())
+    if isinstance(default, bool):
+        d.type = ParameterType.PARAMETER_BOOL
+    elif isinstance(default, int):
+        d.type = ParameterType.PARAMETER_INTEGER
+        if spec.low is not None and spec.high is not None:
+            d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high),
+                                            step=1)]
+    elif isinstance(default, float):
+        d.type = ParameterType.PARAMETER_DOUBLE
+        if spec.low is not None and spec.high is not None:
+            d.floating_point_range = [FloatingPointRange(
+                from_value=float(spec.low), to_value=float(spec.high), step=0.0)]
+    elif isinstance(default, str):
+        d.type = ParameterType.PARAMETER_STRING
+        if spec.choices:
+            d.additional_constraints = 'one of: ' + ', '.join(spec.choices)
+    elif isinstance(default, tuple):
+        d.type = ParameterType.PARAMETER_DOUBLE_ARRAY
+        if spec.low is not None or spec.high is not None:
+            d.additional_constraints = 'each value in [%s, %s]' % (spec.low, spec.high)
+    return d
+
+
+def _to_python(param: Parameter, default: Any) -> Any:
+    value = param.value
+    if param.type_ == Parameter.Type.NOT_SET:
+        return default
+    if isinstance(default, tuple):
+        return tuple(value)
+    if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
+        return float(value)
+    return value
+
+
+class ParamBinding(Generic[T]):
+    """
+    Declares a params dataclass's fields on a node and keeps a validated instance.
+
+    ``binding.value`` is the current validated object; ``on_change(new)`` is called after a
+    successful run-time change.
+    """
+
+    def __init__(self, node: Node, cls: type[T],
+                 on_change: Callable[[T], None] | None = None,
+                 check: Callable[[T], None] | None = None) -> None:
+        self.node = node
+        self.cls = cls
+        self.on_change = on_change
+        self.check = check
+        self._fields = {f.name: f for f in dataclasses.fields(cls)}
+        values = {}
+        for name, f in self._fields.items():
+            spec = f.metadata['spec']
+            desc = _descriptor(name, f.default, spec)
+            if isinstance(f.default, tuple) and not f.default:
+                p = node.declare_parameter(name, Parameter.Type.DOUBLE_ARRAY, desc)
+            else:
+                p = node.declare_parameter(name, list(f.default) if isinstance(
+                    f.default, tuple) else f.default, desc)
+            values[name] = _to_python(p, f.default)
+        self.value: T = self._build(values)
+        self._pending: T | None = None
+        node.add_on_set_parameters_callback(self._validate)
+        node.add_post_set_parameters_callback(self._apply)
+
+    def _build(self, values: dict[str, Any]) -> T:
+        obj = self.cls(**values)
+        if self.check is not None:
+            self.check(obj)
+        return obj
+
+    def _validate(self, params: list[Parameter]) -> SetParametersResult:
+        mine = [p for p in params if p.name in self._fields]
+        if not mine:
+            return SetParametersResult(successful=True)
+        values = {f: getattr(self.value, f) for f in self._fields}
+        for p in mine:
+            values[p.name] = _to_python(p, self._fields[p.name].default)
+        try:
+            self._pending = self._build(values)
+        except ParameterError as exc:
+            self._pending = None
+            return SetParametersResult(successful=False, reason=str(exc))
+        except (TypeError, ValueError) as exc:
+            self._pending = None
+            return SetParametersResult(successful=False, reason='%s' % exc)
+        return SetParametersResult(successful=True)
+
+    def _apply(self, params: list[Parameter]) -> None:
+        if self._pending is None or not any(p.name in self._fields for p in params):
+            return
+        self.value, self._pending = self._pending, None
+        if self.on_change is not None:
+            self.on_change(self.value)
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return '%.6g' % v
+    return str(v)
+
+
+def fast_publisher(node: Node, msg_type: Any, topic: str, qos: Any = 10) -> Any:
+    """
+    Create a publisher without rclpy's default QoS-event handlers.
+
+    Each handler is a waitable the executor re-adds to its wait set on every spin; on the
+    per-step topics they cost more than the rest of a node's work (measured with cProfile).
+    """
+    return node.create_publisher(msg_type, topic, qos, event_callbacks=PublisherEventCallbacks(
+        use_default_callbacks=False))
+
+
+def fast_subscription(node: Node, msg_type: Any, topic: str, callback: Callable,
+                      qos: Any = 10) -> Any:
+    """Create a subscription without rclpy's default QoS-event handlers (see above)."""
+    return node.create_subscription(msg_type, topic, callback, qos,
+                                    event_callbacks=SubscriptionEventCallbacks(
+                                        use_default_callbacks=False))
+
+
+class Diagnostics:
+    """One DiagnosticStatus per node on /diagnostics, published about 1 Hz (steady clock)."""
+
+    def __init__(self, node: Node, name: str, period: float = 1.0) -> None:
+        self.node = node
+        self.name = name
+        self.pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.level: bytes = OK
+        self.message = 'starting'
+        self.values: dict[str, Any] = {}
+        self.timer = node.create_timer(period, self.publish, clock=Clock(clock_type=STEADY))
+
+    def set(self, level: bytes, message: str, **values: Any) -> None:
+        """Set the status; values are shown as key/value pairs."""
+        self.level = level
+        self.message = message
+        self.values.update(values)   # formatted only when published (hot path)
+
+    def publish(self) -> None:
+        """Publish the current status now."""
+        msg = DiagnosticArray()
+        msg.header.stamp = self.node.get_clock().now().to_msg()
+        st = DiagnosticStatus(level=self.level, name=self.name, message=self.message,
+                              hardware_id=self.node.get_fully_qualified_name())
+        st.values = [KeyValue(key=k, value=_fmt(v)) for k, v in sorted(self.values.items())]
+        msg.status = [st]
+        self.pub.publish(msg)
+
+
+def make_executor() -> Any:
+    """
+    Return the executor the nodes spin in.
+
+    SingleThreadedExecutor. rclpy 7.1.6's experimental EventsExecutor was measured and
+    rejected: our nodes spun at 100 % CPU under it without starting and ignored SIGINT.
+    """
+    return SingleThreadedExecutor()
+
+
+def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
+    """
+    Start a node, spin it until SIGINT or shutdown, and clean up (ros2/demos style).
+
+    A parameter refused at start-up ends the node with exit code 2 and the reason on stderr.
+    """
+    # A process started from a non-interactive shell's background job inherits SIGINT ignored;
+    # restore Python's handler so that Ctrl-C / SIGINT always stops the node cleanly.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = factory()
+    except ParameterError as exc:
+        print('parameter refused: %s' % exc, file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    executor = make_executor()
+    executor.add_node(node)
+    profile_dir = os.environ.get('VF_PROFILE_DIR')   # developers: cProfile of the spin
+    profiler = None
+    if profile_dir:
+        import cProfile
+        profiler = cProfile.Profile()
+        profiler.enable()
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if profiler is not None:
+            profiler.disable()
+            profiler.dump_stats(os.path.join(profile_dir, node.get_name() + '.prof'))
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

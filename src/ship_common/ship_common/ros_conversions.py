@@ -1,0 +1,114 @@
+"""
+Message conversions between the topics (REP 103) and the cores (NED), through ``frames``.
+
+The only module that reads or fills geometry fields of messages; every node uses it.
+"""
+
+import math
+from typing import NamedTuple
+
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+
+from ship_common.frames import (PoseENU, PoseNED, psi_ned_from_yaw_enu, quaternion_from_yaw,
+                                TwistFLU, twist_flu_from_frd, TwistFRD, twist_frd_from_flu,
+                                pose_enu_from_ned, pose_ned_from_enu, yaw_enu_from_psi_ned,
+                                yaw_from_quaternion)
+from ship_common.timeutil import split_ns, to_ns, to_seconds
+
+
+class Measurement(NamedTuple):
+    """What the guidance and autopilot need of one odometry message, in NED / FRD."""
+
+    stamp_ns: int   #: header stamp [ns]
+    t: float        #: header stamp [s]
+    x: float        #: north [m]
+    y: float        #: east [m]
+    psi: float      #: heading, clockwise from North [rad]
+    u: float        #: surge over ground [m/s]
+    v: float        #: sway over ground [m/s], starboard
+    r: float        #: yaw rate, clockwise [rad/s]
+
+    def finite(self) -> bool:
+        """Return True when every field is finite."""
+        return all(math.isfinite(f) for f in self[2:])
+
+
+def odometry_to_measurement(msg: Odometry) -> Measurement:
+    """Convert nav_msgs/Odometry (pose in ``map`` ENU, twist in ``base_link`` FLU) to NED."""
+    q = msg.pose.pose.orientation
+    yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w) if all(
+        math.isfinite(c) for c in (q.x, q.y, q.z, q.w)) else float('nan')
+    p = msg.pose.pose.position
+    ned = pose_ned_from_enu(PoseENU(p.x, p.y, yaw))
+    tw = twist_frd_from_flu(TwistFLU(msg.twist.twist.linear.x, msg.twist.twist.linear.y,
+                                     msg.twist.twist.angular.z))
+    st = msg.header.stamp
+    return Measurement(to_ns(st.sec, st.nanosec), to_seconds(st.sec, st.nanosec), ned.x, ned.y,
+                       ned.psi, tw.u, tw.v, tw.r)
+
+
+def fill_odometry(msg: Odometry, stamp_ns: int, x: float, y: float, psi: float, u: float,
+                  v: float, r: float, frame_id: str = 'map',
+                  child_frame_id: str = 'base_link') -> Odometry:
+    """Fill an Odometry from a NED pose and FRD velocity over ground; return it."""
+    msg.header.stamp.sec, msg.header.stamp.nanosec = split_ns(stamp_ns)
+    msg.header.frame_id = frame_id
+    msg.child_frame_id = child_frame_id
+    enu = pose_enu_from_ned(PoseNED(x, y, psi))
+    msg.pose.pose.position.x = enu.x
+    msg.pose.pose.position.y = enu.y
+    msg.pose.pose.position.z = 0.0
+    qx, qy, qz, qw = quaternion_from_yaw(enu.yaw)
+    o = msg.pose.pose.orientation
+    o.x, o.y, o.z, o.w = qx, qy, qz, qw
+    flu = twist_flu_from_frd(TwistFRD(u, v, r))
+    msg.twist.twist.linear.x = flu.vx
+    msg.twist.twist.linear.y = flu.vy
+    msg.twist.twist.linear.z = 0.0
+    msg.twist.twist.angular.z = flu.wz
+    return msg
+
+
+class PathPose(NamedTuple):
+    """A path reference in NED: origin (x_p, y_p) [m] and gamma_p [rad]."""
+
+    stamp_ns: int
+    x_p: float
+    y_p: float
+    gamma_p: float
+
+    def finite(self) -> bool:
+        """Return True when every field is finite."""
+        return all(math.isfinite(f) for f in self[1:])
+
+
+def fill_path_reference(msg: PoseStamped, stamp_ns: int, x_p: float, y_p: float,
+                        gamma_p: float, frame_id: str = 'map') -> PoseStamped:
+    """Fill a PoseStamped with the path-tangential frame (NED in, ENU out); return it."""
+    msg.header.stamp.sec, msg.header.stamp.nanosec = split_ns(stamp_ns)
+    msg.header.frame_id = frame_id
+    enu = pose_enu_from_ned(PoseNED(x_p, y_p, gamma_p))
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = enu.x, enu.y, 0.0
+    o = msg.pose.orientation
+    o.x, o.y, o.z, o.w = quaternion_from_yaw(enu.yaw)
+    return msg
+
+
+def path_reference_to_ned(msg: PoseStamped) -> PathPose:
+    """Convert a /path_reference PoseStamped (ENU) to NED."""
+    q = msg.pose.orientation
+    yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w)
+    ned = pose_ned_from_enu(PoseENU(msg.pose.position.x, msg.pose.position.y, yaw))
+    st = msg.header.stamp
+    return PathPose(to_ns(st.sec, st.nanosec), ned.x, ned.y, ned.psi)
+
+
+def heading_to_topic(psi_d: float) -> float:
+    """Desired heading psi_d (NED) [rad] to the /heading_ref value (ENU yaw) [rad]."""
+    return yaw_enu_from_psi_ned(psi_d)
+
+
+def heading_from_topic(yaw: float) -> float:
+    """/heading_ref value (ENU yaw) [rad] to psi_d (NED) [rad]."""
+    return psi_ned_from_yaw_enu(yaw)

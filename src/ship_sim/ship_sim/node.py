@@ -1,0 +1,243 @@
+"""
+ship_sim node: the simulated Esso Osaka; owns time.
+
+Publishes
+    ``/clock`` (rosgraph_msgs/Clock): sim time, whole multiples of ``control_period``.
+    ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), twist in ``base_link`` (FLU),
+    velocity over ground; header.stamp = sim time of the state.
+    ``/rudder_angle`` (std_msgs/Float64): actual rudder angle after the servo [rad], positive
+    turns the ship to starboard.
+    ``/shaft_speed`` (std_msgs/Float64): propeller shaft speed set by the governor [rev/s].
+Also subscribes
+    ``/mission_complete`` (std_msgs/Bool, transient local): with ``halt_on_mission_complete``
+    the sim stops stepping at the final state.
+    ``/diagnostics``: mode, sim time, steps, lockstep timeouts, last command.
+Subscribes
+    ``/rudder_cmd`` (std_msgs/Float64): commanded rudder angle [rad], same sign. A non-finite
+    command is taken as 0.0 (amidships) and reported.
+
+Modes
+    ``lockstep`` (default): publish the state at t_k, wait for the rudder command it caused,
+    integrate to t_k+1, publish again: deterministic and as fast as the machine allows. It
+    starts once ``/odom`` has ``lockstep_min_subscribers`` subscribers and ``/rudder_cmd`` a
+    publisher. Until the first command arrives it republishes the initial state every
+    ``lockstep_timeout`` (wall) seconds; afterwards a missing command makes it warn and step
+    with the last command, so a dead controller cannot freeze a run silently.
+    ``realtime``: step on a wall-clock timer at ``control_period / real_time_factor`` with the
+    latest command, as a real ship would.
+"""
+
+import math
+import time
+from dataclasses import dataclass
+
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock as ClockMsg
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Bool, Float64
+
+from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, OK,
+                                      ParamBinding, run_node, STEADY, WARN)
+from ship_common.params import param, validate_fields
+from ship_common.ros_conversions import fill_odometry
+from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
+from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
+                                 ShipParams)
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+@dataclass(frozen=True)
+class SimNodeSettings:
+    """Node-level settings of ship_sim."""
+
+    mode: str = param('lockstep', 'Time mode: lockstep or realtime',
+                      choices=('lockstep', 'realtime'))
+    real_time_factor: float = param(1.0, 'Realtime mode: sim seconds per wall second', '1',
+                                    0.0, 1000.0, low_open=True)
+    control_period: float = param(0.1, 'Control period: the sim publishes a state each period',
+                                  's', 0.0, 10.0, low_open=True)
+    lockstep_timeout: float = param(2.0, 'Lockstep: wall time to wait for /rudder_cmd', 's',
+                                    0.0, 3600.0, low_open=True)
+    lockstep_min_subscribers: int = param(3, 'Lockstep: /odom subscribers to wait for before '
+                                          'the first state', '1', 0, 100)
+    start_delay: float = param(0.5, 'Wall time between the graph being ready and the first '
+                               'state (lets the rest of the chain connect)', 's', 0.0, 60.0)
+    halt_on_mission_complete: bool = param(True, 'Stop stepping once /mission_complete is '
+                                           'true, so a recording ends at the final state')
+    frame_id: str = param('map', 'World frame of /odom (ENU)')
+    child_frame_id: str = param('base_link', 'Body frame of /odom twist (FLU)')
+
+    def __post_init__(self) -> None:
+        """Validate every field."""
+        validate_fields(self)
+
+
+class ShipSimNode(Node):
+    """Thin node around :class:`ship_sim.esso_osaka.EssoOsaka`."""
+
+    def __init__(self) -> None:
+        super().__init__('ship_sim')
+        # The sim owns /clock: its own clock is wall time even when the scenario's shared
+        # section sets use_sim_time for every node.
+        self.set_parameters([Parameter('use_sim_time', value=False)])
+        self.settings = ParamBinding(self, SimNodeSettings)
+        self.params = ParamBinding(self, ShipParams, on_change=self._new_params)
+        p = self.params.value
+        self.plant = EssoOsaka(p, p.u0)
+        self.x = initial_state(p)
+        self.gov = GovernorState()
+        self.k = 0
+        self.period_ns = seconds_to_ns(self.settings.value.control_period)
+        self.cmd = 0.0
+        self.got_command = False
+        self.bad_commands = 0
+        self.timeouts = 0
+        self.phase = 'waiting'           # waiting -> settling -> running
+        self.ready_at = 0.0
+        self.sent_at = 0.0
+        self.wall_start = 0.0
+        self.pub_clock = fast_publisher(self, ClockMsg, '/clock')
+        self.pub_odom = fast_publisher(self, Odometry, '/odom')
+        self.pub_rudder = fast_publisher(self, Float64, '/rudder_angle')
+        self.pub_shaft = fast_publisher(self, Float64, '/shaft_speed')
+        self.diag = Diagnostics(self, 'ship_sim: plant')
+        fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd)
+        self.halted = False
+        self.create_subscription(Bool, '/mission_complete', self.on_complete, LATCHED)
+        steady = Clock(clock_type=STEADY)
+        s = self.settings.value
+        if s.mode == 'lockstep':
+            self.create_timer(0.02, self.lockstep_tick, clock=steady)
+        else:
+            self.create_timer(s.control_period / s.real_time_factor, self.realtime_tick,
+                              clock=steady)
+        self.diag.set(OK, 'waiting for the graph', mode=s.mode)
+
+    def _new_params(self, p: ShipParams) -> None:
+        self.plant = EssoOsaka(p, self.params.value.u0)
+        self.get_logger().info('plant parameters changed (current %.3f m/s toward %.1f deg)'
+                               % (p.current_speed, p.current_direction_deg))
+
+    @property
+    def t_ns(self) -> int:
+        """Sim time of the current state [ns]."""
+        return self.k * self.period_ns
+
+    def publish_state(self) -> None:
+        """
+        Publish /odom, /clock and /rudder_angle of the state at t_k.
+
+        /odom goes first: it starts the control chain, whose computations use its stamp, not
+        the node clocks (which may lag /clock by a step).
+        """
+        u, v = self.plant.over_ground(self.x)
+        s = self.settings.value
+        self.pub_odom.publish(fill_odometry(Odometry(), self.t_ns, self.x.x, self.x.y,
+                                            self.x.psi, u, v, self.x.r, s.frame_id,
+                                            s.child_frame_id))
+        sec, nsec = split_ns(self.t_ns)
+        clk = ClockMsg()
+        clk.clock.sec, clk.clock.nanosec = sec, nsec
+        self.pub_clock.publish(clk)
+        self.pub_rudder.publish(Float64(data=self.x.delta))
+        self.sent_at = time.monotonic()
+
+    def step(self) -> None:
+        """Integrate from t_k to t_k+1 with the current command; the governor sets n."""
+        dt = self.period_ns * 1e-9
+        n, self.gov = governor_step(self.gov, self.x.u_r, dt, self.plant)
+        self.pub_shaft.publish(Float64(data=n))
+        self.x = self.plant.step(self.x, self.cmd, n, dt)
+        self.k += 1
+        t = to_seconds(*split_ns(self.t_ns))
+        wall = time.monotonic() - self.wall_start
+        self.diag.set(OK if not self.timeouts else WARN, 'running',
+                      sim_time_s=t, steps=self.k, lockstep_timeouts=self.timeouts,
+                      real_time_factor=t / wall if wall > 0 else 0.0, rudder_cmd_rad=self.cmd,
+                      bad_commands=self.bad_commands)
+
+    def on_complete(self, msg: Bool) -> None:
+        """Halt at the final state when the mission is complete (if so configured)."""
+        if msg.data and self.settings.value.halt_on_mission_complete and not self.halted:
+            self.halted = True
+            self.get_logger().info('mission complete: halted at t = %.1f s' % (self.t_ns * 1e-9))
+            self.diag.set(OK, 'halted: mission complete')
+            self.diag.publish()
+
+    def on_cmd(self, msg: Float64) -> None:
+        """Take the rudder command; in lockstep it releases the next step."""
+        value = msg.data
+        if not math.isfinite(value):
+            self.bad_commands += 1
+            self.get_logger().warn('non-finite /rudder_cmd taken as 0.0',
+                                   throttle_duration_sec=5.0)
+            value = 0.0
+        self.cmd = value
+        self.got_command = True
+        if self.settings.value.mode == 'lockstep' and self.phase == 'running' and not self.halted:
+            self.step()
+            self.publish_state()
+
+    def _graph_ready(self) -> bool:
+        return (self.count_subscribers('/odom') >= self.settings.value.lockstep_min_subscribers
+                and self.count_publishers('/rudder_cmd') >= 1)
+
+    def _start(self) -> None:
+        self.phase = 'running'
+        self.wall_start = time.monotonic()
+        self.get_logger().info('starting in %s mode, control period %.3f s'
+                               % (self.settings.value.mode, self.period_ns * 1e-9))
+        self.publish_state()
+
+    def lockstep_tick(self) -> None:
+        """Start gate, then the lockstep watchdog."""
+        now = time.monotonic()
+        s = self.settings.value
+        if self.phase == 'waiting':
+            if self._graph_ready():
+                self.phase, self.ready_at = 'settling', now
+            return
+        if self.phase == 'settling':
+            if now - self.ready_at >= s.start_delay:
+                self._start()
+            return
+        if self.halted or now - self.sent_at < s.lockstep_timeout:
+            return
+        self.timeouts += 1
+        if not self.got_command:
+            self.get_logger().warn('no /rudder_cmd yet after %.1f s: republishing the initial '
+                                   'state' % s.lockstep_timeout)
+            self.publish_state()
+            return
+        self.get_logger().warn('no /rudder_cmd within %.1f s at t = %.1f s: stepping with the '
+                               'last command (%.3f rad)'
+                               % (s.lockstep_timeout, self.t_ns * 1e-9, self.cmd),
+                               throttle_duration_sec=5.0)
+        self.step()
+        self.publish_state()
+
+    def realtime_tick(self) -> None:
+        """Realtime mode: one step per tick with the latest command."""
+        if self.phase != 'running':
+            if self.phase == 'waiting':
+                self.phase, self.ready_at = 'settling', time.monotonic()
+            if time.monotonic() - self.ready_at >= self.settings.value.start_delay:
+                self._start()
+            return
+        if not self.halted:
+            self.step()
+            self.publish_state()
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run ship_sim ship_sim_node``."""
+    return run_node(ShipSimNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

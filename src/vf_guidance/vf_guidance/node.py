@@ -1,0 +1,141 @@
+"""
+vf_guidance node: the time-varying vector-field law, eqs. (6), (13) and (43).
+
+Subscribes
+    ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), velocity over ground in ``base_link``.
+    ``/path_reference`` (geometry_msgs/PoseStamped): path-tangential frame, same stamp.
+Publishes
+    ``/heading_ref`` (std_msgs/Float64): desired heading psi_d of eq. (43) as an ENU yaw
+    [rad], counter-clockwise from East, in [-pi, pi).
+    ``/cross_track_error`` (std_msgs/Float64): y_e of eq. (6) [m], positive when the ship is
+    to starboard of the path.
+    ``/diagnostics``: y_e, theta(t, y_e), beta, chi_d, stale or dropped inputs.
+
+Each path reference is paired with the odometry of the same stamp, whatever order they arrive
+in, so that the law uses one consistent instant. NaN inputs are dropped; when odometry is older
+than ``odom_timeout`` (sim time) no heading reference is published (the autopilot then holds
+the rudder amidships) and /diagnostics says so; output resumes when good input returns.
+"""
+
+from dataclasses import dataclass
+
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock
+from rclpy.node import Node
+from std_msgs.msg import Float64
+
+from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, OK,
+                                      ParamBinding, run_node, STEADY, WARN)
+from ship_common.params import param, validate_fields
+from ship_common.ros_conversions import (heading_to_topic, Measurement, odometry_to_measurement,
+                                         path_reference_to_ned, PathPose)
+from vf_guidance.guidance import check_theta, guidance, GuidanceParams
+
+KEEP = 50  # unpaired messages kept per input
+
+
+@dataclass(frozen=True)
+class GuidanceNodeSettings:
+    """Node-level settings of vf_guidance."""
+
+    odom_timeout: float = param(1.0, 'Odometry older than this (sim time) is stale', 's',
+                                0.0, 3600.0, low_open=True)
+
+    def __post_init__(self) -> None:
+        """Validate every field."""
+        validate_fields(self)
+
+
+class GuidanceNode(Node):
+    """Thin node around :func:`vf_guidance.guidance.guidance`."""
+
+    def __init__(self) -> None:
+        super().__init__('vf_guidance')
+        self.settings = ParamBinding(self, GuidanceNodeSettings)
+        self.params = ParamBinding(self, GuidanceParams, check=lambda p: check_theta(p.theta()))
+        self.odom: dict[int, Measurement] = {}
+        self.refs: dict[int, PathPose] = {}
+        self.last_odom_stamp: float | None = None
+        self.dropped = 0
+        self.stale = False
+        self.pub_heading = fast_publisher(self, Float64, '/heading_ref')
+        self.pub_cte = fast_publisher(self, Float64, '/cross_track_error')
+        self.diag = Diagnostics(self, 'vf_guidance: law')
+        fast_subscription(self, Odometry, '/odom', self.on_odom)
+        fast_subscription(self, PoseStamped, '/path_reference', self.on_ref)
+        self.create_timer(0.1, self.check_stale, clock=Clock(clock_type=STEADY))
+        self.diag.set(OK, 'waiting for /odom and /path_reference')
+
+    def on_odom(self, msg: Odometry) -> None:
+        """Store the odometry for pairing; compute if its path reference is already here."""
+        m = odometry_to_measurement(msg)
+        if not m.finite():
+            self._drop('non-finite odometry')
+            return
+        self.last_odom_stamp = m.t
+        self.odom[m.stamp_ns] = m
+        self._trim(self.odom)
+        if m.stamp_ns in self.refs:
+            self._compute(m, self.refs.pop(m.stamp_ns))
+
+    def on_ref(self, msg: PoseStamped) -> None:
+        """Store the path reference for pairing; compute if its odometry is already here."""
+        ref = path_reference_to_ned(msg)
+        if not ref.finite():
+            self._drop('non-finite path reference')
+            return
+        m = self.odom.pop(ref.stamp_ns, None)
+        if m is None:
+            self.refs[ref.stamp_ns] = ref
+            self._trim(self.refs)
+        else:
+            self._compute(m, ref)
+
+    def _trim(self, store: dict) -> None:
+        while len(store) > KEEP:
+            store.pop(next(iter(store)))
+
+    def _drop(self, what: str) -> None:
+        self.dropped += 1
+        self.diag.set(WARN, 'dropped %s' % what, dropped_messages=self.dropped)
+        self.get_logger().warn('dropped %s (%d so far)' % (what, self.dropped),
+                               throttle_duration_sec=5.0)
+
+    def _compute(self, m: Measurement, ref: PathPose) -> None:
+        if self._is_stale(m.t):
+            return
+        out = guidance(m.t, m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p,
+                       self.params.value)
+        self.pub_cte.publish(Float64(data=out.y_e))
+        self.pub_heading.publish(Float64(data=heading_to_topic(out.psi_d)))
+        if self.stale:
+            self.get_logger().info('odometry is fresh again: heading reference resumed')
+            self.stale = False
+        self.diag.set(OK, 'guiding', y_e_m=out.y_e, theta=out.theta, beta_rad=out.beta,
+                      chi_d_rad=out.chi_d, psi_d_rad=out.psi_d, dropped_messages=self.dropped)
+
+    def _is_stale(self, stamp: float | None) -> bool:
+        now = self.get_clock().now().nanoseconds * 1e-9
+        return stamp is None or now - stamp > self.settings.value.odom_timeout
+
+    def check_stale(self) -> None:
+        """Report stale odometry (in sim time) once the clock has moved past the timeout."""
+        if self.last_odom_stamp is None or not self._is_stale(self.last_odom_stamp):
+            return
+        if not self.stale:
+            self.get_logger().warn('odometry stale (> %.2f s): no heading reference'
+                                   % self.settings.value.odom_timeout)
+            self.stale = True
+        self.diag.set(WARN, 'stale odometry: no heading reference',
+                      odom_age_s=self.get_clock().now().nanoseconds * 1e-9
+                      - self.last_odom_stamp)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run vf_guidance guidance_node``."""
+    return run_node(GuidanceNode, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
