@@ -1,7 +1,8 @@
 """
-``ros2 run mission_tools analyze_bag BAG [BAG ...] [--json FILE] [--plot DIR] [--replay]``
+Metrics, figures and guidance replay of mission bags.
 
-Prints the metrics of each mission bag (time to complete, cross-track error overall, per leg
+``ros2 run mission_tools analyze_bag BAG [BAG ...] [--json FILE] [--plot DIR] [--replay]``
+prints the metrics of each mission bag (time to complete, cross-track error overall, per leg
 and after the first approach, settling after switches, heading error, rudder effort, speed,
 crab angle), writes them as JSON with ``--json``, draws the paper's figures (overlaid when
 several bags are given) with ``--plot``, and with ``--replay`` re-runs the guidance and
@@ -29,7 +30,7 @@ def _jsonable(v: object) -> object:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: metrics, JSON, plots and replay of mission bags."""
-    ap = argparse.ArgumentParser(prog='analyze_bag', description=__doc__.splitlines()[3])
+    ap = argparse.ArgumentParser(prog='analyze_bag', description=__doc__.splitlines()[1])
     ap.add_argument('bags', nargs='+', help='bag folders (or .mcap files)')
     ap.add_argument('--json', help='write the metrics to this file')
     ap.add_argument('--plot', help='write the figures (PNG) into this folder')

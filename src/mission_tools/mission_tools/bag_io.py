@@ -233,7 +233,7 @@ class BagContents:
     problem: str = ''                           #: why it is incomplete
 
     def count(self, topic: str) -> int:
-        """Number of messages on ``topic``."""
+        """Return the number of messages on ``topic``."""
         return sum(1 for m in self.messages if m[0] == topic)
 
 

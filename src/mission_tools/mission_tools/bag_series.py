@@ -1,6 +1,8 @@
 """
-A mission bag as time series (the columns of :data:`mission_tools.batch.COLUMNS`), and the
-guidance replay that re-runs the cores on a bag's recorded odometry.
+Mission bags as time series, and the guidance replay.
+
+A bag becomes the columns of :data:`mission_tools.batch.COLUMNS`; the replay re-runs the cores
+on a bag's recorded odometry.
 
 Per-step topics without a stamp (Float64) are put on the control step of their log time (the
 recorder logs at the sim time of the step being answered). With the scenario stored in the bag,
