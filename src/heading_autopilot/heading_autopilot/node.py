@@ -19,6 +19,7 @@ on the node's sim clock is used), the node publishes 0.0 (rudder amidships), say
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
@@ -49,8 +50,9 @@ class AutopilotNodeSettings:
 class AutopilotNode(Node):
     """Thin node around :func:`heading_autopilot.smc.autopilot_step`."""
 
-    def __init__(self) -> None:
-        super().__init__('heading_autopilot')
+    def __init__(self, **kwargs: Any) -> None:
+        """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
+        super().__init__('heading_autopilot', **kwargs)
         self.settings = ParamBinding(self, AutopilotNodeSettings)
         self.params = ParamBinding(self, AutopilotParams)
         self.state = AutopilotState()

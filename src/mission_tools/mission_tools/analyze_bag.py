@@ -13,6 +13,7 @@ commands. A bag that cannot be read gives one line on stderr and exit code 2.
 import argparse
 import json
 import math
+import os
 import sys
 
 from mission_tools.bag_io import BagError
@@ -67,14 +68,19 @@ def main(argv: list[str] | None = None) -> int:
     except BagError as exc:
         print('analyze_bag: %s' % exc, file=sys.stderr)
         return 2
-    if args.json:
-        with open(args.json, 'w', encoding='utf-8') as f:
-            json.dump(_jsonable(results), f, indent=2, sort_keys=True)
-        print('metrics written to %s' % args.json)
-    if args.plot:
-        from mission_tools.plots import draw_figures
-        for p in draw_figures(loaded, args.plot):
-            print('figure written to %s' % p)
+    try:
+        if args.json:
+            os.makedirs(os.path.dirname(os.path.abspath(args.json)), exist_ok=True)
+            with open(args.json, 'w', encoding='utf-8') as f:
+                json.dump(_jsonable(results), f, indent=2, sort_keys=True)
+            print('metrics written to %s' % args.json)
+        if args.plot:
+            from mission_tools.plots import draw_figures
+            for p in draw_figures(loaded, args.plot):
+                print('figure written to %s' % p)
+    except OSError as exc:
+        print('analyze_bag: cannot write output: %s' % exc, file=sys.stderr)
+        return 2
     return 0
 
 

@@ -30,6 +30,7 @@ Modes
 import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
@@ -80,8 +81,9 @@ class SimNodeSettings:
 class ShipSimNode(Node):
     """Thin node around :class:`ship_sim.esso_osaka.EssoOsaka`."""
 
-    def __init__(self) -> None:
-        super().__init__('ship_sim')
+    def __init__(self, **kwargs: Any) -> None:
+        """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
+        super().__init__('ship_sim', **kwargs)
         # The sim owns /clock: its own clock is wall time even when the scenario's shared
         # section sets use_sim_time for every node.
         self.set_parameters([Parameter('use_sim_time', value=False)])

@@ -18,6 +18,7 @@ the rudder amidships) and /diagnostics says so; output resumes when good input r
 """
 
 from dataclasses import dataclass
+from typing import Any
 
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
@@ -50,8 +51,9 @@ class GuidanceNodeSettings:
 class GuidanceNode(Node):
     """Thin node around :func:`vf_guidance.guidance.guidance`."""
 
-    def __init__(self) -> None:
-        super().__init__('vf_guidance')
+    def __init__(self, **kwargs: Any) -> None:
+        """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
+        super().__init__('vf_guidance', **kwargs)
         self.settings = ParamBinding(self, GuidanceNodeSettings)
         self.params = ParamBinding(self, GuidanceParams, check=lambda p: check_theta(p.theta()))
         self.odom: dict[int, Measurement] = {}

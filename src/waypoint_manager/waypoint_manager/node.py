@@ -18,6 +18,7 @@ A NaN or inf pose is dropped (no reference is published for it) and counted on /
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path as PathMsg
@@ -52,8 +53,9 @@ class WaypointNodeSettings:
 class WaypointManagerNode(Node):
     """Thin node around :mod:`waypoint_manager.path`."""
 
-    def __init__(self) -> None:
-        super().__init__('waypoint_manager')
+    def __init__(self, **kwargs: Any) -> None:
+        """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
+        super().__init__('waypoint_manager', **kwargs)
         self.settings = ParamBinding(self, WaypointNodeSettings,
                                      on_change=lambda _s: self._publish_path())
         self.params = ParamBinding(self, PathParams, on_change=self._new_path)

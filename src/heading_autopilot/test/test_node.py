@@ -1,0 +1,100 @@
+"""In-process tests of the autopilot node: pairing, limits, safe output, parameters."""
+
+import math
+import re
+
+import pytest
+from nav_msgs.msg import Odometry
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64
+
+from heading_autopilot.node import AutopilotNode
+from ship_common.ros_conversions import fill_odometry, heading_to_topic
+from ship_common.testing import RosHarness
+
+
+@pytest.fixture
+def h():
+    harness = RosHarness(AutopilotNode, [Parameter('use_sim_time', value=True)])
+    yield harness
+    harness.close()
+
+
+def _io(h):
+    odom = h.publisher(Odometry, '/odom')
+    heading = h.publisher(Float64, '/heading_ref')
+    clock = h.publisher(Clock, '/clock')
+    cmds = h.listen(Float64, '/rudder_cmd')
+    assert h.wait_matched(odom) and h.wait_matched(heading) and h.wait_matched(clock)
+    return odom, heading, clock, cmds
+
+
+def _clock(clock, seconds):
+    msg = Clock()
+    msg.clock.sec, msg.clock.nanosec = int(seconds), int(round((seconds % 1) * 1e9))
+    clock.publish(msg)
+
+
+def test_one_command_per_state_and_reference_limited_to_35_deg(h):
+    odom, heading, clock, cmds = _io(h)
+    _clock(clock, 0.0)
+    # Heading north, asked to go east: a hard turn to starboard, positive and limited.
+    odom.publish(fill_odometry(Odometry(), 0, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    heading.publish(Float64(data=heading_to_topic(math.radians(90.0))))
+    assert h.spin_until(lambda: len(cmds) == 1)
+    odom.publish(fill_odometry(Odometry(), 100_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    h.spin_for(0.2)
+    assert len(cmds) == 1                    # a state alone does not make a command
+    heading.publish(Float64(data=heading_to_topic(math.radians(90.0))))
+    assert h.spin_until(lambda: len(cmds) == 2)
+    for c in cmds:
+        assert 0.0 <= c.data <= math.radians(35.0) + 1e-12
+    assert cmds[1].data > 0.0
+
+
+def test_nan_heading_holds_rudder_amidships(h):
+    odom, heading, clock, cmds = _io(h)
+    odom.publish(fill_odometry(Odometry(), 0, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    heading.publish(Float64(data=float('nan')))
+    assert h.spin_until(lambda: cmds)
+    assert cmds[-1].data == 0.0
+    assert h.node.safe_reason == 'non-finite heading reference'
+
+
+def test_stale_odometry_holds_rudder_amidships_and_resumes(h):
+    odom, heading, clock, cmds = _io(h)
+    _clock(clock, 10.0)
+    odom.publish(fill_odometry(Odometry(), 10_000_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    heading.publish(Float64(data=heading_to_topic(math.radians(20.0))))
+    assert h.spin_until(lambda: cmds)
+    _clock(clock, 12.0)                       # 2 s of sim time without odometry (> 1 s)
+    assert h.spin_until(lambda: h.node.safe_reason == 'stale odometry')
+    assert cmds[-1].data == 0.0
+    assert h.node.diag.message == 'safe output: stale odometry'
+    # Good inputs again: the controller restarts from the measured heading (first command 0,
+    # as on the very first step) and steers on the next one.
+    for k, stamp in enumerate((12_000_000_000, 12_100_000_000)):
+        n = len(cmds)
+        odom.publish(fill_odometry(Odometry(), stamp, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+        heading.publish(Float64(data=heading_to_topic(math.radians(20.0))))
+        assert h.spin_until(lambda: len(cmds) > n and h.node.safe_reason == '')
+    # (a safe-output tick may have been in flight when the first good pair arrived)
+    assert h.spin_until(lambda: cmds[-1].data > 0.0)
+
+
+def test_nan_odometry_holds_rudder_amidships(h):
+    odom, heading, clock, cmds = _io(h)
+    odom.publish(fill_odometry(Odometry(), 0, 0.0, 0.0, float('nan'), 0.4, 0.0, 0.0))
+    assert h.spin_until(lambda: cmds)
+    assert cmds[-1].data == 0.0
+
+
+@pytest.mark.parametrize('name, value, match', [
+    ('k_d', float('nan'), r'^Parameter k_d out of range .* value: nan$'),
+    ('nomoto_k', 0.0, r'^nomoto_k: must be > 0'),
+    ('delta_max', 2.0, r'^Parameter delta_max out of range Min: 0.0, Max: 1.5'),
+])
+def test_bad_parameters_are_refused(h, name, value, match):
+    res = h.node.set_parameters([Parameter(name, value=value)])[0]
+    assert not res.successful and re.search(match, res.reason), res.reason

@@ -1,0 +1,77 @@
+"""In-process tests of the sim node: lockstep stepping, frames, bad commands, parameters."""
+
+import math
+
+import pytest
+from nav_msgs.msg import Odometry
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64
+
+from ship_common.frames import yaw_from_quaternion
+from ship_common.testing import RosHarness
+from ship_sim.node import ShipSimNode
+
+
+@pytest.fixture
+def h():
+    harness = RosHarness(ShipSimNode, [Parameter('lockstep_min_subscribers', value=1),
+                                       Parameter('start_delay', value=0.0)])
+    yield harness
+    harness.close()
+
+
+def test_lockstep_publishes_the_initial_state_then_steps_per_command(h):
+    odoms = h.listen(Odometry, '/odom')
+    clocks = h.listen(Clock, '/clock')
+    cmd = h.publisher(Float64, '/rudder_cmd')
+    assert h.spin_until(lambda: odoms)
+    o = odoms[0]
+    assert (o.header.stamp.sec, o.header.stamp.nanosec) == (0, 0)
+    assert (o.header.frame_id, o.child_frame_id) == ('map', 'base_link')
+    q = o.pose.pose.orientation
+    # psi0 = 26 deg (NED) is ENU yaw 64 deg; surge 0.41 m/s plus the (zero) current.
+    assert yaw_from_quaternion(q.x, q.y, q.z, q.w) == pytest.approx(math.radians(64.0))
+    assert o.twist.twist.linear.x == pytest.approx(0.41)
+    h.spin_for(0.3)
+    assert len(odoms) == 1                      # lockstep: waits for the command
+    assert h.wait_matched(cmd)
+    cmd.publish(Float64(data=math.radians(10.0)))
+    assert h.spin_until(lambda: len(odoms) == 2)
+    assert odoms[1].header.stamp.nanosec == 100_000_000
+    assert h.spin_until(lambda: len(clocks) == 2)
+    assert clocks[-1].clock.nanosec == 100_000_000
+
+
+def test_positive_rudder_turns_to_starboard(h):
+    odoms = h.listen(Odometry, '/odom')
+    angles = h.listen(Float64, '/rudder_angle')
+    cmd = h.publisher(Float64, '/rudder_cmd')
+    assert h.spin_until(lambda: odoms) and h.wait_matched(cmd)
+    for k in range(100):
+        cmd.publish(Float64(data=math.radians(35.0)))
+        assert h.spin_until(lambda: len(odoms) == k + 2)
+    # Turning to starboard is clockwise: FLU angular z negative; the rudder angle positive.
+    assert odoms[-1].twist.twist.angular.z < 0.0
+    assert angles[-1].data > 0.0
+
+
+def test_nan_command_is_taken_as_amidships(h):
+    odoms = h.listen(Odometry, '/odom')
+    cmd = h.publisher(Float64, '/rudder_cmd')
+    assert h.spin_until(lambda: odoms) and h.wait_matched(cmd)
+    cmd.publish(Float64(data=float('nan')))
+    assert h.spin_until(lambda: len(odoms) == 2)
+    assert h.node.bad_commands == 1 and h.node.cmd == 0.0
+    assert all(math.isfinite(v) for v in (odoms[1].pose.pose.position.x,
+                                          odoms[1].twist.twist.angular.z))
+
+
+@pytest.mark.parametrize('name, value, match', [
+    ('model_variant', 'other', 'model_variant: must be one of literal, consistent'),
+    ('current_speed', float('inf'), 'Parameter current_speed out of range'),
+    ('mode', 'fast', 'mode'),
+])
+def test_bad_parameters_are_refused(h, name, value, match):
+    res = h.node.set_parameters([Parameter(name, value=value)])[0]
+    assert not res.successful and match in res.reason

@@ -1,0 +1,87 @@
+"""In-process tests of the guidance node: pairing, frames and signs, safe output, parameters."""
+
+import math
+import re
+
+import pytest
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+from rclpy.parameter import Parameter
+from std_msgs.msg import Float64
+
+from ship_common.ros_conversions import fill_odometry, fill_path_reference
+from ship_common.testing import RosHarness
+from vf_guidance.node import GuidanceNode
+
+
+@pytest.fixture
+def h():
+    # Sim time with no /clock yet: the node's clock stands at 0, so stamps are not stale.
+    harness = RosHarness(GuidanceNode, [Parameter('use_sim_time', value=True)])
+    yield harness
+    harness.close()
+
+
+def _inputs(h):
+    odom = h.publisher(Odometry, '/odom')
+    ref = h.publisher(PoseStamped, '/path_reference')
+    heading = h.listen(Float64, '/heading_ref')
+    cte = h.listen(Float64, '/cross_track_error')
+    assert h.wait_matched(odom) and h.wait_matched(ref)
+    return odom, ref, heading, cte
+
+
+def test_heading_is_enu_yaw_of_eq_43_and_cte_positive_to_starboard(h):
+    odom, ref, heading, cte = _inputs(h)
+    # Ship 6.5 m east of a northbound path (starboard), heading north, no sway.
+    odom.publish(fill_odometry(Odometry(), 1_000_000_000, 10.0, 6.5, 0.0, 0.4, 0.0, 0.0))
+    ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 10.0, 0.0, 0.0))
+    assert h.spin_until(lambda: heading and cte)
+    assert cte[0].data == pytest.approx(6.5)
+    # psi_d = -45 deg (NED) -> ENU yaw = 90 + 45 = 135 deg.
+    assert heading[0].data == pytest.approx(math.radians(135.0))
+
+
+def test_reference_and_odometry_are_paired_by_stamp_in_any_order(h):
+    odom, ref, heading, cte = _inputs(h)
+    ref.publish(fill_path_reference(PoseStamped(), 2_000_000_000, 0.0, 0.0, 0.0))
+    h.spin_for(0.2)
+    assert not heading                                  # waits for its odometry
+    odom.publish(fill_odometry(Odometry(), 1_000_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
+    h.spin_for(0.2)
+    assert not heading                                  # other stamp: no pair
+    odom.publish(fill_odometry(Odometry(), 2_000_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
+    assert h.spin_until(lambda: heading and cte)
+    assert cte[0].data == pytest.approx(-6.5)
+    assert heading[0].data == pytest.approx(math.radians(45.0))
+
+
+def test_nan_odometry_gives_no_heading(h):
+    odom, ref, heading, cte = _inputs(h)
+    odom.publish(fill_odometry(Odometry(), 1_000_000_000, float('nan'), 0.0, 0.0, 0.4, 0.0,
+                               0.0))
+    ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 0.0, 0.0, 0.0))
+    h.spin_for(0.3)
+    assert not heading and not cte
+    assert h.node.dropped == 1
+
+
+# The descriptor's range (rclpy) or the core's check (ours) answers; both name the parameter.
+@pytest.mark.parametrize('name, value, match', [
+    ('delta', float('nan'), r'^Parameter delta out of range .* value: nan$'),
+    ('delta', 0.0, r'^delta: must be > 0, got 0$'),
+    ('theta_0', 0.5, r'^Parameter theta_0 out of range Min: 1.0'),
+    ('odom_timeout', -1.0, r'odom_timeout'),
+])
+def test_bad_parameters_are_refused_at_run_time(h, name, value, match):
+    before = h.node.params.value
+    res = h.node.set_parameters([Parameter(name, value=value)])[0]
+    assert not res.successful
+    assert re.search(match, res.reason), res.reason
+    assert h.node.params.value == before
+
+
+def test_good_parameter_is_applied(h):
+    res = h.node.set_parameters([Parameter('delta', value=13.0)])[0]
+    assert res.successful
+    assert h.node.params.value.delta == 13.0
