@@ -14,16 +14,20 @@ writer was killed: it yields every message up to the last complete chunk and say
 not closed cleanly.
 """
 
+import io
 import json
 import os
 import re
+import struct
 import sys
 from dataclasses import dataclass, field
 from typing import Any, BinaryIO, Iterator
 
 import yaml
-from mcap.reader import StreamReader
-from mcap.records import Channel, DataEnd, Footer, Header, Message, Metadata, Schema
+from mcap.data_stream import ReadDataStream
+from mcap.opcode import Opcode
+from mcap.records import Channel, Chunk, DataEnd, Footer, Header, Message, Metadata, Schema
+from mcap.stream_reader import breakup_chunk
 from mcap.writer import CompressionType, Writer
 
 SCENARIO_RECORD = 'vf_path_following/scenario'
@@ -272,6 +276,77 @@ def find_mcap(path: str) -> tuple[str, dict]:
     return mcap_path, info
 
 
+_MSG = struct.Struct('<HIQQ')   # Message record: channel_id, sequence, log_time, publish_time
+
+
+def _chunk_records(chunk: Chunk) -> Iterator[tuple[int, Any]]:
+    """Yield (opcode, record-or-tuple) of a chunk; messages as (channel_id, log_time, data)."""
+    if chunk.compression == 'zstd':
+        import zstandard
+        data = zstandard.ZstdDecompressor().decompress(chunk.data, chunk.uncompressed_size)
+    elif chunk.compression == 'lz4':
+        import lz4.frame
+        data = lz4.frame.decompress(chunk.data)
+    elif chunk.compression == '':
+        data = chunk.data
+    else:
+        raise BagError('unknown chunk compression %r' % chunk.compression)
+    pos, end = 0, len(data)
+    while pos < end:
+        opcode = data[pos]
+        length = int.from_bytes(data[pos + 1:pos + 9], 'little')
+        body = pos + 9
+        if opcode == Opcode.MESSAGE:
+            cid, _seq, log_time, _pub = _MSG.unpack_from(data, body)
+            yield opcode, (cid, log_time, data[body + _MSG.size:body + length])
+        elif opcode in (Opcode.CHANNEL, Opcode.SCHEMA):
+            for rec in breakup_chunk(Chunk(compression='', data=data[pos:body + length],
+                                           message_end_time=0, message_start_time=0,
+                                           uncompressed_crc=0,
+                                           uncompressed_size=body + length - pos)):
+                yield opcode, rec
+        pos = body + length
+
+
+_TOP = {Opcode.HEADER: Header, Opcode.SCHEMA: Schema, Opcode.CHANNEL: Channel,
+        Opcode.METADATA: Metadata, Opcode.CHUNK: Chunk, Opcode.MESSAGE: Message,
+        Opcode.DATA_END: DataEnd, Opcode.FOOTER: Footer}
+
+
+def _records(f: BinaryIO) -> Iterator[Any]:
+    """
+    Yield the top-level records of an MCAP file that a reader of messages needs.
+
+    Indexes and statistics (message indexes after every chunk, the summary) are skipped by
+    seeking; a record cut short by the end of the file raises EOFError.
+    """
+    if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+        raise BagError('not an MCAP file')
+    while True:
+        head = f.read(9)
+        if not head:
+            raise EOFError('end of file before the footer')
+        if len(head) < 9:
+            raise EOFError('record header cut short')
+        opcode, length = head[0], int.from_bytes(head[1:9], 'little')
+        cls = _TOP.get(opcode)
+        if cls is None:
+            here = f.tell()
+            f.seek(0, os.SEEK_END)
+            if f.tell() < here + length:
+                raise EOFError('record cut short')
+            f.seek(here + length)
+            continue
+        body = f.read(length)
+        if len(body) < length:
+            raise EOFError('%s record cut short' % cls.__name__)
+        stream = ReadDataStream(io.BytesIO(body))
+        rec = Message.read(stream, length) if cls is Message else cls.read(stream)
+        yield rec
+        if cls is Footer:
+            return
+
+
 def read_bag(path: str, topics: set[str] | None = None) -> BagContents:
     """Read a bag (folder or .mcap) up to its end or its last complete chunk."""
     mcap_path, info = find_mcap(path)
@@ -279,21 +354,41 @@ def read_bag(path: str, topics: set[str] | None = None) -> BagContents:
     schemas: dict[int, Schema] = {}
     out = BagContents(mcap_path, info, {}, {}, {}, [])
     ended = False
+
+    def on_channel(rec: Channel) -> None:
+        channels[rec.id] = rec
+        sch = schemas.get(rec.schema_id)
+        out.topics[rec.topic] = sch.name if sch else ''
+        out.channel_meta[rec.topic] = dict(rec.metadata)
+        if topics is None or rec.topic in topics:
+            wanted[rec.id] = rec.topic
+
+    def on_schema(rec: Schema) -> None:
+        schemas[rec.id] = rec
+        out.schemas[rec.name] = (rec.encoding, rec.data.decode('utf-8', 'replace'))
+
+    wanted: dict[int, str] = {}
     with open(mcap_path, 'rb') as f:
         try:
-            for rec in StreamReader(f).records:
-                if isinstance(rec, Message):
-                    ch = channels.get(rec.channel_id)
-                    if ch is not None and (topics is None or ch.topic in topics):
-                        out.messages.append((ch.topic, rec.log_time, rec.data))
+            for rec in _records(f):
+                if isinstance(rec, Chunk):
+                    for opcode, item in _chunk_records(rec):
+                        if opcode == Opcode.MESSAGE:
+                            topic = wanted.get(item[0])
+                            if topic is not None:
+                                out.messages.append((topic, item[1], item[2]))
+                        elif isinstance(item, Channel):
+                            on_channel(item)
+                        elif isinstance(item, Schema):
+                            on_schema(item)
+                elif isinstance(rec, Message):
+                    topic = wanted.get(rec.channel_id)
+                    if topic is not None:
+                        out.messages.append((topic, rec.log_time, rec.data))
                 elif isinstance(rec, Channel):
-                    channels[rec.id] = rec
-                    sch = schemas.get(rec.schema_id)
-                    out.topics[rec.topic] = sch.name if sch else ''
-                    out.channel_meta[rec.topic] = dict(rec.metadata)
+                    on_channel(rec)
                 elif isinstance(rec, Schema):
-                    schemas[rec.id] = rec
-                    out.schemas[rec.name] = (rec.encoding, rec.data.decode('utf-8', 'replace'))
+                    on_schema(rec)
                 elif isinstance(rec, Header):
                     out.profile = rec.profile
                     if rec.profile != 'ros2':
@@ -301,8 +396,8 @@ def read_bag(path: str, topics: set[str] | None = None) -> BagContents:
                                                                              rec.profile))
                 elif isinstance(rec, Metadata) and rec.name == SCENARIO_RECORD:
                     out.scenario = dict(rec.metadata)
-                elif isinstance(rec, (DataEnd, Footer)):
-                    ended = True
+                elif isinstance(rec, Footer):
+                    ended = True       # the whole file, summary included, is there
         except BagError:
             raise
         except Exception as exc:  # noqa: B902 - any failure mid-file is a truncation
@@ -311,6 +406,49 @@ def read_bag(path: str, topics: set[str] | None = None) -> BagContents:
         out.complete = False
         out.problem = out.problem or 'the file ends without its footer'
     return out
+
+
+# --- fast CDR decoding of the suite's per-step messages ---------------------------------------
+_F64 = struct.Struct('<d')
+_STAMP = struct.Struct('<iI')
+_POSE = struct.Struct('<7d')   # position x, y, z; orientation x, y, z, w
+_VEC3 = struct.Struct('<3d')
+
+
+def decode_float64(data: bytes) -> float:
+    """std_msgs/Float64 from little-endian CDR (4-byte encapsulation, then the double)."""
+    if data[1] != 1:
+        raise BagError('Float64: not little-endian CDR')
+    return _F64.unpack_from(data, 4)[0]
+
+
+def _align(pos: int, n: int) -> int:
+    return pos + (-pos % n)
+
+
+def decode_odometry(data: bytes) -> tuple:
+    """
+    nav_msgs/Odometry from little-endian CDR, without building message objects.
+
+    Returns (sec, nanosec, px, py, qx, qy, qz, qw, vx, vy, wz): header stamp, pose position
+    x, y, orientation, twist linear x, y and angular z. Offsets follow CDR alignment, counted
+    from after the 4-byte encapsulation header.
+    """
+    if data[1] != 1:
+        raise BagError('Odometry: not little-endian CDR')
+    buf = memoryview(data)[4:]
+    sec, nsec = _STAMP.unpack_from(buf, 0)
+    pos = 8
+    for _ in range(2):                       # frame_id, child_frame_id
+        pos = _align(pos, 4)
+        n = int.from_bytes(buf[pos:pos + 4], 'little')
+        pos += 4 + n
+    pos = _align(pos, 8)
+    px, py, _pz, qx, qy, qz, qw = _POSE.unpack_from(buf, pos)
+    pos += 7 * 8 + 36 * 8                    # pose, pose covariance
+    vx, vy, _vz = _VEC3.unpack_from(buf, pos)
+    _ax, _ay, wz = _VEC3.unpack_from(buf, pos + 24)
+    return sec, nsec, px, py, qx, qy, qz, qw, vx, vy, wz
 
 
 def message_class(type_name: str) -> Any:

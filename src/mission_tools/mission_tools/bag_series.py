@@ -19,17 +19,30 @@ from dataclasses import dataclass
 import numpy as np
 
 from heading_autopilot.smc import autopilot_step, AutopilotState
-from mission_tools.bag_io import BagContents, BagError, iter_decoded, read_bag
+from mission_tools.bag_io import (BagContents, BagError, decode_float64, decode_odometry,
+                                  iter_decoded, read_bag)
 from mission_tools.batch import COLUMNS, TimeSeries
 from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
-from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
-                                         odometry_to_measurement)
+from ship_common.frames import (PoseENU, pose_ned_from_enu, twist_frd_from_flu, TwistFLU,
+                                yaw_from_quaternion)
+from ship_common.ros_conversions import heading_from_topic, heading_to_topic, Measurement
+from ship_common.timeutil import to_ns, to_seconds
 from vf_guidance.guidance import crab_angle, guidance
 from waypoint_manager.path import make_path, PathState
 
 FLOAT_TOPICS = {'/rudder_cmd': 'delta_c', '/rudder_angle': 'delta', '/cross_track_error': 'y_e',
                 '/heading_ref': 'psi_d', '/shaft_speed': 'n'}
+
+
+def measurement_from_cdr(data: bytes) -> Measurement:
+    """Convert raw Odometry CDR like ros_conversions.odometry_to_measurement (same frames)."""
+    sec, nsec, px, py, qx, qy, qz, qw, vx, vy, wz = decode_odometry(data)
+    yaw = yaw_from_quaternion(qx, qy, qz, qw)
+    ned = pose_ned_from_enu(PoseENU(px, py, yaw))
+    tw = twist_frd_from_flu(TwistFLU(vx, vy, wz))
+    return Measurement(to_ns(sec, nsec), to_seconds(sec, nsec), ned.x, ned.y, ned.psi, tw.u,
+                       tw.v, tw.r)
 
 
 def bag_config(bag: BagContents) -> SuiteConfig | None:
@@ -60,7 +73,7 @@ def load_series(path: str) -> BagSeries:
     bag = read_bag(path)
     if '/odom' not in bag.topics:
         raise BagError('%s: no /odom topic: not a mission bag' % path)
-    meas = [odometry_to_measurement(m) for _, m in iter_decoded(bag, '/odom')]
+    meas = [measurement_from_cdr(data) for topic, _, data in bag.messages if topic == '/odom']
     if not meas:
         raise BagError('%s: /odom has no messages' % path)
     # Keep one sample per stamp (a lockstep start may repeat the initial state).
@@ -72,6 +85,7 @@ def load_series(path: str) -> BagSeries:
             uniq.append(m)
     stamps = np.array([m.stamp_ns for m in uniq], dtype=np.int64)
     n = len(uniq)
+    index = {int(s): i for i, s in enumerate(stamps)}
     data = {c: np.full(n, np.nan) for c in COLUMNS}
     for key, idx in (('t', 1), ('x', 2), ('y', 3), ('psi', 4), ('u', 5), ('v', 6), ('r', 7)):
         data[key] = np.array([m[idx] for m in uniq], dtype=float)
@@ -79,10 +93,14 @@ def load_series(path: str) -> BagSeries:
         if topic not in bag.topics:
             continue
         filled = np.zeros(n, dtype=bool)
-        for ts, msg in iter_decoded(bag, topic):
-            i = int(np.searchsorted(stamps, ts, side='right')) - 1
+        for t, ts, raw in bag.messages:
+            if t != topic:
+                continue
+            i = index.get(ts)
+            if i is None:                         # not on a step: the step before it
+                i = int(np.searchsorted(stamps, ts, side='right')) - 1
             if 0 <= i < n and not filled[i]:
-                data[col][i] = msg.data
+                data[col][i] = decode_float64(raw)
                 filled[i] = True
     if '/heading_ref' in bag.topics:
         data['psi_d'] = np.array([heading_from_topic(v) if math.isfinite(v) else np.nan

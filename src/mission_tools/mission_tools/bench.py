@@ -5,9 +5,12 @@ batch: the in-process closed loop on ``paper_straight`` (best of three runs).
 suite: ``paper_straight`` in lockstep through the four node processes over DDS; a probe node
 in this process timestamps each /odom and the /rudder_cmd that answers it (wall clock), and
 reads each node's memory and CPU time before stopping them.
+bag: a bag of a 1000 s mission (the in-process run of ``no_current``, 10 Hz, every suite topic
+but /diagnostics) written with the suite's writer, then read and analysed (metrics) back.
 """
 
 import argparse
+import os
 import sys
 import time
 
@@ -31,7 +34,6 @@ def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str,
 
 def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) -> dict:
     """Run the suite in lockstep and measure steps/s, real-time factor, latency, memory."""
-    import os
     import tempfile
 
     import numpy as np
@@ -118,10 +120,78 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
     return out
 
 
+def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
+    """Write a 1000 s mission's bag with BagWriter, then time load_series + compute_metrics."""
+    import math
+    import tempfile
+
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Float64
+
+    from mission_tools.bag_io import BagWriter, qos_dict
+    from mission_tools.bag_series import load_series
+    from mission_tools.metrics import compute_metrics
+    from mission_tools.recorder import scenario_record
+    from ship_common.ros_conversions import fill_odometry, fill_path_reference, heading_to_topic
+    from ship_common.timeutil import seconds_to_ns
+    from waypoint_manager.path import make_path, PathState
+
+    cfg = load_config(scenario)
+    ts = run_batch(cfg, time_limit=1000.0)
+    path = make_path(cfg.waypoints)
+    folder = os.path.join(tempfile.mkdtemp(prefix='vf-bench-bag-'), 'bench')
+    record, custom = scenario_record(cfg.path)
+    t0 = time.perf_counter()
+    w = BagWriter(folder, custom, record)
+    types = {'/odom': 'nav_msgs/msg/Odometry', '/clock': 'rosgraph_msgs/msg/Clock',
+             '/path_reference': 'geometry_msgs/msg/PoseStamped'}
+    for t in ('/rudder_cmd', '/rudder_angle', '/heading_ref', '/cross_track_error',
+              '/shaft_speed'):
+        types[t] = 'std_msgs/msg/Float64'
+    for t, ty in types.items():
+        w.add_topic(t, ty, [qos_dict('reliable', 'volatile')])
+    d = ts.data
+    st = PathState()
+    for i in range(len(ts)):
+        ns = seconds_to_ns(d['t'][i])
+        w.write('/odom', ns, serialize_message(fill_odometry(
+            Odometry(), ns, d['x'][i], d['y'][i], d['psi'][i], d['u'][i], d['v'][i],
+            d['r'][i])))
+        c = Clock()
+        c.clock.sec, c.clock.nanosec = divmod(ns, 1_000_000_000)
+        w.write('/clock', ns, serialize_message(c))
+        ref, st = path.query(float(d['x'][i]), float(d['y'][i]), st)
+        w.write('/path_reference', ns, serialize_message(fill_path_reference(
+            PoseStamped(), ns, ref.x_p, ref.y_p, ref.gamma_p)))
+        for topic, value in (('/rudder_cmd', d['delta_c'][i]), ('/rudder_angle', d['delta'][i]),
+                             ('/heading_ref', heading_to_topic(d['psi_d'][i])),
+                             ('/cross_track_error', d['y_e'][i]), ('/shaft_speed', d['n'][i])):
+            w.write(topic, ns, serialize_message(Float64(data=float(value))))
+    w.close()
+    write_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    bs = load_series(folder)
+    compute_metrics(bs.series)
+    analyze_s = time.perf_counter() - t0
+    n_odom = len(bs.series)
+    assert math.isclose(bs.series.end_time, ts.end_time)
+    return {'bag_write_s': write_s, 'bag_analyze_s': analyze_s,
+            'bag_odom_messages': float(n_odom),
+            'bag_analyze_s_per_10k_odom': analyze_s / n_odom * 1e4,
+            'bag_size_mb': os.path.getsize(os.path.join(folder, 'bench_0.mcap')) / 2 ** 20}
+
+
 UNITS = {'steps_per_s': 'steps/s', 'real_time_factor': 'x', 'ms': 'ms', 'mb': 'MiB', '_s': 's'}
 
 
 def _unit(name: str) -> str:
+    if name.endswith('_messages'):
+        return 'messages'
+    if name.endswith('_per_10k_odom'):
+        return 's'
     for suffix, unit in UNITS.items():
         if name.endswith(suffix):
             return unit
@@ -131,12 +201,15 @@ def _unit(name: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmarks selected on the command line (default: all available)."""
     ap = argparse.ArgumentParser(prog='bench')
-    ap.add_argument('parts', nargs='*', default=['batch', 'suite'])
+    ap.add_argument('parts', nargs='*', default=['batch', 'suite', 'bag'])
     args = ap.parse_args(argv)
     if 'batch' in args.parts:
         r = bench_batch()
         print('batch_real_time_factor: %.0f x' % r['batch_real_time_factor'])
         print('batch_step_us: %.1f us' % r['batch_step_us'])
+    if 'bag' in args.parts:
+        for name, value in bench_bag().items():
+            print('%s: %.3f %s' % (name, value, _unit(name)))
     if 'suite' in args.parts:
         for name, value in bench_suite().items():
             print('%s: %.2f %s' % (name, value, _unit(name)))

@@ -4,10 +4,11 @@ Republish a bag's topics on their recorded schedule.
 ``ros2 run mission_tools play_bag BAG [--rate R] [--topics T ...] [--no-clock]``
 
 Publishes every recorded message (serialized bytes, no re-encoding) at its log time divided by
-``--rate`` (``--rate 0``: as fast as possible), with the QoS it was recorded with (latched
-topics transient-local), so any ROS tool or node can consume a recording. A recorded /clock is
-played like any topic; a bag without one gets a /clock from the log times, unless
-``--no-clock``. Keeps DDS local (LOCALHOST discovery) unless the environment says otherwise.
+``--rate``. ``--rate 0`` plays as fast as possible and waits for slow subscribers (keep-all,
+reliable). Durability is as recorded (latched topics transient-local), so any ROS tool or node
+can consume a recording. A recorded /clock is played like any topic; a bag without one gets a
+/clock from the log times, unless ``--no-clock``. DDS stays local (LOCALHOST discovery) unless
+the environment says otherwise.
 """
 
 import argparse
@@ -40,7 +41,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     import rclpy
-    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    from rclpy.duration import Duration
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
 
     rclpy.init()
@@ -51,7 +53,9 @@ def main(argv: list[str] | None = None) -> int:
             continue
         latched = 'transient_local' in bag.channel_meta.get(topic, {}).get(
             'offered_qos_profiles', '')
-        qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+        # Keep-all and reliable: a fast playback waits for slow subscribers instead of
+        # overwriting what they have not taken yet.
+        qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                          else DurabilityPolicy.VOLATILE)
         pubs[topic] = node.create_publisher(message_class(type_name), topic, qos)
@@ -84,9 +88,9 @@ def main(argv: list[str] | None = None) -> int:
             if topic in pubs:
                 pubs[topic].publish(data)
                 sent += 1
-        end = time.monotonic() + 0.5
-        while time.monotonic() < end:
-            rclpy.spin_once(node, timeout_sec=0.05)
+        # Reliable delivery: do not leave before the subscribers have everything.
+        for pub in pubs.values():
+            pub.wait_for_all_acked(Duration(seconds=10.0))
     except KeyboardInterrupt:
         print('play_bag: interrupted', file=sys.stderr)
         return 130

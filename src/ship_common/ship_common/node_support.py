@@ -21,6 +21,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 ParameterType, SetParametersResult)
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
+from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -210,8 +211,9 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
     node = None
     try:
         node = factory()
-    except ParameterError as exc:
-        print('parameter refused: %s' % exc, file=sys.stderr)
+    except (ParameterError, ParameterException) as exc:
+        # ours (core validation) or rclpy's (descriptor range or type) at declaration
+        print('parameter refused: %s' % ' '.join(str(exc).split()), file=sys.stderr)
         rclpy.try_shutdown()
         return 2
     executor = make_executor()

@@ -75,3 +75,18 @@ def test_nan_command_is_taken_as_amidships(h):
 def test_bad_parameters_are_refused(h, name, value, match):
     res = h.node.set_parameters([Parameter(name, value=value)])[0]
     assert not res.successful and match in res.reason
+
+
+def test_realtime_mode_steps_on_the_wall_clock_without_commands():
+    # 10 Hz control at 10x real time: about 100 states per wall second, stamps 0.1 s apart.
+    with RosHarness(ShipSimNode, [Parameter('mode', value='realtime'),
+                                  Parameter('real_time_factor', value=10.0),
+                                  Parameter('start_delay', value=0.0)]) as h:
+        odoms = h.listen(Odometry, '/odom', 1000)
+        assert h.spin_until(lambda: odoms)
+        n0 = len(odoms)
+        h.spin_for(1.0)
+        rate = len(odoms) - n0
+        assert 60 <= rate <= 110, rate
+        stamps = [o.header.stamp.sec + o.header.stamp.nanosec * 1e-9 for o in odoms]
+        assert all(abs(b - a - 0.1) < 1e-9 for a, b in zip(stamps, stamps[1:]))

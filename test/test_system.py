@@ -1,0 +1,313 @@
+"""
+System tests: real processes talking over DDS (issues 3 and 4).
+
+Three lockstep missions run once for the module (paper_straight twice, paper_curved once), each
+recorded to a bag; the tests compare them with the in-process runner, with each other and with
+rosbag2's conventions, and check what happens to bad bags, a killed node and `ros2 run`.
+Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (scripts/with_env.sh, and
+run_mission claims its own ROS_DOMAIN_ID).
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+import psutil
+import pytest
+import yaml
+from mcap.reader import make_reader
+from mcap.writer import Writer
+
+from mission_tools.bag_io import message_definition, read_bag, type_hash
+from mission_tools.bag_series import load_series, replay_guidance
+from mission_tools.batch import run_batch
+from mission_tools.metrics import compute_metrics
+from mission_tools.mission import load_config
+
+PER_STEP = ('/odom', '/clock', '/rudder_cmd', '/rudder_angle', '/heading_ref',
+            '/cross_track_error', '/path_reference')
+ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+
+
+def run(cmd, timeout=300, **kw):
+    return subprocess.run(cmd, env=kw.pop('env', ENV), capture_output=True, text=True,
+                          timeout=timeout, **kw)
+
+
+@pytest.fixture(scope='module')
+def missions(tmp_path_factory):
+    base = tmp_path_factory.mktemp('missions')
+    out = {}
+    for key, scenario in (('straight', 'paper_straight'), ('straight2', 'paper_straight'),
+                          ('curved', 'paper_curved')):
+        bag = str(base / key)
+        t0 = time.monotonic()
+        proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', scenario,
+                    '--bag', bag, '--quiet'])
+        out[key] = {'bag': bag, 'proc': proc, 'wall': time.monotonic() - t0,
+                    'scenario': scenario}
+        print(key, proc.stdout, proc.stderr)
+    return out
+
+
+def test_missions_complete_over_dds(missions):
+    for key, m in missions.items():
+        assert m['proc'].returncode == 0, (key, m['proc'].stdout, m['proc'].stderr)
+        assert 'mission complete' in m['proc'].stdout
+
+
+@pytest.mark.parametrize('key', ['straight', 'curved'])
+def test_trajectory_matches_the_in_process_runner(missions, key):
+    ros = load_series(missions[key]['bag']).series
+    ref = run_batch(load_config(missions[key]['scenario']))
+    assert len(ros) == len(ref)
+    # The same cores in the same order; the only difference is the ENU/quaternion round trip
+    # of the messages (about 1e-13 measured). Tolerance 1e-9.
+    for col in ('x', 'y', 'psi', 'r', 'delta', 'delta_c', 'y_e', 'psi_d'):
+        assert np.max(np.abs(ros[col] - ref[col])) < 1e-9, col
+    assert ros.complete and ref.complete
+
+
+def test_two_lockstep_runs_are_identical(missions):
+    a = load_series(missions['straight']['bag']).series
+    b = load_series(missions['straight2']['bag']).series
+    assert len(a) == len(b)
+    for col in ('t', 'x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
+        assert np.array_equal(a[col], b[col]), col
+
+
+def test_no_message_lost_in_lockstep(missions):
+    for key in ('straight', 'curved'):
+        bag = read_bag(missions[key]['bag'])
+        counts = {t: bag.count(t) for t in PER_STEP}
+        # one message per control step on every per-step topic; the sim may have made one or
+        # two steps past completion before its halt arrived, on every topic alike
+        assert len(set(counts.values())) == 1, counts
+        states = len(load_series(missions[key]['bag']).series)
+        assert states <= counts['/odom'] <= states + 2
+        assert bag.count('/path') == 1
+        assert bag.count('/mission_complete') == 2        # false, then true
+        assert bag.count('/diagnostics') > 0
+
+
+def test_bag_follows_rosbag2_conventions(missions):
+    folder = missions['straight']['bag']
+    with open(os.path.join(folder, 'metadata.yaml')) as f:
+        info = yaml.safe_load(f)['rosbag2_bagfile_information']
+    assert info['version'] == 9 and info['storage_identifier'] == 'mcap'
+    assert info['ros_distro'] == 'jazzy'
+    assert info['custom_data']['closed_cleanly'] == 'true'
+    assert info['custom_data']['scenario_name'] == 'paper_straight'
+    mcap_path = os.path.join(folder, info['relative_file_paths'][0])
+    assert os.path.basename(mcap_path) == os.path.basename(folder) + '_0.mcap'
+    with open(mcap_path, 'rb') as f:
+        reader = make_reader(f)
+        header = reader.get_header()
+        summary = reader.get_summary()
+    assert header.profile == 'ros2'
+    stats = summary.statistics
+    by_topic = {ch.topic: stats.channel_message_counts[cid]
+                for cid, ch in summary.channels.items()}
+    meta_counts = {t['topic_metadata']['name']: t['message_count']
+                   for t in info['topics_with_message_count']}
+    assert by_topic == meta_counts
+    assert info['message_count'] == stats.message_count
+    assert info['duration']['nanoseconds'] == stats.message_end_time - stats.message_start_time
+    assert info['starting_time']['nanoseconds_since_epoch'] == stats.message_start_time
+    for cid, ch in summary.channels.items():
+        schema = summary.schemas[ch.schema_id]
+        assert ch.message_encoding == 'cdr'
+        assert schema.encoding == 'ros2msg'
+        assert schema.data.decode() == message_definition(schema.name)
+        assert ch.metadata['topic_type_hash'] == type_hash(schema.name)
+        assert ch.metadata['topic_type_hash'].startswith('RIHS01_')
+        qos = yaml.safe_load(ch.metadata['offered_qos_profiles'])
+        assert qos and all(q['reliability'] == 'reliable' for q in qos)
+        expect = 'transient_local' if ch.topic in ('/path', '/mission_complete') else 'volatile'
+        assert all(q['durability'] == expect for q in qos), ch.topic
+        topic_meta = next(t['topic_metadata'] for t in info['topics_with_message_count']
+                          if t['topic_metadata']['name'] == ch.topic)
+        assert topic_meta['type'] == schema.name
+        assert topic_meta['type_description_hash'] == ch.metadata['topic_type_hash']
+        assert topic_meta['offered_qos_profiles'] == qos
+    odom = next(s for s in summary.schemas.values() if s.name == 'nav_msgs/msg/Odometry')
+    text = odom.data.decode()
+    assert ('=' * 80 + '\nMSG: std_msgs/msg/Header\n') in text
+    assert 'MSG: geometry_msgs/msg/PoseWithCovariance' in text
+
+
+def test_scenario_is_stored_in_the_bag(missions):
+    bag = read_bag(missions['straight']['bag'])
+    assert bag.scenario['scenario_name'] == 'paper_straight'
+    assert bag.scenario['model_variant'] == 'literal'
+    assert 'beta_c = 180 deg' in bag.scenario['scenario_yaml']
+    assert bag.scenario['software'].startswith('vf-path-following ')
+
+
+@pytest.mark.parametrize('key', ['straight', 'curved'])
+def test_guidance_replay_reproduces_the_recorded_commands(missions, key):
+    r = replay_guidance(load_series(missions[key]['bag']))
+    assert r['samples_compared'] > 5000
+    assert r['heading_ref_max_abs_diff_rad'] < 1e-9
+    assert r['rudder_cmd_max_abs_diff_rad'] < 1e-9
+
+
+def test_bag_metrics_equal_the_in_process_metrics(missions):
+    bag_m = compute_metrics(load_series(missions['straight']['bag']).series)
+    ref_m = compute_metrics(run_batch(load_config('paper_straight')))
+    for key in ('time_to_complete_s', 'cte_rms_after_approach_m', 'cte_max_after_approach_m',
+                'rudder_saturated_share', 'heading_error_rms_deg'):
+        assert bag_m[key] == pytest.approx(ref_m[key], abs=1e-9), key
+
+
+def test_analyze_bag_cli_writes_json_and_figures(missions, tmp_path):
+    out = tmp_path / 'report'
+    proc = run(['ros2', 'run', 'mission_tools', 'analyze_bag', missions['straight']['bag'],
+                missions['curved']['bag'], '--json', str(out / 'm.json'), '--plot',
+                str(out)])
+    assert proc.returncode == 0, proc.stderr
+    import json
+    m = json.loads((out / 'm.json').read_text())
+    assert set(m) == {'paper_straight', 'paper_curved'}
+    assert m['paper_curved']['cte_rms_after_approach_m'] < m['paper_straight'][
+        'cte_rms_after_approach_m']
+    for name in ('fig5_trajectory', 'fig6_heading_speed', 'fig7_course_crab',
+                 'fig8_cte_rudder'):
+        png = out / (name + '.png')
+        assert png.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and png.stat().st_size > 20000
+
+
+def test_truncated_bag_is_read_up_to_the_cut(missions, tmp_path):
+    src = missions['straight']['bag']
+    cut = tmp_path / 'cut'
+    cut.mkdir()
+    name = os.path.basename(src) + '_0.mcap'
+    data = open(os.path.join(src, name), 'rb').read()
+    (cut / 'cut_0.mcap').write_bytes(data[:int(len(data) * 0.6)])
+    full = read_bag(src)
+    part = read_bag(str(cut))
+    assert full.complete and not part.complete
+    assert 0.4 * len(full.messages) < len(part.messages) < 0.75 * len(full.messages)
+    # Every message read is one of the originals, in order.
+    assert part.messages == full.messages[:len(part.messages)]
+    proc = run(['ros2', 'run', 'mission_tools', 'analyze_bag', str(cut)])
+    assert proc.returncode == 0, proc.stderr
+    assert 'not closed cleanly' in proc.stdout
+
+
+def _one_line_error(proc):
+    assert proc.returncode == 2
+    assert 'Traceback' not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+    return proc.stderr
+
+
+def test_bad_bags_give_a_one_line_error(tmp_path):
+    assert 'no such bag' in _one_line_error(run(['ros2', 'run', 'mission_tools', 'analyze_bag',
+                                                 str(tmp_path / 'missing')]))
+    junk = tmp_path / 'junk.mcap'
+    junk.write_bytes(b'this is not an mcap file at all')
+    assert 'not an MCAP file' in _one_line_error(run(['ros2', 'run', 'mission_tools',
+                                                      'analyze_bag', str(junk)]))
+    wrong = tmp_path / 'wrong.mcap'
+    with open(wrong, 'wb') as f:
+        w = Writer(f)
+        w.start(profile='ros1', library='test')
+        w.finish()
+    assert "profile is 'ros1'" in _one_line_error(run(['ros2', 'run', 'mission_tools',
+                                                       'analyze_bag', str(wrong)]))
+    empty = tmp_path / 'noodom.mcap'
+    with open(empty, 'wb') as f:
+        w = Writer(f)
+        w.start(profile='ros2', library='test')
+        sid = w.register_schema('std_msgs/msg/Float64', 'ros2msg', b'float64 data\n')
+        cid = w.register_channel('/x', 'cdr', sid, {'offered_qos_profiles': ''})
+        w.add_message(cid, 0, b'\x00\x01\x00\x00' + bytes(8), 0)
+        w.finish()
+    assert 'no /odom topic' in _one_line_error(run(['ros2', 'run', 'mission_tools',
+                                                    'analyze_bag', str(empty)]))
+    (tmp_path / 'emptydir').mkdir()
+    assert 'no .mcap file' in _one_line_error(run(['ros2', 'run', 'mission_tools',
+                                                   'analyze_bag', str(tmp_path / 'emptydir')]))
+
+
+def test_play_bag_republishes_the_recording(missions):
+    from std_msgs.msg import Float64
+
+    from ship_common.testing import RosHarness
+    bag = missions['straight']['bag']
+    expected = read_bag(bag).count('/cross_track_error')
+    with RosHarness() as h:
+        from rclpy.qos import HistoryPolicy, QoSProfile
+        got = h.listen(Float64, '/cross_track_error', QoSProfile(history=HistoryPolicy.KEEP_ALL))
+        env = dict(ENV, ROS_DOMAIN_ID=str(h.context.get_domain_id()))
+        proc = subprocess.Popen(['ros2', 'run', 'mission_tools', 'play_bag', bag, '--rate', '0',
+                                 '--topics', '/cross_track_error', '--wait-subscribers', '3'],
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
+        assert h.spin_until(lambda: len(got) >= expected or proc.poll() is not None, 60)
+        h.spin_until(lambda: len(got) >= expected, 5)
+        out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err
+    assert len(got) == expected
+    ys = load_series(bag).series['y_e']
+    assert got[0].data == pytest.approx(ys[0])
+
+
+def test_killing_a_node_stops_the_mission_and_leaves_no_process(tmp_path):
+    proc = subprocess.Popen(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario',
+                             'paper_straight', '--no-bag', '--quiet'], env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    sup = psutil.Process(proc.pid)
+    deadline = time.monotonic() + 60
+    victim = None
+    while time.monotonic() < deadline and victim is None:
+        time.sleep(0.5)
+        for child in sup.children(recursive=True):
+            if 'guidance_node' in ' '.join(child.cmdline()):
+                victim = child
+    assert victim is not None, 'vf_guidance never started'
+    time.sleep(4.0)                                     # mid-mission
+    family = sup.children(recursive=True)
+    victim.kill()
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 1
+    assert 'vf_guidance exited' in err
+    gone, alive = psutil.wait_procs(family, timeout=10)
+    assert not alive, [p.cmdline() for p in alive]
+
+
+def test_bad_scenario_value_is_refused_before_anything_starts(tmp_path):
+    with open(load_config('paper_straight').path) as f:
+        text = f.read().replace('delta: 6.5 ', 'delta: -1.0 ')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text(text)
+    proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', str(bad),
+                '--no-bag'], timeout=60)
+    assert proc.returncode == 2
+    assert 'delta: must be > 0, got -1' in proc.stderr
+
+
+def test_node_refuses_a_bad_parameter_at_start():
+    proc = run(['ros2', 'run', 'vf_guidance', 'guidance_node', '--ros-args', '-p',
+                'theta_gain:=-0.5'], timeout=60)
+    assert proc.returncode == 2
+    assert 'Traceback' not in proc.stderr
+    assert 'parameter refused' in proc.stderr and 'theta_gain' in proc.stderr
+    assert 'out of range' in proc.stderr
+    # A value inside the descriptor's range that the core refuses: our message.
+    proc = run(['ros2', 'run', 'vf_guidance', 'guidance_node', '--ros-args', '-p',
+                'delta:=0.0'], timeout=60)
+    assert proc.returncode == 2 and 'delta: must be > 0, got 0' in proc.stderr
+
+
+def test_ros2_run_follows_ros2cli():
+    proc = run(['ros2', 'run', 'no_such_package', 'x'], timeout=30)
+    assert proc.returncode == 1 and "Package 'no_such_package' not found" in proc.stderr
+    proc = run(['ros2', 'run', 'vf_guidance', 'no_such_exe'], timeout=30)
+    assert proc.returncode == 1 and 'No executable found' in proc.stderr
+    exe = shutil.which('ros2')
+    assert exe and os.path.dirname(exe) == os.path.dirname(sys.executable)
