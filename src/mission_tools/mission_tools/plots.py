@@ -30,8 +30,15 @@ def _label(bs: BagSeries) -> str:
 def draw_figures(series: Sequence[BagSeries], out_dir: str) -> list[str]:
     """Draw figs. 5-8 for the given bags into ``out_dir``; return the PNG paths."""
     os.makedirs(out_dir, exist_ok=True)
-    paths = [_fig5(series, out_dir), _fig6(series, out_dir), _fig7(series, out_dir),
-             _fig8(series, out_dir)]
+    paths = [
+        _fig5(series, out_dir),
+        _panels(series, FIG6, 'Fig. 6: heading and surge speed (desired vs true), sway speed',
+                out_dir, 'fig6_heading_speed.png'),
+        _panels(series, FIG7, 'Fig. 7: course (desired vs true) and crab angle', out_dir,
+                'fig7_course_crab.png'),
+        _panels(series, FIG8, 'Fig. 8: cross-track error and rudder angle', out_dir,
+                'fig8_cte_rudder.png'),
+    ]
     plt.close('all')
     return paths
 
@@ -75,70 +82,56 @@ def _fig5(series: Sequence[BagSeries], out_dir: str) -> str:
     return _save(fig, out_dir, 'fig5_trajectory.png')
 
 
-def _fig6(series: Sequence[BagSeries], out_dir: str) -> str:
-    fig, axes = plt.subplots(3, 1, figsize=(9.0, 8.0), sharex=True)
+def _course(d: dict) -> np.ndarray:
+    a = d['psi'] + d['beta']
+    return np.degrees(np.arctan2(np.sin(a), np.cos(a)))
+
+
+#: One panel: (y label, [(values of a series' data, line style, label template)]); '%s' in a
+#: template is the bag's label.
+FIG6 = [
+    ('heading psi [deg]', [(lambda d: np.degrees(d['psi_d']), '--', 'desired, %s'),
+                           (lambda d: np.degrees(d['psi']), '-', 'true, %s')]),
+    ('surge u [m/s]', [(None, '--', 'desired, %s'),
+                       (lambda d: d['u_r'], '-', 'true (through water), %s')]),
+    ('sway v [m/s]\n(over ground)', [(lambda d: d['v'], '-', '%s')]),
+]
+FIG7 = [
+    ('course chi [deg]', [(lambda d: np.degrees(d['chi_d']), '--', 'desired, %s'),
+                          (_course, '-', 'true, %s')]),
+    ('crab angle beta [deg]', [(lambda d: np.degrees(d['beta']), '-', '%s')]),
+]
+FIG8 = [
+    ('cross-track error y_e [m]\n(+ starboard of path)', [(lambda d: d['y_e'], '-', '%s')]),
+    ('rudder delta [deg]\n(+ to starboard)', [(lambda d: np.degrees(d['delta']), '-', '%s')]),
+]
+
+
+def _panels(series: Sequence[BagSeries], panels: list, title: str, out_dir: str,
+            name: str) -> str:
+    """Draw time-series panels, one line per series and entry; ``None`` is the desired speed."""
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9.0, 2.7 * len(panels) + 0.6),
+                             sharex=True)
     for i, bs in enumerate(series):
         c = COLORS[i % len(COLORS)]
         d = bs.series.data
         lab = _label(bs)
-        axes[0].plot(d['t'], np.degrees(d['psi_d']), '--', color=c, lw=1.0,
-                     label='desired, %s' % lab)
-        axes[0].plot(d['t'], np.degrees(d['psi']), '-', color=c, lw=1.4, label='true, %s' % lab)
-        if bs.config is not None:
-            axes[1].axhline(bs.config.ship.desired_speed, color=c, ls='--', lw=1.0,
-                            label='desired, %s' % lab)
-        axes[1].plot(d['t'], d['u_r'], '-', color=c, lw=1.4, label='true (through water), %s'
-                     % lab)
-        axes[2].plot(d['t'], d['v'], '-', color=c, lw=1.2, label=lab)
-    axes[0].set_ylabel('heading psi [deg]')
-    axes[1].set_ylabel('surge u [m/s]')
-    axes[2].set_ylabel('sway v [m/s]\n(over ground)')
-    axes[2].set_xlabel('time [s]')
-    for ax in axes:
+        for ax, (_, lines) in zip(axes, panels):
+            for values, style, template in lines:
+                lw = 1.0 if style == '--' else 1.4
+                if values is None:
+                    if bs.config is not None:
+                        ax.axhline(bs.config.ship.desired_speed, color=c, ls=style, lw=lw,
+                                   label=template % lab)
+                    continue
+                ax.plot(d['t'], values(d), style, color=c, lw=lw, label=template % lab)
+    for ax, (ylabel, _) in zip(axes, panels):
+        ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc='best')
-    axes[0].set_title('Fig. 6: heading and surge speed (desired vs true), sway speed')
-    return _save(fig, out_dir, 'fig6_heading_speed.png')
-
-
-def _fig7(series: Sequence[BagSeries], out_dir: str) -> str:
-    fig, axes = plt.subplots(2, 1, figsize=(9.0, 6.5), sharex=True)
-    for i, bs in enumerate(series):
-        c = COLORS[i % len(COLORS)]
-        d = bs.series.data
-        lab = _label(bs)
-        chi = np.degrees(np.arctan2(np.sin(d['psi'] + d['beta']), np.cos(d['psi'] + d['beta'])))
-        axes[0].plot(d['t'], np.degrees(d['chi_d']), '--', color=c, lw=1.0,
-                     label='desired, %s' % lab)
-        axes[0].plot(d['t'], chi, '-', color=c, lw=1.4, label='true, %s' % lab)
-        axes[1].plot(d['t'], np.degrees(d['beta']), '-', color=c, lw=1.2, label=lab)
-    axes[0].set_ylabel('course chi [deg]')
-    axes[1].set_ylabel('crab angle beta [deg]')
-    axes[1].set_xlabel('time [s]')
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc='best')
-    axes[0].set_title('Fig. 7: course (desired vs true) and crab angle')
-    return _save(fig, out_dir, 'fig7_course_crab.png')
-
-
-def _fig8(series: Sequence[BagSeries], out_dir: str) -> str:
-    fig, axes = plt.subplots(2, 1, figsize=(9.0, 6.5), sharex=True)
-    for i, bs in enumerate(series):
-        c = COLORS[i % len(COLORS)]
-        d = bs.series.data
-        lab = _label(bs)
-        axes[0].plot(d['t'], d['y_e'], '-', color=c, lw=1.3, label=lab)
-        axes[1].plot(d['t'], np.degrees(d['delta']), '-', color=c, lw=1.1, label=lab)
-    axes[0].axhline(0.0, color='k', lw=0.6)
-    axes[0].set_ylabel('cross-track error y_e [m]\n(+ starboard of path)')
-    axes[1].set_ylabel('rudder delta [deg]\n(+ to starboard)')
-    axes[1].set_xlabel('time [s]')
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc='best')
-    axes[0].set_title('Fig. 8: cross-track error and rudder angle')
-    return _save(fig, out_dir, 'fig8_cte_rudder.png')
+    axes[-1].set_xlabel('time [s]')
+    axes[0].set_title(title)
+    return _save(fig, out_dir, name)
 
 
 def _save(fig: 'plt.Figure', out_dir: str, name: str) -> str:
