@@ -42,3 +42,35 @@ def test_paper_current_interpretation_is_written_in_the_file():
     assert 'beta_c = 180 deg' in text and 'toward 0 deg' in text
     cfg = load_config('paper_straight')
     assert cfg.ship.current_speed == 0.4 and cfg.ship.current_direction_deg == 0.0
+
+
+def test_every_scenario_key_is_a_parameter_of_the_node_that_reads_it():
+    from heading_autopilot.node import AutopilotNodeSettings
+    from heading_autopilot.smc import AutopilotParams
+    from mission_tools.mission import MissionParams
+    from ship_sim.esso_osaka import ShipParams
+    from ship_sim.node import SimNodeSettings
+    from vf_guidance.guidance import GuidanceParams
+    from vf_guidance.node import GuidanceNodeSettings
+    from waypoint_manager.node import WaypointNodeSettings
+    from waypoint_manager.path import PathParams
+
+    known = {
+        '/**': {'use_sim_time'},
+        'mission': {f.name for f in dataclasses.fields(MissionParams)},
+        'ship_sim': {f.name for c in (ShipParams, SimNodeSettings)
+                     for f in dataclasses.fields(c)},
+        'waypoint_manager': {f.name for c in (PathParams, WaypointNodeSettings)
+                             for f in dataclasses.fields(c)},
+        'vf_guidance': {f.name for c in (GuidanceParams, GuidanceNodeSettings)
+                        for f in dataclasses.fields(c)},
+        'heading_autopilot': {f.name for c in (AutopilotParams, AutopilotNodeSettings)
+                              for f in dataclasses.fields(c)},
+    }
+    for path in SCENARIOS:
+        raw = load_config(path).raw
+        assert set(raw) <= set(known), set(raw) - set(known)
+        for node, values in raw.items():
+            unknown = set(values) - known[node]
+            assert not unknown, '%s: %s has no parameters %s' % (os.path.basename(path), node,
+                                                                 sorted(unknown))
