@@ -140,9 +140,16 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
-def fast_publisher(node: Node, msg_type: Any, topic: str, qos: Any = 10) -> Any:
+#: History depth of the per-step publishers. The bag recorder is not part of the lockstep
+#: loop: under CPU load it may fall behind, and a reliable keep-last writer drops what a slow
+#: reader has not acknowledged once its history is full (depth 10 lost 4 of 5866 /odom in a
+#: loaded CI run). 1000 steps is 100 s of sim time of slack, about 0.7 MB per publisher.
+STEP_DEPTH = 1000
+
+
+def fast_publisher(node: Node, msg_type: Any, topic: str, qos: Any = STEP_DEPTH) -> Any:
     """
-    Create a publisher without rclpy's default QoS-event handlers.
+    Create a per-step publisher: deep history, no default QoS-event handlers.
 
     Each handler is a waitable the executor re-adds to its wait set on every spin; on the
     per-step topics they cost more than the rest of a node's work (measured with cProfile).
