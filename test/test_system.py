@@ -311,3 +311,28 @@ def test_ros2_run_follows_ros2cli():
     assert proc.returncode == 1 and 'No executable found' in proc.stderr
     exe = shutil.which('ros2')
     assert exe and os.path.dirname(exe) == os.path.dirname(sys.executable)
+
+
+def test_a_bag_whose_recorder_was_killed_still_opens(tmp_path):
+    bag = str(tmp_path / 'killed')
+    proc = subprocess.Popen(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario',
+                             'paper_straight', '--bag', bag, '--quiet'], env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    sup = psutil.Process(proc.pid)
+    recorder = None
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and recorder is None:
+        time.sleep(0.5)
+        recorder = next((c for c in sup.children(recursive=True)
+                         if 'bag_recorder' in ' '.join(c.cmdline())), None)
+    assert recorder is not None
+    time.sleep(8.0)                                     # a few chunks into the mission
+    recorder.kill()
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 1 and 'recorder exited' in err
+    contents = read_bag(bag)
+    assert not contents.complete
+    assert contents.count('/odom') > 500
+    res = run(['ros2', 'run', 'mission_tools', 'analyze_bag', bag])
+    assert res.returncode == 0, res.stderr
+    assert 'not closed cleanly' in res.stdout

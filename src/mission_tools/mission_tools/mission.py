@@ -5,7 +5,6 @@ Node names and the core parameter classes they take. Both the in-process runner 
 nodes read a scenario through these, so the two cannot drift apart.
 """
 
-import math
 import os
 from dataclasses import dataclass
 from typing import Any
@@ -74,8 +73,3 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
         guidance=from_mapping(GuidanceParams, node_parameters(raw, NODE_GUIDANCE)),
         autopilot=from_mapping(AutopilotParams, node_parameters(raw, NODE_AUTOPILOT)),
         raw=raw)
-
-
-def deg(x: float) -> float:
-    """Radians to degrees, for reports."""
-    return math.degrees(x)

@@ -28,6 +28,7 @@ from rclpy.clock import Clock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import remove_ros_args
+from std_msgs.msg import Bool
 
 from mission_tools.bag_io import BagWriter, message_class, qos_dict
 from ship_common import __version__
@@ -47,6 +48,8 @@ TOPICS = {
     '/mission_complete': ('std_msgs/msg/Bool', True),
     '/diagnostics': ('diagnostic_msgs/msg/DiagnosticArray', False),
 }
+PER_STEP = ('/clock', '/odom', '/rudder_cmd', '/rudder_angle', '/shaft_speed', '/heading_ref',
+            '/cross_track_error', '/path_reference')
 
 
 def _stamp_ns(data: bytes) -> int:
@@ -99,16 +102,34 @@ class BagRecorder(Node):
         self.timeline_stamp: list[int] = []  # their sim stamps [ns]
         self.pending: list[tuple[int, str, bytes]] = []
         self.counts = {t: 0 for t in TOPICS}
+        self._subs: dict[str, Any] = {}
         for topic, (type_name, latched) in TOPICS.items():
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                              else DurabilityPolicy.VOLATILE)
-            self.create_subscription(message_class(type_name), topic,
-                                     lambda data, info, t=topic: self.on_message(t, data, info),
-                                     qos, raw=True)
+            self._subs[topic] = self.create_subscription(
+                message_class(type_name), topic,
+                lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
         self.create_timer(0.5, self.writer.flush, clock=Clock(clock_type=STEADY))
+        # Ready once every per-step subscription has matched its publisher: a sim started with
+        # wait_for_recorder waits for this, so the first messages are not missed.
+        self.ready = False
+        self.pub_ready = self.create_publisher(Bool, '/recorder_ready', QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
         self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
+
+    def check_ready(self) -> None:
+        """Publish /recorder_ready once all per-step topics have a matched publisher."""
+        if self.ready:
+            return
+        if all(self.count_publishers(t) >= 1 and self._subs[t].get_publisher_count() >= 1
+               for t in PER_STEP):
+            self.ready = True
+            self.pub_ready.publish(Bool(data=True))
+            self.get_logger().info('all per-step topics matched: ready')
 
     def _offered(self, topic: str) -> list:
         out = []

@@ -106,7 +106,8 @@ def main(argv: list[str] | None = None) -> int:
             if node == 'ship_sim':
                 cmd += ['-p', 'mode:=%s' % args.mode,
                         '-p', 'real_time_factor:=%r' % float(args.real_time_factor),
-                        '-p', 'lockstep_min_subscribers:=%d' % n_subs]
+                        '-p', 'lockstep_min_subscribers:=%d' % n_subs,
+                        '-p', 'wait_for_recorder:=%s' % ('true' if bag else 'false')]
             children.append(processes.start(node, cmd, env, log_dir))
         print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d, logs in %s%s'
               % (cfg.name, cfg.mission.title, args.mode, domain, log_dir,

@@ -20,7 +20,8 @@ Modes
     ``lockstep`` (default): publish the state at t_k, wait for the rudder command it caused,
     integrate to t_k+1, publish again: deterministic and as fast as the machine allows. It
     starts once ``/odom`` has ``lockstep_min_subscribers`` subscribers and ``/rudder_cmd`` a
-    publisher. Until the first command arrives it republishes the initial state every
+    publisher (and, with ``wait_for_recorder``, once the recorder says ``/recorder_ready``).
+    Until the first command arrives it republishes the initial state every
     ``lockstep_timeout`` (wall) seconds; afterwards a missing command makes it warn and step
     with the last command, so a dead controller cannot freeze a run silently.
     ``realtime``: step on a wall-clock timer at ``control_period / real_time_factor`` with the
@@ -68,6 +69,8 @@ class SimNodeSettings:
                                           'the first state', '1', 0, 100)
     start_delay: float = param(0.5, 'Wall time between the graph being ready and the first '
                                'state (lets the rest of the chain connect)', 's', 0.0, 60.0)
+    wait_for_recorder: bool = param(False, 'Lockstep: also wait for /recorder_ready before '
+                                    'the first state (run_mission sets it when recording)')
     halt_on_mission_complete: bool = param(True, 'Stop stepping once /mission_complete is '
                                            'true, so a recording ends at the final state')
     frame_id: str = param('map', 'World frame of /odom (ENU)')
@@ -111,6 +114,8 @@ class ShipSimNode(Node):
         fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd)
         self.halted = False
         self.create_subscription(Bool, '/mission_complete', self.on_complete, LATCHED)
+        self.recorder_ready = False
+        self.create_subscription(Bool, '/recorder_ready', self.on_recorder_ready, LATCHED)
         steady = Clock(clock_type=STEADY)
         s = self.settings.value
         if s.mode == 'lockstep':
@@ -163,6 +168,10 @@ class ShipSimNode(Node):
                       real_time_factor=t / wall if wall > 0 else 0.0, rudder_cmd_rad=self.cmd,
                       bad_commands=self.bad_commands)
 
+    def on_recorder_ready(self, msg: Bool) -> None:
+        """Note that the bag recorder has matched every per-step topic."""
+        self.recorder_ready = self.recorder_ready or msg.data
+
     def on_complete(self, msg: Bool) -> None:
         """Halt at the final state when the mission is complete (if so configured)."""
         if msg.data and self.settings.value.halt_on_mission_complete and not self.halted:
@@ -186,8 +195,10 @@ class ShipSimNode(Node):
             self.publish_state()
 
     def _graph_ready(self) -> bool:
-        return (self.count_subscribers('/odom') >= self.settings.value.lockstep_min_subscribers
-                and self.count_publishers('/rudder_cmd') >= 1)
+        s = self.settings.value
+        return (self.count_subscribers('/odom') >= s.lockstep_min_subscribers
+                and self.count_publishers('/rudder_cmd') >= 1
+                and (self.recorder_ready or not s.wait_for_recorder))
 
     def _start(self) -> None:
         self.phase = 'running'
