@@ -102,7 +102,9 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
             j += 1
         if j < len(cmd_rx):
             lat.append(cmd_rx[j] - t)
-    lat_ms = np.array(lat) * 1e3
+    # Leave out the start: before the chain is matched the sim may republish its first state
+    # after lockstep_timeout (2 s), which is start-up, not latency.
+    lat_ms = np.array(lat[10:]) * 1e3
     if os.environ.get('VF_BENCH_DEBUG'):
         worst = np.argsort(lat_ms)[-10:]
         print('worst latencies (step, ms):', [(int(i), round(float(lat_ms[i]), 1)) for i in worst])
