@@ -41,13 +41,13 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
     import rclpy
     from nav_msgs.msg import Odometry
     from rclpy.node import Node
-    from rclpy.qos import DurabilityPolicy, QoSProfile
     from rclpy.signals import SignalHandlerOptions
     from std_msgs.msg import Bool, Float64
 
     from mission_tools import processes
     from mission_tools.mission import SUITE_NODES
     from mission_tools.run_mission import NODE_EXES, STOP_ORDER
+    from ship_common.node_support import LATCHED
 
     cfg = load_config(scenario)
     log_dir = tempfile.mkdtemp(prefix='vf-bench-')
@@ -70,7 +70,7 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
                              100)
     node.create_subscription(Bool, '/mission_complete',
                              lambda m: state.__setitem__('done', state['done'] or m.data),
-                             QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+                             LATCHED)
     ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     children = []

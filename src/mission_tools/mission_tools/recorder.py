@@ -32,7 +32,7 @@ from std_msgs.msg import Bool
 
 from mission_tools.bag_io import BagWriter, message_class, qos_dict
 from ship_common import __version__
-from ship_common.node_support import run_node, STEADY
+from ship_common.node_support import LATCHED, run_node, STEADY
 
 #: topic -> (type, latched)
 TOPICS = {
@@ -115,9 +115,7 @@ class BagRecorder(Node):
         # Ready once every per-step subscription has matched its publisher: a sim started with
         # wait_for_recorder waits for this, so the first messages are not missed.
         self.ready = False
-        self.pub_ready = self.create_publisher(Bool, '/recorder_ready', QoSProfile(
-            depth=1, reliability=ReliabilityPolicy.RELIABLE,
-            durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.pub_ready = self.create_publisher(Bool, '/recorder_ready', LATCHED)
         self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
         self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
 

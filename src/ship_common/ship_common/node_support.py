@@ -25,6 +25,7 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ship_common.params import ParameterError, Spec
 
@@ -139,6 +140,11 @@ def _fmt(v: Any) -> str:
         return '%.6g' % v
     return str(v)
 
+
+#: QoS of the latched topics (/path, /mission_complete, /recorder_ready): late joiners get
+#: the last message.
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 #: History depth of the per-step publishers. The bag recorder is not part of the lockstep
 #: loop: under CPU load it may fall behind, and a reliable keep-last writer drops what a slow

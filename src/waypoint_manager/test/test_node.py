@@ -9,9 +9,10 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Bool
 
 from ship_common.frames import yaw_from_quaternion
+from ship_common.node_support import LATCHED
 from ship_common.ros_conversions import fill_odometry
 from ship_common.testing import RosHarness
-from waypoint_manager.node import LATCHED, WaypointManagerNode
+from waypoint_manager.node import WaypointManagerNode
 
 L_PATH = [Parameter('waypoints_ned', value=[0.0, 0.0, 100.0, 0.0, 100.0, 100.0]),
           Parameter('acceptance_radius', value=5.0)]

@@ -23,18 +23,14 @@ from typing import Any
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path as PathMsg
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool
 
 from ship_common.frames import PoseNED, pose_enu_from_ned, quaternion_from_yaw
-from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, OK,
+from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
                                       ParamBinding, run_node, WARN)
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import fill_path_reference, odometry_to_measurement
 from waypoint_manager.path import make_path, PathParams, PathState
-
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 @dataclass(frozen=True)
