@@ -16,7 +16,7 @@ import math
 import os
 import sys
 
-from mission_tools.bag_io import BagError
+from mission_tools.bag_io import BagError, closed_cleanly
 from mission_tools.bag_series import load_series, replay_guidance
 from mission_tools.metrics import compute_metrics, format_metrics
 
@@ -46,8 +46,7 @@ def main(argv: list[str] | None = None) -> int:
             loaded.append(bs)
             delta_max = bs.config.autopilot.delta_max if bs.config else math.radians(35.0)
             m = compute_metrics(bs.series, delta_max=delta_max)
-            m['closed_cleanly'] = bool(bs.bag.complete and bs.bag.metadata.get(
-                'custom_data', {}).get('closed_cleanly', 'true') == 'true')
+            m['closed_cleanly'] = closed_cleanly(bs.bag)
             if args.replay:
                 m['replay'] = replay_guidance(bs)
             name = bs.series.meta['scenario']

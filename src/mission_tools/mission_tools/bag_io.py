@@ -422,6 +422,12 @@ def decode_float64(data: bytes) -> float:
     return _F64.unpack_from(data, 4)[0]
 
 
+def decode_stamp_ns(data: bytes) -> int:
+    """Return the leading builtin_interfaces/Time [ns] of a CDR message (a header or Clock)."""
+    sec, nsec = _STAMP.unpack_from(data, 4)    # after the 4-byte encapsulation header
+    return sec * 1_000_000_000 + nsec
+
+
 def _align(pos: int, n: int) -> int:
     return pos + (-pos % n)
 

@@ -19,30 +19,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from heading_autopilot.smc import autopilot_step, AutopilotState
-from mission_tools.bag_io import (BagContents, BagError, decode_float64, decode_odometry,
-                                  iter_decoded, read_bag)
+from mission_tools.bag_io import (BagContents, BagError, closed_cleanly, decode_float64,
+                                  decode_odometry, iter_decoded, read_bag)
 from mission_tools.batch import COLUMNS, TimeSeries
 from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
-from ship_common.frames import (PoseENU, pose_ned_from_enu, twist_frd_from_flu, TwistFLU,
-                                yaw_from_quaternion)
-from ship_common.ros_conversions import heading_from_topic, heading_to_topic, Measurement
-from ship_common.timeutil import to_ns, to_seconds
+from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
+                                         measurement_from_fields)
 from vf_guidance.guidance import crab_angle, guidance
 from waypoint_manager.path import make_path, PathState
 
 FLOAT_TOPICS = {'/rudder_cmd': 'delta_c', '/rudder_angle': 'delta', '/cross_track_error': 'y_e',
                 '/heading_ref': 'psi_d', '/shaft_speed': 'n'}
-
-
-def measurement_from_cdr(data: bytes) -> Measurement:
-    """Convert raw Odometry CDR like ros_conversions.odometry_to_measurement (same frames)."""
-    sec, nsec, px, py, qx, qy, qz, qw, vx, vy, wz = decode_odometry(data)
-    yaw = yaw_from_quaternion(qx, qy, qz, qw)
-    ned = pose_ned_from_enu(PoseENU(px, py, yaw))
-    tw = twist_frd_from_flu(TwistFLU(vx, vy, wz))
-    return Measurement(to_ns(sec, nsec), to_seconds(sec, nsec), ned.x, ned.y, ned.psi, tw.u,
-                       tw.v, tw.r)
 
 
 def bag_config(bag: BagContents) -> SuiteConfig | None:
@@ -73,7 +61,8 @@ def load_series(path: str) -> BagSeries:
     bag = read_bag(path)
     if '/odom' not in bag.topics:
         raise BagError('%s: no /odom topic: not a mission bag' % path)
-    meas = [measurement_from_cdr(data) for topic, _, data in bag.messages if topic == '/odom']
+    meas = [measurement_from_fields(*decode_odometry(data))
+            for topic, _, data in bag.messages if topic == '/odom']
     if not meas:
         raise BagError('%s: /odom has no messages' % path)
     # Keep one sample per stamp (a lockstep start may repeat the initial state).
@@ -141,7 +130,7 @@ def load_series(path: str) -> BagSeries:
             complete = complete or bool(msg.data)
     meta = {'scenario': bag.scenario.get('scenario_name', os.path.basename(path.rstrip('/'))),
             'title': bag.scenario.get('title', ''), 'bag': path,
-            'closed_cleanly': bag.complete}
+            'closed_cleanly': closed_cleanly(bag)}
     ts = TimeSeries(data, complete, float(data['t'][-1]), meta)
     return BagSeries(bag, ts, cfg, stamps)
 

@@ -46,7 +46,7 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
 
     from mission_tools import processes
     from mission_tools.mission import SUITE_NODES
-    from mission_tools.run_mission import NODE_EXES, STOP_ORDER
+    from mission_tools.run_mission import node_command, STOP_ORDER
     from ship_common.node_support import LATCHED
 
     cfg = load_config(scenario)
@@ -76,11 +76,8 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
     children = []
     try:
         for name in SUITE_NODES:
-            pkg, exe = NODE_EXES[name]
-            cmd = [processes.executable(pkg, exe), '--ros-args', '--params-file', cfg.path]
-            if name == 'ship_sim':
-                cmd += ['-p', 'lockstep_min_subscribers:=4']
-            children.append(processes.start(name, cmd, env, log_dir))
+            children.append(processes.start(name, node_command(
+                name, cfg.path, {'lockstep_min_subscribers': '4'}), env, log_dir))
         while not odom_rx:
             ex.spin_once(timeout_sec=0.1)
         while not state['done'] and state['t'] < time_limit:

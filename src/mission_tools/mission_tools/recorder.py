@@ -18,7 +18,6 @@ flushed every half second; SIGINT closes the bag.
 import argparse
 import bisect
 import os
-import struct
 import subprocess
 import sys
 from typing import Any
@@ -30,7 +29,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.utilities import remove_ros_args
 from std_msgs.msg import Bool
 
-from mission_tools.bag_io import BagWriter, message_class, qos_dict
+from mission_tools.bag_io import BagWriter, decode_stamp_ns, message_class, qos_dict
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY
 
@@ -50,11 +49,6 @@ TOPICS = {
 }
 PER_STEP = ('/clock', '/odom', '/rudder_cmd', '/rudder_angle', '/shaft_speed', '/heading_ref',
             '/cross_track_error', '/path_reference')
-
-
-def _stamp_ns(data: bytes) -> int:
-    sec, nsec = struct.unpack_from('<iI', data, 4)   # after the 4-byte CDR encapsulation
-    return sec * 1_000_000_000 + nsec
 
 
 def git_revision() -> str:
@@ -123,8 +117,7 @@ class BagRecorder(Node):
         """Publish /recorder_ready once all per-step topics have a matched publisher."""
         if self.ready:
             return
-        if all(self.count_publishers(t) >= 1 and self._subs[t].get_publisher_count() >= 1
-               for t in PER_STEP):
+        if all(self._subs[t].get_publisher_count() >= 1 for t in PER_STEP):
             self.ready = True
             self.pub_ready.publish(Bool(data=True))
             self.get_logger().info('all per-step topics matched: ready')
@@ -144,11 +137,11 @@ class BagRecorder(Node):
         src = int(info.get('source_timestamp', 0))
         data = bytes(data)
         if topic == '/clock':
-            self._write(topic, _stamp_ns(data), data)
+            self._write(topic, decode_stamp_ns(data), data)
         elif topic == '/odom':
             # One topic arrives in order, so when odom k+1 is here, odom k is too: a message
             # sent before odom k+1 can be placed now.
-            stamp = _stamp_ns(data)
+            stamp = decode_stamp_ns(data)
             k = bisect.bisect_right(self.timeline_src, src)
             self.timeline_src.insert(k, src)
             self.timeline_stamp.insert(k, stamp)

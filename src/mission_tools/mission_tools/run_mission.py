@@ -32,6 +32,17 @@ NODE_EXES = {
 STOP_ORDER = ('ship_sim', 'heading_autopilot', 'vf_guidance', 'waypoint_manager', 'recorder')
 
 
+def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | None = None
+                 ) -> list[str]:
+    """Command line of one suite node with the scenario file (and ship_sim's overrides)."""
+    pkg, exe = NODE_EXES[node]
+    cmd = [processes.executable(pkg, exe), '--ros-args', '--params-file', scenario_path]
+    if node == 'ship_sim':
+        for key, value in (sim_params or {}).items():
+            cmd += ['-p', '%s:=%s' % (key, value)]
+    return cmd
+
+
 class Interrupted(Exception):
     """SIGINT or SIGTERM reached the supervisor."""
 
@@ -100,15 +111,13 @@ def main(argv: list[str] | None = None) -> int:
             children.append(processes.start('recorder', [
                 processes.executable('mission_tools', 'bag_recorder'), '--output', bag,
                 '--scenario', cfg.path, '--ros-args', '-p', 'use_sim_time:=true'], env, log_dir))
+        sim_params = {'mode': args.mode,
+                      'real_time_factor': repr(float(args.real_time_factor)),
+                      'lockstep_min_subscribers': str(n_subs),
+                      'wait_for_recorder': 'true' if bag else 'false'}
         for node in SUITE_NODES:
-            pkg, exe = NODE_EXES[node]
-            cmd = [processes.executable(pkg, exe), '--ros-args', '--params-file', cfg.path]
-            if node == 'ship_sim':
-                cmd += ['-p', 'mode:=%s' % args.mode,
-                        '-p', 'real_time_factor:=%r' % float(args.real_time_factor),
-                        '-p', 'lockstep_min_subscribers:=%d' % n_subs,
-                        '-p', 'wait_for_recorder:=%s' % ('true' if bag else 'false')]
-            children.append(processes.start(node, cmd, env, log_dir))
+            children.append(processes.start(node, node_command(node, cfg.path, sim_params),
+                                            env, log_dir))
         print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d, logs in %s%s'
               % (cfg.name, cfg.mission.title, args.mode, domain, log_dir,
                  ', bag %s' % bag if bag else ''), flush=True)

@@ -34,18 +34,30 @@ class Measurement(NamedTuple):
         return all(math.isfinite(f) for f in self[2:])
 
 
+def measurement_from_fields(sec: int, nanosec: int, px: float, py: float, qx: float,
+                            qy: float, qz: float, qw: float, vx: float, vy: float,
+                            wz: float) -> Measurement:
+    """
+    Convert the Odometry fields the suite uses to NED / FRD.
+
+    Stamp, position in ``map`` (ENU), orientation, and twist in ``base_link`` (FLU); a
+    non-finite quaternion gives a NaN heading. Both the nodes (message objects) and the bag
+    reader (raw CDR) go through here.
+    """
+    yaw = yaw_from_quaternion(qx, qy, qz, qw) if all(
+        math.isfinite(c) for c in (qx, qy, qz, qw)) else float('nan')
+    ned = pose_ned_from_enu(PoseENU(px, py, yaw))
+    tw = twist_frd_from_flu(TwistFLU(vx, vy, wz))
+    return Measurement(to_ns(sec, nanosec), to_seconds(sec, nanosec), ned.x, ned.y, ned.psi,
+                       tw.u, tw.v, tw.r)
+
+
 def odometry_to_measurement(msg: Odometry) -> Measurement:
     """Convert nav_msgs/Odometry (pose in ``map`` ENU, twist in ``base_link`` FLU) to NED."""
-    q = msg.pose.pose.orientation
-    yaw = yaw_from_quaternion(q.x, q.y, q.z, q.w) if all(
-        math.isfinite(c) for c in (q.x, q.y, q.z, q.w)) else float('nan')
-    p = msg.pose.pose.position
-    ned = pose_ned_from_enu(PoseENU(p.x, p.y, yaw))
-    tw = twist_frd_from_flu(TwistFLU(msg.twist.twist.linear.x, msg.twist.twist.linear.y,
-                                     msg.twist.twist.angular.z))
-    st = msg.header.stamp
-    return Measurement(to_ns(st.sec, st.nanosec), to_seconds(st.sec, st.nanosec), ned.x, ned.y,
-                       ned.psi, tw.u, tw.v, tw.r)
+    st, p, q = msg.header.stamp, msg.pose.pose.position, msg.pose.pose.orientation
+    tw = msg.twist.twist
+    return measurement_from_fields(st.sec, st.nanosec, p.x, p.y, q.x, q.y, q.z, q.w,
+                                   tw.linear.x, tw.linear.y, tw.angular.z)
 
 
 def fill_odometry(msg: Odometry, stamp_ns: int, x: float, y: float, psi: float, u: float,

@@ -117,9 +117,11 @@ class GuidanceNode(Node):
         self.diag.set(OK, 'guiding', y_e_m=out.y_e, theta=out.theta, beta_rad=out.beta,
                       chi_d_rad=out.chi_d, psi_d_rad=out.psi_d, dropped_messages=self.dropped)
 
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
     def _is_stale(self, stamp: float | None) -> bool:
-        now = self.get_clock().now().nanoseconds * 1e-9
-        return stamp is None or now - stamp > self.settings.value.odom_timeout
+        return stamp is None or self._now() - stamp > self.settings.value.odom_timeout
 
     def check_stale(self) -> None:
         """Report stale odometry (in sim time) once the clock has moved past the timeout."""
@@ -130,8 +132,7 @@ class GuidanceNode(Node):
                                    % self.settings.value.odom_timeout)
             self.stale = True
         self.diag.set(WARN, 'stale odometry: no heading reference',
-                      odom_age_s=self.get_clock().now().nanoseconds * 1e-9
-                      - self.last_odom_stamp)
+                      odom_age_s=self._now() - self.last_odom_stamp)
 
 
 def main(args: list[str] | None = None) -> int:
