@@ -1,0 +1,111 @@
+"""
+The suite's names in one place: its topics and its nodes (pure: no rclpy, no message types).
+
+Every tool that needs a list of topics (the bag recorder, the bag reader, the benchmarks, the
+system tests) or of nodes (the bring-up, the benchmarks) takes it from here, so that a topic or a
+node added to the suite is added once. Meanings, units and frames are those of
+``shared/DESIGN.md`` and the README's topic table.
+"""
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class TopicSpec:
+    """One topic of the suite."""
+
+    name: str             #: topic name, e.g. ``/odom``
+    type_name: str        #: ROS type, ``pkg/msg/Type``
+    publisher: str        #: node that publishes it ('' for users and tools)
+    meaning: str          #: quantity, unit, frame and sign
+    latched: bool = False     #: transient-local publisher: late joiners get the last message
+    per_step: bool = False    #: one message per control step in lockstep
+    column: str = ''          #: time-series column of a Float64 topic (see mission_tools)
+    recorded: bool = True     #: the bag recorder records it
+
+
+TOPICS: tuple[TopicSpec, ...] = (
+    TopicSpec('/clock', 'rosgraph_msgs/msg/Clock', 'ship_sim', 'simulation time', per_step=True),
+    TopicSpec('/odom', 'nav_msgs/msg/Odometry', 'ship_sim',
+              'pose in map (ENU), twist in base_link (FLU), velocity over ground; stamp = sim '
+              'time of the state', per_step=True),
+    TopicSpec('/rudder_angle', 'std_msgs/msg/Float64', 'ship_sim',
+              'actual rudder angle after the servo [rad], positive turns to starboard',
+              per_step=True, column='delta'),
+    TopicSpec('/shaft_speed', 'std_msgs/msg/Float64', 'ship_sim',
+              'propeller shaft speed set by the governor [rev/s]', per_step=True, column='n'),
+    TopicSpec('/path', 'nav_msgs/msg/Path', 'waypoint_manager', 'planned path in map (ENU)',
+              latched=True),
+    TopicSpec('/path_reference', 'geometry_msgs/msg/PoseStamped', 'waypoint_manager',
+              'path-tangential frame origin and gamma_p in map (ENU yaw); stamp = the '
+              'odometry it answers', per_step=True),
+    TopicSpec('/mission_complete', 'std_msgs/msg/Bool', 'waypoint_manager',
+              'true once the last waypoint is reached', latched=True),
+    TopicSpec('/heading_ref', 'std_msgs/msg/Float64', 'vf_guidance',
+              'desired heading psi_d of eq. (43), ENU yaw [rad]', per_step=True, column='psi_d'),
+    TopicSpec('/cross_track_error', 'std_msgs/msg/Float64', 'vf_guidance',
+              'cross-track error y_e of eq. (6) [m], positive to starboard of the path',
+              per_step=True, column='y_e'),
+    TopicSpec('/rudder_cmd', 'std_msgs/msg/Float64', 'heading_autopilot',
+              'commanded rudder angle [rad], positive turns to starboard, limited to +-35 deg',
+              per_step=True, column='delta_c'),
+    TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', '',
+              'every node: state worth seeing, stale or dropped inputs'),
+    TopicSpec('/recorder_ready', 'std_msgs/msg/Bool', 'bag_recorder',
+              'true once every per-step topic is matched', latched=True, recorded=False),
+)
+
+_BY_NAME = {t.name: t for t in TOPICS}
+
+
+def topic(name: str) -> TopicSpec:
+    """Return the spec of topic ``name``; KeyError names the unknown topic."""
+    try:
+        return _BY_NAME[name]
+    except KeyError:
+        raise KeyError('%s is not a topic of the suite' % name) from None
+
+
+def recorded_topics() -> tuple[TopicSpec, ...]:
+    """Return the topics the bag recorder records, in registry order."""
+    return tuple(t for t in TOPICS if t.recorded)
+
+
+def per_step_topics() -> tuple[str, ...]:
+    """Return the names of the topics that carry one message per control step."""
+    return tuple(t.name for t in TOPICS if t.per_step)
+
+
+def float_columns() -> dict[str, str]:
+    """Return ``{topic: column}`` of the Float64 topics that are time-series columns."""
+    return {t.name: t.column for t in TOPICS if t.column}
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One node process of the suite."""
+
+    name: str         #: node name, and the scenario file's section
+    package: str      #: ament package
+    executable: str   #: ``ros2 run <package> <executable>``
+
+
+#: The suite's nodes in start order (the producer of time first).
+NODES: tuple[NodeSpec, ...] = (
+    NodeSpec('ship_sim', 'ship_sim', 'ship_sim_node'),
+    NodeSpec('waypoint_manager', 'waypoint_manager', 'waypoint_manager_node'),
+    NodeSpec('vf_guidance', 'vf_guidance', 'guidance_node'),
+    NodeSpec('heading_autopilot', 'heading_autopilot', 'autopilot_node'),
+)
+
+#: Shutdown order: the producer of time first, the recorder last (it flushes the bag).
+STOP_ORDER: tuple[str, ...] = ('ship_sim', 'heading_autopilot', 'vf_guidance',
+                               'waypoint_manager', 'recorder')
+
+
+def node(name: str) -> NodeSpec:
+    """Return the spec of node ``name``; KeyError names the unknown node."""
+    for n in NODES:
+        if n.name == name:
+            return n
+    raise KeyError('%s is not a node of the suite' % name)
