@@ -6,7 +6,7 @@ import os
 
 import pytest
 
-from mission_tools.mission import load_config
+from mission_tools.mission import known_parameters, load_config, SUITE_NODES
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENARIOS = sorted(glob.glob(os.path.join(ROOT, 'config', 'scenarios', '*.yaml')))
@@ -45,32 +45,24 @@ def test_paper_current_interpretation_is_written_in_the_file():
 
 
 def test_every_scenario_key_is_a_parameter_of_the_node_that_reads_it():
-    from heading_autopilot.node import AutopilotNodeSettings
-    from heading_autopilot.smc import AutopilotParams
-    from mission_tools.mission import MissionParams
-    from ship_sim.esso_osaka import ShipParams
-    from ship_sim.node import SimNodeSettings
-    from vf_guidance.guidance import GuidanceParams
-    from vf_guidance.node import GuidanceNodeSettings
-    from waypoint_manager.node import WaypointNodeSettings
-    from waypoint_manager.path import PathParams
+    # load_config refuses unknown sections and keys (from mission.SECTION_CLASSES); the
+    # registry itself must be what the nodes declare, or a typo check would refuse good keys
+    # or pass bad ones.
+    from heading_autopilot.node import AutopilotNode
+    from ship_common.testing import RosHarness
+    from ship_sim.node import ShipSimNode
+    from vf_guidance.node import GuidanceNode
+    from waypoint_manager.node import WaypointManagerNode
 
-    known = {
-        '/**': {'use_sim_time'},
-        'mission': {f.name for f in dataclasses.fields(MissionParams)},
-        'ship_sim': {f.name for c in (ShipParams, SimNodeSettings)
-                     for f in dataclasses.fields(c)},
-        'waypoint_manager': {f.name for c in (PathParams, WaypointNodeSettings)
-                             for f in dataclasses.fields(c)},
-        'vf_guidance': {f.name for c in (GuidanceParams, GuidanceNodeSettings)
-                        for f in dataclasses.fields(c)},
-        'heading_autopilot': {f.name for c in (AutopilotParams, AutopilotNodeSettings)
-                              for f in dataclasses.fields(c)},
-    }
+    known = known_parameters()
     for path in SCENARIOS:
         raw = load_config(path).raw
-        assert set(raw) <= set(known), set(raw) - set(known)
-        for node, values in raw.items():
-            unknown = set(values) - known[node]
-            assert not unknown, '%s: %s has no parameters %s' % (os.path.basename(path), node,
-                                                                 sorted(unknown))
+        assert set(raw) <= set(known) | {'/**'}
+    nodes = {'ship_sim': ShipSimNode, 'waypoint_manager': WaypointManagerNode,
+             'vf_guidance': GuidanceNode, 'heading_autopilot': AutopilotNode}
+    assert set(nodes) == set(SUITE_NODES)
+    for name, factory in nodes.items():
+        with RosHarness(factory) as h:
+            declared = set(h.node.list_parameters([], 0).names)
+        declared -= {'start_type_description_service'}
+        assert declared == known[name], (name, declared ^ known[name])

@@ -40,7 +40,7 @@ class AutopilotNodeSettings:
     input_timeout: float = param(1.0, 'Inputs older than this (sim time) are stale', 's',
                                  0.0, 3600.0, low_open=True)
     safe_output_period: float = param(0.1, 'Wall-clock period of the safe-output check', 's',
-                                      0.0, 10.0, low_open=True)
+                                      0.0, 10.0, low_open=True, read_only=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""

@@ -6,13 +6,18 @@ is declared with a ParameterDescriptor carrying the description, unit and range 
 :class:`ship_common.params.Spec`. Values from ``--params-file`` are validated at start-up (a bad
 one ends the node with a clear message and exit code 2); at run time the pre-set check refuses
 bad values with ``SetParametersResult(successful=False, reason=...)`` and the post-set callback
-swaps the new validated object in one step (validate, then apply).
+swaps the new validated object in one step (validate, then apply). A field whose Spec is
+``read_only`` (read once at start-up) is declared read-only: rclpy refuses a run-time change
+("Trying to set a read-only parameter"), and its description says so. A whole number for a
+float parameter is taken as that float, from ``--params-file``/``-p`` and at run time (rclpy
+alone refuses ``delta: 6`` for a double parameter).
 """
 
 import dataclasses
 import os
 import signal
 import sys
+import weakref
 from typing import Any, Callable, Generic, TypeVar
 
 import rclpy
@@ -21,13 +26,13 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
                                 ParameterType, SetParametersResult)
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
-from rclpy.exceptions import ParameterException
+from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from ship_common.params import ParameterError, Spec
+from ship_common.params import check_value, coerce, ParameterError, Spec
 
 T = TypeVar('T')
 
@@ -38,7 +43,7 @@ STEADY = ClockType.STEADY_TIME
 
 
 def _descriptor(name: str, default: Any, spec: Spec) -> ParameterDescriptor:
-    d = ParameterDescriptor(name=name, description=spec.text())
+    d = ParameterDescriptor(name=name, description=spec.text(), read_only=spec.read_only)
     if isinstance(default, bool):
         d.type = ParameterType.PARAMETER_BOOL
     elif isinstance(default, int):
@@ -63,14 +68,52 @@ def _descriptor(name: str, default: Any, spec: Spec) -> ParameterDescriptor:
 
 
 def _to_python(param: Parameter, default: Any) -> Any:
-    value = param.value
     if param.type_ == Parameter.Type.NOT_SET:
         return default
-    if isinstance(default, tuple):
-        return tuple(value)
-    if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
-        return float(value)
-    return value
+    return coerce(param.value, default)
+
+
+#: node -> {parameter: default} of every ParamBinding field on it: one pre-set callback per
+#: node converts the types (rclpy hands every pre-set callback the whole list and joins what
+#: they return, so one callback per binding would duplicate the parameters).
+_TYPED: 'weakref.WeakKeyDictionary[Node, dict[str, Any]]' = weakref.WeakKeyDictionary()
+
+
+def _to_ros(value: Any) -> Any:
+    return list(value) if isinstance(value, tuple) else value
+
+
+def _coerce_types(node: Node, params: list[Parameter]) -> list[Parameter]:
+    defaults = _TYPED.get(node, {})
+    out = []
+    for p in params:
+        if p.name in defaults and p.type_ != Parameter.Type.NOT_SET:
+            value = _to_ros(coerce(p.value, defaults[p.name]))
+            if Parameter.Type.from_parameter_value(value) != p.type_:
+                p = Parameter(p.name, value=value)
+        out.append(p)
+    return out
+
+
+def _declare(node: Node, name: str, default: Any, spec: Spec) -> Parameter:
+    """Declare one parameter; an int given for a float one is taken as that float."""
+    desc = _descriptor(name, default, spec)
+    if isinstance(default, tuple) and not default:
+        value: Any = Parameter.Type.DOUBLE_ARRAY
+    else:
+        value = _to_ros(default)
+    try:
+        return node.declare_parameter(name, value, desc)
+    except InvalidParameterTypeException:
+        # rclpy keeps the --params-file / -p values in Node._parameter_overrides only.
+        given = getattr(node, '_parameter_overrides', {}).get(name)
+        if given is None:
+            raise
+        fixed = coerce(given.value, default)
+        check_value(name, fixed, default, spec)    # a clear reason for what cannot be taken
+        if type(fixed) is not type(default):
+            raise
+        return node.declare_parameter(name, _to_ros(fixed), desc, ignore_override=True)
 
 
 class ParamBinding(Generic[T]):
@@ -89,15 +132,13 @@ class ParamBinding(Generic[T]):
         self.on_change = on_change
         self.check = check
         self._fields = {f.name: f for f in dataclasses.fields(cls)}
+        if node not in _TYPED:
+            _TYPED[node] = {}
+            node.add_pre_set_parameters_callback(lambda ps: _coerce_types(node, ps))
+        _TYPED[node].update({n: f.default for n, f in self._fields.items()})
         values = {}
         for name, f in self._fields.items():
-            spec = f.metadata['spec']
-            desc = _descriptor(name, f.default, spec)
-            if isinstance(f.default, tuple) and not f.default:
-                p = node.declare_parameter(name, Parameter.Type.DOUBLE_ARRAY, desc)
-            else:
-                p = node.declare_parameter(name, list(f.default) if isinstance(
-                    f.default, tuple) else f.default, desc)
+            p = _declare(node, name, f.default, f.metadata['spec'])
             values[name] = _to_python(p, f.default)
         self.value: T = self._build(values)
         self._pending: T | None = None

@@ -9,6 +9,10 @@ metadata (description, unit, range, choices) is the single source from which
   (:mod:`ship_common.node_support`).
 
 Ranges are inclusive unless ``low_open``/``high_open`` is set. NaN and inf are always refused.
+A whole number is taken for a float parameter (and a whole float for an integer one), so
+``delta: 6`` in a scenario means 6.0 (:func:`coerce`). ``read_only`` marks a parameter that a
+node reads once at start-up: its ROS parameter is declared read-only, so a run-time change is
+refused instead of being accepted and ignored.
 """
 
 import dataclasses
@@ -40,6 +44,7 @@ class Spec:
     high_open: bool = False
     choices: tuple[str, ...] | None = None
     min_length: int = 0
+    read_only: bool = False
 
     def text(self) -> str:
         """Human-readable description with unit and range, for ParameterDescriptor."""
@@ -54,15 +59,22 @@ class Spec:
             out += ', range %s%s, %s%s' % (opening, lo, hi, closing)
         if self.choices:
             out += ', one of: ' + ', '.join(self.choices)
+        if self.read_only:
+            out += '; read-only: applied at start-up only'
         return out
 
 
 def param(default: Any, description: str, unit: str = '', low: float | None = None,
           high: float | None = None, *, low_open: bool = False, high_open: bool = False,
-          choices: Sequence[str] | None = None, min_length: int = 0) -> Any:
-    """Make a dataclass field carrying a :class:`Spec`."""
+          choices: Sequence[str] | None = None, min_length: int = 0,
+          read_only: bool = False) -> Any:
+    """
+    Make a dataclass field carrying a :class:`Spec`.
+
+    :param read_only: the node applies the value only at start-up (declared read-only)
+    """
     spec = Spec(description, unit, low, high, low_open, high_open,
-                tuple(choices) if choices else None, min_length)
+                tuple(choices) if choices else None, min_length, read_only)
     if isinstance(default, (list, tuple)):
         default = tuple(default)
     return dataclasses.field(default=default, metadata={'spec': spec})
@@ -74,6 +86,36 @@ def spec_of(cls: type, name: str) -> Spec:
         if f.name == name:
             return f.metadata['spec']
     raise KeyError(name)
+
+
+def coerce(value: Any, default: Any) -> Any:
+    """
+    Return ``value`` in the type of ``default`` where that loses nothing, else unchanged.
+
+    An int for a float parameter becomes a float (``6`` -> ``6.0``), a whole float for an int
+    parameter an int, a list for a tuple parameter a tuple (its ints floats). Anything else is
+    left for :func:`check_value` to refuse with a reason.
+    """
+    if isinstance(value, bool) or isinstance(default, bool):
+        return value
+    if isinstance(default, float) and isinstance(value, int):
+        return float(value)
+    if (isinstance(default, int) and isinstance(value, float) and math.isfinite(value)
+            and value.is_integer()):
+        return int(value)
+    if isinstance(default, tuple) and isinstance(value, (list, tuple)):
+        return tuple(float(v) if isinstance(v, int) and not isinstance(v, bool) else v
+                     for v in value)
+    return value
+
+
+def number_from_text(name: str, text: str, spec: Spec) -> float:
+    """Parse a number given as text (a command-line value) and check it against ``spec``."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise ParameterError(name, 'must be a number, got %r' % (text,)) from None
+    return check_number(name, value, spec)
 
 
 def check_number(name: str, value: Any, spec: Spec) -> float:
@@ -140,8 +182,6 @@ def from_mapping(cls: type[T], values: dict[str, Any], *, strict: bool = False) 
         for key in values:
             if key not in names:
                 raise ParameterError(key, 'unknown parameter of %s' % cls.__name__)
-    kwargs = {}
-    for key in names & set(values):
-        v = values[key]
-        kwargs[key] = tuple(v) if isinstance(v, list) else v
+    defaults = {f.name: f.default for f in dataclasses.fields(cls)}
+    kwargs = {key: coerce(values[key], defaults[key]) for key in names & set(values)}
     return cls(**kwargs)

@@ -2,14 +2,42 @@
 Scenario files: ROS 2 parameter files (``node_name: ros__parameters:``) with ``/**`` shared keys.
 
 The same file configures the nodes (``--ros-args --params-file``) and the in-process runner.
+It is read as the nodes' parameter parser (rcl) reads it where YAML 1.1 and rcl differ: ``1e7``
+and ``1.0e7`` are numbers (PyYAML alone makes them strings). A key given twice in one mapping
+is an error, and so is a section or key that no node reads (:func:`check_keys`).
 """
 
+import difflib
 import os
-from typing import Any
+import re
+from typing import Any, Collection, Mapping
 
 import yaml
 
 SHARED_KEY = '/**'
+
+#: YAML 1.2 floats that YAML 1.1 (PyYAML) leaves as strings: an exponent without a dot or
+#: without a sign (1e7, 1.0e7, 6.5E-3 is already a float).
+_FLOAT_12 = re.compile(r"""^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$""")
+
+
+class _ScenarioLoader(yaml.SafeLoader):
+    """SafeLoader with YAML 1.2 exponent floats and duplicate keys refused."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        """Build a mapping; a key given twice is an error (PyYAML keeps the last silently)."""
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if key in seen:
+                raise yaml.YAMLError('line %d: key %r given twice'
+                                     % (key_node.start_mark.line + 1, key))
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+_ScenarioLoader.add_implicit_resolver('tag:yaml.org,2002:float', _FLOAT_12,
+                                      list('-+0123456789.'))
 
 
 class ScenarioError(ValueError):
@@ -50,9 +78,15 @@ def load_scenario(name_or_path: str) -> dict[str, dict[str, Any]]:
     path = resolve_scenario(name_or_path)
     try:
         with open(path, encoding='utf-8') as f:
-            doc = yaml.safe_load(f)
-    except (OSError, yaml.YAMLError) as exc:
-        raise ScenarioError('cannot read scenario %s: %s' % (path, exc)) from exc
+            doc = yaml.load(f, Loader=_ScenarioLoader)
+    except UnicodeDecodeError as exc:
+        raise ScenarioError('cannot read scenario %s: not UTF-8 text (byte 0x%02x at offset %d)'
+                            % (path, exc.object[exc.start], exc.start)) from None
+    except yaml.YAMLError as exc:
+        raise ScenarioError('cannot read scenario %s: %s'
+                            % (path, ' '.join(str(exc).split()))) from None
+    except OSError as exc:
+        raise ScenarioError('cannot read scenario %s: %s' % (path, exc.strerror)) from None
     if not isinstance(doc, dict):
         raise ScenarioError('scenario %s: top level must be a mapping of node names' % path)
     out: dict[str, dict[str, Any]] = {}
@@ -68,3 +102,38 @@ def node_parameters(scenario: dict[str, dict[str, Any]], node: str) -> dict[str,
     merged = dict(scenario.get(SHARED_KEY, {}))
     merged.update(scenario.get(node, {}))
     return merged
+
+
+def _hint(name: str, candidates: Collection[str]) -> str:
+    close = difflib.get_close_matches(name, sorted(candidates), n=1)
+    return ' (did you mean %s?)' % close[0] if close else ''
+
+
+def check_keys(scenario: Mapping[str, Mapping[str, Any]], known: Mapping[str, Collection[str]],
+               path: str) -> None:
+    """
+    Refuse a section or key that nothing reads; raise ScenarioError naming it.
+
+    :param known: section name -> the parameter names read from it. Keys of the shared
+        ``/**`` section must be read by at least one section.
+    """
+    every = set().union(*known.values()) if known else set()
+    for section, values in scenario.items():
+        if section != SHARED_KEY and section not in known:
+            raise ScenarioError('scenario %s: unknown section %r%s; sections are %s'
+                                % (path, section, _hint(section, known),
+                                   ', '.join(sorted(known))))
+        names = every if section == SHARED_KEY else set(known[section])
+        for key in values:
+            if key not in names:
+                raise ScenarioError('scenario %s: %s.%s is not a parameter of %s%s'
+                                    % (path, section, key,
+                                       'any node' if section == SHARED_KEY else section,
+                                       _hint(str(key), names)))
+
+
+def write_scenario(scenario: Mapping[str, Mapping[str, Any]], path: str) -> None:
+    """Write ``{section: {param: value}}`` as a ROS 2 parameter file (``ros__parameters``)."""
+    doc = {section: {'ros__parameters': dict(values)} for section, values in scenario.items()}
+    with open(path, 'w', encoding='utf-8') as f:
+        yaml.safe_dump(doc, f, default_flow_style=False, sort_keys=False, width=1000)

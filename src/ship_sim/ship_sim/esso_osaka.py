@@ -62,10 +62,13 @@ class ShipParams:
                                     low_open=True)
     thrust_nn: float = param(0.0309e-5, "Propeller coefficient T'_nn", '1', 0.0, 1.0,
                              low_open=True)
-    x0: float = param(0.0, 'Initial position north', 'm', -1e7, 1e7)
-    y0: float = param(0.0, 'Initial position east', 'm', -1e7, 1e7)
-    psi0_deg: float = param(26.0, 'Initial heading, clockwise from North', 'deg', -360.0, 360.0)
-    u0: float = param(0.41, 'Initial surge speed through the water', 'm/s', 0.0, 5.0)
+    # The initial state is used once, at start-up: read-only on the node.
+    x0: float = param(0.0, 'Initial position north', 'm', -1e7, 1e7, read_only=True)
+    y0: float = param(0.0, 'Initial position east', 'm', -1e7, 1e7, read_only=True)
+    psi0_deg: float = param(26.0, 'Initial heading, clockwise from North', 'deg', -360.0, 360.0,
+                            read_only=True)
+    u0: float = param(0.41, 'Initial surge speed through the water', 'm/s', 0.0, 5.0,
+                      read_only=True)
     desired_speed: float = param(0.41, 'Surge speed through the water held by the governor',
                                  'm/s', 0.0, 5.0, low_open=True)
     speed_kp: float = param(50.0, 'Governor proportional gain', '(rev/s)/(m/s)', 0.0, 1e4)

@@ -53,12 +53,14 @@ from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initia
 class SimNodeSettings:
     """Node-level settings of ship_sim."""
 
+    # mode, real_time_factor and control_period set the stepping timer and the time base at
+    # start-up: read-only (a run-time change would be accepted and ignored, or stall the run).
     mode: str = param('lockstep', 'Time mode: lockstep or realtime',
-                      choices=('lockstep', 'realtime'))
+                      choices=('lockstep', 'realtime'), read_only=True)
     real_time_factor: float = param(1.0, 'Realtime mode: sim seconds per wall second', '1',
-                                    0.0, 1000.0, low_open=True)
+                                    0.0, 1000.0, low_open=True, read_only=True)
     control_period: float = param(0.1, 'Control period: the sim publishes a state each period',
-                                  's', 0.0, 10.0, low_open=True)
+                                  's', 0.0, 10.0, low_open=True, read_only=True)
     lockstep_timeout: float = param(2.0, 'Lockstep: wall time to wait for /rudder_cmd', 's',
                                     0.0, 3600.0, low_open=True)
     lockstep_min_subscribers: int = param(3, 'Lockstep: /odom subscribers to wait for before '
