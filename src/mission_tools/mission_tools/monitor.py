@@ -1,4 +1,10 @@
-"""The supervisor's own node: watches the graph, progress and completion of a mission."""
+"""
+The supervisor's own node: watches the graph, progress and completion of a mission.
+
+Besides progress it counts the publishers of the topics one mission has exactly one of
+(:data:`SINGLE_PUBLISHER`): a second /clock or /odom publisher means another mission or a
+stray node shares the ROS_DOMAIN_ID, and the two would mix silently.
+"""
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -9,6 +15,9 @@ from std_msgs.msg import Bool, Float64
 
 from ship_common.node_support import LATCHED
 from ship_common.timeutil import to_seconds
+
+#: Topics that exactly one node of a mission publishes (ship_sim).
+SINGLE_PUBLISHER = ('/clock', '/odom')
 
 
 class Monitor:
@@ -58,6 +67,10 @@ class Monitor:
     def graph_ready(self, names: tuple[str, ...]) -> bool:
         """Return True when every node of ``names`` is in the graph."""
         return not self.missing(names)
+
+    def publisher_counts(self, topics: tuple[str, ...] = SINGLE_PUBLISHER) -> dict[str, int]:
+        """Return {topic: number of publishers in the graph}."""
+        return {t: self.node.count_publishers(t) for t in topics}
 
     def progress_line(self) -> str:
         """One line: sim time, leg, cross-track error."""

@@ -33,23 +33,42 @@ def executable(package: str, name: str) -> str:
     return path
 
 
+def domain_lock_path(domain_id: int) -> str:
+    """Lock file of a ROS_DOMAIN_ID on this machine."""
+    return '/tmp/vf-path-following-domain-%d.lock' % domain_id
+
+
+def lock_domain_id(domain_id: int) -> bool:
+    """Take the lock of ``domain_id`` for the life of this process; False if another holds it."""
+    f = open(domain_lock_path(domain_id), 'w')
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.close()
+        return False
+    _LOCKS.append(f)   # held until this process exits
+    return True
+
+
 def claim_domain_id(first: int = 10, last: int = 101) -> int:
     """Claim a ROS_DOMAIN_ID no other bring-up on this machine holds (a flock per id)."""
     for dom in range(first, last + 1):
-        f = open('/tmp/vf-path-following-domain-%d.lock' % dom, 'w')
-        try:
-            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            f.close()
-            continue
-        _LOCKS.append(f)   # held until this process exits
-        return dom
+        if lock_domain_id(dom):
+            return dom
     raise RuntimeError('no free ROS_DOMAIN_ID in %d..%d' % (first, last))
 
 
-def local_dds_env(domain_id: int, log_dir: str) -> dict[str, str]:
-    """Environment that keeps DDS on this machine: LOCALHOST discovery, domain, log folder."""
+def local_dds_env(domain_id: int, log_dir: str,
+                  discovery_range: str | None = None) -> dict[str, str]:
+    """
+    Environment that keeps DDS on this machine: LOCALHOST discovery, domain, log folder.
+
+    :param discovery_range: ROS_AUTOMATIC_DISCOVERY_RANGE to set; None keeps the caller's
+        (LOCALHOST if unset). ROS_STATIC_PEERS passes through untouched.
+    """
     env = dict(os.environ)
+    if discovery_range is not None:
+        env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = discovery_range
     env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     env['ROS_DOMAIN_ID'] = str(domain_id)
     env['ROS_LOG_DIR'] = log_dir
