@@ -2,8 +2,9 @@
 The supervisor's own node: watches the graph, progress and completion of a mission.
 
 Besides progress it counts the publishers of the topics one mission has exactly one of
-(:data:`SINGLE_PUBLISHER`): a second /clock or /odom publisher means another mission or a
-stray node shares the ROS_DOMAIN_ID, and the two would mix silently.
+(:data:`SINGLE_PUBLISHER`): a second /clock or /odom publisher (or a second guidance or
+autopilot) means another mission or a stray node shares the ROS_DOMAIN_ID, and the two would
+mix silently.
 """
 
 import rclpy
@@ -16,8 +17,8 @@ from std_msgs.msg import Bool, Float64
 from ship_common.node_support import LATCHED
 from ship_common.timeutil import to_seconds
 
-#: Topics that exactly one node of a mission publishes (ship_sim).
-SINGLE_PUBLISHER = ('/clock', '/odom')
+#: Topics that exactly one node of a mission publishes: the state and the control chain.
+SINGLE_PUBLISHER = ('/clock', '/odom', '/path_reference', '/heading_ref', '/rudder_cmd')
 
 
 class Monitor:

@@ -9,9 +9,9 @@ scenario as the nodes' parameter file, starts the four nodes as separate process
 bag recorder unless ``--no-bag``), waits for the graph, shows progress (sim time, leg,
 cross-track error) on one updating line, and stops everything - SIGINT, then a deadline -
 when the mission completes, a node dies, the sim-time limit or the wall-clock limit passes,
-sim time stops advancing, a second /clock or /odom publisher appears, or on Ctrl-C. Exit
-status: 0 only on completion; 1 on failure; 2 for a bad scenario or arguments (one line, before
-anything starts); 130 on Ctrl-C. No process outlives it.
+sim time stops advancing, a second /clock, /odom (or control-chain) publisher appears, or on
+Ctrl-C. Exit status: 0 only on completion; 1 on failure; 2 for a bad scenario or arguments
+(one line, before anything starts); 130 on Ctrl-C. No process outlives it.
 """
 
 import argparse
