@@ -177,15 +177,16 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                     help='scenario name (config/scenarios/NAME.yaml) or a YAML path')
     ap.add_argument('--mode', choices=spec_of(SimNodeSettings, 'mode').choices,
                     default='lockstep')
-    ap.add_argument('--real-time-factor', default=1.0,
-                    type=_number(spec_of(SimNodeSettings, 'real_time_factor')),
-                    help='realtime mode: sim seconds per wall second (ship_sim range)')
-    ap.add_argument('--time-limit', default=None,
-                    type=_number(spec_of(MissionParams, 'time_limit')),
-                    help="sim-time limit [s] (default: the scenario's mission.time_limit)")
+    rtf = spec_of(SimNodeSettings, 'real_time_factor')
+    ap.add_argument('--real-time-factor', default=1.0, type=_number(rtf),
+                    help="ship_sim's real_time_factor: %s" % rtf.text())
+    limit = spec_of(MissionParams, 'time_limit')
+    ap.add_argument('--time-limit', default=None, type=_number(limit),
+                    help="%s (default: the scenario's mission.time_limit)" % limit.text())
     ap.add_argument('--wall-limit', default=None, type=_number(WALL_LIMIT),
                     help='wall-clock limit [s] (default: the sim-time limit at real time in '
-                    'lockstep, at 1.5 x the real-time factor in realtime, plus start-up)')
+                    'lockstep, 1.5 x its wall time at the real-time factor in realtime, plus '
+                    'the start-up timeout and 30 s)')
     ap.add_argument('--stall-timeout', default=None, type=_number(STALL_TIMEOUT),
                     help='end the mission when sim time has not advanced for this many wall '
                     'seconds (default: 30, realtime: at least 10 control periods)')
