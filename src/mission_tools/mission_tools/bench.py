@@ -46,7 +46,8 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
 
     from mission_tools import processes
     from mission_tools.mission import SUITE_NODES
-    from mission_tools.run_mission import node_command, STOP_ORDER
+    from mission_tools.run_mission import node_command
+    from ship_common.registry import STOP_ORDER
     from ship_common.node_support import LATCHED
 
     cfg = load_config(scenario)

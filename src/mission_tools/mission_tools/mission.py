@@ -18,6 +18,7 @@ from typing import Any
 
 from heading_autopilot.smc import AutopilotParams
 from ship_common.params import coerce, from_mapping, param, validate_fields
+from ship_common.registry import NODES
 from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
                                   SHARED_KEY, write_scenario)
 from ship_sim.esso_osaka import ShipParams
@@ -29,7 +30,7 @@ NODE_WAYPOINTS = 'waypoint_manager'
 NODE_GUIDANCE = 'vf_guidance'
 NODE_AUTOPILOT = 'heading_autopilot'
 NODE_MISSION = 'mission'
-SUITE_NODES = (NODE_SHIP, NODE_WAYPOINTS, NODE_GUIDANCE, NODE_AUTOPILOT)
+SUITE_NODES = tuple(n.name for n in NODES)   # start order (ship_common.registry)
 
 #: The parameter classes each scenario section configures ('module:Class'), i.e. every
 #: ParamBinding of that node (test/test_scenarios.py checks this against the running nodes).

@@ -26,24 +26,17 @@ from dataclasses import dataclass
 from mission_tools import processes
 from mission_tools.mission import load_config, MissionParams, SUITE_NODES, write_params_file
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
+from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
 from ship_sim.node import SimNodeSettings
-
-NODE_EXES = {
-    'ship_sim': ('ship_sim', 'ship_sim_node'),
-    'waypoint_manager': ('waypoint_manager', 'waypoint_manager_node'),
-    'vf_guidance': ('vf_guidance', 'guidance_node'),
-    'heading_autopilot': ('heading_autopilot', 'autopilot_node'),
-}
-# Order of shutdown: stop the producer of time first, the recorder last (it flushes the bag).
-STOP_ORDER = ('ship_sim', 'heading_autopilot', 'vf_guidance', 'waypoint_manager', 'recorder')
 
 
 def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | None = None
                  ) -> list[str]:
     """Command line of one suite node with the scenario file (and ship_sim's overrides)."""
-    pkg, exe = NODE_EXES[node]
-    cmd = [processes.executable(pkg, exe), '--ros-args', '--params-file', scenario_path]
+    spec = node_spec(node)
+    cmd = [processes.executable(spec.package, spec.executable), '--ros-args', '--params-file',
+           scenario_path]
     if node == 'ship_sim':
         for key, value in (sim_params or {}).items():
             cmd += ['-p', '%s:=%s' % (key, value)]
