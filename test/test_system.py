@@ -143,6 +143,7 @@ def test_scenario_is_stored_in_the_bag(missions):
     bag = read_bag(missions['straight']['bag'])
     assert bag.scenario['scenario_name'] == 'paper_straight'
     assert bag.scenario['model_variant'] == 'literal'
+    assert bag.scenario['guidance_law'] == 'vector_field'
     assert 'beta_c = 180 deg' in bag.scenario['scenario_yaml']
     assert bag.scenario['software'].startswith('vf-path-following ')
 

@@ -35,10 +35,11 @@ waypoint_manager:
 
 vf_guidance:
   ros__parameters:
+    guidance_law: vector_field  # vector_field | los | ilos | alos | nelson (the paper: vector_field)
     delta: 6.5                  # [m] Delta = 2 Lpp
     theta_0: 1.0                # theta(t, y_e) = theta_0 + theta_gain |y_e|  (paper: 1 + 0.4 |y_e|)
     theta_gain: 0.4             # [1/m]
-    crab_compensation: true     # eq. (43)
+    crab_source: measured       # measured | filtered | none (eq. 43: atan2(v, u) over ground)
 
 heading_autopilot:
   ros__parameters:

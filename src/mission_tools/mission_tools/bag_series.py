@@ -26,7 +26,7 @@ from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
 from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
                                          measurement_from_fields)
-from vf_guidance.guidance import crab_angle, guidance
+from vf_guidance.guidance import crab_angle, guidance, initial_guidance_state
 from waypoint_manager.path import make_path, PathState
 
 FLOAT_TOPICS = {'/rudder_cmd': 'delta_c', '/rudder_angle': 'delta', '/cross_track_error': 'y_e',
@@ -130,7 +130,9 @@ def load_series(path: str) -> BagSeries:
             complete = complete or bool(msg.data)
     meta = {'scenario': bag.scenario.get('scenario_name', os.path.basename(path.rstrip('/'))),
             'title': bag.scenario.get('title', ''), 'bag': path,
-            'closed_cleanly': closed_cleanly(bag)}
+            'closed_cleanly': closed_cleanly(bag),
+            'guidance_law': (cfg.guidance.guidance_law if cfg is not None
+                             else bag.scenario.get('guidance_law', ''))}
     ts = TimeSeries(data, complete, float(data['t'][-1]), meta)
     return BagSeries(bag, ts, cfg, stamps)
 
@@ -150,14 +152,17 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
     path_core = make_path(cfg.waypoints)
     pst = PathState()
     ast = AutopilotState()
-    t_prev = None
+    lst = initial_guidance_state()
+    t_prev = t_prev_g = None
     worst_h = worst_r = 0.0
     compared = 0
     for i in range(len(bs.series)):
         t, x, y, psi = d['t'][i], d['x'][i], d['y'][i], d['psi'][i]
         ref, pst = path_core.query(float(x), float(y), pst)
-        g = guidance(float(t), float(x), float(y), float(d['u'][i]), float(d['v'][i]),
-                     ref.x_p, ref.y_p, ref.gamma_p, cfg.guidance)
+        g, lst = guidance(float(x), float(y), float(d['u'][i]), float(d['v'][i]), ref.x_p,
+                          ref.y_p, ref.gamma_p, lst, cfg.guidance,
+                          0.0 if t_prev_g is None else float(t) - t_prev_g)
+        t_prev_g = float(t)
         rec_h = d['psi_d'][i]
         if not math.isfinite(rec_h):
             continue

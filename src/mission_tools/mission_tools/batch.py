@@ -21,7 +21,7 @@ from heading_autopilot.smc import AutopilotState, autopilot_step
 from mission_tools.mission import SuiteConfig, load_config
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import EssoOsaka, GovernorState, governor_step, initial_state
-from vf_guidance.guidance import guidance
+from vf_guidance.guidance import guidance, initial_guidance_state
 from waypoint_manager.path import PathState, make_path
 
 #: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
@@ -58,6 +58,7 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     pstate = PathState()
     astate = AutopilotState()
     gstate = GovernorState()
+    lstate = initial_guidance_state()
     rows: list[tuple] = []
     k = 0
     complete = False
@@ -66,9 +67,10 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         u, v = plant.over_ground(x)
         ref, pstate = path.query(x.x, x.y, pstate)
-        g = guidance(t, x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, cfg.guidance)
-        out, astate = autopilot_step(astate, x.psi, x.r, g.psi_d,
-                                     0.0 if t_prev is None else t - t_prev, cfg.autopilot)
+        dt_k = 0.0 if t_prev is None else t - t_prev
+        g, lstate = guidance(x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, lstate,
+                             cfg.guidance, dt_k)
+        out, astate = autopilot_step(astate, x.psi, x.r, g.psi_d, dt_k, cfg.autopilot)
         t_prev = t
         n, gstate = governor_step(gstate, x.u_r, dt, plant)
         rows.append((t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d,
@@ -84,7 +86,8 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     arr = np.array(rows, dtype=float)
     data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}
     return TimeSeries(data, complete, float(arr[-1, 0]),
-                      {'scenario': cfg.name, 'title': cfg.mission.title})
+                      {'scenario': cfg.name, 'title': cfg.mission.title,
+                       'guidance_law': cfg.guidance.guidance_law})
 
 
 def main(argv: list[str] | None = None) -> int:

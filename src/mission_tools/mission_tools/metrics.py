@@ -12,7 +12,11 @@ Definitions (README, Metrics):
 * settling after a switch: time from a leg change until |y_e| stays within ``settle_band`` [m]
   until the next change (NaN if it never does);
 * saturation share: share of samples with |delta| >= delta_max - 1e-6 rad;
-* heading error: wrap(psi - psi_d), psi_d the guidance's heading (eq. 43).
+* heading error: wrap(psi - psi_d), psi_d the guidance's heading (eq. 43);
+* heading loops: full turns of the heading within a leg, floor((max - min) / 2 pi) of the
+  unwrapped heading over the leg's samples, summed over the legs (a ship circling twice on a
+  leg counts 2; a 350 deg swing and back counts 0);
+* guidance_law: the law that ran (from the series' ``meta``), when known.
 """
 
 import math
@@ -20,15 +24,10 @@ from typing import Mapping
 
 import numpy as np
 
-from ship_common.angles import TWO_PI
+from ship_common.angles import TWO_PI, wrap_to_pi
 
 APPROACH_BAND = 1.0  # [m]
 SETTLE_BAND = 1.0    # [m]
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    """Vectorised twin of ship_common.angles.wrap_to_pi (same convention, [-pi, pi))."""
-    return (a + math.pi) % TWO_PI - math.pi
 
 
 def _rms(a: np.ndarray) -> float:
@@ -39,6 +38,25 @@ def _rms(a: np.ndarray) -> float:
 def _max_abs(a: np.ndarray) -> float:
     a = a[np.isfinite(a)]
     return float(np.max(np.abs(a))) if len(a) else float('nan')
+
+
+def heading_loops(psi: np.ndarray, leg: np.ndarray) -> dict[str, int]:
+    """
+    Count the full 360 deg turns of the heading on each leg (see module docstring).
+
+    :param psi: heading [rad], wrapped or not
+    :param leg: leg index of each sample
+    :returns: leg index (as a string) to the number of loops on it
+    """
+    out = {}
+    for k in np.unique(leg):
+        p = psi[(leg == k) & np.isfinite(psi)]
+        if len(p) < 2:
+            out[str(int(k))] = 0
+            continue
+        u = np.unwrap(p)
+        out[str(int(k))] = int(math.floor((np.max(u) - np.min(u)) / TWO_PI))
+    return out
 
 
 def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
@@ -75,9 +93,16 @@ def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
         else:
             settle[str(int(leg[a]))] = float('nan')
     m['settling_after_switch_s'] = settle
+    if 'psi' in data:
+        loops = heading_loops(np.asarray(data['psi'], float), leg)
+        m['heading_loops'] = int(sum(loops.values()))
+        m['heading_loops_per_leg'] = loops
+    law = (getattr(ts, 'meta', None) or {}).get('guidance_law')
+    if law:
+        m['guidance_law'] = str(law)
     if 'psi_d' in data and 'psi' in data:
         m['heading_error_rms_deg'] = math.degrees(
-            _rms(_wrap(np.asarray(data['psi'], float) - np.asarray(data['psi_d'], float))))
+            _rms(wrap_to_pi(np.asarray(data['psi'], float) - np.asarray(data['psi_d'], float))))
     delta = np.asarray(data['delta'], dtype=float)
     m['rudder_mean_abs_deg'] = (math.degrees(float(np.nanmean(np.abs(delta))))
                                 if np.isfinite(delta).any() else float('nan'))

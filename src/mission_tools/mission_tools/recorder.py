@@ -32,6 +32,7 @@ from std_msgs.msg import Bool
 from mission_tools.bag_io import BagWriter, decode_stamp_ns, message_class, qos_dict
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY
+from vf_guidance.guidance import GuidanceParams
 
 #: topic -> (type, latched)
 TOPICS = {
@@ -74,14 +75,17 @@ def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
         ship = (doc.get('ship_sim') or {}).get('ros__parameters', {})
         wpm = (doc.get('waypoint_manager') or {}).get('ros__parameters', {})
         title = (doc.get('mission') or {}).get('ros__parameters', {}).get('title', '')
+        law = (doc.get('vf_guidance') or {}).get('ros__parameters', {}).get(
+            'guidance_law', GuidanceParams.guidance_law)
         record.update({'scenario_name': name, 'scenario_file': os.path.abspath(path),
                        'scenario_yaml': text, 'title': str(title),
                        'model_variant': str(ship.get('model_variant', 'literal')),
                        'current_speed': repr(ship.get('current_speed', 0.0)),
                        'current_direction_deg': repr(ship.get('current_direction_deg', 0.0)),
                        'path_type': str(wpm.get('path_type', 'straight')),
-                       'waypoints_ned': repr(wpm.get('waypoints_ned', []))})
-        custom.update({'scenario_name': name, 'title': str(title)})
+                       'waypoints_ned': repr(wpm.get('waypoints_ned', [])),
+                       'guidance_law': str(law)})
+        custom.update({'scenario_name': name, 'title': str(title), 'guidance_law': str(law)})
     return record, custom
 
 

@@ -47,7 +47,7 @@ def test_curved_path_follows_more_closely_than_straight_legs(results):
 def test_crab_compensation_matters_in_a_cross_current():
     with_beta = compute_metrics(run_batch(load_config('cross_current')))
     without = compute_metrics(run_batch(load_config(
-        'cross_current', {'vf_guidance': {'crab_compensation': False}})))
+        'cross_current', {'vf_guidance': {'crab_source': 'none'}})))
     assert with_beta['complete'] and without['complete']
     # Without eq. (43)'s beta the ship settles off the path, down-current.
     assert without['cte_rms_after_approach_m'] > 1.5 * with_beta['cte_rms_after_approach_m']
@@ -64,3 +64,12 @@ def test_time_limit_stops_an_unfinished_mission():
     ts = run_batch(load_config('paper_straight'), time_limit=50.0)
     assert not ts.complete
     assert ts.end_time == pytest.approx(50.0)
+
+
+def test_the_law_that_ran_is_in_the_metrics_and_the_bag_record():
+    from mission_tools.recorder import scenario_record
+    cfg = load_config('no_current', {'vf_guidance': {'guidance_law': 'los'},
+                                     'mission': {'time_limit': 5.0}})
+    assert compute_metrics(run_batch(cfg))['guidance_law'] == 'los'
+    record, custom = scenario_record(cfg.path)
+    assert record['guidance_law'] == custom['guidance_law'] == 'vector_field'

@@ -53,3 +53,20 @@ def test_unfinished_mission_has_no_completion_time():
 def test_settling_that_never_happens_is_nan():
     data = dict(SYNTH, y_e=np.array([4.0, 3.0, 0.5, -0.5, 0.3, 1.5, 2.0, 2.0, 2.0, 2.0]))
     assert math.isnan(compute_metrics(data)['settling_after_switch_s']['1'])
+
+
+def test_heading_loops_count_full_turns_per_leg():
+    from mission_tools.metrics import heading_loops
+    # Leg 0: two full turns to starboard in 10 deg steps (720 deg, wrapped samples); leg 1:
+    # a 350 deg swing to port and back (no loop); leg 2: 1.5 turns to port (1 loop).
+    p0 = np.radians(np.arange(0.0, 721.0, 10.0))
+    p1 = np.radians(np.concatenate((np.arange(0.0, -351.0, -10.0), np.arange(-340.0, 1.0, 10.0))))
+    p2 = np.radians(np.arange(0.0, -541.0, -10.0))
+    psi = np.concatenate((p0, p1, p2))
+    leg = np.concatenate((np.zeros(len(p0)), np.ones(len(p1)), np.full(len(p2), 2.0)))
+    from ship_common.angles import wrap_to_pi
+    assert heading_loops(wrap_to_pi(psi), leg) == {'0': 2, '1': 0, '2': 1}
+    m = compute_metrics({'t': np.arange(len(psi), dtype=float), 'y_e': np.zeros(len(psi)),
+                         'leg': leg, 'delta': np.zeros(len(psi)), 'psi': wrap_to_pi(psi)})
+    assert m['heading_loops'] == 3 and m['heading_loops_per_leg']['1'] == 0
+    assert compute_metrics(SYNTH)['heading_loops'] == 0

@@ -7,25 +7,26 @@ we pin the other end, as Fossen's ``ssa`` does, and test both ends.)
 """
 
 import math
+from typing import Any
 
 TWO_PI = 2.0 * math.pi
 
 
-def wrap_to_pi(angle: float) -> float:
+def wrap_to_pi(angle: Any) -> Any:
     """
     Wrap an angle to [-pi, pi).
 
-    :param angle: angle [rad], any finite value
+    Works elementwise on numpy arrays too (no branch on the value).
+
+    :param angle: angle [rad], any finite value (a float or a numpy array)
     :returns: the equivalent angle in [-pi, pi) [rad]; NaN and inf give NaN
     """
     wrapped = (angle + math.pi) % TWO_PI - math.pi
     # Floating point: (x % 2pi) can round to exactly 2pi for tiny negative x, giving +pi.
-    if wrapped >= math.pi:
-        wrapped -= TWO_PI
-    return wrapped
+    return wrapped - TWO_PI * (wrapped >= math.pi)
 
 
-def angle_diff(a: float, b: float) -> float:
+def angle_diff(a: Any, b: Any) -> Any:
     """
     Return the wrapped difference a - b.
 

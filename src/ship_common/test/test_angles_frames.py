@@ -41,6 +41,16 @@ def test_wrap_of_nan_is_nan():
     assert math.isnan(wrap_to_pi(float('nan')))
 
 
+def test_wrap_works_elementwise_on_arrays():
+    import numpy as np
+    a = np.array([0.0, math.pi, -math.pi, 3.0 * math.pi, 7.0, -1e-300, float('nan')])
+    got = wrap_to_pi(a)
+    for x, g in zip(a[:-1], got[:-1]):
+        assert g == wrap_to_pi(float(x))
+    assert math.isnan(got[-1])
+    assert isinstance(wrap_to_pi(1.0), float)
+
+
 @pytest.mark.parametrize('psi_deg, yaw_deg', [(0.0, 90.0), (90.0, 0.0), (180.0, -90.0),
                                               (-90.0, -180.0), (26.0, 64.0)])
 def test_heading_to_yaw(psi_deg, yaw_deg):

@@ -85,3 +85,41 @@ def test_good_parameter_is_applied(h):
     res = h.node.set_parameters([Parameter('delta', value=13.0)])[0]
     assert res.successful
     assert h.node.params.value.delta == 13.0
+
+
+def _diag_values(msgs):
+    return [{kv.key: kv.value for kv in st.values} | {'_message': st.message}
+            for m in msgs for st in m.status]
+
+
+def test_law_change_at_run_time_resets_the_state_and_says_so(h):
+    from diagnostic_msgs.msg import DiagnosticArray
+    diags = h.listen(DiagnosticArray, '/diagnostics')
+    odom, ref, heading, cte = _inputs(h)
+    assert h.node.set_parameters([Parameter('guidance_law', value='ilos')])[0].successful
+    # Two evaluations 1 s apart 6.5 m to starboard: y_int = 0.5 s (hand value, see the laws'
+    # tests), psi_d = -atan(6.55/6.5) = -0.789230 rad NED -> ENU yaw pi/2 + 0.789230.
+    for k in (1, 2):
+        odom.publish(fill_odometry(Odometry(), k * 1_000_000_000, 0.0, 6.5, 0.0, 0.4, 0.0, 0.0))
+        ref.publish(fill_path_reference(PoseStamped(), k * 1_000_000_000, 0.0, 0.0, 0.0))
+        assert h.spin_until(lambda: len(heading) >= k)
+    assert h.node.law_state.y_int == pytest.approx(0.5)
+    assert heading[1].data == pytest.approx(0.5 * math.pi + 0.789230, abs=1e-6)
+    res = h.node.set_parameters([Parameter('guidance_law', value='alos')])[0]
+    assert res.successful
+    assert h.node.law_state.y_int == 0.0 and h.node.law_t is None
+    assert h.spin_until(lambda: any('ilos -> alos' in d.get('law_change', '')
+                                    for d in _diag_values(diags)))
+    assert any(d.get('guidance_law') == 'alos' for d in _diag_values(diags))
+    # Another parameter of the same law keeps the state.
+    h.node.law_state = h.node.law_state._replace(beta_hat=0.1)
+    assert h.node.set_parameters([Parameter('alos_gamma', value=0.001)])[0].successful
+    assert h.node.law_state.beta_hat == 0.1
+
+
+@pytest.mark.parametrize('name, value', [('guidance_law', 'pid'), ('crab_source', 'gps'),
+                                         ('ilos_kappa', float('nan'))])
+def test_bad_law_parameters_are_refused_at_run_time(h, name, value):
+    res = h.node.set_parameters([Parameter(name, value=value)])[0]
+    assert not res.successful and name in res.reason
+    assert h.node.params.value.guidance_law == 'vector_field'
