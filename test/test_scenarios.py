@@ -14,7 +14,7 @@ SCENARIOS = sorted(glob.glob(os.path.join(ROOT, 'config', 'scenarios', '*.yaml')
 CHOICES = {'current_speed', 'current_direction_deg', 'path_type', 'model_variant', 'title',
            'time_limit'}
 # Deliberate, commented departures from a default, per scenario.
-DEPARTURES = {'paper_curved': {'ref_omega'}}
+DEPARTURES = {'paper_curved': {'ref_omega'}, 'hard_start': {'y0', 'psi0_deg'}}
 
 
 def test_there_are_the_four_scenarios():
