@@ -33,6 +33,8 @@ setup(
             'play_bag = mission_tools.play_bag:main',
             'bag_recorder = mission_tools.recorder:main',
             'batch_run = mission_tools.batch:main',
+            'compare_laws = mission_tools.compare:main',
+            'convergence = mission_tools.convergence:main',
         ],
     },
 )

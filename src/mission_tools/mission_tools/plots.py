@@ -2,18 +2,22 @@
 Figures like the paper's Figs. 5-8 from mission bags (matplotlib, Agg, PNG).
 
 Several bags draw one overlaid figure set, labelled by their scenario titles, as the paper
-overlays the straight and the curved path. Axes follow the paper: North up, East right for the
-trajectory; angles in degrees, NED (heading clockwise from North).
+overlays the straight and the curved path. :func:`draw_comparison` overlays in-process runs of
+one scenario (trajectory, cross-track error and rudder), labelled by ``meta['label']``. Axes
+follow the paper: North up, East right for the trajectory; angles in degrees, NED (heading
+clockwise from North).
 """
 
 import math
 import os
-from typing import Sequence
+from typing import Protocol, Sequence
 
 import matplotlib
 import numpy as np
 
 from mission_tools.bag_series import BagSeries
+from mission_tools.batch import TimeSeries
+from mission_tools.mission import SuiteConfig
 from waypoint_manager.path import make_path
 
 matplotlib.use('Agg')
@@ -22,9 +26,16 @@ import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 COLORS = ('tab:blue', 'tab:red', 'tab:green', 'tab:purple', 'tab:orange')
 
 
-def _label(bs: BagSeries) -> str:
+class Plotted(Protocol):
+    """What the figures need of a run: its time series and (if known) its configuration."""
+
+    series: TimeSeries
+    config: SuiteConfig | None
+
+
+def _label(bs: Plotted) -> str:
     meta = bs.series.meta
-    return meta.get('title') or meta.get('scenario') or 'bag'
+    return meta.get('label') or meta.get('title') or meta.get('scenario') or 'bag'
 
 
 def draw_figures(series: Sequence[BagSeries], out_dir: str) -> list[str]:
@@ -43,13 +54,27 @@ def draw_figures(series: Sequence[BagSeries], out_dir: str) -> list[str]:
     return paths
 
 
-def _fig5(series: Sequence[BagSeries], out_dir: str) -> str:
+def draw_comparison(runs: Sequence[Plotted], out_dir: str, name: str, title: str) -> list[str]:
+    """Overlay runs of one scenario: trajectory and (y_e, rudder); return the PNG paths."""
+    os.makedirs(out_dir, exist_ok=True)
+    paths = [_fig5(runs, out_dir, 'Trajectory: %s' % title, '%s_trajectory.png' % name),
+             _panels(runs, FIG8, 'Cross-track error and rudder: %s' % title, out_dir,
+                     '%s_cte_rudder.png' % name)]
+    plt.close('all')
+    return paths
+
+
+def _fig5(series: Sequence[Plotted], out_dir: str,
+          title: str = 'Fig. 5: path following with the time-varying vector field',
+          name: str = 'fig5_trajectory.png') -> str:
     fig, ax = plt.subplots(figsize=(7.0, 8.0))
     drawn_wps = False
+    drawn_paths = set()
     for i, bs in enumerate(series):
         c = COLORS[i % len(COLORS)]
         d = bs.series.data
-        if bs.config is not None:
+        if bs.config is not None and bs.config.waypoints not in drawn_paths:
+            drawn_paths.add(bs.config.waypoints)
             pts = make_path(bs.config.waypoints).sample(0.5)
             ax.plot(pts[:, 1], pts[:, 0], '--', color=c, lw=1.0, alpha=0.8,
                     label='path: %s' % bs.config.waypoints.path_type)
@@ -78,8 +103,8 @@ def _fig5(series: Sequence[BagSeries], out_dir: str) -> str:
     ax.set_aspect('equal', adjustable='datalim')
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, loc='upper left')
-    ax.set_title('Fig. 5: path following with the time-varying vector field')
-    return _save(fig, out_dir, 'fig5_trajectory.png')
+    ax.set_title(title)
+    return _save(fig, out_dir, name)
 
 
 def _course(d: dict) -> np.ndarray:
@@ -107,7 +132,7 @@ FIG8 = [
 ]
 
 
-def _panels(series: Sequence[BagSeries], panels: list, title: str, out_dir: str,
+def _panels(series: Sequence[Plotted], panels: list, title: str, out_dir: str,
             name: str) -> str:
     """Draw time-series panels, one line per series and entry; ``None`` is the desired speed."""
     fig, axes = plt.subplots(len(panels), 1, figsize=(9.0, 2.7 * len(panels) + 0.6),
