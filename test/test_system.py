@@ -173,6 +173,8 @@ def test_analyze_bag_cli_writes_json_and_figures(missions, tmp_path):
     import json
     m = json.loads((out / 'm.json').read_text())
     assert set(m) == {'paper_straight', 'paper_curved'}
+    assert m['paper_straight']['guidance_law'] == 'vector_field'
+    assert 'guidance_law                     vector_field' in proc.stdout
     assert m['paper_curved']['cte_rms_after_approach_m'] < m['paper_straight'][
         'cte_rms_after_approach_m']
     for name in ('fig5_trajectory', 'fig6_heading_speed', 'fig7_course_crab',
