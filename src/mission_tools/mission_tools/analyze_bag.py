@@ -18,15 +18,7 @@ import sys
 
 from mission_tools.bag_io import BagError, closed_cleanly
 from mission_tools.bag_series import load_series, replay_guidance
-from mission_tools.metrics import compute_metrics, format_metrics
-
-
-def _jsonable(v: object) -> object:
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    return v
+from mission_tools.metrics import compute_metrics, format_metrics, jsonable as _jsonable
 
 
 def main(argv: list[str] | None = None) -> int:

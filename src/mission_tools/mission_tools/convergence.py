@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from mission_tools.batch import run_batch, TimeSeries
+from mission_tools.metrics import jsonable
 from mission_tools.mission import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
                                    NODE_WAYPOINTS)
 from ship_common.params import ParameterError
@@ -243,16 +244,6 @@ def draw(cases: dict[str, list[Case]], out_dir: str) -> list[str]:
     return paths
 
 
-def _jsonable(v: Any) -> Any:
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
-    if isinstance(v, list):
-        return [_jsonable(x) for x in v]
-    return v
-
-
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``convergence``."""
     ap = argparse.ArgumentParser(prog='convergence', description=__doc__.splitlines()[1])
@@ -278,8 +269,8 @@ def main(argv: list[str] | None = None) -> int:
         with open(os.path.join(out, 'convergence.md'), 'w', encoding='utf-8') as f:
             f.write(text + '\n')
         with open(os.path.join(out, 'convergence.json'), 'w', encoding='utf-8') as f:
-            json.dump(_jsonable({'cases': case_rows, 'balls': ball_rows, 'property': props,
-                                 'floor': FLOOR}), f, indent=2)
+            json.dump(jsonable({'cases': case_rows, 'balls': ball_rows, 'property': props,
+                                'floor': FLOOR}), f, indent=2)
         for p in draw(cases, out):
             print('written: %s' % p)
         print('written: %s' % os.path.join(out, 'convergence.md'))

@@ -20,7 +20,7 @@ Definitions (README, Metrics):
 """
 
 import math
-from typing import Mapping
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -128,6 +128,17 @@ def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
         m['surge_through_water_mean_m_s'] = float(np.mean(ur))
         m['surge_through_water_std_m_s'] = float(np.std(ur))
     return m
+
+
+def jsonable(v: Any) -> Any:
+    """Return ``v`` with NaN and inf replaced by None (JSON null), through dicts and lists."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [jsonable(x) for x in v]
+    return v
 
 
 def format_metrics(m: dict) -> str:

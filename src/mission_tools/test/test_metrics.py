@@ -70,3 +70,9 @@ def test_heading_loops_count_full_turns_per_leg():
                          'leg': leg, 'delta': np.zeros(len(psi)), 'psi': wrap_to_pi(psi)})
     assert m['heading_loops'] == 3 and m['heading_loops_per_leg']['1'] == 0
     assert compute_metrics(SYNTH)['heading_loops'] == 0
+
+
+def test_jsonable_turns_nan_and_inf_into_null():
+    from mission_tools.metrics import jsonable
+    assert jsonable({'a': float('nan'), 'b': [1.0, float('inf')], 'c': {'d': 2}}) == {
+        'a': None, 'b': [1.0, None], 'c': {'d': 2}}

@@ -23,6 +23,7 @@ crab-angle filter) lives here between evaluations; a run-time change of ``guidan
 ``crab_source`` restarts it from zero and says so on /diagnostics.
 """
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -144,7 +145,8 @@ class GuidanceNode(Node):
             self.get_logger().info('odometry is fresh again: heading reference resumed')
             self.stale = False
         self.diag.set(OK, 'guiding', guidance_law=self.params.value.guidance_law,
-                      y_e_m=out.y_e, theta=out.theta, beta_rad=out.beta, chi_d_rad=out.chi_d,
+                      y_e_m=out.y_e, theta=out.theta if math.isfinite(out.theta) else 'n/a',
+                      beta_rad=out.beta, chi_d_rad=out.chi_d,
                       psi_d_rad=out.psi_d, dropped_messages=self.dropped)
 
     def _now(self) -> float:
