@@ -71,6 +71,30 @@ def test_trajectory_matches_the_in_process_runner(missions, key):
     assert ros.complete and ref.complete
 
 
+def test_a_law_with_state_matches_the_in_process_runner(tmp_path):
+    # ILOS (integral state, dt from the stamps, restarted at each leg switch) over DDS for
+    # 350 s of cross_current (leg switch at 301 s), against the in-process runner: the node
+    # and the runner pass the same state through the same function.
+    with open(load_config('cross_current').path) as f:
+        text = f.read().replace('guidance_law: vector_field', 'guidance_law: ilos').replace(
+            'time_limit: 1500.0', 'time_limit: 350.0')
+    scen = tmp_path / 'ilos_cross.yaml'
+    scen.write_text(text)
+    bag = str(tmp_path / 'bag')
+    proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', str(scen),
+                '--bag', bag, '--quiet'], timeout=120)
+    assert proc.returncode == 1 and 'time limit' in (proc.stdout + proc.stderr).lower(), (
+        proc.stdout, proc.stderr)
+    ros = load_series(bag).series
+    ref = run_batch(load_config(str(scen)))
+    assert ros.meta['guidance_law'] == 'ilos'
+    n = min(len(ros), len(ref))
+    assert n > 3400 and abs(len(ros) - len(ref)) <= 2
+    assert ref['leg'][n - 1] >= 1                       # a leg switch happened
+    for col in ('x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
+        assert np.max(np.abs(ros[col][:n] - ref[col][:n])) < 1e-9, col
+
+
 def test_two_lockstep_runs_are_identical(missions):
     a = load_series(missions['straight']['bag']).series
     b = load_series(missions['straight2']['bag']).series
