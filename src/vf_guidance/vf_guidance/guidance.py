@@ -35,7 +35,7 @@ The laws (psi_d = chi_d - beta):
 vector_field   chi_d = gamma_p - sgn(y_e) atan((|y_e|/Delta)^theta), theta = theta_0 +
                theta_gain |y_e|; beta = crab source (paper eqs. 13 and 43)
 los            chi_d = gamma_p - atan(y_e/Delta); beta = crab source (proportional LOS,
-               Fossen 2011, Handbook of Marine Craft Hydrodynamics and Motion Control, 10.3)
+               Fossen 2011, Handbook of Marine Craft Hydrodynamics and Motion Control)
 ilos           psi_d = gamma_p - atan(Kp (y_e + kappa y_int)), Kp = 1/Delta,
                y_int' = Delta y_e / (Delta^2 + (y_e + kappa y_int)^2) (Borhaug, Pavlov and
                Pettersen 2008, CDC, "Integral LOS control for path following of underactuated
@@ -268,8 +268,8 @@ def law_los(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     """
     Proportional line of sight: chi_d = gamma_p - atan(y_e / Delta), beta = beta_c.
 
-    Fossen (2011), Handbook of Marine Craft Hydrodynamics and Motion Control, section 10.3.2
-    (lookahead-based steering); eq. (13) with theta = 1.
+    Fossen (2011), Handbook of Marine Craft Hydrodynamics and Motion Control, Wiley
+    (lookahead-based LOS steering); the paper's eq. (13) with theta = 1.
     """
     del dt
     return LawResult(gamma_p - _xp(y_e).arctan(y_e / params.delta), beta_c, 1.0 + 0.0 * y_e,
@@ -319,8 +319,8 @@ def law_nelson(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     """
     Nelson et al. (2007) straight-line vector field: chi_d = gamma_p - chi_inf (2/pi) atan(k y_e).
 
-    Nelson, Barber, McLain and Beard, IEEE Trans. Robotics 23(3), eq. (6) (the course field;
-    their sliding-mode course loop is replaced by the suite's autopilot); beta = beta_c.
+    Nelson, Barber, McLain and Beard, IEEE Trans. Robotics 23(3), the straight-line course
+    field (their sliding-mode course loop is replaced by the suite's autopilot); beta = beta_c.
     """
     del dt
     chi = params.nelson_chi_inf * (2.0 / math.pi) * _xp(y_e).arctan(params.nelson_k * y_e)
