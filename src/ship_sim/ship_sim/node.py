@@ -47,6 +47,11 @@ from ship_common.ros_conversions import fill_odometry
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
                                  ShipParams)
+from ship_sim.start_gate import (gate_step, GateInputs, GateSettings, GateState, RUNNING,
+                                 WAITING, waiting_for)
+
+#: Wall seconds between two log lines of a sim whose start gate is still waiting.
+GATE_LOG_PERIOD = 5.0
 
 
 @dataclass(frozen=True)
@@ -100,8 +105,8 @@ class ShipSimNode(Node):
         self.got_command = False
         self.bad_commands = 0
         self.timeouts = 0
-        self.phase = 'waiting'           # waiting -> settling -> running
-        self.ready_at = 0.0
+        self.gate = GateState()          # waiting -> settling -> running (start_gate)
+        self.gate_logged_at = -math.inf
         self.sent_at = 0.0
         self.wall_start = 0.0
         self.pub_clock = fast_publisher(self, ClockMsg, '/clock')
@@ -188,18 +193,34 @@ class ShipSimNode(Node):
             value = 0.0
         self.cmd = value
         self.got_command = True
-        if self.settings.value.mode == 'lockstep' and self.phase == 'running' and not self.halted:
+        if self.settings.value.mode == 'lockstep' and self.running and not self.halted:
             self.step()
             self.publish_state()
 
-    def _graph_ready(self) -> bool:
+    @property
+    def running(self) -> bool:
+        """True once the start gate has opened."""
+        return self.gate.phase == RUNNING
+
+    def _advance_gate(self) -> None:
+        """Step the start gate; log what it waits for every few seconds; start when open."""
         s = self.settings.value
-        return (self.count_subscribers('/odom') >= s.lockstep_min_subscribers
-                and self.count_publishers('/rudder_cmd') >= 1
-                and (self.recorder_ready or not s.wait_for_recorder))
+        gs = GateSettings(s.mode == 'lockstep', s.lockstep_min_subscribers, s.wait_for_recorder,
+                          s.start_delay)
+        inputs = GateInputs(self.count_subscribers('/odom'),
+                            self.count_publishers('/rudder_cmd'), self.recorder_ready)
+        now = time.monotonic()
+        self.gate = gate_step(self.gate, now, inputs, gs)
+        if self.gate.phase == WAITING:
+            missing = waiting_for(inputs, gs)
+            self.diag.set(OK, 'waiting for ' + '; '.join(missing), mode=s.mode)
+            if now - self.gate_logged_at >= GATE_LOG_PERIOD:
+                self.gate_logged_at = now
+                self.get_logger().info('not started: waiting for %s' % '; '.join(missing))
+        elif self.running:
+            self._start()
 
     def _start(self) -> None:
-        self.phase = 'running'
         self.wall_start = time.monotonic()
         self.get_logger().info('starting in %s mode, control period %.3f s'
                                % (self.settings.value.mode, self.period_ns * 1e-9))
@@ -209,13 +230,8 @@ class ShipSimNode(Node):
         """Start gate, then the lockstep watchdog."""
         now = time.monotonic()
         s = self.settings.value
-        if self.phase == 'waiting':
-            if self._graph_ready():
-                self.phase, self.ready_at = 'settling', now
-            return
-        if self.phase == 'settling':
-            if now - self.ready_at >= s.start_delay:
-                self._start()
+        if not self.running:
+            self._advance_gate()
             return
         if self.halted or now - self.sent_at < s.lockstep_timeout:
             return
@@ -234,11 +250,8 @@ class ShipSimNode(Node):
 
     def realtime_tick(self) -> None:
         """Realtime mode: one step per tick with the latest command."""
-        if self.phase != 'running':
-            if self.phase == 'waiting':
-                self.phase, self.ready_at = 'settling', time.monotonic()
-            if time.monotonic() - self.ready_at >= self.settings.value.start_delay:
-                self._start()
+        if not self.running:
+            self._advance_gate()
             return
         if not self.halted:
             self.step()

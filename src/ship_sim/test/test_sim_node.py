@@ -90,3 +90,22 @@ def test_realtime_mode_steps_on_the_wall_clock_without_commands():
         assert 60 <= rate <= 110, rate
         stamps = [o.header.stamp.sec + o.header.stamp.nanosec * 1e-9 for o in odoms]
         assert all(abs(b - a - 0.1) < 1e-9 for a, b in zip(stamps, stamps[1:]))
+
+
+def test_a_sim_started_alone_says_what_its_start_gate_waits_for():
+    from diagnostic_msgs.msg import DiagnosticArray
+    harness = RosHarness(ShipSimNode, [Parameter('start_delay', value=0.0)])
+    try:
+        diags = harness.listen(DiagnosticArray, '/diagnostics')
+        odoms = harness.listen(Odometry, '/odom')
+
+        def waiting():
+            return [s.message for d in diags for s in d.status
+                    if s.message.startswith('waiting for')]
+        # The probe is the only /odom subscriber (of the 3 wanted); no /rudder_cmd publisher.
+        assert harness.spin_until(lambda: waiting(), timeout=5.0)
+        assert waiting()[-1] == ('waiting for 3 /odom subscribers (have 1); '
+                                 'a /rudder_cmd publisher (have none)')
+        assert not odoms
+    finally:
+        harness.close()
