@@ -22,6 +22,18 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   "$venv/bin/python" -m pip install --quiet --disable-pip-version-check -r requirements.txt
   echo "$want" > "$stamp"
 fi
+# Foxglove's own parsers for the bag check (tools/bagcheck), pinned by its package-lock.json.
+if command -v npm >/dev/null 2>&1 && command -v node >/dev/null 2>&1; then
+  lock="tools/bagcheck/package-lock.json"
+  npm_stamp="tools/bagcheck/node_modules/.lock.sha256"
+  if [ ! -f "$npm_stamp" ] || [ "$(cat "$npm_stamp")" != "$(sha256sum "$lock" | cut -d' ' -f1)" ]; then
+    echo "setup: installing tools/bagcheck (npm ci)"
+    (cd tools/bagcheck && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+    sha256sum "$lock" | cut -d' ' -f1 > "$npm_stamp"
+  fi
+else
+  echo "setup: node/npm not found: the Foxglove bag check (tools/bagcheck) is skipped"
+fi
 # The minimal `ros2` front end (ros2 run); it defers to a real ros2cli when one is installed.
 install -m 0755 tools/ros2 "$venv/bin/ros2"
 if [ "${1:-}" != "--no-build" ]; then

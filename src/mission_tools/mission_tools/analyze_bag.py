@@ -1,13 +1,19 @@
 """
 Metrics, figures and guidance replay of mission bags.
 
-``ros2 run mission_tools analyze_bag BAG [BAG ...] [--json FILE] [--plot DIR] [--replay]``
-prints the metrics of each mission bag (time to complete, cross-track error overall, per leg
-and after the first approach, settling after switches, heading error, rudder effort, speed,
-crab angle), writes them as JSON with ``--json``, draws the paper's figures (overlaid when
-several bags are given) with ``--plot``, and with ``--replay`` re-runs the guidance and
-autopilot cores on the recorded odometry and reports the largest differences from the recorded
-commands. A bag that cannot be read gives one line on stderr and exit code 2.
+``ros2 run mission_tools analyze_bag BAG [BAG ...] [--scenario FILE] [--json FILE]
+[--plot DIR] [--replay]`` prints the metrics of each mission bag (time to complete,
+cross-track error overall, per leg and after the first approach, settling after switches,
+heading error, rudder effort, speed, crab angle), writes them as JSON with ``--json``, draws
+the paper's figures (overlaid when several bags are given) with ``--plot``, and with
+``--replay`` re-runs the guidance and autopilot cores on the recorded odometry and reports
+the largest differences from the recorded commands.
+
+Any rosbag2 bag (MCAP or sqlite3, any recorder) with /odom serves; ``--scenario`` gives the
+scenario of a bag that stores none (see :mod:`mission_tools.bag_series`). A metric the bag
+cannot give is printed (and written) as missing with what it needs, never as a number. A bag
+that cannot be read, or whose /odom is missing or undecodable, gives one line on stderr and
+exit code 2; a ``--replay`` that the bag cannot serve, exit code 1 after the metrics.
 """
 
 import argparse
@@ -16,9 +22,12 @@ import math
 import os
 import sys
 
-from mission_tools.bag_io import BagError, closed_cleanly
+from mission_tools.bag_io import BagError
+from mission_tools.bag_reader import closed_cleanly
 from mission_tools.bag_series import load_series, replay_guidance
-from mission_tools.metrics import compute_metrics, format_metrics
+from mission_tools.metrics import compute_metrics, format_metrics, mark_missing
+from ship_common.params import ParameterError
+from ship_common.scenario import ScenarioError
 
 
 def _jsonable(v: object) -> object:
@@ -37,28 +46,39 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--plot', help='write the figures (PNG) into this folder')
     ap.add_argument('--replay', action='store_true',
                     help='re-run the cores on the recorded /odom and compare the commands')
+    ap.add_argument('--scenario', help='scenario name or file of bags that store none (it '
+                    'wins over a stored one)')
     args = ap.parse_args(argv)
     results = {}
     loaded = []
+    status = 0
     try:
         for path in args.bags:
-            bs = load_series(path)
+            bs = load_series(path, args.scenario)
             loaded.append(bs)
             delta_max = bs.config.autopilot.delta_max if bs.config else math.radians(35.0)
-            m = compute_metrics(bs.series, delta_max=delta_max)
+            m = mark_missing(compute_metrics(bs.series, delta_max=delta_max), bs.missing)
             m['closed_cleanly'] = closed_cleanly(bs.bag)
-            if args.replay:
-                m['replay'] = replay_guidance(bs)
+            if bs.sources.get('y_e', '/cross_track_error') != '/cross_track_error':
+                m['y_e_source'] = bs.sources['y_e']
             name = bs.series.meta['scenario']
             key = name if name not in results else '%s (%s)' % (name, path)
             results[key] = m
             print('== %s: %s' % (key, path))
             if not m['closed_cleanly']:
                 print('  WARNING: the bag was not closed cleanly (%s); read up to its last '
-                      'complete chunk' % (bs.bag.problem or 'metadata says so'))
-            replay = m.pop('replay', None)
+                      'complete chunk by the %s'
+                      % (bs.bag.problem or 'metadata says so', bs.bag.reader))
             print(format_metrics(m))
-            if replay is not None:
+            if args.replay:
+                try:
+                    replay = replay_guidance(bs)
+                except BagError as exc:
+                    m['replay'] = {'missing': str(exc)}
+                    print('  replay: %s' % exc)
+                    print('analyze_bag: %s: %s' % (path, exc), file=sys.stderr)
+                    status = 1
+                    continue
                 m['replay'] = replay
                 print('  replay: heading_ref max |diff| %.3g rad, rudder_cmd max |diff| '
                       '%.3g rad over %d samples'
@@ -66,6 +86,11 @@ def main(argv: list[str] | None = None) -> int:
                          replay['rudder_cmd_max_abs_diff_rad'], replay['samples_compared']))
     except BagError as exc:
         print('analyze_bag: %s' % exc, file=sys.stderr)
+        return 2
+    except (ScenarioError, ParameterError, OSError) as exc:
+        where = ('--scenario %s' % args.scenario if args.scenario
+                 else 'the scenario stored in %s' % path)
+        print('analyze_bag: %s: %s' % (where, str(exc).splitlines()[0]), file=sys.stderr)
         return 2
     try:
         if args.json:
@@ -80,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         print('analyze_bag: cannot write output: %s' % exc, file=sys.stderr)
         return 2
-    return 0
+    return status
 
 
 if __name__ == '__main__':

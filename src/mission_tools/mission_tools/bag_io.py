@@ -1,33 +1,28 @@
 """
-The one bag writer and reader of the suite: rosbag2 layout, MCAP storage (DESIGN.md, Bags).
+The one bag writer of the suite: rosbag2 layout, MCAP storage (DESIGN.md, Bags).
 
 A bag is a folder with ``metadata.yaml`` (rosbag2_bagfile_information, version 9) and
 ``<name>_0.mcap``: profile ``ros2``, schemas in ``ros2msg`` encoding (the .msg text, then each
-dependency after a line of 80 ``=`` and ``MSG: pkg/msg/Type``, as rosbag2 joins them), message
+dependency after a line of 80 ``=`` and ``MSG: pkg/Type``, as rosbag2 joins them), message
 encoding ``cdr``, channel metadata ``offered_qos_profiles`` (YAML text) and
 ``topic_type_hash`` (RIHS01). The scenario (file text, parameters, software version) is stored
 as an MCAP metadata record ``vf_path_following/scenario`` and, in short, in ``custom_data``.
 
 Crash safety: chunks are small and flushed as they close; ``metadata.yaml`` is written at the
-start with ``closed_cleanly: 'false'`` and rewritten at the end. The reader takes a bag whose
-writer was killed: it yields every message up to the last complete chunk and says the bag was
-not closed cleanly.
+start with ``closed_cleanly: 'false'`` and rewritten at the end. Reading is
+:mod:`mission_tools.bag_reader`'s (through ``rosbags``); it takes a bag whose writer was
+killed up to its last complete chunk and says the bag was not closed cleanly.
 """
 
-import io
 import json
 import os
 import re
 import struct
 import sys
-from dataclasses import dataclass, field
-from typing import Any, BinaryIO, Iterator
+from dataclasses import dataclass
+from typing import Any, BinaryIO
 
 import yaml
-from mcap.data_stream import ReadDataStream
-from mcap.opcode import Opcode
-from mcap.records import Channel, Chunk, DataEnd, Footer, Header, Message, Metadata, Schema
-from mcap.stream_reader import breakup_chunk
 from mcap.writer import CompressionType, Writer
 
 SCENARIO_RECORD = 'vf_path_following/scenario'
@@ -59,44 +54,49 @@ def _interface_file(type_name: str, ext: str) -> str:
     raise BagError('no %s definition found for %s' % (ext, type_name))
 
 
-def _field_types(text: str, package: str) -> list[str]:
-    deps = []
+def _field_types(text: str, package: str) -> set[str]:
+    """
+    Return the non-primitive field types of a .msg text, as the fields spell them.
+
+    A type without a package gets the package of the message it appears in (``Header`` in a
+    std_msgs message is ``std_msgs/Header``); constants and comments are skipped.
+    """
+    deps = set()
     for line in text.splitlines():
-        line = line.split('#', 1)[0].strip()
-        if not line:
-            continue
-        ftype = line.split()[0]
-        words = line.split()
-        if len(words) > 1 and '=' in words[1]:
-            continue  # a constant
-        base = re.sub(r'\[.*\]$', '', ftype)
-        base = base.split('<=')[0]
+        words = line.split('#', 1)[0].split()
+        if not words or (len(words) > 1 and '=' in words[1]):
+            continue  # blank, comment or a constant
+        base = re.sub(r'\[.*\]$', '', words[0]).split('<=')[0]
         if base in PRIMITIVES:
             continue
-        if '/' not in base:
-            base = package + '/' + base
-        pkg, name = base.split('/')[0], base.split('/')[-1]
-        deps.append('%s/msg/%s' % (pkg, name))
+        deps.add(base if '/' in base else package + '/' + base)
     return deps
 
 
 def message_definition(type_name: str) -> str:
-    """Return the complete ros2msg definition of ``pkg/msg/Type`` with its dependencies."""
-    with open(_interface_file(type_name, '.msg'), encoding='utf-8') as f:
-        top = f.read()
-    parts = [top.rstrip('\n')]
-    seen = {type_name}
-    queue = _field_types(top, type_name.split('/')[0])
-    while queue:
-        dep = queue.pop(0)
-        if dep in seen:
-            continue
-        seen.add(dep)
-        with open(_interface_file(dep, '.msg'), encoding='utf-8') as f:
+    """
+    Return the complete ros2msg definition of ``pkg/msg/Type``, as rosbag2 writes it.
+
+    Like rosbag2_cpp's LocalMessageDefinitionSource: the root .msg text as shipped, then,
+    depth first and each only once, every dependency in sorted order of the names the fields
+    spell (``std_msgs/Header``, not ``std_msgs/msg/Header``): a newline, a line of 80 ``=``,
+    ``MSG: pkg/Type`` and that type's .msg text.
+    """
+    seen: set[str] = set()
+
+    def text_of(pkg: str, name: str) -> str:
+        with open(_interface_file('%s/msg/%s' % (pkg, name), '.msg'), encoding='utf-8') as f:
             text = f.read()
-        parts.append('%s\nMSG: %s\n%s' % (DELIMITER, dep, text.rstrip('\n')))
-        queue.extend(_field_types(text, dep.split('/')[0]))
-    return '\n'.join(parts) + '\n'
+        out = [text]
+        for dep in sorted(_field_types(text, pkg)):
+            if dep not in seen:
+                seen.add(dep)
+                dep_pkg, dep_name = dep.split('/')
+                out.append('\n%s\nMSG: %s\n%s' % (DELIMITER, dep, text_of(dep_pkg, dep_name)))
+        return ''.join(out)
+
+    pkg, _, name = type_name.split('/')
+    return text_of(pkg, name)
 
 
 def type_hash(type_name: str) -> str:
@@ -220,206 +220,8 @@ class BagWriter:
         os.replace(tmp, os.path.join(self.folder, 'metadata.yaml'))
 
 
-# --- reading --------------------------------------------------------------------------------
-@dataclass
-class BagContents:
-    """Everything read from one bag."""
-
-    path: str                                   #: the .mcap file
-    metadata: dict                              #: metadata.yaml's bagfile information ({} if none)
-    topics: dict[str, str]                      #: topic -> type
-    channel_meta: dict[str, dict[str, str]]     #: topic -> channel metadata
-    schemas: dict[str, tuple[str, str]]         #: type -> (encoding, text)
-    messages: list[tuple[str, int, bytes]]      #: (topic, log_time_ns, cdr bytes), file order
-    scenario: dict[str, str] = field(default_factory=dict)
-    profile: str = ''
-    complete: bool = True                       #: the file ended with its footer
-    problem: str = ''                           #: why it is incomplete
-
-    def count(self, topic: str) -> int:
-        """Return the number of messages on ``topic``."""
-        return sum(1 for m in self.messages if m[0] == topic)
-
-
-def find_mcap(path: str) -> tuple[str, dict]:
-    """Resolve a bag folder or .mcap path to (mcap file, metadata info or {})."""
-    if not os.path.exists(path):
-        raise BagError('no such bag: %s' % path)
-    info: dict = {}
-    if os.path.isdir(path):
-        meta_path = os.path.join(path, 'metadata.yaml')
-        files = []
-        if os.path.isfile(meta_path):
-            try:
-                with open(meta_path, encoding='utf-8') as f:
-                    info = (yaml.safe_load(f) or {}).get('rosbag2_bagfile_information', {})
-            except yaml.YAMLError as exc:
-                raise BagError('%s: metadata.yaml is not valid YAML (%s)'
-                               % (path, str(exc).splitlines()[0])) from None
-            if info.get('storage_identifier') not in (None, 'mcap'):
-                raise BagError('%s: storage %r is not mcap' % (path,
-                                                               info.get('storage_identifier')))
-            files = [os.path.join(path, p) for p in info.get('relative_file_paths', [])]
-        if not files:
-            files = sorted(os.path.join(path, f) for f in os.listdir(path)
-                           if f.endswith('.mcap'))
-        if not files:
-            raise BagError('%s: no .mcap file in the bag folder' % path)
-        mcap_path = files[0]
-        if not os.path.isfile(mcap_path):
-            raise BagError('%s: listed file %s is missing' % (path, os.path.basename(mcap_path)))
-    else:
-        mcap_path = path
-    with open(mcap_path, 'rb') as f:
-        if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
-            raise BagError('%s: not an MCAP file' % mcap_path)
-    return mcap_path, info
-
-
-_MSG = struct.Struct('<HIQQ')   # Message record: channel_id, sequence, log_time, publish_time
-
-
-def _chunk_records(chunk: Chunk) -> Iterator[tuple[int, Any]]:
-    """Yield (opcode, record-or-tuple) of a chunk; messages as (channel_id, log_time, data)."""
-    if chunk.compression == 'zstd':
-        import zstandard
-        data = zstandard.ZstdDecompressor().decompress(chunk.data, chunk.uncompressed_size)
-    elif chunk.compression == 'lz4':
-        import lz4.frame
-        data = lz4.frame.decompress(chunk.data)
-    elif chunk.compression == '':
-        data = chunk.data
-    else:
-        raise BagError('unknown chunk compression %r' % chunk.compression)
-    pos, end = 0, len(data)
-    while pos < end:
-        opcode = data[pos]
-        length = int.from_bytes(data[pos + 1:pos + 9], 'little')
-        body = pos + 9
-        if opcode == Opcode.MESSAGE:
-            cid, _seq, log_time, _pub = _MSG.unpack_from(data, body)
-            yield opcode, (cid, log_time, data[body + _MSG.size:body + length])
-        elif opcode in (Opcode.CHANNEL, Opcode.SCHEMA):
-            for rec in breakup_chunk(Chunk(compression='', data=data[pos:body + length],
-                                           message_end_time=0, message_start_time=0,
-                                           uncompressed_crc=0,
-                                           uncompressed_size=body + length - pos)):
-                yield opcode, rec
-        pos = body + length
-
-
-_TOP = {Opcode.HEADER: Header, Opcode.SCHEMA: Schema, Opcode.CHANNEL: Channel,
-        Opcode.METADATA: Metadata, Opcode.CHUNK: Chunk, Opcode.MESSAGE: Message,
-        Opcode.DATA_END: DataEnd, Opcode.FOOTER: Footer}
-
-
-def _records(f: BinaryIO) -> Iterator[Any]:
-    """
-    Yield the top-level records of an MCAP file that a reader of messages needs.
-
-    Indexes and statistics (message indexes after every chunk, the summary) are skipped by
-    seeking; a record cut short by the end of the file raises EOFError.
-    """
-    if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
-        raise BagError('not an MCAP file')
-    while True:
-        head = f.read(9)
-        if not head:
-            raise EOFError('end of file before the footer')
-        if len(head) < 9:
-            raise EOFError('record header cut short')
-        opcode, length = head[0], int.from_bytes(head[1:9], 'little')
-        cls = _TOP.get(opcode)
-        if cls is None:
-            here = f.tell()
-            f.seek(0, os.SEEK_END)
-            if f.tell() < here + length:
-                raise EOFError('record cut short')
-            f.seek(here + length)
-            continue
-        body = f.read(length)
-        if len(body) < length:
-            raise EOFError('%s record cut short' % cls.__name__)
-        stream = ReadDataStream(io.BytesIO(body))
-        rec = Message.read(stream, length) if cls is Message else cls.read(stream)
-        yield rec
-        if cls is Footer:
-            return
-
-
-def read_bag(path: str, topics: set[str] | None = None) -> BagContents:
-    """Read a bag (folder or .mcap) up to its end or its last complete chunk."""
-    mcap_path, info = find_mcap(path)
-    channels: dict[int, Channel] = {}
-    schemas: dict[int, Schema] = {}
-    out = BagContents(mcap_path, info, {}, {}, {}, [])
-    ended = False
-
-    def on_channel(rec: Channel) -> None:
-        channels[rec.id] = rec
-        sch = schemas.get(rec.schema_id)
-        out.topics[rec.topic] = sch.name if sch else ''
-        out.channel_meta[rec.topic] = dict(rec.metadata)
-        if topics is None or rec.topic in topics:
-            wanted[rec.id] = rec.topic
-
-    def on_schema(rec: Schema) -> None:
-        schemas[rec.id] = rec
-        out.schemas[rec.name] = (rec.encoding, rec.data.decode('utf-8', 'replace'))
-
-    wanted: dict[int, str] = {}
-    with open(mcap_path, 'rb') as f:
-        try:
-            for rec in _records(f):
-                if isinstance(rec, Chunk):
-                    for opcode, item in _chunk_records(rec):
-                        if opcode == Opcode.MESSAGE:
-                            topic = wanted.get(item[0])
-                            if topic is not None:
-                                out.messages.append((topic, item[1], item[2]))
-                        elif isinstance(item, Channel):
-                            on_channel(item)
-                        elif isinstance(item, Schema):
-                            on_schema(item)
-                elif isinstance(rec, Message):
-                    topic = wanted.get(rec.channel_id)
-                    if topic is not None:
-                        out.messages.append((topic, rec.log_time, rec.data))
-                elif isinstance(rec, Channel):
-                    on_channel(rec)
-                elif isinstance(rec, Schema):
-                    on_schema(rec)
-                elif isinstance(rec, Header):
-                    out.profile = rec.profile
-                    if rec.profile != 'ros2':
-                        raise BagError('%s: MCAP profile is %r, not ros2' % (mcap_path,
-                                                                             rec.profile))
-                elif isinstance(rec, Metadata) and rec.name == SCENARIO_RECORD:
-                    out.scenario = dict(rec.metadata)
-                elif isinstance(rec, Footer):
-                    ended = True       # the whole file, summary included, is there
-        except BagError:
-            raise
-        except Exception as exc:  # noqa: B902 - any failure mid-file is a truncation
-            out.problem = '%s: %s' % (type(exc).__name__, exc)
-    if not ended:
-        out.complete = False
-        out.problem = out.problem or 'the file ends without its footer'
-    return out
-
-
-# --- fast CDR decoding of the suite's per-step messages ---------------------------------------
-_F64 = struct.Struct('<d')
+# --- helpers of the recorder and the player ---------------------------------------------------
 _STAMP = struct.Struct('<iI')
-_POSE = struct.Struct('<7d')   # position x, y, z; orientation x, y, z, w
-_VEC3 = struct.Struct('<3d')
-
-
-def decode_float64(data: bytes) -> float:
-    """std_msgs/Float64 from little-endian CDR (4-byte encapsulation, then the double)."""
-    if data[1] != 1:
-        raise BagError('Float64: not little-endian CDR')
-    return _F64.unpack_from(data, 4)[0]
 
 
 def decode_stamp_ns(data: bytes) -> int:
@@ -428,52 +230,8 @@ def decode_stamp_ns(data: bytes) -> int:
     return sec * 1_000_000_000 + nsec
 
 
-def _align(pos: int, n: int) -> int:
-    return pos + (-pos % n)
-
-
-def decode_odometry(data: bytes) -> tuple:
-    """
-    nav_msgs/Odometry from little-endian CDR, without building message objects.
-
-    Returns (sec, nanosec, px, py, qx, qy, qz, qw, vx, vy, wz): header stamp, pose position
-    x, y, orientation, twist linear x, y and angular z. Offsets follow CDR alignment, counted
-    from after the 4-byte encapsulation header.
-    """
-    if data[1] != 1:
-        raise BagError('Odometry: not little-endian CDR')
-    buf = memoryview(data)[4:]
-    sec, nsec = _STAMP.unpack_from(buf, 0)
-    pos = 8
-    for _ in range(2):                       # frame_id, child_frame_id
-        pos = _align(pos, 4)
-        n = int.from_bytes(buf[pos:pos + 4], 'little')
-        pos += 4 + n
-    pos = _align(pos, 8)
-    px, py, _pz, qx, qy, qz, qw = _POSE.unpack_from(buf, pos)
-    pos += 7 * 8 + 36 * 8                    # pose, pose covariance
-    vx, vy, _vz = _VEC3.unpack_from(buf, pos)
-    _ax, _ay, wz = _VEC3.unpack_from(buf, pos + 24)
-    return sec, nsec, px, py, qx, qy, qz, qw, vx, vy, wz
-
-
 def message_class(type_name: str) -> Any:
     """Import the Python class of ``pkg/msg/Type``."""
     import importlib
     pkg, _, name = type_name.split('/')
     return getattr(importlib.import_module('%s.msg' % pkg), name)
-
-
-def iter_decoded(bag: BagContents, topic: str) -> Iterator[tuple[int, Any]]:
-    """Yield (log_time_ns, message) of one topic, deserialized with rclpy."""
-    from rclpy.serialization import deserialize_message
-    cls = message_class(bag.topics[topic])
-    for t, ts, data in bag.messages:
-        if t == topic:
-            yield ts, deserialize_message(data, cls)
-
-
-def closed_cleanly(bag: BagContents) -> bool:
-    """Return True when the MCAP ended with its footer and metadata.yaml says so."""
-    custom = bag.metadata.get('custom_data') or {}
-    return bag.complete and custom.get('closed_cleanly', 'true') == 'true'

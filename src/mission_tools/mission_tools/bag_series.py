@@ -1,36 +1,49 @@
 """
 Mission bags as time series, and the guidance replay.
 
-A bag becomes the columns of :data:`mission_tools.batch.COLUMNS`; the replay re-runs the cores
-on a bag's recorded odometry.
+A bag becomes the columns of :data:`mission_tools.batch.COLUMNS`, from what it has; the replay
+re-runs the cores on a bag's recorded odometry. Any rosbag2 bag with /odom serves, ours or
+another recorder's (``ros2 bag record -s mcap``: wall-clock log times, no scenario record).
 
-Per-step topics without a stamp (Float64) are put on the control step of their log time (the
-recorder logs at the sim time of the step being answered). With the scenario stored in the bag,
-the series ends at the state that completed the mission. Leg, theta* and progress are
-recomputed from the recorded positions with the waypoint-manager core and the scenario stored in
-the bag; speed through the water from the recorded velocity over ground and the current.
+* Time base: the /odom header stamps (one sample per distinct stamp), never the log times.
+* Per-step topics without a stamp (Float64) are put on the nearest preceding /odom by log
+  time: our recorder logs them at the sim time of the step they answer, another recorder at
+  their arrival, after the state they answer and before the next one (lockstep).
+* The path: the scenario stored in the bag, or one given (``scenario``), else the latched
+  /path. With a scenario, leg, theta* and progress are recomputed with the waypoint-manager
+  core, and the series ends at the state that completed the mission; without one, the mission
+  ended at the /odom that preceded the first true /mission_complete.
+* y_e: /cross_track_error where recorded, else recomputed from /odom and /path_reference, the
+  scenario's path or the /path polyline (eq. 6; see :func:`_recompute_y_e`).
+* What the bag cannot give is listed in :attr:`BagSeries.missing` (column -> what it needs);
+  those columns are NaN and the metrics that need them are reported missing, never guessed.
 """
 
 import math
 import os
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from heading_autopilot.smc import autopilot_step, AutopilotState
-from mission_tools.bag_io import (BagContents, BagError, closed_cleanly, decode_float64,
-                                  decode_odometry, iter_decoded, read_bag)
+from mission_tools.bag_io import BagError
+from mission_tools.bag_reader import BagContents, closed_cleanly, read_bag
 from mission_tools.batch import COLUMNS, TimeSeries
 from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
+from ship_common.frames import pose_ned_from_enu, PoseENU
 from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
-                                         measurement_from_fields)
-from vf_guidance.guidance import crab_angle, guidance
-from waypoint_manager.path import make_path, PathState
+                                         odometry_to_measurement, path_reference_to_ned)
+from vf_guidance.guidance import crab_angle, cross_track_error, guidance, GuidanceParams
+from waypoint_manager.path import make_path, PathState, StraightPath
 
 FLOAT_TOPICS = {'/rudder_cmd': 'delta_c', '/rudder_angle': 'delta', '/cross_track_error': 'y_e',
                 '/heading_ref': 'psi_d', '/shaft_speed': 'n'}
+NEEDS_SCENARIO = 'the scenario (stored in the bag, or --scenario FILE)'
+#: Switching radius of the polyline made of the /path points [m]: legs switch as they end.
+POLYLINE_RADIUS = 1e-6
 
 
 def bag_config(bag: BagContents) -> SuiteConfig | None:
@@ -48,59 +61,142 @@ def bag_config(bag: BagContents) -> SuiteConfig | None:
 
 @dataclass
 class BagSeries:
-    """A bag, its time series and its scenario."""
+    """A bag, its time series and its scenario, and what the bag could not give."""
 
     bag: BagContents
     series: TimeSeries
     config: SuiteConfig | None
     stamps_ns: np.ndarray
+    missing: dict[str, str] = field(default_factory=dict)   #: column -> what it needs
+    sources: dict[str, str] = field(default_factory=dict)   #: column -> where it came from
 
 
-def load_series(path: str) -> BagSeries:
-    """Read a mission bag into time series; raise BagError for bags that cannot serve."""
-    bag = read_bag(path)
+def _path_polyline(bag: BagContents) -> StraightPath | None:
+    """Return the latched /path (ENU poses) as a polyline in NED, or None if there is none."""
+    if '/path' not in bag.topics:
+        return None
+    last = None
+    for _, msg in bag.decode('/path'):
+        last = msg
+    if last is None or len(last.poses) < 2:
+        return None
+    pts: list[tuple[float, float]] = []
+    for ps in last.poses:
+        ned = pose_ned_from_enu(PoseENU(ps.pose.position.x, ps.pose.position.y, 0.0))
+        if not pts or (ned.x, ned.y) != pts[-1]:
+            pts.append((ned.x, ned.y))
+    try:
+        return StraightPath(np.array(pts), POLYLINE_RADIUS)
+    except ValueError as exc:
+        raise BagError('%s: /path cannot serve as a path: %s' % (bag.path, exc)) from None
+
+
+def _odometry(bag: BagContents, path: str) -> tuple[list, np.ndarray]:
+    """Return the decoded /odom as (measurements, log times [ns]), one per distinct stamp."""
     if '/odom' not in bag.topics:
         raise BagError('%s: no /odom topic: not a mission bag' % path)
-    meas = [measurement_from_fields(*decode_odometry(data))
-            for topic, _, data in bag.messages if topic == '/odom']
+    meas, logs, seen = [], [], set()
+    for log_ns, msg in bag.decode('/odom'):
+        try:
+            m = odometry_to_measurement(msg)
+        except (AttributeError, TypeError, ValueError) as exc:
+            raise BagError('%s: /odom is not nav_msgs/Odometry as the suite reads it: %s'
+                           % (path, exc)) from None
+        if m.stamp_ns in seen:        # a lockstep start may repeat the initial state
+            continue
+        if meas and m.stamp_ns < meas[-1].stamp_ns:
+            raise BagError('%s: /odom header stamps go backwards (%d ns after %d ns, message '
+                           '%d): not one mission'
+                           % (path, m.stamp_ns, meas[-1].stamp_ns, len(meas)))
+        seen.add(m.stamp_ns)
+        meas.append(m)
+        logs.append(log_ns)
     if not meas:
         raise BagError('%s: /odom has no messages' % path)
-    # Keep one sample per stamp (a lockstep start may repeat the initial state).
-    by_stamp: dict[int, int] = {}
-    uniq = []
-    for m in meas:
-        if m.stamp_ns not in by_stamp:
-            by_stamp[m.stamp_ns] = len(uniq)
-            uniq.append(m)
-    stamps = np.array([m.stamp_ns for m in uniq], dtype=np.int64)
-    n = len(uniq)
-    index = {int(s): i for i, s in enumerate(stamps)}
+    return meas, np.array(logs, dtype=np.int64)
+
+
+def _recompute_y_e(bag: BagContents, data: dict, stamps: np.ndarray, path_core: Any,
+                   missing: dict[str, str], sources: dict[str, str]) -> None:
+    """
+    Fill y_e (eq. 6) where /cross_track_error was not recorded.
+
+    From /path_reference (x_p, y_p, gamma_p of the same stamp) where recorded: exact. Else from
+    the scenario's waypoint-manager core: exact. Else from the /path polyline: the signed
+    distance to its active segment, which near a waypoint differs from the guidance's y_e (the
+    guidance keeps a leg until the circle of acceptance; the polyline switches as it ends).
+    """
+    n = len(stamps)
+    if '/path_reference' in bag.topics and bag.count('/path_reference'):
+        index = {int(s): i for i, s in enumerate(stamps)}
+        for _, msg in bag.decode('/path_reference'):
+            ref = path_reference_to_ned(msg)
+            i = index.get(ref.stamp_ns)
+            if i is not None and not math.isfinite(data['y_e'][i]):
+                data['y_e'][i] = cross_track_error(float(data['x'][i]), float(data['y'][i]),
+                                                   ref.x_p, ref.y_p, ref.gamma_p)
+        sources['y_e'] = 'recomputed from /odom and /path_reference (eq. 6)'
+    elif path_core is not None:
+        st = PathState()
+        for i in range(n):
+            ref, st = path_core.query(float(data['x'][i]), float(data['y'][i]), st)
+            data['y_e'][i] = cross_track_error(float(data['x'][i]), float(data['y'][i]),
+                                               ref.x_p, ref.y_p, ref.gamma_p)
+        if sources['path'] == '/path':
+            sources['y_e'] = ('recomputed from /odom and /path (eq. 6 on the polyline: near '
+                              "waypoints it differs from the guidance's y_e)")
+        else:
+            sources['y_e'] = 'recomputed from /odom and %s (eq. 6)' % sources['path']
+    else:
+        missing['y_e'] = ('/cross_track_error, or /path_reference, /path or --scenario FILE '
+                          'to recompute it')
+        return
+    del missing['y_e']
+
+
+def load_series(path: str, scenario: str | None = None) -> BagSeries:
+    """
+    Read a mission bag into time series; raise BagError for bags that cannot serve.
+
+    ``scenario``: a scenario name or file for a bag that stores none (it wins over the
+    bag's own).
+    """
+    bag = read_bag(path, {'/odom', '/path', '/path_reference', '/mission_complete',
+                          *FLOAT_TOPICS})
+    meas, odom_log = _odometry(bag, path)
+    n = len(meas)
+    stamps = np.array([m.stamp_ns for m in meas], dtype=np.int64)
     data = {c: np.full(n, np.nan) for c in COLUMNS}
     for key, idx in (('t', 1), ('x', 2), ('y', 3), ('psi', 4), ('u', 5), ('v', 6), ('r', 7)):
-        data[key] = np.array([m[idx] for m in uniq], dtype=float)
+        data[key] = np.array([m[idx] for m in meas], dtype=float)
+    missing: dict[str, str] = {}
+    sources = {'t': '/odom header stamps'}
     for topic, col in FLOAT_TOPICS.items():
-        if topic not in bag.topics:
+        if topic not in bag.topics or not bag.count(topic):
+            missing[col] = topic
             continue
+        sources[col] = topic
         filled = np.zeros(n, dtype=bool)
-        for t, ts, raw in bag.messages:
-            if t != topic:
-                continue
-            i = index.get(ts)
-            if i is None:                         # not on a step: the step before it
-                i = int(np.searchsorted(stamps, ts, side='right')) - 1
-            if 0 <= i < n and not filled[i]:
-                data[col][i] = decode_float64(raw)
+        for log_ns, msg in bag.decode(topic):
+            i = int(np.searchsorted(odom_log, log_ns, side='right')) - 1
+            if 0 <= i and not filled[i]:
+                data[col][i] = float(msg.data)
                 filled[i] = True
-    if '/heading_ref' in bag.topics:
+    if 'psi_d' not in missing:
         data['psi_d'] = np.array([heading_from_topic(v) if math.isfinite(v) else np.nan
                                   for v in data['psi_d']])
-    cfg = bag_config(bag)
-    min_speed = cfg.guidance.min_speed_for_crab if cfg else 0.0
+    cfg = load_config(scenario) if scenario else bag_config(bag)
+    min_speed = (cfg.guidance if cfg else GuidanceParams()).min_speed_for_crab
     data['beta'] = np.array([crab_angle(u, v, min_speed) for u, v in zip(data['u'], data['v'])])
     data['chi_d'] = np.array([wrap_to_pi(p + b) if math.isfinite(p) else np.nan
                               for p, b in zip(data['psi_d'], data['beta'])])
+    complete = None
+    if '/mission_complete' in bag.topics:
+        done = [log_ns for log_ns, msg in bag.decode('/mission_complete') if bool(msg.data)]
+        complete = bool(done)
+    path_core = make_path(cfg.waypoints) if cfg is not None else _path_polyline(bag)
     if cfg is not None:
-        path_core = make_path(cfg.waypoints)
+        sources['path'] = 'scenario %s' % cfg.name
         st = PathState()
         legs, thetas, progress = [], [], []
         for x, y in zip(data['x'], data['y']):
@@ -109,11 +205,13 @@ def load_series(path: str) -> BagSeries:
             thetas.append(ref.theta)
             progress.append(ref.progress)
             if ref.complete:
+                complete = True
                 break
+        complete = bool(complete)      # the recorded positions never reached the end
         # The series ends at the state that completed the mission (the sim may have stepped
         # once or twice more before its halt arrived).
         n = len(legs)
-        stamps = stamps[:n]
+        stamps, odom_log = stamps[:n], odom_log[:n]
         data = {k: v[:n] for k, v in data.items()}
         data['leg'], data['theta'], data['progress'] = (np.array(legs, float),
                                                         np.array(thetas), np.array(progress))
@@ -121,18 +219,29 @@ def load_series(path: str) -> BagSeries:
         data['u_r'] = data['u'] - vc * np.cos(bc - data['psi'])
         delta_max = cfg.autopilot.delta_max
     else:
+        if complete:
+            # Ended at the state the first true /mission_complete answered.
+            n = max(int(np.searchsorted(odom_log, done[0], side='right')), 1)
+            stamps, odom_log = stamps[:n], odom_log[:n]
+            data = {k: v[:n] for k, v in data.items()}
         data['leg'] = np.zeros(n)
+        for col in ('leg', 'theta', 'progress'):
+            missing[col] = NEEDS_SCENARIO
+        missing['u_r'] = NEEDS_SCENARIO + ': the current'
         delta_max = math.radians(35.0)
+        if path_core is not None:
+            sources['path'] = '/path'
+    if 'y_e' in missing:
+        _recompute_y_e(bag, data, stamps, path_core, missing, sources)
+    if complete is None:
+        missing['complete'] = '/mission_complete or ' + NEEDS_SCENARIO
     data['saturated'] = (np.abs(data['delta_c']) >= delta_max - 1e-9).astype(float)
-    complete = False
-    if '/mission_complete' in bag.topics:
-        for _, msg in iter_decoded(bag, '/mission_complete'):
-            complete = complete or bool(msg.data)
-    meta = {'scenario': bag.scenario.get('scenario_name', os.path.basename(path.rstrip('/'))),
+    meta = {'scenario': bag.scenario.get('scenario_name') or (cfg.name if cfg else '')
+            or os.path.basename(path.rstrip('/')),
             'title': bag.scenario.get('title', ''), 'bag': path,
-            'closed_cleanly': closed_cleanly(bag)}
-    ts = TimeSeries(data, complete, float(data['t'][-1]), meta)
-    return BagSeries(bag, ts, cfg, stamps)
+            'closed_cleanly': closed_cleanly(bag), 'reader': bag.reader}
+    ts = TimeSeries(data, bool(complete), float(data['t'][-1]), meta)
+    return BagSeries(bag, ts, cfg, stamps, missing, sources)
 
 
 def replay_guidance(bs: BagSeries) -> dict[str, float]:
@@ -145,7 +254,12 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
     """
     cfg = bs.config
     if cfg is None:
-        raise BagError('the bag stores no scenario: cannot replay')
+        raise BagError('cannot replay: the bag stores no scenario (give --scenario FILE)')
+    lacking = [t for t, c in (('/heading_ref', 'psi_d'), ('/rudder_cmd', 'delta_c'))
+               if c in bs.missing]
+    if lacking:
+        raise BagError('cannot replay: the bag has no %s to compare with'
+                       % ' and no '.join(lacking))
     d = bs.series.data
     path_core = make_path(cfg.waypoints)
     pst = PathState()

@@ -124,51 +124,27 @@ def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
     import math
     import tempfile
 
-    from geometry_msgs.msg import PoseStamped
-    from nav_msgs.msg import Odometry
     from rclpy.serialization import serialize_message
-    from rosgraph_msgs.msg import Clock
-    from std_msgs.msg import Float64
 
     from mission_tools.bag_io import BagWriter, qos_dict
     from mission_tools.bag_series import load_series
     from mission_tools.metrics import compute_metrics
     from mission_tools.recorder import scenario_record
-    from ship_common.ros_conversions import fill_odometry, fill_path_reference, heading_to_topic
+    from mission_tools.series_bag import series_messages, TOPIC_TYPES
     from ship_common.timeutil import seconds_to_ns
-    from waypoint_manager.path import make_path, PathState
 
     cfg = load_config(scenario)
     ts = run_batch(cfg, time_limit=1000.0)
-    path = make_path(cfg.waypoints)
     folder = os.path.join(tempfile.mkdtemp(prefix='vf-bench-bag-'), 'bench')
     record, custom = scenario_record(cfg.path)
     t0 = time.perf_counter()
     w = BagWriter(folder, custom, record)
-    types = {'/odom': 'nav_msgs/msg/Odometry', '/clock': 'rosgraph_msgs/msg/Clock',
-             '/path_reference': 'geometry_msgs/msg/PoseStamped'}
-    for t in ('/rudder_cmd', '/rudder_angle', '/heading_ref', '/cross_track_error',
-              '/shaft_speed'):
-        types[t] = 'std_msgs/msg/Float64'
-    for t, ty in types.items():
-        w.add_topic(t, ty, [qos_dict('reliable', 'volatile')])
-    d = ts.data
-    st = PathState()
-    for i in range(len(ts)):
-        ns = seconds_to_ns(d['t'][i])
-        w.write('/odom', ns, serialize_message(fill_odometry(
-            Odometry(), ns, d['x'][i], d['y'][i], d['psi'][i], d['u'][i], d['v'][i],
-            d['r'][i])))
-        c = Clock()
-        c.clock.sec, c.clock.nanosec = divmod(ns, 1_000_000_000)
-        w.write('/clock', ns, serialize_message(c))
-        ref, st = path.query(float(d['x'][i]), float(d['y'][i]), st)
-        w.write('/path_reference', ns, serialize_message(fill_path_reference(
-            PoseStamped(), ns, ref.x_p, ref.y_p, ref.gamma_p)))
-        for topic, value in (('/rudder_cmd', d['delta_c'][i]), ('/rudder_angle', d['delta'][i]),
-                             ('/heading_ref', heading_to_topic(d['psi_d'][i])),
-                             ('/cross_track_error', d['y_e'][i]), ('/shaft_speed', d['n'][i])):
-            w.write(topic, ns, serialize_message(Float64(data=float(value))))
+    for t, ty in TOPIC_TYPES.items():
+        latched = t in ('/path', '/mission_complete')
+        w.add_topic(t, ty, [qos_dict('reliable', 'transient_local' if latched else 'volatile')])
+    t_s = ts.data['t']
+    for i, topic, msg in series_messages(ts, cfg):
+        w.write(topic, seconds_to_ns(float(t_s[max(i, 0)])), serialize_message(msg))
     w.close()
     write_s = time.perf_counter() - t0
     t0 = time.perf_counter()

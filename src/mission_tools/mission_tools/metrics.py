@@ -105,11 +105,45 @@ def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
     return m
 
 
+#: The time-series columns each metric needs besides t and the odometry (x, y, psi, u, v).
+METRIC_INPUTS = {
+    'complete': ('complete',), 'time_to_complete_s': ('complete',),
+    'cte_rms_m': ('y_e',), 'cte_max_m': ('y_e',), 'approach_time_s': ('y_e',),
+    'cte_rms_after_approach_m': ('y_e',), 'cte_max_after_approach_m': ('y_e',),
+    'cte_rms_per_leg_m': ('y_e', 'leg'), 'cte_max_per_leg_m': ('y_e', 'leg'),
+    'settling_after_switch_s': ('y_e', 'leg'), 'heading_error_rms_deg': ('psi_d',),
+    'rudder_mean_abs_deg': ('delta',), 'rudder_rate_mean_abs_deg_s': ('delta',),
+    'rudder_saturated_share': ('delta_c',),
+    'surge_through_water_mean_m_s': ('u_r',), 'surge_through_water_std_m_s': ('u_r',),
+}
+
+
+def mark_missing(m: dict, missing: Mapping[str, str]) -> dict:
+    """
+    Move the metrics whose inputs are missing out of ``m`` into ``m['missing']``.
+
+    ``missing`` maps a column (or ``complete``) to what it needs (a topic, the scenario);
+    each metric that needs it is listed as ``'needs ' + that``. Returns a new dict.
+    """
+    out = dict(m)
+    gone = {}
+    for name, cols in METRIC_INPUTS.items():
+        lack = [missing[c] for c in cols if c in missing]
+        if lack and name in out:
+            del out[name]
+            gone[name] = 'needs ' + '; needs '.join(dict.fromkeys(lack))
+    if gone:
+        out['missing'] = gone
+    return out
+
+
 def format_metrics(m: dict) -> str:
-    """Render metrics as aligned ``name: value unit`` lines for people."""
+    """Render metrics as aligned ``name: value unit`` lines for people (missing ones last)."""
     lines = []
     for key in sorted(m):
         val = m[key]
+        if key == 'missing':
+            continue
         if isinstance(val, dict):
             items = sorted(val.items(), key=lambda kv: int(kv[0]))
             inner = ', '.join('%s: %.3g' % (k, v) for k, v in items)
@@ -118,4 +152,6 @@ def format_metrics(m: dict) -> str:
             lines.append('  %-32s %.4g' % (key, val))
         else:
             lines.append('  %-32s %s' % (key, val))
+    for key, why in sorted(m.get('missing', {}).items()):
+        lines.append('  %-32s missing: %s' % (key, why))
     return '\n'.join(lines)

@@ -17,7 +17,8 @@ import os
 import sys
 import time
 
-from mission_tools.bag_io import BagError, message_class, read_bag
+from mission_tools.bag_io import BagError, message_class
+from mission_tools.bag_reader import read_bag
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -39,6 +40,20 @@ def main(argv: list[str] | None = None) -> int:
     except BagError as exc:
         print('play_bag: %s' % exc, file=sys.stderr)
         return 2
+    if not bag.messages:
+        print('play_bag: %s: no messages to play%s' % (
+            args.bag, ' on %s' % ' '.join(args.topics) if args.topics else ''), file=sys.stderr)
+        return 2
+    classes = {}
+    for topic, type_name in bag.topics.items():
+        if args.topics and topic not in args.topics:
+            continue
+        try:
+            classes[topic] = message_class(type_name)
+        except (ImportError, AttributeError, ValueError):
+            print('play_bag: %s: type %s of %s is not installed' % (args.bag, type_name, topic),
+                  file=sys.stderr)
+            return 2
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     import rclpy
     from rclpy.duration import Duration
@@ -48,17 +63,14 @@ def main(argv: list[str] | None = None) -> int:
     rclpy.init()
     node = rclpy.create_node('bag_player')
     pubs = {}
-    for topic, type_name in bag.topics.items():
-        if args.topics and topic not in args.topics:
-            continue
-        latched = 'transient_local' in bag.channel_meta.get(topic, {}).get(
-            'offered_qos_profiles', '')
+    for topic, cls in classes.items():
+        latched = topic in bag.latched
         # Keep-all and reliable: a fast playback waits for slow subscribers instead of
         # overwriting what they have not taken yet.
         qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                          else DurabilityPolicy.VOLATILE)
-        pubs[topic] = node.create_publisher(message_class(type_name), topic, qos)
+        pubs[topic] = node.create_publisher(cls, topic, qos)
     clock_pub = None
     if '/clock' not in pubs and not args.no_clock:
         clock_pub = node.create_publisher(Clock, '/clock', 10)

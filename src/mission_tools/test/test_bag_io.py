@@ -1,4 +1,4 @@
-"""Bag writer and reader: round trip, fast CDR decoders against rclpy, truncation, errors."""
+"""Bag writer and reader: round trip, rosbag2's definition text, truncation, errors."""
 
 import os
 
@@ -8,8 +8,9 @@ from nav_msgs.msg import Odometry
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Float64
 
-from mission_tools.bag_io import (BagError, BagWriter, decode_float64, decode_odometry,
-                                  message_definition, qos_dict, read_bag, type_hash)
+from mission_tools.bag_io import (_interface_file, BagError, BagWriter, MCAP_MAGIC,
+                                  message_definition, qos_dict, type_hash)
+from mission_tools.bag_reader import FALLBACK, read_bag, ROSBAGS
 from ship_common.ros_conversions import fill_odometry
 
 
@@ -23,7 +24,7 @@ def _write(folder, n=500):
     w = BagWriter(str(folder), {'scenario_name': 'test'}, {'scenario_yaml': 'a: 1'},
                   chunk_size=4096)
     w.add_topic('/odom', 'nav_msgs/msg/Odometry', [qos_dict('reliable', 'volatile', 10)])
-    w.add_topic('/x', 'std_msgs/msg/Float64', [qos_dict('reliable', 'volatile', 10)])
+    w.add_topic('/x', 'std_msgs/msg/Float64', [qos_dict('reliable', 'transient_local', 1)])
     sent = []
     for k in range(n):
         a = serialize_message(_odom(k))
@@ -35,38 +36,56 @@ def _write(folder, n=500):
     return sent
 
 
-def test_round_trip_and_metadata(tmp_path):
+def _msg_text(type_name):
+    with open(_interface_file(type_name, '.msg'), encoding='utf-8') as f:
+        return f.read()
+
+
+def test_definition_text_is_rosbag2s():
+    # rosbag2_cpp's LocalMessageDefinitionSource: the root text as shipped, then depth first,
+    # in sorted order of the names as the fields spell them, each once: '\n', 80 '=', '\n',
+    # 'MSG: pkg/Type\n' and the text. PoseStamped spells 'std_msgs/Header' and 'Pose';
+    # Pose spells 'Point' and 'Quaternion'; Header spells 'builtin_interfaces/Time'.
+    def sec(name):
+        pkg, typ = name.split('/')
+        return '\n' + '=' * 80 + '\nMSG: ' + name + '\n' + _msg_text('%s/msg/%s' % (pkg, typ))
+    want = (_msg_text('geometry_msgs/msg/PoseStamped') + sec('geometry_msgs/Pose')
+            + sec('geometry_msgs/Point') + sec('geometry_msgs/Quaternion')
+            + sec('std_msgs/Header') + sec('builtin_interfaces/Time'))
+    assert message_definition('geometry_msgs/msg/PoseStamped') == want
+    assert message_definition('std_msgs/msg/Float64') == _msg_text('std_msgs/msg/Float64')
+    odom = message_definition('nav_msgs/msg/Odometry')
+    assert odom.count('MSG: ') == 9 and 'MSG: std_msgs/msg/' not in odom
+
+
+def test_round_trip_through_rosbags(tmp_path):
     sent = _write(tmp_path / 'b')
     bag = read_bag(str(tmp_path / 'b'))
-    assert bag.complete and bag.profile == 'ros2'
+    assert bag.complete and bag.reader == ROSBAGS and bag.storage == 'mcap'
     assert bag.messages == sent
     assert bag.scenario == {'scenario_yaml': 'a: 1'}
     assert bag.topics == {'/odom': 'nav_msgs/msg/Odometry', '/x': 'std_msgs/msg/Float64'}
-    assert bag.channel_meta['/x']['topic_type_hash'] == type_hash('std_msgs/msg/Float64')
-    assert yaml.safe_load(bag.channel_meta['/x']['offered_qos_profiles'])[0]['depth'] == 10
-    assert bag.schemas['std_msgs/msg/Float64'] == ('ros2msg',
-                                                   message_definition('std_msgs/msg/Float64'))
+    assert bag.latched == {'/x'}
+    # rosbags checked every stored RIHS01 hash against the stored definitions; the
+    # typestore built from them decodes what rclpy serialized.
+    _, m = list(bag.decode('/odom'))[7]
+    ref = _odom(7)
+    assert m.child_frame_id == ref.child_frame_id
+    assert m.pose.pose.orientation.z == ref.pose.pose.orientation.z
+    assert m.twist.twist.angular.z == ref.twist.twist.angular.z
+    assert [v.data for _, v in bag.decode('/x')][:3] == [0.0, 0.5, 1.0]
     info = yaml.safe_load(open(tmp_path / 'b' / 'metadata.yaml'))['rosbag2_bagfile_information']
     assert info['message_count'] == 1000
     assert info['duration']['nanoseconds'] == 499 * 100_000_000
     assert info['custom_data'] == {'scenario_name': 'test', 'closed_cleanly': 'true'}
+    assert info['topics_with_message_count'][0]['topic_metadata'][
+        'type_description_hash'] == type_hash('nav_msgs/msg/Odometry')
 
 
 def test_writer_refuses_an_existing_folder(tmp_path):
     (tmp_path / 'b').mkdir()
     with pytest.raises(BagError, match='exists already'):
         BagWriter(str(tmp_path / 'b'))
-
-
-def test_fast_decoders_equal_rclpy():
-    for k in range(20):
-        msg = _odom(k)
-        sec, nsec, px, py, qx, qy, qz, qw, vx, vy, wz = decode_odometry(serialize_message(msg))
-        p, q, tw = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist
-        assert (sec, nsec) == (msg.header.stamp.sec, msg.header.stamp.nanosec)
-        assert (px, py, qx, qy, qz, qw) == (p.x, p.y, q.x, q.y, q.z, q.w)
-        assert (vx, vy, wz) == (tw.linear.x, tw.linear.y, tw.angular.z)
-    assert decode_float64(serialize_message(Float64(data=-3.25))) == -3.25
 
 
 @pytest.mark.parametrize('fraction', [0.05, 0.3, 0.5, 0.77, 0.99])
@@ -76,10 +95,11 @@ def test_a_cut_bag_reads_up_to_its_last_complete_chunk(tmp_path, fraction):
     data = path.read_bytes()
     path.write_bytes(data[:int(len(data) * fraction)])
     bag = read_bag(str(tmp_path / 'b'))
-    assert not bag.complete and bag.problem
+    assert not bag.complete and bag.problem and bag.reader == FALLBACK
     assert bag.messages == sent[:len(bag.messages)]
     if fraction > 0.3:
         assert len(bag.messages) > 0.5 * fraction * len(sent)
+        assert [v.data for _, v in bag.decode('/x')][1] == 0.5
 
 
 def test_not_mcap_and_missing(tmp_path):
@@ -89,8 +109,12 @@ def test_not_mcap_and_missing(tmp_path):
     junk.write_bytes(b'hello')
     with pytest.raises(BagError, match='not an MCAP file'):
         read_bag(str(junk))
+    magic = tmp_path / 'm.mcap'
+    magic.write_bytes(MCAP_MAGIC)
+    with pytest.raises(BagError, match='no MCAP header record'):
+        read_bag(str(magic))
     os.mkdir(tmp_path / 'd')
     (tmp_path / 'd' / 'metadata.yaml').write_text(
-        'rosbag2_bagfile_information: {storage_identifier: sqlite3}\n')
-    with pytest.raises(BagError, match="storage 'sqlite3' is not mcap"):
+        'rosbag2_bagfile_information: {storage_identifier: rosbag_v2}\n')
+    with pytest.raises(BagError, match="storage 'rosbag_v2' is not supported"):
         read_bag(str(tmp_path / 'd'))
