@@ -69,7 +69,17 @@ def main(argv: list[str] | None = None) -> int:
                 print('  WARNING: the bag was not closed cleanly (%s); read up to its last '
                       'complete chunk by the %s'
                       % (bs.bag.problem or 'metadata says so', bs.bag.reader))
+            if bs.placement:
+                lost = sorted((bs.placement.get('lost') or {}).items())
+                print('  WARNING: the recorder lagged (placement inexact): lost %s; %d states '
+                      'placed from /clock; unstamped topics left out in %s'
+                      % (', '.join('%s %d' % kv for kv in lost) or 'nothing',
+                         bs.placement.get('recovered_from_clock', 0),
+                         ', '.join('t = %.1f-%.1f s' % (a * 1e-9, b * 1e-9)
+                                   for a, b in bs.holes_ns()) or 'no interval'))
             print(format_metrics(m))
+            if bs.placement:
+                m['placement'] = bs.placement
             if args.replay:
                 try:
                     replay = replay_guidance(bs)
@@ -84,6 +94,9 @@ def main(argv: list[str] | None = None) -> int:
                       '%.3g rad over %d samples'
                       % (replay['heading_ref_max_abs_diff_rad'],
                          replay['rudder_cmd_max_abs_diff_rad'], replay['samples_compared']))
+                if 'stopped_at_s' in replay:
+                    print('  replay stopped at t = %.1f s: the recorder lost states there'
+                          % replay['stopped_at_s'])
     except BagError as exc:
         print('analyze_bag: %s' % exc, file=sys.stderr)
         return 2

@@ -9,7 +9,9 @@ encoding ``cdr``, channel metadata ``offered_qos_profiles`` (YAML text) and
 as an MCAP metadata record ``vf_path_following/scenario`` and, in short, in ``custom_data``.
 
 Crash safety: chunks are small and flushed as they close; ``metadata.yaml`` is written at the
-start with ``closed_cleanly: 'false'`` and rewritten at the end. Reading is
+start with ``closed_cleanly: 'false'`` and rewritten at the end. A write error (a full disk)
+makes the writer refuse every later write with the reason (BagError) and leave the file as
+the disk took it: a prefix of the MCAP stream, never a gap in it. Reading is
 :mod:`mission_tools.bag_reader`'s (through ``rosbags``); it takes a bag whose writer was
 killed up to its last complete chunk and says the bag was not closed cleanly.
 """
@@ -151,25 +153,38 @@ class BagWriter:
         self.first_ns: int | None = None
         self.last_ns = 0
         self.closed = False
+        self.error: OSError | None = None      #: the first write error
         self._write_metadata(clean=False)
+
+    def _guard(self, action: Any, *args: Any) -> Any:
+        """Run a write to the file; on an OSError remember it and raise BagError from then on."""
+        if self.error is not None:
+            raise BagError('%s: writing stopped after an error: %s' % (self.folder, self.error))
+        try:
+            return action(*args)
+        except OSError as exc:
+            self.error = exc
+            raise BagError('%s: %s' % (self.folder, exc)) from None
 
     def add_topic(self, name: str, type_name: str, qos: list) -> None:
         """Register a topic (once) with its offered QoS profiles (:func:`qos_dict` list)."""
         if name in self.topics:
             return
         if type_name not in self._schemas:
-            self._schemas[type_name] = self._w.register_schema(
-                type_name, 'ros2msg', message_definition(type_name).encode())
+            self._schemas[type_name] = self._guard(
+                self._w.register_schema, type_name, 'ros2msg',
+                message_definition(type_name).encode())
         meta = {'offered_qos_profiles': yaml.safe_dump(qos, sort_keys=False),
                 'topic_type_hash': type_hash(type_name)}
-        cid = self._w.register_channel(name, 'cdr', self._schemas[type_name], meta)
+        cid = self._guard(self._w.register_channel, name, 'cdr', self._schemas[type_name], meta)
         self.topics[name] = _Topic(name, type_name, qos, cid)
 
     def write(self, topic: str, log_time_ns: int, data: bytes) -> None:
         """Write one serialized message at ``log_time_ns`` (sim time) [ns]."""
         t = self.topics[topic]
+        self._guard(self._w.add_message, t.channel_id, log_time_ns, data, log_time_ns,
+                    t.count + 1)
         t.count += 1
-        self._w.add_message(t.channel_id, log_time_ns, data, log_time_ns, t.count)
         if self.first_ns is None:
             self.first_ns = log_time_ns
         self.first_ns = min(self.first_ns, log_time_ns)
@@ -177,15 +192,35 @@ class BagWriter:
 
     def flush(self) -> None:
         """Push completed chunks to the disk."""
-        self._f.flush()
+        self._guard(self._f.flush)
 
     def close(self) -> None:
-        """Finish the MCAP file (summary, footer) and write the final metadata.yaml."""
+        """
+        Finish the MCAP file (summary, footer) and write the final metadata.yaml.
+
+        After a write error nothing more is written to the MCAP file; metadata.yaml keeps
+        ``closed_cleanly: 'false'`` and, where the disk takes it, ``write_error``.
+        """
         if self.closed:
             return
-        self._w.finish()
-        self._f.close()
         self.closed = True
+        if self.error is None:
+            try:
+                self._w.finish()
+                self._f.close()
+            except OSError as exc:
+                self.error = exc
+        if self.error is not None:
+            try:
+                self._f.close()
+            except OSError:
+                pass      # what the buffer still held did not fit either
+            self.custom_data['write_error'] = str(self.error)
+            try:
+                self._write_metadata(clean=False)
+            except OSError:
+                pass      # the first metadata.yaml (closed_cleanly: 'false') stays
+            return
         self._write_metadata(clean=True)
 
     def _write_metadata(self, clean: bool) -> None:

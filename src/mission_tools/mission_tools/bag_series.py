@@ -19,6 +19,7 @@ another recorder's (``ros2 bag record -s mcap``: wall-clock log times, no scenar
   those columns are NaN and the metrics that need them are reported missing, never guessed.
 """
 
+import json
 import math
 import os
 import tempfile
@@ -69,6 +70,23 @@ class BagSeries:
     stamps_ns: np.ndarray
     missing: dict[str, str] = field(default_factory=dict)   #: column -> what it needs
     sources: dict[str, str] = field(default_factory=dict)   #: column -> where it came from
+    placement: dict = field(default_factory=dict)  #: the recorder's report ({} when exact)
+
+    def holes_ns(self) -> list[tuple[int, int]]:
+        """Return the sim-time intervals [a, b) where the recorder could not place messages."""
+        return [(int(a), int(b)) for a, b in self.placement.get('holes_ns', [])]
+
+
+def placement_report(bag: BagContents) -> dict:
+    """Return our recorder's placement report stored in the bag ({} when exact or unknown)."""
+    custom = bag.metadata.get('custom_data') or {}
+    if custom.get('placement') != 'inexact':
+        return {}
+    try:
+        rep = json.loads(custom.get('placement_report', '{}'))
+    except ValueError:
+        rep = {}
+    return rep if isinstance(rep, dict) else {}
 
 
 def _path_polyline(bag: BagContents) -> StraightPath | None:
@@ -182,6 +200,13 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
             if 0 <= i and not filled[i]:
                 data[col][i] = float(msg.data)
                 filled[i] = True
+    placement = placement_report(bag)
+    for a, b in placement.get('holes_ns', []):
+        # The recorder lagged and lost states here: its unstamped messages are not on a step
+        # for sure, so they are left out.
+        hole = (stamps >= a) & (stamps < b)
+        for col in FLOAT_TOPICS.values():
+            data[col][hole] = np.nan
     if 'psi_d' not in missing:
         data['psi_d'] = np.array([heading_from_topic(v) if math.isfinite(v) else np.nan
                                   for v in data['psi_d']])
@@ -241,7 +266,7 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
             'title': bag.scenario.get('title', ''), 'bag': path,
             'closed_cleanly': closed_cleanly(bag), 'reader': bag.reader}
     ts = TimeSeries(data, bool(complete), float(data['t'][-1]), meta)
-    return BagSeries(bag, ts, cfg, stamps, missing, sources)
+    return BagSeries(bag, ts, cfg, stamps, missing, sources, placement)
 
 
 def replay_guidance(bs: BagSeries) -> dict[str, float]:
@@ -250,7 +275,9 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
 
     The guidance's heading is compared with the recorded /heading_ref (as the ENU yaw the node
     publishes) and the autopilot, fed the recorded heading like the node, with the recorded
-    /rudder_cmd. Returns the largest absolute differences [rad] and the samples compared.
+    /rudder_cmd. Returns the largest absolute differences [rad] and the samples compared. It
+    stops at the first placement hole of a lagging recorder (the autopilot's input in it is not
+    known), and says so (``stopped_at_s``).
     """
     cfg = bs.config
     if cfg is None:
@@ -267,7 +294,11 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
     t_prev = None
     worst_h = worst_r = 0.0
     compared = 0
+    holes = bs.holes_ns()
+    stop_ns = min(a for a, _ in holes) if holes else None
     for i in range(len(bs.series)):
+        if stop_ns is not None and bs.stamps_ns[i] >= stop_ns:
+            break
         t, x, y, psi = d['t'][i], d['x'][i], d['y'][i], d['psi'][i]
         ref, pst = path_core.query(float(x), float(y), pst)
         g = guidance(float(t), float(x), float(y), float(d['u'][i]), float(d['v'][i]),
@@ -284,5 +315,8 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
         if math.isfinite(d['delta_c'][i]):
             worst_r = max(worst_r, abs(out.delta_c - d['delta_c'][i]))
             compared += 1
-    return {'heading_ref_max_abs_diff_rad': worst_h, 'rudder_cmd_max_abs_diff_rad': worst_r,
-            'samples_compared': compared}
+    out = {'heading_ref_max_abs_diff_rad': worst_h, 'rudder_cmd_max_abs_diff_rad': worst_r,
+           'samples_compared': compared}
+    if stop_ns is not None:
+        out['stopped_at_s'] = stop_ns * 1e-9
+    return out

@@ -7,16 +7,20 @@ Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOP
 keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched. A
 topic's channel is registered at its first message with the QoS its publishers offer.
 
-Log times are sim time. /clock and /odom carry theirs. Any other message is logged at the sim
-time of the latest state the sim had published before it was sent (by the publishers' source
-timestamps), so a command is logged at the step it answers even when the executor hands this
-node the next /odom first. Such messages wait until a later /odom has arrived (messages of one
-topic arrive in order; across topics they need not). Chunks are
-flushed every half second; SIGINT closes the bag.
+Log times are sim time. /clock, /odom and /path_reference carry theirs. Any other message is
+logged at the sim time of the latest state the sim had published before it was sent (by the
+publishers' source timestamps; :class:`mission_tools.placement.StepPlacer`), so a command is
+logged at the step it answers even when the executor hands this node the next /odom first or
+the recorder lags. What a lagging recorder lost, and where it could not place messages for
+sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or ``inexact``, and
+``placement_report``, JSON). Chunks are flushed every half second; SIGINT closes the bag.
+
+A write error (a full disk) stops the recorder with the reason and exit code 3, which stops
+the mission; the bag stays readable up to its last complete chunk.
 """
 
 import argparse
-import bisect
+import json
 import os
 import subprocess
 import sys
@@ -29,7 +33,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.utilities import remove_ros_args
 from std_msgs.msg import Bool
 
-from mission_tools.bag_io import BagWriter, decode_stamp_ns, message_class, qos_dict
+from mission_tools.bag_io import BagError, BagWriter, decode_stamp_ns, message_class, qos_dict
+from mission_tools.placement import CLOCK, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY
 
@@ -88,13 +93,12 @@ def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
 class BagRecorder(Node):
     """Raw subscriptions to the suite's topics, written through :class:`BagWriter`."""
 
-    def __init__(self, output: str, scenario: str | None) -> None:
-        super().__init__('bag_recorder')
+    def __init__(self, output: str, scenario: str | None, **node_kw: Any) -> None:
+        super().__init__('bag_recorder', **node_kw)
         record, custom = scenario_record(scenario)
         self.writer = BagWriter(output, custom_data=custom, scenario_record=record)
-        self.timeline_src: list[int] = []    # source timestamps of states [ns, wall]
-        self.timeline_stamp: list[int] = []  # their sim stamps [ns]
-        self.pending: list[tuple[int, str, bytes]] = []
+        self.placer = StepPlacer()
+        self.warned_lag = False
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
         for topic, (type_name, latched) in TOPICS.items():
@@ -105,7 +109,7 @@ class BagRecorder(Node):
             self._subs[topic] = self.create_subscription(
                 message_class(type_name), topic,
                 lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
-        self.create_timer(0.5, self.writer.flush, clock=Clock(clock_type=STEADY))
+        self.create_timer(0.5, self.flush, clock=Clock(clock_type=STEADY))
         # Ready once every per-step subscription has matched its publisher: a sim started with
         # wait_for_recorder waits for this, so the first messages are not missed.
         self.ready = False
@@ -133,42 +137,74 @@ class BagRecorder(Node):
         return out
 
     def on_message(self, topic: str, data: Any, info: dict) -> None:
-        """Log a state at its stamp; hold anything else until a later state has been seen."""
-        src = int(info.get('source_timestamp', 0))
+        """Hand an arrival to the placer; write what it places."""
         data = bytes(data)
-        if topic == '/clock':
-            self._write(topic, decode_stamp_ns(data), data)
-        elif topic == '/odom':
-            # One topic arrives in order, so when odom k+1 is here, odom k is too: a message
-            # sent before odom k+1 can be placed now.
-            stamp = decode_stamp_ns(data)
-            k = bisect.bisect_right(self.timeline_src, src)
-            self.timeline_src.insert(k, src)
-            self.timeline_stamp.insert(k, stamp)
-            self._write(topic, stamp, data)
-            self._release(src)
-        else:
-            self.pending.append((src, topic, data))
-
-    def _release(self, before_src: int | None) -> None:
-        keep = []
-        for src, topic, data in self.pending:
-            if before_src is None or src < before_src:
-                k = bisect.bisect_right(self.timeline_src, src) - 1
-                self._write(topic, self.timeline_stamp[k] if k >= 0 else 0, data)
-            else:
-                keep.append((src, topic, data))
-        self.pending = keep
+        stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
+        placed = self.placer.on_message(topic, int(info.get('source_timestamp', 0)), data,
+                                        stamp, int(info.get('publication_sequence_number', 0)))
+        for t, log_time, raw in placed:
+            self._write(t, log_time, raw)
+        if not self.warned_lag and self.placer.lost:
+            self.warned_lag = True
+            self.get_logger().warn('the recorder lags: DDS dropped messages it did not take in '
+                                   'time (%s so far); the bag will say so'
+                                   % ', '.join('%s %d' % kv for kv in self.placer.lost.items()))
 
     def _write(self, topic: str, log_time: int, data: bytes) -> None:
-        if topic not in self.writer.topics:
-            self.writer.add_topic(topic, TOPICS[topic][0], self._offered(topic))
-        self.writer.write(topic, log_time, data)
+        try:
+            if topic not in self.writer.topics:
+                self.writer.add_topic(topic, TOPICS[topic][0], self._offered(topic))
+            self.writer.write(topic, log_time, data)
+        except (BagError, OSError) as exc:
+            self.fail(exc)
         self.counts[topic] += 1
 
+    def flush(self) -> None:
+        """Push completed chunks to the disk (timer)."""
+        try:
+            self.writer.flush()
+        except (BagError, OSError) as exc:
+            self.fail(exc)
+
+    def fail(self, exc: Exception) -> None:
+        """Stop on a write error: the reason, what the bag holds, exit code 3."""
+        self.get_logger().error('cannot write the bag: %s; stopping the recording (the bag '
+                                'keeps what reached the disk, read up to its last complete '
+                                'chunk)' % exc)
+        self.writer.close()
+        raise SystemExit(3)
+
+    def placement_summary(self) -> str:
+        """Return one line on what the placer lost or could not place for sure."""
+        rep = self.placer.report()
+        parts = []
+        if rep['lost']:
+            lost = sorted(rep['lost'].items())
+            parts.append('lost by DDS: %s' % ', '.join('%s %d' % kv for kv in lost))
+        if rep['recovered_from_clock_ns']:
+            parts.append('%d states placed from /clock (their /odom lost)'
+                         % len(rep['recovered_from_clock_ns']))
+        if rep['holes_ns']:
+            parts.append('%d messages not placed for sure between %s' % (
+                sum(rep['uncertain'].values()), ', '.join(
+                    't = %.1f-%.1f s' % (a * 1e-9, b * 1e-9) for a, b in rep['holes_ns'])))
+        return '; '.join(parts)
+
     def destroy_node(self) -> None:
-        """Write what is still held, close the bag, then the node."""
-        self._release(None)
+        """Write what is still held, store the placement report, close the bag, then the node."""
+        if not self.writer.closed:
+            try:
+                for t, log_time, raw in self.placer.finish():
+                    self._write(t, log_time, raw)
+            except SystemExit:
+                pass
+        exact = self.placer.exact()
+        self.writer.custom_data['placement'] = 'exact' if exact else 'inexact'
+        if not exact:
+            rep = self.placer.report()
+            rep['recovered_from_clock'] = len(rep.pop('recovered_from_clock_ns'))
+            self.writer.custom_data['placement_report'] = json.dumps(rep, sort_keys=True)
+            self.get_logger().warn('placement inexact: %s' % self.placement_summary())
         self.writer.close()
         self.get_logger().info('bag closed: %s' % ', '.join(
             '%s %d' % (t, c) for t, c in self.counts.items() if c))
@@ -182,7 +218,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--output', required=True, help='bag folder to create')
     ap.add_argument('--scenario', default=None, help='scenario file to store in the bag')
     args = ap.parse_args(remove_ros_args(argv)[1:])
-    return run_node(lambda: BagRecorder(args.output, args.scenario), argv)
+    try:
+        return run_node(lambda: BagRecorder(args.output, args.scenario), argv)
+    except (BagError, OSError) as exc:      # the bag folder cannot be created or written
+        print('bag_recorder: cannot record to %s: %s' % (args.output, exc), file=sys.stderr)
+        return 2
 
 
 if __name__ == '__main__':

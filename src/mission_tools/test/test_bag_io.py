@@ -1,5 +1,6 @@
 """Bag writer and reader: round trip, rosbag2's definition text, truncation, errors."""
 
+import errno
 import os
 
 import pytest
@@ -118,3 +119,56 @@ def test_not_mcap_and_missing(tmp_path):
         'rosbag2_bagfile_information: {storage_identifier: rosbag_v2}\n')
     with pytest.raises(BagError, match="storage 'rosbag_v2' is not supported"):
         read_bag(str(tmp_path / 'd'))
+
+
+class _FullDisk:
+    """A file that takes ``room`` bytes, then fails like a full disk (ENOSPC)."""
+
+    def __init__(self, path, room):
+        self.f = open(path, 'wb', buffering=0)
+        self.room = room
+
+    def write(self, data):
+        if len(data) > self.room:
+            self.f.write(bytes(data[:self.room]))
+            self.room = 0
+            raise OSError(errno.ENOSPC, 'No space left on device')
+        self.room -= len(data)
+        return self.f.write(data)
+
+    def flush(self):
+        pass
+
+    def tell(self):
+        return self.f.tell()
+
+    def close(self):
+        self.f.close()
+
+
+def test_a_full_disk_stops_the_writer_and_leaves_a_readable_bag(tmp_path, monkeypatch):
+    import builtins
+
+    from mission_tools import bag_io
+
+    def fake_open(path, mode='r', *args, **kw):
+        if str(path).endswith('.mcap'):
+            return _FullDisk(path, 60_000)
+        return builtins.open(path, mode, *args, **kw)
+    monkeypatch.setattr(bag_io, 'open', fake_open, raising=False)
+    w = BagWriter(str(tmp_path / 'b'), chunk_size=4096)
+    w.add_topic('/odom', 'nav_msgs/msg/Odometry', [qos_dict('reliable', 'volatile', 10)])
+    sent = 0
+    with pytest.raises(BagError, match='No space left on device'):
+        for k in range(5000):
+            w.write('/odom', k * 100_000_000, serialize_message(_odom(k)))
+            sent += 1
+    with pytest.raises(BagError, match='writing stopped after an error'):
+        w.write('/odom', 0, serialize_message(_odom(0)))
+    w.close()
+    bag = read_bag(str(tmp_path / 'b'))
+    assert not bag.complete and bag.reader == FALLBACK
+    assert 100 < bag.count('/odom') <= sent
+    info = yaml.safe_load(open(tmp_path / 'b' / 'metadata.yaml'))['rosbag2_bagfile_information']
+    assert info['custom_data']['closed_cleanly'] == 'false'
+    assert 'No space left' in info['custom_data']['write_error']

@@ -1,0 +1,73 @@
+"""The bag recorder node in-process: a full disk stops it with the reason, the bag readable."""
+
+import builtins
+import errno
+
+import pytest
+import yaml
+from nav_msgs.msg import Odometry
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from mission_tools import bag_io
+from mission_tools.bag_reader import read_bag
+from mission_tools.recorder import BagRecorder
+from ship_common.ros_conversions import fill_odometry
+from ship_common.testing import RosHarness
+from ship_common.timeutil import split_ns
+
+
+class _FullDisk:
+    """A raw file that takes ``room`` bytes, then fails with ENOSPC."""
+
+    def __init__(self, path, room):
+        self.f = builtins.open(path, 'wb', buffering=0)
+        self.room = room
+
+    def write(self, data):
+        if len(data) > self.room:
+            self.f.write(bytes(data[:self.room]))
+            self.room = 0
+            raise OSError(errno.ENOSPC, 'No space left on device')
+        self.room -= len(data)
+        return self.f.write(data)
+
+    def flush(self):
+        pass
+
+    def tell(self):
+        return self.f.tell()
+
+    def close(self):
+        self.f.close()
+
+
+def test_a_full_disk_stops_the_recorder_with_the_reason(tmp_path, monkeypatch, caplog):
+    def fake_open(path, mode='r', *args, **kw):
+        if str(path).endswith('.mcap'):
+            return _FullDisk(path, 40_000)
+        return builtins.open(path, mode, *args, **kw)
+    monkeypatch.setattr(bag_io, 'open', fake_open, raising=False)
+    out = str(tmp_path / 'bag')
+    with pytest.raises(SystemExit) as stop:
+        with RosHarness(lambda context, parameter_overrides: BagRecorder(
+                out, None, context=context)) as h:
+            qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+            odom = h.publisher(Odometry, '/odom', qos)
+            clock = h.publisher(Clock, '/clock', qos)
+            assert h.wait_matched(odom) and h.wait_matched(clock)
+            for k in range(3000):
+                ns = k * 100_000_000
+                c = Clock()
+                c.clock.sec, c.clock.nanosec = split_ns(ns)
+                clock.publish(c)
+                odom.publish(fill_odometry(Odometry(), ns, 1.0 * k, 0.5, 0.1, 4.0, 0.0, 0.0))
+                if k % 50 == 0:
+                    h.spin_for(0.01)
+            h.spin_for(5.0)
+    assert stop.value.code == 3
+    bag = read_bag(out)
+    assert not bag.complete and bag.count('/odom') > 50
+    with open(tmp_path / 'bag' / 'metadata.yaml') as f:
+        custom = yaml.safe_load(f)['rosbag2_bagfile_information']['custom_data']
+    assert custom['closed_cleanly'] == 'false' and 'No space left' in custom['write_error']
