@@ -15,13 +15,15 @@ reason in ``problem`` and ``reader`` naming the fallback.
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator, Union
 
 import yaml
 
 from mission_tools.bag_io import BagError, MCAP_MAGIC, SCENARIO_RECORD
 
 ROSBAGS = 'rosbags'
+#: Which topics to read: all (None), a set, or a function of the set of topics the bag has.
+Topics = Union[None, set[str], Callable[[set[str]], set[str]]]
 FALLBACK = 'mcap stream fallback (rosbags reads only MCAP files that end with their footer)'
 
 
@@ -166,21 +168,20 @@ def _typestore(definitions: list[tuple[str, str]]) -> Any:
     return store
 
 
-def _read_rosbags(target: str, out: BagContents, topics: set[str] | None) -> None:
+def _read_rosbags(target: str, out: BagContents, topics: Topics) -> None:
     from rosbags.highlevel import AnyReader, AnyReaderError
     from rosbags.interfaces import QosDurability
     from rosbags.typesys import get_typestore, Stores
     try:
         with AnyReader([Path(target)],
                        default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
-            conns = []
             for c in reader.connections:
                 out.topics[c.topic] = c.msgtype
                 qos = getattr(c.ext, 'offered_qos_profiles', []) or []
                 if any(q.durability == QosDurability.TRANSIENT_LOCAL for q in qos):
                     out.latched.add(c.topic)
-                if topics is None or c.topic in topics:
-                    conns.append(c)
+            wanted = topics(set(out.topics)) if callable(topics) else topics
+            conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
             if conns:
                 out.messages = [(c.topic, t, bytes(raw))
                                 for c, t, raw in reader.messages(connections=conns)]
@@ -189,8 +190,10 @@ def _read_rosbags(target: str, out: BagContents, topics: set[str] | None) -> Non
         raise BagError('%s: rosbags cannot read it: %s' % (target, exc)) from None
 
 
-def _read_fallback(file: str, out: BagContents, topics: set[str] | None) -> None:
+def _read_fallback(file: str, out: BagContents, topics: Topics) -> None:
     """Read a cut MCAP file up to its last complete chunk with mcap's stream reader."""
+    if callable(topics):
+        topics = topics(set())     # channels appear as the file goes: ask for any it may need
     from mcap.records import Channel, Header, Message, Metadata, Schema
     from mcap.stream_reader import StreamReader
     schemas: dict[int, Schema] = {}
@@ -233,8 +236,13 @@ def _read_fallback(file: str, out: BagContents, topics: set[str] | None) -> None
                        % (file, exc)) from None
 
 
-def read_bag(path: str, topics: set[str] | None = None) -> BagContents:
-    """Read a bag (folder or storage file), or a cut MCAP file up to its last complete chunk."""
+def read_bag(path: str, topics: Topics = None) -> BagContents:
+    """
+    Read a bag (folder or storage file), or a cut MCAP file up to its last complete chunk.
+
+    ``topics``: the topics whose messages to read (:data:`Topics`); every topic is listed in
+    ``topics`` of the result either way.
+    """
     file, storage, info = find_storage(path)
     out = BagContents(file, info, {}, set(), [], storage=storage)
     if storage == 'mcap':

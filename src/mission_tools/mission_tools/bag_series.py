@@ -172,6 +172,12 @@ def _recompute_y_e(bag: BagContents, data: dict, stamps: np.ndarray, path_core: 
     del missing['y_e']
 
 
+def _topics_to_read(have: set[str]) -> set[str]:
+    """Return the topics the series needs; /path_reference only to recompute y_e."""
+    need = {'/odom', '/path', '/mission_complete', *FLOAT_TOPICS}
+    return need if '/cross_track_error' in have else need | {'/path_reference'}
+
+
 def load_series(path: str, scenario: str | None = None) -> BagSeries:
     """
     Read a mission bag into time series; raise BagError for bags that cannot serve.
@@ -179,8 +185,7 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
     ``scenario``: a scenario name or file for a bag that stores none (it wins over the
     bag's own).
     """
-    bag = read_bag(path, {'/odom', '/path', '/path_reference', '/mission_complete',
-                          *FLOAT_TOPICS})
+    bag = read_bag(path, _topics_to_read)
     meas, odom_log = _odometry(bag, path)
     n = len(meas)
     stamps = np.array([m.stamp_ns for m in meas], dtype=np.int64)
