@@ -1,6 +1,5 @@
 """Bag writer and reader: round trip, rosbag2's definition text, truncation, errors."""
 
-import errno
 import os
 
 import pytest
@@ -121,41 +120,8 @@ def test_not_mcap_and_missing(tmp_path):
         read_bag(str(tmp_path / 'd'))
 
 
-class _FullDisk:
-    """A file that takes ``room`` bytes, then fails like a full disk (ENOSPC)."""
-
-    def __init__(self, path, room):
-        self.f = open(path, 'wb', buffering=0)
-        self.room = room
-
-    def write(self, data):
-        if len(data) > self.room:
-            self.f.write(bytes(data[:self.room]))
-            self.room = 0
-            raise OSError(errno.ENOSPC, 'No space left on device')
-        self.room -= len(data)
-        return self.f.write(data)
-
-    def flush(self):
-        pass
-
-    def tell(self):
-        return self.f.tell()
-
-    def close(self):
-        self.f.close()
-
-
-def test_a_full_disk_stops_the_writer_and_leaves_a_readable_bag(tmp_path, monkeypatch):
-    import builtins
-
-    from mission_tools import bag_io
-
-    def fake_open(path, mode='r', *args, **kw):
-        if str(path).endswith('.mcap'):
-            return _FullDisk(path, 60_000)
-        return builtins.open(path, mode, *args, **kw)
-    monkeypatch.setattr(bag_io, 'open', fake_open, raising=False)
+def test_a_full_disk_stops_the_writer_and_leaves_a_readable_bag(tmp_path, full_disk):
+    full_disk(60_000)
     w = BagWriter(str(tmp_path / 'b'), chunk_size=4096)
     w.add_topic('/odom', 'nav_msgs/msg/Odometry', [qos_dict('reliable', 'volatile', 10)])
     sent = 0

@@ -1,15 +1,11 @@
 """The bag recorder node in-process: a full disk stops it with the reason, the bag readable."""
 
-import builtins
-import errno
-
 import pytest
 import yaml
 from nav_msgs.msg import Odometry
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
-from mission_tools import bag_io
 from mission_tools.bag_reader import read_bag
 from mission_tools.recorder import BagRecorder
 from ship_common.ros_conversions import fill_odometry
@@ -17,37 +13,8 @@ from ship_common.testing import RosHarness
 from ship_common.timeutil import split_ns
 
 
-class _FullDisk:
-    """A raw file that takes ``room`` bytes, then fails with ENOSPC."""
-
-    def __init__(self, path, room):
-        self.f = builtins.open(path, 'wb', buffering=0)
-        self.room = room
-
-    def write(self, data):
-        if len(data) > self.room:
-            self.f.write(bytes(data[:self.room]))
-            self.room = 0
-            raise OSError(errno.ENOSPC, 'No space left on device')
-        self.room -= len(data)
-        return self.f.write(data)
-
-    def flush(self):
-        pass
-
-    def tell(self):
-        return self.f.tell()
-
-    def close(self):
-        self.f.close()
-
-
-def test_a_full_disk_stops_the_recorder_with_the_reason(tmp_path, monkeypatch, caplog):
-    def fake_open(path, mode='r', *args, **kw):
-        if str(path).endswith('.mcap'):
-            return _FullDisk(path, 40_000)
-        return builtins.open(path, mode, *args, **kw)
-    monkeypatch.setattr(bag_io, 'open', fake_open, raising=False)
+def test_a_full_disk_stops_the_recorder_with_the_reason(tmp_path, full_disk):
+    full_disk(40_000)
     out = str(tmp_path / 'bag')
     with pytest.raises(SystemExit) as stop:
         with RosHarness(lambda context, parameter_overrides: BagRecorder(
