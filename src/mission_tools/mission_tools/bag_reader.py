@@ -18,6 +18,12 @@ from pathlib import Path
 from typing import Any, Callable, Iterator, Union
 
 import yaml
+from mcap.reader import make_reader
+from mcap.records import Channel, Header, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader
+from rosbags.highlevel import AnyReader, AnyReaderError
+from rosbags.interfaces import QosDurability
+from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
 from mission_tools.bag_io import BagError, MCAP_MAGIC, SCENARIO_RECORD
 
@@ -42,10 +48,19 @@ class BagContents:
     reader: str = ROSBAGS                       #: which reader read it
     complete: bool = True                       #: the storage file ended as it should
     problem: str = ''                           #: why it is incomplete
+    _by_topic: dict | None = field(default=None, repr=False, compare=False)
+
+    def of(self, topic: str) -> list[tuple[int, bytes]]:
+        """Return the (log_time_ns, cdr bytes) of one topic, in reading order."""
+        if self._by_topic is None:
+            self._by_topic = {}
+            for t, log_ns, data in self.messages:
+                self._by_topic.setdefault(t, []).append((log_ns, data))
+        return self._by_topic.get(topic, [])
 
     def count(self, topic: str) -> int:
         """Return the number of messages on ``topic``."""
-        return sum(1 for m in self.messages if m[0] == topic)
+        return len(self.of(topic))
 
     def decode(self, topic: str) -> Iterator[tuple[int, Any]]:
         """
@@ -55,10 +70,7 @@ class BagContents:
         message's index named).
         """
         type_name = self.topics[topic]
-        k = 0
-        for t, log_ns, data in self.messages:
-            if t != topic:
-                continue
+        for k, (log_ns, data) in enumerate(self.of(topic)):
             try:
                 msg = self.typestore.deserialize_cdr(data, type_name)
             except Exception as exc:  # noqa: B902 - any failure is an undecodable payload
@@ -66,7 +78,6 @@ class BagContents:
                                % (self.path, topic, k, len(data), type_name,
                                   str(exc).splitlines()[0] if str(exc) else
                                   type(exc).__name__)) from None
-            k += 1
             yield log_ns, msg
 
 
@@ -146,7 +157,6 @@ def _mcap_profile_and_footer(file: str) -> tuple[str | None, bool]:
 
 
 def _scenario_record(file: str) -> dict[str, str]:
-    from mcap.reader import make_reader
     with open(file, 'rb') as f:
         for rec in make_reader(f).iter_metadata():
             if rec.name == SCENARIO_RECORD:
@@ -156,7 +166,6 @@ def _scenario_record(file: str) -> dict[str, str]:
 
 def _typestore(definitions: list[tuple[str, str]]) -> Any:
     """Return a typestore of the (type, ros2msg text) definitions, Jazzy's types otherwise."""
-    from rosbags.typesys import get_types_from_msg, get_typestore, Stores
     types: dict = {}
     if definitions:
         for name, text in definitions:
@@ -169,9 +178,6 @@ def _typestore(definitions: list[tuple[str, str]]) -> Any:
 
 
 def _read_rosbags(target: str, out: BagContents, topics: Topics) -> None:
-    from rosbags.highlevel import AnyReader, AnyReaderError
-    from rosbags.interfaces import QosDurability
-    from rosbags.typesys import get_typestore, Stores
     try:
         with AnyReader([Path(target)],
                        default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
@@ -194,8 +200,6 @@ def _read_fallback(file: str, out: BagContents, topics: Topics) -> None:
     """Read a cut MCAP file up to its last complete chunk with mcap's stream reader."""
     if callable(topics):
         topics = topics(set())     # channels appear as the file goes: ask for any it may need
-    from mcap.records import Channel, Header, Message, Metadata, Schema
-    from mcap.stream_reader import StreamReader
     schemas: dict[int, Schema] = {}
     wanted: dict[int, str] = {}
     seen_header = False

@@ -199,12 +199,12 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
             missing[col] = topic
             continue
         sources[col] = topic
-        filled = np.zeros(n, dtype=bool)
-        for log_ns, msg in bag.decode(topic):
-            i = int(np.searchsorted(odom_log, log_ns, side='right')) - 1
-            if 0 <= i and not filled[i]:
-                data[col][i] = float(msg.data)
-                filled[i] = True
+        logs, values = zip(*((log_ns, float(msg.data)) for log_ns, msg in bag.decode(topic)))
+        # Each on the nearest preceding /odom (by log time); the first of a step counts.
+        steps = np.searchsorted(odom_log, np.array(logs, dtype=np.int64), side='right') - 1
+        ok = steps >= 0
+        first_steps, first = np.unique(steps[ok], return_index=True)
+        data[col][first_steps] = np.array(values, dtype=float)[ok][first]
     placement = placement_report(bag)
     for a, b in placement.get('holes_ns', []):
         # The recorder lagged and lost states here: its unstamped messages are not on a step
