@@ -86,6 +86,7 @@ def test_two_lockstep_runs_are_identical(missions):
 def test_no_message_lost_in_lockstep(missions):
     for key in ('straight', 'curved'):
         bag = read_bag(missions[key]['bag'])
+        assert bag.metadata['custom_data']['placement'] == 'exact', bag.metadata['custom_data']
         counts = {t: bag.count(t) for t in PER_STEP}
         # one message per control step on every per-step topic; the sim may have made one or
         # two steps past completion before its halt arrived, on every topic alike

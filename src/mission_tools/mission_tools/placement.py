@@ -17,7 +17,8 @@ publishers' history no longer holds. Then:
 * a state lost on both topics (a gap in the publishers' sequence numbers that no /clock fills)
   leaves a hole: messages sent in it cannot be placed for sure. They are logged at the state
   before the hole and counted in ``uncertain``; the hole's stamps go to ``holes_ns``;
-* messages lost on any topic are counted in ``lost`` (sequence-number gaps).
+* messages lost on a topic with one publisher are counted in ``lost`` (sequence-number gaps;
+  the numbers count per publisher, so the caller passes 0 for topics with several).
 
 :meth:`StepPlacer.report` says all of it; the recorder stores it in the bag.
 """

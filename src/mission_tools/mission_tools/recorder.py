@@ -140,8 +140,10 @@ class BagRecorder(Node):
         """Hand an arrival to the placer; write what it places."""
         data = bytes(data)
         stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
+        # Sequence numbers count per publisher: only the per-step topics have one each.
+        seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
         placed = self.placer.on_message(topic, int(info.get('source_timestamp', 0)), data,
-                                        stamp, int(info.get('publication_sequence_number', 0)))
+                                        stamp, seq)
         for t, log_time, raw in placed:
             self._write(t, log_time, raw)
         if not self.warned_lag and self.placer.lost:
