@@ -11,8 +11,8 @@ status=0
   --event-handlers console_cohesion+ summary+ --pytest-args -q -p no:cacheprovider || status=1
 summary="$("$env" colcon test-result --test-result-base build --all | tail -n 1)"
 echo "colcon test-result: $summary"
-pkg_total=$(sed -n 's/^Summary: \([0-9]*\) tests, \([0-9]*\) errors, \([0-9]*\) failures.*/\1/p' <<<"$summary")
-pkg_bad=$(sed -n 's/^Summary: \([0-9]*\) tests, \([0-9]*\) errors, \([0-9]*\) failures.*/\2 \3/p' <<<"$summary" | awk '{print $1+$2}')
+pkg_total=$(sed -n 's/^Summary: \([0-9]*\) tests\?, \([0-9]*\) errors\?, \([0-9]*\) failures\?.*/\1/p' <<<"$summary")
+pkg_bad=$(sed -n 's/^Summary: \([0-9]*\) tests\?, \([0-9]*\) errors\?, \([0-9]*\) failures\?.*/\2 \3/p' <<<"$summary" | awk '{print $1+$2}')
 if [ -z "$pkg_total" ] || [ "$pkg_total" -eq 0 ]; then
   echo "test.sh: colcon test ran no test" >&2
   status=1; pkg_total=0; pkg_bad=${pkg_bad:-0}

@@ -123,7 +123,8 @@ def test_a_foreign_mcap_bag_gives_the_metrics_of_our_bag(run):
     # What a bag without the scenario cannot give is missing, with what it needs.
     assert set(m['missing']) == {'cte_rms_per_leg_m', 'cte_max_per_leg_m',
                                  'settling_after_switch_s', 'surge_through_water_mean_m_s',
-                                 'surge_through_water_std_m_s'}
+                                 'surge_through_water_std_m_s', 'heading_loops',
+                                 'heading_loops_per_leg'}
     assert all('--scenario' in why for why in m['missing'].values())
     assert 'missing' not in ours
 
