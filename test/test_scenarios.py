@@ -14,7 +14,7 @@ SCENARIOS = sorted(glob.glob(os.path.join(ROOT, 'config', 'scenarios', '*.yaml')
 CHOICES = {'current_speed', 'current_direction_deg', 'path_type', 'model_variant', 'title',
            'time_limit'}
 # Deliberate, commented departures from a default, per scenario.
-DEPARTURES = {'paper_curved': {'ref_omega'}}
+DEPARTURES = {'paper_curved': {'ref_omega'}, 'short_two_legs': {'waypoints_ned'}}
 
 
 def test_there_are_the_four_scenarios():
@@ -27,7 +27,8 @@ def test_scenario_values_equal_code_defaults(path):
     cfg = load_config(path)
     name = os.path.basename(path)[:-5]
     allowed = CHOICES | DEPARTURES.get(name, set())
-    for section in (cfg.mission, cfg.ship, cfg.waypoints, cfg.guidance, cfg.autopilot):
+    for section in (cfg.mission, cfg.ship, cfg.waypoints, cfg.guidance, cfg.autopilot,
+                    cfg.observer, cfg.checks):
         for f in dataclasses.fields(section):
             if f.name in allowed:
                 continue
@@ -53,6 +54,8 @@ def test_every_scenario_key_is_a_parameter_of_the_node_that_reads_it():
     from vf_guidance.guidance import GuidanceParams
     from vf_guidance.node import GuidanceNodeSettings
     from waypoint_manager.node import WaypointNodeSettings
+    from waypoint_manager.current_observer import ObserverParams
+    from waypoint_manager.mission_check import CheckParams
     from waypoint_manager.path import PathParams
 
     known = {
@@ -60,7 +63,8 @@ def test_every_scenario_key_is_a_parameter_of_the_node_that_reads_it():
         'mission': {f.name for f in dataclasses.fields(MissionParams)},
         'ship_sim': {f.name for c in (ShipParams, SimNodeSettings)
                      for f in dataclasses.fields(c)},
-        'waypoint_manager': {f.name for c in (PathParams, WaypointNodeSettings)
+        'waypoint_manager': {f.name for c in (PathParams, WaypointNodeSettings, ObserverParams,
+                                              CheckParams)
                              for f in dataclasses.fields(c)},
         'vf_guidance': {f.name for c in (GuidanceParams, GuidanceNodeSettings)
                         for f in dataclasses.fields(c)},

@@ -33,6 +33,7 @@ setup(
             'play_bag = mission_tools.play_bag:main',
             'bag_recorder = mission_tools.recorder:main',
             'batch_run = mission_tools.batch:main',
+            'send_waypoints = mission_tools.send_waypoints:main',
         ],
     },
 )

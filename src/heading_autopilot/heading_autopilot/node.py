@@ -15,6 +15,8 @@ the step dt comes from odometry stamps. Safe output: when odometry or the headin
 NaN, or older than ``input_timeout`` (sim time; /heading_ref has no stamp, so its receive time
 on the node's sim clock is used), the node publishes 0.0 (rudder amidships), says so on
 /diagnostics, and restarts the controller from the measured heading when inputs return.
+While ``/guidance_paused`` (std_msgs/Bool, transient local, from vf_guidance) is true it does
+the same at once: rudder amidships for each odometry, 'safe output: guidance paused'.
 """
 
 import math
@@ -24,11 +26,11 @@ from typing import Any
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
 from rclpy.node import Node
-from std_msgs.msg import Float64
+from std_msgs.msg import Bool, Float64
 
 from heading_autopilot.smc import autopilot_step, AutopilotParams, AutopilotState
-from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription, OK,
-                                      ParamBinding, run_node, STEADY, WARN)
+from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
+                                      LATCHED, OK, ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import heading_from_topic, Measurement, odometry_to_measurement
 
@@ -68,6 +70,8 @@ class AutopilotNode(Node):
         self.diag = Diagnostics(self, 'heading_autopilot: SMC')
         fast_subscription(self, Odometry, '/odom', self.on_odom)
         fast_subscription(self, Float64, '/heading_ref', self.on_heading)
+        self.guidance_paused = False
+        self.create_subscription(Bool, '/guidance_paused', self.on_paused, LATCHED)
         self.create_timer(self.settings.value.safe_output_period, self.check_inputs,
                           clock=Clock(clock_type=STEADY))
         self.diag.set(OK, 'waiting for /odom and /heading_ref')
@@ -75,11 +79,23 @@ class AutopilotNode(Node):
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
+    def on_paused(self, msg: Bool) -> None:
+        """Guidance paused: hold the rudder amidships now; resumed: wait for its reference."""
+        was, self.guidance_paused = self.guidance_paused, bool(msg.data)
+        if self.guidance_paused:
+            self.hold_safe('guidance paused')
+        elif was:
+            self.heading_rx = self._now()   # the reference's timeout counts from the resume
+
     def on_odom(self, msg: Odometry) -> None:
         """Take a fresh state; compute if a fresh heading reference is waiting."""
         m = odometry_to_measurement(msg)
         if not (math.isfinite(m.psi) and math.isfinite(m.r)):
             self.hold_safe('non-finite odometry')
+            return
+        if self.guidance_paused:
+            self.odom = m
+            self.hold_safe('guidance paused')   # one amidships command per state (lockstep)
             return
         self.odom, self.odom_fresh = m, True
         if self.first_odom_t is None:
@@ -136,7 +152,7 @@ class AutopilotNode(Node):
         """Hold the safe output while odometry or the heading reference is stale."""
         now = self._now()
         limit = self.settings.value.input_timeout
-        if self.odom is None and self.heading is None:
+        if self.guidance_paused or (self.odom is None and self.heading is None):
             return
         if self.odom is None or now - self.odom.t > limit:
             self.hold_safe('stale odometry')

@@ -5,7 +5,11 @@ Each control step does what the nodes do over DDS, in the same order and with th
 functions: the plant state at t_k is measured (velocity over ground), the waypoint manager
 projects it (eqs. 5-7), the guidance gives psi_d (eqs. 6, 13, 43), the autopilot filters it and
 computes the rudder (eqs. 21-24), the governor sets the shaft speed, and the plant is
-integrated to t_{k+1}. The result is a table of time series (:class:`TimeSeries`) with the
+integrated to t_{k+1}. The waypoint manager's checks run on the same measurements (current
+observer fed with the plant's u_r as the log would, feasibility of the remaining legs, heading
+loops): the run ends, as ``run_mission`` does, when the mission completes, fails (a leg end
+passed off the path) or a leg is judged infeasible, with the reason in ``TimeSeries.reason``.
+The result is a table of time series (:class:`TimeSeries`) with the
 columns of :data:`COLUMNS`, the same table :mod:`mission_tools.bag_io` reads out of a bag.
 """
 
@@ -22,6 +26,7 @@ from mission_tools.mission import SuiteConfig, load_config
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import EssoOsaka, GovernorState, governor_step, initial_state
 from vf_guidance.guidance import guidance
+from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
 from waypoint_manager.path import PathState, make_path
 
 #: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
@@ -37,6 +42,7 @@ class TimeSeries:
     complete: bool
     end_time: float
     meta: dict = field(default_factory=dict)
+    reason: str = ''   #: why the mission ended without completing ('' if it completed)
 
     def __getitem__(self, key: str) -> np.ndarray:
         """Return column ``key``."""
@@ -56,6 +62,9 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     limit = cfg.mission.time_limit if time_limit is None else time_limit
     x = initial_state(cfg.ship)
     pstate = PathState()
+    cstate = CheckState()
+    gammas = leg_directions(cfg.waypoints.waypoints())
+    reason = ''
     astate = AutopilotState()
     gstate = GovernorState()
     rows: list[tuple] = []
@@ -66,6 +75,8 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         u, v = plant.over_ground(x)
         ref, pstate = path.query(x.x, x.y, pstate)
+        check, cstate = mission_check(cstate, t, ref.leg, u, v, x.psi, x.u_r, gammas,
+                                      cfg.observer, cfg.checks)
         g = guidance(t, x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, cfg.guidance)
         out, astate = autopilot_step(astate, x.psi, x.r, g.psi_d,
                                      0.0 if t_prev is None else t - t_prev, cfg.autopilot)
@@ -77,14 +88,21 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
         if ref.complete:
             complete = True
             break
+        if ref.failure or check.verdict == INFEASIBLE:
+            reason = ref.failure or 'infeasible %s' % check.message
+            break
         if t >= limit:
+            reason = 'sim-time limit %.0f s reached before completion' % limit
             break
         x = plant.step(x, out.delta_c, n, dt)
         k += 1
     arr = np.array(rows, dtype=float)
     data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}
     return TimeSeries(data, complete, float(arr[-1, 0]),
-                      {'scenario': cfg.name, 'title': cfg.mission.title})
+                      {'scenario': cfg.name, 'title': cfg.mission.title,
+                       'heading_loops': cstate.loops.loops,
+                       'current_estimate_ned': (cstate.observer.v_n, cstate.observer.v_e)},
+                      reason)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -106,6 +124,8 @@ def main(argv: list[str] | None = None) -> int:
         results[cfg.name] = m
         print('== %s: %s' % (cfg.name, cfg.mission.title))
         print(format_metrics(m))
+        if ts.reason:
+            print('  FAILED: %s' % ts.reason)
         print('  in-process run: %.2f s wall for %.1f s simulated (%.0fx real time)'
               % (wall, ts.end_time, ts.end_time / wall))
         ok = ok and ts.complete

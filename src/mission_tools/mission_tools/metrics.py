@@ -12,7 +12,9 @@ Definitions (README, Metrics):
 * settling after a switch: time from a leg change until |y_e| stays within ``settle_band`` [m]
   until the next change (NaN if it never does);
 * saturation share: share of samples with |delta| >= delta_max - 1e-6 rad;
-* heading error: wrap(psi - psi_d), psi_d the guidance's heading (eq. 43).
+* heading error: wrap(psi - psi_d), psi_d the guidance's heading (eq. 43);
+* heading loops: full 360 deg turns on one leg (waypoint_manager.mission_check, the counter the
+  waypoint manager reports on /diagnostics).
 """
 
 import math
@@ -21,6 +23,7 @@ from typing import Mapping
 import numpy as np
 
 from ship_common.angles import TWO_PI
+from waypoint_manager.mission_check import heading_loops
 
 APPROACH_BAND = 1.0  # [m]
 SETTLE_BAND = 1.0    # [m]
@@ -75,6 +78,8 @@ def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
         else:
             settle[str(int(leg[a]))] = float('nan')
     m['settling_after_switch_s'] = settle
+    if 'psi' in data:
+        m['heading_loops'] = heading_loops(data['psi'], leg)
     if 'psi_d' in data and 'psi' in data:
         m['heading_error_rms_deg'] = math.degrees(
             _rms(_wrap(np.asarray(data['psi'], float) - np.asarray(data['psi_d'], float))))

@@ -14,6 +14,8 @@ from ship_common.params import from_mapping, param, validate_fields
 from ship_common.scenario import load_scenario, node_parameters, resolve_scenario
 from ship_sim.esso_osaka import ShipParams
 from vf_guidance.guidance import GuidanceParams
+from waypoint_manager.current_observer import ObserverParams
+from waypoint_manager.mission_check import CheckParams
 from waypoint_manager.path import PathParams
 
 NODE_SHIP = 'ship_sim'
@@ -51,6 +53,8 @@ class SuiteConfig:
     guidance: GuidanceParams
     autopilot: AutopilotParams
     raw: dict[str, dict[str, Any]]
+    observer: ObserverParams = ObserverParams()   #: the waypoint manager's current observer
+    checks: CheckParams = CheckParams()           #: and its feasibility check
 
 
 def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None = None
@@ -72,4 +76,6 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
         waypoints=from_mapping(PathParams, node_parameters(raw, NODE_WAYPOINTS)),
         guidance=from_mapping(GuidanceParams, node_parameters(raw, NODE_GUIDANCE)),
         autopilot=from_mapping(AutopilotParams, node_parameters(raw, NODE_AUTOPILOT)),
-        raw=raw)
+        raw=raw,
+        observer=from_mapping(ObserverParams, node_parameters(raw, NODE_WAYPOINTS)),
+        checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)))

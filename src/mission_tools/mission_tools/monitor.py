@@ -5,10 +5,11 @@ from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Bool, Float64, String
 
 from ship_common.node_support import LATCHED
 from ship_common.timeutil import to_seconds
+from waypoint_manager import diag_keys as K
 
 
 class Monitor:
@@ -25,10 +26,12 @@ class Monitor:
         self.y_e = float('nan')
         self.leg = '-'
         self.complete = False
+        self.failure = ''   # why the mission failed: /mission_failed, or an infeasible leg
         self.node.create_subscription(Odometry, '/odom', self._odom, 10)
         self.node.create_subscription(Float64, '/cross_track_error', self._cte, 10)
         self.node.create_subscription(Bool, '/mission_complete', self._done, LATCHED)
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 10)
+        self.node.create_subscription(String, K.MISSION_FAILED_TOPIC, self._failed, LATCHED)
 
     def _odom(self, msg: Odometry) -> None:
         self.sim_time = to_seconds(msg.header.stamp.sec, msg.header.stamp.nanosec)
@@ -39,12 +42,18 @@ class Monitor:
     def _done(self, msg: Bool) -> None:
         self.complete = self.complete or msg.data
 
+    def _failed(self, msg: String) -> None:
+        if msg.data and not self.failure:
+            self.failure = msg.data
+
     def _diag(self, msg: DiagnosticArray) -> None:
         for st in msg.status:
-            if st.name.startswith('waypoint_manager'):
+            if st.name == K.STATUS_NAME:
                 vals = {kv.key: kv.value for kv in st.values}
-                if 'leg' in vals:
-                    self.leg = '%s/%s' % (vals['leg'], vals.get('legs', '?'))
+                if K.LEG in vals:
+                    self.leg = '%s/%s' % (vals[K.LEG], vals.get(K.LEGS, '?'))
+                if vals.get(K.FEASIBILITY) == 'infeasible' and not self.failure:
+                    self.failure = 'infeasible %s' % vals.get(K.FEASIBILITY_DETAIL, '?')
 
     def spin(self, timeout: float) -> None:
         """Process callbacks for up to ``timeout`` seconds."""

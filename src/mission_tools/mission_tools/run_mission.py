@@ -4,9 +4,11 @@ Launch-free bring-up: ``ros2 run mission_tools run_mission --scenario paper_stra
 Sets the DDS environment (LOCALHOST discovery, a free ROS_DOMAIN_ID, a log folder), starts the
 four nodes as separate processes with the scenario file (and the bag recorder unless
 ``--no-bag``), waits for the graph, shows progress (sim time, leg, cross-track error) on one
-updating line, and stops everything - SIGINT, then a deadline - when the mission completes, a
+updating line, and stops everything - SIGINT, then a deadline - when the mission completes, the
+waypoint manager reports it failed (/mission_failed) or a leg infeasible (/diagnostics), a
 node dies, the sim-time limit passes, or on Ctrl-C. Exit status: 0 only on completion; 1 on
-failure; 2 for a bad scenario or arguments; 130 on Ctrl-C. No process outlives it.
+failure (with the reason); 2 for a bad scenario or arguments; 130 on Ctrl-C. No process
+outlives it.
 """
 
 import argparse
@@ -182,6 +184,12 @@ def supervise(monitor: 'object', children: list, time_limit: float,
             print('run_mission: mission complete at t = %.1f s (sim), %.1f s wall'
                   % (monitor.sim_time, time.monotonic() - t0))
             return 0
+        if monitor.failure:
+            if tty:
+                print()
+            print('run_mission: mission failed at t = %.1f s (sim), %.1f s wall: %s'
+                  % (monitor.sim_time, time.monotonic() - t0, monitor.failure), file=sys.stderr)
+            return 1
         if monitor.sim_time > time_limit:
             if tty:
                 print()

@@ -5,7 +5,7 @@ The only module that reads or fills geometry fields of messages; every node uses
 """
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple, Sequence
 
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
@@ -124,3 +124,50 @@ def heading_to_topic(psi_d: float) -> float:
 def heading_from_topic(yaw: float) -> float:
     """/heading_ref value (ENU yaw) [rad] to psi_d (NED) [rad]."""
     return psi_ned_from_yaw_enu(yaw)
+
+
+def fill_path(msg: Any, points_ned: Sequence[Sequence[float]], frame_id: str = 'map',
+              stamp_ns: int | None = None) -> Any:
+    """
+    Fill a nav_msgs/Path with points (north, east) [m] (NED in, ENU out); return it.
+
+    Each pose is oriented along the segment to the next point (the last along the one before).
+    ``stamp_ns`` stamps the header (the poses keep a zero stamp); None leaves it as it is.
+    """
+    if stamp_ns is not None:
+        msg.header.stamp.sec, msg.header.stamp.nanosec = split_ns(stamp_ns)
+    msg.header.frame_id = frame_id
+    pts = [(float(n), float(e)) for n, e in points_ned]
+    poses = []
+    for i, (n, e) in enumerate(pts):
+        j = min(i, len(pts) - 2)
+        gamma = (math.atan2(pts[j + 1][1] - pts[j][1], pts[j + 1][0] - pts[j][0])
+                 if len(pts) > 1 else 0.0)
+        enu = pose_enu_from_ned(PoseNED(n, e, gamma))
+        ps = PoseStamped()
+        ps.header.frame_id = frame_id
+        ps.pose.position.x, ps.pose.position.y = enu.x, enu.y
+        o = ps.pose.orientation
+        o.x, o.y, o.z, o.w = quaternion_from_yaw(enu.yaw)
+        poses.append(ps)
+    msg.poses = poses
+    return msg
+
+
+def path_to_points_ned(msg: Any) -> list[tuple[float, float]]:
+    """Positions of a nav_msgs/Path's poses (``map``, ENU) as (north, east) [m]."""
+    out = []
+    for ps in msg.poses:
+        ned = pose_ned_from_enu(PoseENU(float(ps.pose.position.x), float(ps.pose.position.y),
+                                        0.0))
+        out.append((ned.x, ned.y))
+    return out
+
+
+def fill_vector_ned(msg: Any, stamp_ns: int, north: float, east: float,
+                    frame_id: str = 'map') -> Any:
+    """Fill a geometry_msgs/Vector3Stamped with a horizontal NED vector, as ENU; return it."""
+    msg.header.stamp.sec, msg.header.stamp.nanosec = split_ns(stamp_ns)
+    msg.header.frame_id = frame_id
+    msg.vector.x, msg.vector.y, msg.vector.z = float(east), float(north), 0.0
+    return msg

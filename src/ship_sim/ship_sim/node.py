@@ -8,6 +8,8 @@ Publishes
     ``/rudder_angle`` (std_msgs/Float64): actual rudder angle after the servo [rad], positive
     turns the ship to starboard.
     ``/shaft_speed`` (std_msgs/Float64): propeller shaft speed set by the governor [rev/s].
+    ``/speed_through_water`` (std_msgs/Float64): surge speed through the water u_r [m/s] of
+    the state at t_k, as a ship's log measures it (the current observer's input).
 Also subscribes
     ``/mission_complete`` (std_msgs/Bool, transient local): with ``halt_on_mission_complete``
     the sim stops stepping at the final state.
@@ -106,6 +108,7 @@ class ShipSimNode(Node):
         self.pub_odom = fast_publisher(self, Odometry, '/odom')
         self.pub_rudder = fast_publisher(self, Float64, '/rudder_angle')
         self.pub_shaft = fast_publisher(self, Float64, '/shaft_speed')
+        self.pub_log = fast_publisher(self, Float64, '/speed_through_water')
         self.diag = Diagnostics(self, 'ship_sim: plant')
         fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd)
         self.halted = False
@@ -133,13 +136,15 @@ class ShipSimNode(Node):
 
     def publish_state(self) -> None:
         """
-        Publish /odom, /clock and /rudder_angle of the state at t_k.
+        Publish /speed_through_water, /odom, /clock and /rudder_angle of the state at t_k.
 
-        /odom goes first: it starts the control chain, whose computations use its stamp, not
-        the node clocks (which may lag /clock by a step).
+        /odom goes first after the log: it starts the control chain, whose computations use its
+        stamp, not the node clocks (which may lag /clock by a step).
         """
         u, v = self.plant.over_ground(self.x)
         s = self.settings.value
+        # The log first, so the observer has it when /odom of the same state arrives.
+        self.pub_log.publish(Float64(data=float(self.x.u_r)))
         self.pub_odom.publish(fill_odometry(Odometry(), self.t_ns, self.x.x, self.x.y,
                                             self.x.psi, u, v, self.x.r, s.frame_id,
                                             s.child_frame_id))

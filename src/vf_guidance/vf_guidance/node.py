@@ -15,6 +15,11 @@ Each path reference is paired with the odometry of the same stamp, whatever orde
 in, so that the law uses one consistent instant. NaN inputs are dropped; when odometry is older
 than ``odom_timeout`` (sim time) no heading reference is published (the autopilot then holds
 the rudder amidships) and /diagnostics says so; output resumes when good input returns.
+
+Services (std_srvs/Trigger) ``~/pause`` and ``~/resume`` (``/vf_guidance/pause``,
+``/vf_guidance/resume``): paused, no heading reference is published, the latched
+``/guidance_paused`` (std_msgs/Bool) is true, and the autopilot holds the rudder amidships at
+once (it listens to /guidance_paused, so it need not wait for its input timeout).
 """
 
 from dataclasses import dataclass
@@ -24,10 +29,11 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
 from rclpy.node import Node
-from std_msgs.msg import Float64
+from std_msgs.msg import Bool, Float64
+from std_srvs.srv import Trigger
 
-from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, OK,
-                                      ParamBinding, run_node, STEADY, WARN)
+from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED,
+                                      OK, ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import (heading_to_topic, Measurement, odometry_to_measurement,
                                          path_reference_to_ned, PathPose)
@@ -68,6 +74,27 @@ class GuidanceNode(Node):
         fast_subscription(self, PoseStamped, '/path_reference', self.on_ref)
         self.create_timer(0.1, self.check_stale, clock=Clock(clock_type=STEADY))
         self.diag.set(OK, 'waiting for /odom and /path_reference')
+        self.paused = False
+        self.pub_paused = self.create_publisher(Bool, '/guidance_paused', LATCHED)
+        self.pub_paused.publish(Bool(data=False))
+        self.create_service(Trigger, '~/pause', lambda req, res: self._set_paused(True, res))
+        self.create_service(Trigger, '~/resume', lambda req, res: self._set_paused(False, res))
+
+    def _set_paused(self, paused: bool, res: Trigger.Response) -> Trigger.Response:
+        """Pause or resume the heading reference; answer the Trigger service."""
+        was, self.paused = self.paused, paused
+        self.pub_paused.publish(Bool(data=paused))
+        res.success = True
+        res.message = ('%s: %s' % ('already' if was == paused else 'now',
+                                   'paused, no heading reference (autopilot holds rudder '
+                                   'amidships)' if paused else 'guiding'))
+        self.get_logger().info('guidance %s' % res.message)
+        if paused:
+            self.diag.set(WARN, 'paused: no heading reference', paused='true')
+        else:
+            self.diag.set(OK, 'resumed: waiting for input', paused='false')
+        self.diag.publish()
+        return res
 
     def on_odom(self, msg: Odometry) -> None:
         """Store the odometry for pairing; compute if its path reference is already here."""
@@ -105,7 +132,7 @@ class GuidanceNode(Node):
                                throttle_duration_sec=5.0)
 
     def _compute(self, m: Measurement, ref: PathPose) -> None:
-        if self._is_stale(m.t):
+        if self.paused or self._is_stale(m.t):
             return
         out = guidance(m.t, m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p,
                        self.params.value)

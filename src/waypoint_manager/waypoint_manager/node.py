@@ -3,6 +3,15 @@ waypoint_manager node: the path and the ship's place on it.
 
 Subscribes
     ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), from ship_sim.
+    ``/speed_through_water`` (std_msgs/Float64): surge speed through the water [m/s] from a log
+    (ship_sim publishes the plant's u_r); older than ``speed_through_water_timeout`` (sim
+    time), the observer assumes ``assumed_speed_through_water``.
+    ``/waypoints`` (nav_msgs/Path in ``map``, ENU; reliable, volatile: matches volatile and
+    transient-local publishers): new waypoints at run time. Validated like ``waypoints_ned``
+    (it is set through that parameter): at least two poses, finite, consecutive points
+    distinct and at least R apart, open path. Accepted, the path is replaced, /path
+    republished and the mission restarts at leg 1; refused, the old path stays and
+    /diagnostics says why (``waypoints_refused``).
 Publishes
     ``/path`` (nav_msgs/Path, transient local): the planned path in ``map``, sampled every
     ``path_sample_step`` m, for late joiners and displays.
@@ -11,7 +20,13 @@ Publishes
     ``map`` (ENU yaw); stamp = the stamp of the odometry it answers.
     ``/mission_complete`` (std_msgs/Bool, transient local): true once the last waypoint is
     reached; published on change.
-    ``/diagnostics``: active leg, progress, theta*, switching rule, dropped messages.
+    ``/mission_failed`` (std_msgs/String, transient local): '' while the mission stands, else
+    why it failed, e.g. 'passed waypoint 4 at 212 m off the path' (see waypoint_manager.path).
+    ``/current_estimate`` (geometry_msgs/Vector3Stamped): the current observer's estimate of
+    the ocean current in ``map`` (ENU) [m/s], stamp = the odometry it used.
+    ``/diagnostics``: active leg, progress, theta*, switching rule, dropped messages, the
+    feasibility of the remaining legs (ERROR when one is infeasible, WARN when slow), heading
+    loops (WARN), the failure reason (ERROR). Keys: waypoint_manager.diag_keys.
 
 A NaN or inf pose is dropped (no reference is published for it) and counted on /diagnostics.
 """
@@ -20,17 +35,27 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, Vector3Stamped
 from nav_msgs.msg import Odometry, Path as PathMsg
 from rclpy.node import Node
-from std_msgs.msg import Bool
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import Bool, Float64, String
 
-from ship_common.frames import PoseNED, pose_enu_from_ned, quaternion_from_yaw
-from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
-                                      ParamBinding, run_node, WARN)
+from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
+                                      LATCHED, OK, ParamBinding, run_node, WARN)
 from ship_common.params import param, validate_fields
-from ship_common.ros_conversions import fill_path_reference, odometry_to_measurement
+from ship_common.ros_conversions import (fill_path, fill_path_reference, fill_vector_ned,
+                                         odometry_to_measurement, path_to_points_ned)
+from waypoint_manager import diag_keys as K
+from waypoint_manager.current_observer import ObserverParams
+from waypoint_manager.mission_check import (CheckParams, CheckState, INFEASIBLE,
+                                            leg_directions, LoopState, mission_check, SLOW)
 from waypoint_manager.path import make_path, PathParams, PathState
+
+#: /waypoints: reliable and volatile, so both volatile and transient-local publishers match.
+WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                           durability=DurabilityPolicy.VOLATILE)
 
 
 @dataclass(frozen=True)
@@ -40,6 +65,9 @@ class WaypointNodeSettings:
     path_sample_step: float = param(0.5, 'Spacing of the points published on /path', 'm',
                                     0.0, 100.0, low_open=True)
     frame_id: str = param('map', 'World frame of /path and /path_reference (ENU)')
+    speed_through_water_timeout: float = param(
+        1.0, 'A /speed_through_water older than this (sim time) is not used: the observer '
+        'assumes assumed_speed_through_water', 's', 0.0, 3600.0, low_open=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""
@@ -55,17 +83,30 @@ class WaypointManagerNode(Node):
         self.settings = ParamBinding(self, WaypointNodeSettings,
                                      on_change=lambda _s: self._publish_path())
         self.params = ParamBinding(self, PathParams, on_change=self._new_path)
+        self.observer = ParamBinding(self, ObserverParams)
+        self.checks = ParamBinding(self, CheckParams)
         self.path = make_path(self.params.value)
+        self.gammas = leg_directions(self.params.value.waypoints())
         self.state = PathState()
+        self.cstate = CheckState()
+        self.verdict = ''
+        self.loops = 0
+        self.u_water: tuple[float, float] | None = None   # (value [m/s], sim time [s])
+        self.refused = '-'
         self.dropped = 0
         self.last_leg = -1
         self.pub_ref = fast_publisher(self, PoseStamped, '/path_reference')
         self.pub_path = self.create_publisher(PathMsg, '/path', LATCHED)
         self.pub_done = self.create_publisher(Bool, '/mission_complete', LATCHED)
-        self.diag = Diagnostics(self, 'waypoint_manager: path')
+        self.pub_failed = self.create_publisher(String, K.MISSION_FAILED_TOPIC, LATCHED)
+        self.pub_current = fast_publisher(self, Vector3Stamped, '/current_estimate')
+        self.diag = Diagnostics(self, K.STATUS_NAME)
         fast_subscription(self, Odometry, '/odom', self.on_odom)
+        fast_subscription(self, Float64, '/speed_through_water', self.on_speed)
+        self.create_subscription(PathMsg, '/waypoints', self.on_waypoints, WAYPOINTS_QOS)
         self._publish_path()
         self.pub_done.publish(Bool(data=False))
+        self.pub_failed.publish(String(data=''))
         self.diag.set(OK, 'waiting for /odom', legs=self._n_legs(),
                       path_length_m=self.path.length, path_type=self.params.value.path_type)
 
@@ -74,30 +115,63 @@ class WaypointManagerNode(Node):
 
     def _new_path(self, params: PathParams) -> None:
         self.path = make_path(params)
+        self.gammas = leg_directions(params.waypoints())
         self.state = PathState()
+        # The current estimate stays (the water did not change); the loop count restarts.
+        self.cstate = CheckState(self.cstate.observer, LoopState())
         self.last_leg = -1
+        self.pub_failed.publish(String(data=''))
         self.get_logger().info('new path: %s, %d legs, %.1f m; restarting at leg 1'
                                % (params.path_type, self._n_legs(), self.path.length))
         self._publish_path()
         self.pub_done.publish(Bool(data=False))
 
     def _publish_path(self) -> None:
-        msg = PathMsg()
-        frame = self.settings.value.frame_id
-        msg.header.frame_id = frame
-        msg.header.stamp = self.get_clock().now().to_msg()
         pts = self.path.sample(self.settings.value.path_sample_step)
-        for i, (n, e) in enumerate(pts):
-            j = min(i, len(pts) - 2)
-            gamma = math.atan2(pts[j + 1][1] - pts[j][1], pts[j + 1][0] - pts[j][0])
-            enu = pose_enu_from_ned(PoseNED(float(n), float(e), gamma))
-            ps = PoseStamped()
-            ps.header.frame_id = frame
-            ps.pose.position.x, ps.pose.position.y = enu.x, enu.y
-            o = ps.pose.orientation
-            o.x, o.y, o.z, o.w = quaternion_from_yaw(enu.yaw)
-            msg.poses.append(ps)
-        self.pub_path.publish(msg)
+        self.pub_path.publish(fill_path(PathMsg(), pts, self.settings.value.frame_id,
+                                        self.get_clock().now().nanoseconds))
+
+    def on_speed(self, msg: Float64) -> None:
+        """Keep the latest speed through the water (a log) with its receive time (sim)."""
+        if math.isfinite(msg.data):
+            self.u_water = (float(msg.data), self.get_clock().now().nanoseconds * 1e-9)
+
+    def on_waypoints(self, msg: PathMsg) -> None:
+        """Validate new waypoints (through the ``waypoints_ned`` parameter) and apply them."""
+        frame = self.settings.value.frame_id
+        if msg.header.frame_id != frame:
+            self._refuse('frame_id is %r, expected %r' % (msg.header.frame_id, frame))
+            return
+        pts = path_to_points_ned(msg)
+        flat = [c for p in pts for c in p]
+        if len(pts) < 2:
+            self._refuse('needs at least two poses, got %d' % len(pts))
+            return
+        res = self.set_parameters([Parameter('waypoints_ned', value=flat)])[0]
+        if not res.successful:
+            self._refuse(res.reason)
+            return
+        self.refused = '-'
+        self.get_logger().info('new waypoints from /waypoints: %d legs' % (len(pts) - 1))
+        self.diag.set(OK, 'new waypoints from /waypoints: %d legs, restarting at leg 1'
+                      % (len(pts) - 1), **{K.WAYPOINTS_REFUSED: '-', K.LEGS: len(pts) - 1,
+                                           K.LEG: 1, K.FAILURE: '-',
+                                           K.MISSION_COMPLETE: 'false'})
+        self.diag.publish()
+
+    def _refuse(self, reason: str) -> None:
+        self.refused = ' '.join(reason.split())
+        self.get_logger().warn('refused /waypoints (old path kept): %s' % self.refused)
+        self.diag.set(WARN, 'refused /waypoints, old path kept: %s' % self.refused,
+                      **{K.WAYPOINTS_REFUSED: self.refused})
+        self.diag.publish()
+
+    def _speed_through_water(self, t: float) -> float | None:
+        if self.u_water is None:
+            return None
+        value, rx = self.u_water
+        now = self.get_clock().now().nanoseconds * 1e-9
+        return value if now - rx <= self.settings.value.speed_through_water_timeout else None
 
     def on_odom(self, msg: Odometry) -> None:
         """Answer each odometry message with the path reference of the same stamp."""
@@ -108,16 +182,37 @@ class WaypointManagerNode(Node):
             self.get_logger().warn('dropped non-finite odometry (%d so far)' % self.dropped,
                                    throttle_duration_sec=5.0)
             return
-        was_complete = self.state.complete
+        was_complete, was_failed = self.state.complete, self.state.failure
         ref, self.state = self.path.query(m.x, m.y, self.state)
+        frame = self.settings.value.frame_id
         self.pub_ref.publish(fill_path_reference(PoseStamped(), m.stamp_ns, ref.x_p, ref.y_p,
-                                                 ref.gamma_p, self.settings.value.frame_id))
-        self.diag.set(OK, 'mission complete' if ref.complete else 'following leg %d of %d'
-                      % (ref.leg + 1, self._n_legs()),
-                      leg=ref.leg + 1, legs=self._n_legs(), progress=ref.progress,
-                      theta_m=ref.theta, mission_complete=str(ref.complete).lower(),
-                      last_switch=ref.switched or '-', dropped_messages=self.dropped)
-        if ref.leg != self.last_leg or ref.complete != was_complete:
+                                                 ref.gamma_p, frame))
+        check, self.cstate = mission_check(self.cstate, m.t, ref.leg, m.u, m.v, m.psi,
+                                           self._speed_through_water(m.t), self.gammas,
+                                           self.observer.value, self.checks.value)
+        cur = check.current
+        self.pub_current.publish(fill_vector_ned(Vector3Stamped(), m.stamp_ns, cur.v_n,
+                                                 cur.v_e, frame))
+        level, text = self._status(ref, check)
+        self.diag.set(level, text,
+                      progress=ref.progress, theta_m=ref.theta, last_switch=ref.switched or '-',
+                      dropped_messages=self.dropped, current_speed_m_s=cur.speed(),
+                      current_toward_deg=math.degrees(cur.direction()) % 360.0,
+                      **{K.LEG: ref.leg + 1, K.LEGS: self._n_legs(),
+                         K.MISSION_COMPLETE: str(ref.complete).lower(),
+                         K.FAILURE: ref.failure or '-', K.FEASIBILITY: check.verdict,
+                         K.FEASIBILITY_DETAIL: check.message, K.HEADING_LOOPS: check.loops,
+                         K.LEG_HEADING_LOOPS: check.leg_loops,
+                         K.WAYPOINTS_REFUSED: self.refused})
+        changed = check.verdict != self.verdict or check.loops != self.loops
+        self.verdict, self.loops = check.verdict, check.loops
+        if ref.failure and not was_failed:
+            self.get_logger().error('mission failed at t = %.1f s: %s' % (m.t, ref.failure))
+            self.pub_failed.publish(String(data=ref.failure))
+            changed = True
+        if changed and check.verdict == INFEASIBLE:
+            self.get_logger().error('infeasible %s' % check.message)
+        if changed or ref.leg != self.last_leg or ref.complete != was_complete:
             if ref.switched:
                 self.get_logger().info('leg %d of %d (switched by %s) at t = %.1f s'
                                        % (ref.leg + 1, self._n_legs(), ref.switched, m.t))
@@ -126,6 +221,21 @@ class WaypointManagerNode(Node):
         if ref.complete and not was_complete:
             self.get_logger().info('mission complete at t = %.1f s' % m.t)
             self.pub_done.publish(Bool(data=True))
+
+    def _status(self, ref: Any, check: Any) -> tuple[bytes, str]:
+        """Level and message of /diagnostics: failure, then infeasible, slow, loops."""
+        if ref.failure:
+            return ERROR, 'mission failed: %s' % ref.failure
+        if ref.complete:
+            return OK, 'mission complete'
+        leg = 'following leg %d of %d' % (ref.leg + 1, self._n_legs())
+        if check.verdict == INFEASIBLE:
+            return ERROR, 'infeasible %s' % check.message
+        if check.verdict == SLOW:
+            return WARN, '%s; slow %s' % (leg, check.message)
+        if check.leg_loops:
+            return WARN, '%s; %d heading loop(s) on this leg' % (leg, check.leg_loops)
+        return OK, leg
 
 
 def main(args: list[str] | None = None) -> int:

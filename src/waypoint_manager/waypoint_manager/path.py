@@ -9,6 +9,14 @@ Two paths share one interface, :class:`Path`:
 * :class:`HermitePath`, a C1 cubic Hermite spline through the waypoints (the paper's CHSI),
   parametrised by chord length so the path variable theta is close to arc length [m].
 
+Both end a leg (or the mission) by one rule, :func:`leg_end_rule`: inside the circle of
+acceptance, or past the line normal to the path at the leg's end *and* within
+``completion_cross_track_bound`` of the path there. A ship that passes the end farther off the
+path than that has not done the leg: the mission fails (``PathState.failure``, e.g. 'passed
+waypoint 4 at 212 m off the path'), latched until a new path. After a failure the path keeps
+the leg it failed on as the reference (the ship is steered back to that leg's line, extended
+past its end) and switches no more: nothing is reported complete that was not done.
+
 Both are pure and pass state explicitly: ``ref, state = path.query(x, y, state)``. Coordinates
 are NED (x north, y east) [m]; gamma_p is eq. (2), clockwise from North [rad].
 """
@@ -48,6 +56,10 @@ class PathParams:
     tangents_ned: tuple[float, ...] = param(
         (), 'Hermite only: user tangents as (north, east) pairs, one per waypoint, any length '
         '(scaled to the chord parametrisation); empty for PCHIP-style tangents', '1', -1e7, 1e7)
+    completion_cross_track_bound: float = param(
+        20.0, 'Passed-the-end rule: a leg (or the mission) ends past its end line only within '
+        'this distance of the path there; farther off, the mission fails', 'm', 0.0, 1e5,
+        low_open=True)
     search_window: float = param(
         20.0, 'Hermite only: arc length ahead of the previous theta* searched for the '
         'projection (eq. 7); behind, a quarter of it', 'm', 0.0, 1e4, low_open=True)
@@ -106,6 +118,7 @@ class PathState:
     leg: int = 0            #: active leg (straight) or spline segment (Hermite), 0-based
     theta: float = 0.0      #: path variable theta* [m] (arc length along the path)
     complete: bool = False  #: the last waypoint was reached (latched)
+    failure: str = ''       #: '' or why the mission failed (latched), see leg_end_rule
 
 
 @dataclass(frozen=True)
@@ -120,6 +133,35 @@ class PathReference:
     progress: float     #: share of the path's length behind the ship, 0..1
     complete: bool      #: mission complete
     switched: str = ''  #: '' or the rule that switched leg in this query: 'circle' or 'passed'
+    failure: str = ''   #: '' or why the mission failed (latched)
+
+
+def leg_end_rule(dx: float, dy: float, ux: float, uy: float, radius: float,
+                 bound: float) -> tuple[str, float]:
+    """
+    Decide whether the ship has ended a leg: the circle of acceptance or the passed-the-end rule.
+
+    :param dx: north of the ship from the leg's end point [m]
+    :param dy: east of the ship from the leg's end point [m]
+    :param ux: north component of the unit tangent of the path at the end point
+    :param uy: east component of the unit tangent of the path at the end point
+    :param radius: radius R of the circle of acceptance [m]
+    :param bound: cross-track bound of the passed-the-end rule [m]
+    :returns: (rule, distance off the path [m]): rule '' (not ended), 'circle' (within R of
+        the end point), 'passed' (past the normal at the end, within ``bound`` of the path's
+        tangent line there) or 'off' (past it, but farther off: the leg was not done)
+    """
+    if math.hypot(dx, dy) <= radius:
+        return 'circle', 0.0
+    if dx * ux + dy * uy >= 0.0:
+        off = abs(dx * uy - dy * ux)
+        return ('passed' if off <= bound else 'off'), off
+    return '', 0.0
+
+
+def passed_off_reason(waypoint: int, off: float) -> str:
+    """Failure reason of a leg end passed off the path (waypoint 1-based, distance [m])."""
+    return 'passed waypoint %d at %.0f m off the path' % (waypoint, off)
 
 
 class Path(Protocol):
@@ -137,10 +179,12 @@ class Path(Protocol):
 class StraightPath:
     """Straight legs between waypoints, switched by circle of acceptance or passed end."""
 
-    def __init__(self, waypoints: npt.NDArray[np.float64], radius: float) -> None:
+    def __init__(self, waypoints: npt.NDArray[np.float64], radius: float,
+                 bound: float = 20.0) -> None:
         check_waypoints(waypoints, radius)
         self.wps = np.asarray(waypoints, dtype=float)
         self.radius = float(radius)
+        self.bound = float(bound)
         d = np.diff(self.wps, axis=0)
         self.leg_len = np.hypot(d[:, 0], d[:, 1])
         self.unit = d / self.leg_len[:, None]
@@ -150,18 +194,19 @@ class StraightPath:
         self.n_legs = len(self.leg_len)
 
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
-        """Project onto the active leg, switching legs by the circle or passed-end rules."""
+        """Project onto the active leg, switching legs by :func:`leg_end_rule`."""
         k = min(max(state.leg, 0), self.n_legs - 1)
         complete = state.complete
+        failure = state.failure
         switched = ''
-        while not complete:
+        while not (complete or failure):
             ex, ey = self.wps[k + 1]
-            s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
-            if math.hypot(x - ex, y - ey) <= self.radius:
-                rule = 'circle'
-            elif s >= self.leg_len[k]:
-                rule = 'passed'
-            else:
+            rule, off = leg_end_rule(x - ex, y - ey, self.unit[k, 0], self.unit[k, 1],
+                                     self.radius, self.bound)
+            if not rule:
+                break
+            if rule == 'off':
+                failure = passed_off_reason(k + 2, off)
                 break
             if k == self.n_legs - 1:
                 complete = True
@@ -175,8 +220,8 @@ class StraightPath:
         theta = float(self.cum[k] + s)
         progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
         ref = PathReference(x_p, y_p, float(self.gamma[k]), k, theta, progress, complete,
-                            switched)
-        return ref, PathState(k, theta, complete)
+                            switched, failure)
+        return ref, PathState(k, theta, complete, failure)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return the waypoints and points about ``step`` apart on each leg."""
@@ -235,10 +280,12 @@ class HermitePath:
 
     def __init__(self, waypoints: npt.NDArray[np.float64],
                  tangents: npt.NDArray[np.float64] | None = None,
-                 radius: float = 6.5, search_window: float = 20.0) -> None:
+                 radius: float = 6.5, search_window: float = 20.0,
+                 bound: float = 20.0) -> None:
         check_waypoints(waypoints, radius)
         self.wps = np.asarray(waypoints, dtype=float)
         self.radius = float(radius)
+        self.bound = float(bound)
         self.window = float(search_window)
         chord = np.hypot(*np.diff(self.wps, axis=0).T)
         self.knots = np.concatenate(([0.0], np.cumsum(chord)))
@@ -373,27 +420,30 @@ class HermitePath:
 
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """
-        Project onto the spline; complete at the last circle or past the end line.
+        Project onto the spline; complete by :func:`leg_end_rule` at the last waypoint.
 
         The end line (normal to the path at the last waypoint) counts only while theta* is on
         the last segment, so a path that ends near its start does not end at once.
         """
         complete = state.complete
+        failure = state.failure
         theta = state.theta if complete else self.project(x, y, state.theta)
         switched = ''
-        if not complete:
+        if not (complete or failure):
             ex, ey = self.wps[-1]
+            rule, off = leg_end_rule(x - ex, y - ey, self.end_unit[0], self.end_unit[1],
+                                     self.radius, self.bound)
             on_last = self.segment_of(theta) == self.n_seg - 1
-            if math.hypot(x - ex, y - ey) <= self.radius:
-                complete, switched = True, 'circle'
-            elif on_last and (x - ex) * self.end_unit[0] + (y - ey) * self.end_unit[1] >= 0.0:
-                complete, switched = True, 'passed'
+            if rule == 'circle' or (on_last and rule == 'passed'):
+                complete, switched = True, rule
+            elif on_last and rule == 'off':
+                failure = passed_off_reason(len(self.wps), off)
         px, py, dx, dy, _, _ = self.eval_scalar(theta)
         seg = self.segment_of(theta)
         progress = 1.0 if complete else theta / self.length
         ref = PathReference(px, py, math.atan2(dy, dx), seg, float(theta),
-                            float(progress), complete, switched)
-        return ref, PathState(seg, float(theta), complete)
+                            float(progress), complete, switched, failure)
+        return ref, PathState(seg, float(theta), complete, failure)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points about ``step`` apart in theta, waypoints included."""
@@ -406,11 +456,13 @@ def make_path(params: PathParams) -> Path:
     """Build the path a :class:`PathParams` describes."""
     wps = params.waypoints()
     if params.path_type == 'straight':
-        return StraightPath(wps, params.acceptance_radius)
+        return StraightPath(wps, params.acceptance_radius, params.completion_cross_track_bound)
     tangents = (np.asarray(params.tangents_ned, dtype=float).reshape(-1, 2)
                 if params.tangents_ned else None)
-    return HermitePath(wps, tangents, params.acceptance_radius, params.search_window)
+    return HermitePath(wps, tangents, params.acceptance_radius, params.search_window,
+                       params.completion_cross_track_bound)
 
 
 __all__ = ['PAPER_WAYPOINTS', 'HermitePath', 'Path', 'PathParams', 'PathReference', 'PathState',
-           'StraightPath', 'check_waypoints', 'make_path', 'pchip_slopes']
+           'StraightPath', 'check_waypoints', 'leg_end_rule', 'make_path', 'passed_off_reason',
+           'pchip_slopes']

@@ -1,0 +1,51 @@
+# Scenario 'paper_froude_current': Paper waypoints, straight legs, 0.04 m/s toward 180 deg (the paper's current Froude-scaled)
+# ROS 2 parameter file: the nodes read it with --ros-args --params-file, the in-process runner
+# (mission_tools.batch) reads the same keys. Values equal the code defaults where they overlap,
+# except where a comment says otherwise (test/test_scenarios.py checks both).
+/**:
+  ros__parameters:
+    use_sim_time: true
+
+mission:
+  ros__parameters:
+    title: 'Paper waypoints, straight legs, 0.04 m/s toward 180 deg (the paper''s current Froude-scaled)'
+    # Current: the paper's 0.4 m/s toward 180 deg (against the path), read as a full-scale value and Froude-scaled to the model: the model is 1/100 of the 325 m ship, so speeds scale by sqrt(1/100) = 0.1: 0.04 m/s. Feasible: about 0.37 m/s of progress.
+    time_limit: 1500.0          # [s] sim time after which the mission is aborted
+
+ship_sim:
+  ros__parameters:
+    model_variant: literal        # literal | consistent (esso_osaka_model.md)
+    current_speed: 0.04           # [m/s] V_c
+    current_direction_deg: 180.0   # [deg] beta_c, the direction the current flows TOWARD (NED)
+    x0: 0.0                     # [m] north
+    y0: 0.0                     # [m] east
+    psi0_deg: 26.0              # [deg] initial heading (paper: 26 deg)
+    u0: 0.41                    # [m/s] initial surge (paper: U0 = 0.41 m/s)
+    desired_speed: 0.41         # [m/s] through the water, held constant (paper)
+    rudder_limit: 0.6108652381980153   # [rad] 35 deg
+    control_period: 0.1         # [s] 10 Hz control
+    integration_step: 0.05      # [s] internal RK4 step
+
+waypoint_manager:
+  ros__parameters:
+    path_type: straight              # straight | hermite
+    # (north, east) pairs [m], the paper's wpt1..wpt7
+    waypoints_ned: [40.0, 20.0, 120.0, 25.0, 160.0, 18.0, 200.0, 22.0, 280.0, 5.0, 360.0, 20.0, 440.0, 18.0]
+    acceptance_radius: 6.5      # [m] R = 2 Lpp
+
+vf_guidance:
+  ros__parameters:
+    delta: 6.5                  # [m] Delta = 2 Lpp
+    theta_0: 1.0                # theta(t, y_e) = theta_0 + theta_gain |y_e|  (paper: 1 + 0.4 |y_e|)
+    theta_gain: 0.4             # [1/m]
+    crab_compensation: true     # eq. (43)
+
+heading_autopilot:
+  ros__parameters:
+    nomoto_k: 0.19              # [1/s] identified (python -m ship_sim.identification)
+    nomoto_t: 8.9               # [s]
+    k_d: 0.4                    # paper
+    eta: 1.0                    # [rad/s] paper
+    lam: 0.1                    # [rad/s] paper lambda
+    phi: 1.0                    # [rad/s] tanh boundary layer
+    delta_max: 0.6108652381980153   # [rad] 35 deg

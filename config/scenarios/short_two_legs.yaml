@@ -1,0 +1,51 @@
+# Scenario 'short_two_legs': Two short legs north, no current (a short mission for the realtime system test)
+# ROS 2 parameter file: the nodes read it with --ros-args --params-file, the in-process runner
+# (mission_tools.batch) reads the same keys. Values equal the code defaults where they overlap,
+# except where a comment says otherwise (test/test_scenarios.py checks both).
+/**:
+  ros__parameters:
+    use_sim_time: true
+
+mission:
+  ros__parameters:
+    title: 'Two short legs north, no current (a short mission for the realtime system test)'
+    # Current: none.
+    time_limit: 400.0           # [s] sim time after which the mission is aborted
+
+ship_sim:
+  ros__parameters:
+    model_variant: literal        # literal | consistent (esso_osaka_model.md)
+    current_speed: 0.0           # [m/s] V_c
+    current_direction_deg: 0.0   # [deg] beta_c, the direction the current flows TOWARD (NED)
+    x0: 0.0                     # [m] north
+    y0: 0.0                     # [m] east
+    psi0_deg: 26.0              # [deg] initial heading (paper: 26 deg)
+    u0: 0.41                    # [m/s] initial surge (paper: U0 = 0.41 m/s)
+    desired_speed: 0.41         # [m/s] through the water, held constant (paper)
+    rudder_limit: 0.6108652381980153   # [rad] 35 deg
+    control_period: 0.1         # [s] 10 Hz control
+    integration_step: 0.05      # [s] internal RK4 step
+
+waypoint_manager:
+  ros__parameters:
+    path_type: straight              # straight | hermite
+    # (north, east) pairs [m]: three waypoints, two legs of 30 m (departure from the paper's waypoints)
+    waypoints_ned: [10.0, 5.0, 40.0, 5.0, 70.0, 5.0]
+    acceptance_radius: 6.5      # [m] R = 2 Lpp
+
+vf_guidance:
+  ros__parameters:
+    delta: 6.5                  # [m] Delta = 2 Lpp
+    theta_0: 1.0                # theta(t, y_e) = theta_0 + theta_gain |y_e|  (paper: 1 + 0.4 |y_e|)
+    theta_gain: 0.4             # [1/m]
+    crab_compensation: true     # eq. (43)
+
+heading_autopilot:
+  ros__parameters:
+    nomoto_k: 0.19              # [1/s] identified (python -m ship_sim.identification)
+    nomoto_t: 8.9               # [s]
+    k_d: 0.4                    # paper
+    eta: 1.0                    # [rad/s] paper
+    lam: 0.1                    # [rad/s] paper lambda
+    phi: 1.0                    # [rad/s] tanh boundary layer
+    delta_max: 0.6108652381980153   # [rad] 35 deg
