@@ -1,0 +1,84 @@
+"""In-process: the guidance's ~/pause and ~/resume services, and the autopilot's answer."""
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+from rclpy.parameter import Parameter
+from std_msgs.msg import Bool, Float64
+from std_srvs.srv import Trigger
+
+from heading_autopilot.node import AutopilotNode
+from ship_common.node_support import LATCHED
+from ship_common.ros_conversions import fill_odometry, fill_path_reference
+from ship_common.testing import RosHarness
+from vf_guidance.node import GuidanceNode
+
+SIM = [Parameter('use_sim_time', value=True)]   # no /clock: the node clocks stand at 0
+
+
+@pytest.fixture
+def h():
+    harness = RosHarness(GuidanceNode, SIM)
+    harness.autopilot = AutopilotNode(context=harness.context, parameter_overrides=SIM)
+    harness.executor.add_node(harness.autopilot)
+    yield harness
+    harness.autopilot.destroy_node()
+    harness.close()
+
+
+def call(h, name):
+    client = h.probe.create_client(Trigger, name)
+    assert client.wait_for_service(timeout_sec=5.0)
+    fut = client.call_async(Trigger.Request())
+    assert h.spin_until(fut.done)
+    return fut.result()
+
+
+def step(h, odom, ref, k):
+    """One lockstep-like state: odometry and its path reference, the ship 5 m to starboard."""
+    stamp = k * 100_000_000
+    odom.publish(fill_odometry(Odometry(), stamp, 0.04 * k, 5.0, 0.0, 0.4, 0.0, 0.0))
+    ref.publish(fill_path_reference(PoseStamped(), stamp, 0.04 * k, 0.0, 0.0))
+
+
+def test_pause_stops_the_heading_reference_and_the_rudder_goes_amidships_at_once(h):
+    odom = h.publisher(Odometry, '/odom')
+    ref = h.publisher(PoseStamped, '/path_reference')
+    heading = h.listen(Float64, '/heading_ref')
+    rudder = h.listen(Float64, '/rudder_cmd')
+    paused = h.listen(Bool, '/guidance_paused', LATCHED)
+    diags = h.listen(DiagnosticArray, '/diagnostics')
+    assert h.wait_matched(odom, 2) and h.wait_matched(ref)
+    for k in range(3):
+        step(h, odom, ref, k)
+        assert h.spin_until(lambda: len(rudder) > k)
+    assert len(heading) == 3 and rudder[-1].data != 0.0     # steering to port, off the path
+
+    res = call(h, '/vf_guidance/pause')
+    assert res.success and res.message.startswith('now: paused')
+    assert h.spin_until(lambda: paused and paused[-1].data)
+    n_heading, n_rudder = len(heading), len(rudder)
+    # At once, not after the autopilot's 1 s input timeout: amidships and the reason.
+    assert h.spin_until(lambda: len(rudder) > n_rudder, 0.5)
+    assert rudder[-1].data == 0.0
+    assert h.autopilot.safe_reason == 'guidance paused'
+    for k in range(3, 6):                        # each state is answered with amidships
+        step(h, odom, ref, k)
+        assert h.spin_until(lambda: len(rudder) > n_rudder + k - 2)
+    h.spin_for(0.2)
+    assert len(heading) == n_heading
+    assert all(r.data == 0.0 for r in rudder[n_rudder:])
+    assert h.spin_until(lambda: any(s.message == 'safe output: guidance paused'
+                                    for m in diags for s in m.status), 3.0)
+    assert call(h, '/vf_guidance/pause').message.startswith('already: paused')
+
+    res = call(h, '/vf_guidance/resume')
+    assert res.success and res.message == 'now: guiding'
+    assert h.spin_until(lambda: not paused[-1].data)
+    n_rudder = len(rudder)
+    for k in (6, 7):     # the controller restarts from the measured heading, then steers
+        step(h, odom, ref, k)
+        assert h.spin_until(lambda: len(rudder) > n_rudder + k - 6)
+    assert len(heading) == n_heading + 2
+    assert rudder[-1].data != 0.0 and h.autopilot.safe_reason == ''
