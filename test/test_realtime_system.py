@@ -1,0 +1,64 @@
+"""
+System tests over DDS (real processes): the suite in realtime mode, and a mission that fails.
+
+``run_mission --mode realtime --real-time-factor 10`` on ``short_two_legs`` (two 30 m legs,
+156 s of sim time): the sim steps on a wall-clock timer with the latest command, as on a ship,
+recorded to a bag. And ``paper_literal_current`` in lockstep: run_mission must stop it at the
+waypoint manager's feasibility verdict with exit 1 and the reason.
+"""
+
+import os
+import subprocess
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from mission_tools.bag_series import load_series
+from mission_tools.batch import run_batch
+from mission_tools.mission import load_config
+
+ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+
+
+def run_mission(*args, timeout=120):
+    t0 = time.monotonic()
+    proc = subprocess.run(['ros2', 'run', 'mission_tools', 'run_mission', '--quiet', *args],
+                          env=ENV, capture_output=True, text=True, timeout=timeout)
+    return proc, time.monotonic() - t0
+
+
+def test_whole_suite_in_realtime_at_10x_to_completion_with_the_bag(tmp_path):
+    bag = str(tmp_path / 'rt')
+    proc, wall = run_mission('--scenario', 'short_two_legs', '--mode', 'realtime',
+                             '--real-time-factor', '10', '--bag', bag)
+    print(proc.stdout, proc.stderr)
+    assert proc.returncode == 0, proc.stderr
+    assert 'mission complete' in proc.stdout
+    assert wall < 60.0
+    with open(os.path.join(bag, 'metadata.yaml')) as f:
+        meta = yaml.safe_load(f)['rosbag2_bagfile_information']
+    counts = {t['topic_metadata']['name']: t['message_count']
+              for t in meta['topics_with_message_count']}
+    ts = load_series(bag).series
+    ref = run_batch(load_config('short_two_legs'))
+    # Measured: 156.3 s sim in both (1564 states); realtime steps with the latest command, so
+    # the two agree closely but not to the bit.
+    assert ts.complete and ref.complete
+    assert ts.end_time == pytest.approx(ref.end_time, abs=3.0)
+    assert counts['/odom'] == pytest.approx(len(ref), rel=0.03)
+    # Most states got their own command in time (measured 1546 of 1564 at 10x).
+    assert counts['/rudder_cmd'] > 0.9 * counts['/odom']
+    assert np.nanmax(np.abs(ts['x'][-50:] - ref['x'][-1])) < 10.0
+    assert abs(ts['y_e'][-1]) < 1.0
+
+
+def test_run_mission_stops_an_infeasible_mission_promptly_with_the_reason():
+    proc, wall = run_mission('--scenario', 'paper_literal_current', '--no-bag')
+    assert proc.returncode == 1, (proc.stdout, proc.stderr)
+    line = [s for s in proc.stderr.splitlines() if 'mission failed' in s][-1]
+    assert 'infeasible leg 1 (4 deg): along-track speed over ground 0.013 m/s' in line
+    t_sim = float(line.split('t = ')[1].split(' s')[0])
+    assert 50.0 <= t_sim < 60.0     # the settle time, then the next diagnostics message
+    assert wall < 60.0
