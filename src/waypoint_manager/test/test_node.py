@@ -11,18 +11,6 @@ from std_msgs.msg import Bool
 from ship_common.frames import yaw_from_quaternion
 from ship_common.node_support import LATCHED
 from ship_common.ros_conversions import fill_odometry
-from ship_common.testing import RosHarness
-from waypoint_manager.node import WaypointManagerNode
-
-L_PATH = [Parameter('waypoints_ned', value=[0.0, 0.0, 100.0, 0.0, 100.0, 100.0]),
-          Parameter('acceptance_radius', value=5.0)]
-
-
-@pytest.fixture
-def h():
-    harness = RosHarness(WaypointManagerNode, L_PATH)
-    yield harness
-    harness.close()
 
 
 def test_latched_path_in_map_frame(h):

@@ -4,24 +4,11 @@ import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped
 from nav_msgs.msg import Odometry, Path
-from rclpy.parameter import Parameter
 from std_msgs.msg import Bool, Float64, String
 
 from ship_common.node_support import LATCHED
 from ship_common.ros_conversions import fill_odometry, fill_path
-from ship_common.testing import RosHarness
 from waypoint_manager import diag_keys as K
-from waypoint_manager.node import WaypointManagerNode
-
-L_PATH = [Parameter('waypoints_ned', value=[0.0, 0.0, 100.0, 0.0, 100.0, 100.0]),
-          Parameter('acceptance_radius', value=5.0)]
-
-
-@pytest.fixture
-def h():
-    harness = RosHarness(WaypointManagerNode, L_PATH)
-    yield harness
-    harness.close()
 
 
 def diag_values(msgs):
@@ -79,7 +66,7 @@ def test_new_waypoints_mid_mission_restart_at_the_first_leg(h):
     assert h.spin_until(lambda: h.node.state.leg == 0 and h.node.path.length == 90.0)
     odom.publish(fill_odometry(Odometry(), 100_000_000, 1.0, 20.0, 0.0, 0.4, 0.0, 0.0))
     assert h.spin_until(lambda: h.node.state.theta == pytest.approx(20.0))
-    assert done[-1].data is False
+    assert h.spin_until(lambda: done) and done[-1].data is False
 
 
 def test_current_estimate_in_map_enu(h):
@@ -117,4 +104,4 @@ def test_waypoint_passed_far_off_the_path_fails_the_mission(h):
     st, vals = diag_values(diags)
     assert st.message == 'mission failed: passed waypoint 2 at 30 m off the path'
     assert vals[K.FAILURE] == failed[-1].data and vals[K.LEG] == '1'
-    assert not done[-1].data
+    assert h.spin_until(lambda: done) and not done[-1].data
