@@ -194,11 +194,17 @@ def mission_check(state: CheckState, t: float, leg: int, u: float, v: float, psi
         return CheckReport(obs, SETTLING, None, 'current estimate settling (%.0f of %.0f s)'
                            % (obs.age(), cp.feasibility_settle_time), loops.loops,
                            loops.leg_loops), new
-    judged = [judge_leg(k, gammas[k], obs.u_w, obs.v_n, obs.v_e, cp)
-              for k in range(min(max(leg, 0), len(gammas) - 1), len(gammas))]
-    worst = next((j for j in judged if j.verdict == INFEASIBLE), None)
-    if worst is None:
-        worst = min(judged, key=lambda j: j.speed_along)
+    # The worst remaining leg: the first infeasible one, else the slowest (plain floats here,
+    # one LegFeasibility for the answer: this runs at every odometry message).
+    worst_k, worst_speed = -1, math.inf
+    for k in range(min(max(leg, 0), len(gammas) - 1), len(gammas)):
+        speed = along_track_speed(obs.u_w, obs.v_n, obs.v_e, gammas[k])[0]
+        if not speed >= cp.min_progress_speed:
+            worst_k = k
+            break
+        if speed < worst_speed:
+            worst_k, worst_speed = k, speed
+    worst = judge_leg(worst_k, gammas[worst_k], obs.u_w, obs.v_n, obs.v_e, cp)
     msg = worst.describe(obs.speed(), obs.direction(), cp.min_progress_speed)
     return CheckReport(obs, worst.verdict, worst, msg, loops.loops, loops.leg_loops), new
 
