@@ -50,6 +50,9 @@ def test_whole_suite_in_realtime_at_10x_to_completion_with_the_bag(tmp_path):
     assert counts['/odom'] == pytest.approx(len(ref), rel=0.03)
     # Most states got their own command in time (measured 1546 of 1564 at 10x).
     assert counts['/rudder_cmd'] > 0.9 * counts['/odom']
+    # The waypoint manager's estimate, one per state; the latched failure topic says ''.
+    assert counts['/current_estimate'] > 0.9 * counts['/odom']
+    assert counts['/mission_failed'] == 1
     assert np.nanmax(np.abs(ts['x'][-50:] - ref['x'][-1])) < 10.0
     assert abs(ts['y_e'][-1]) < 1.0
 

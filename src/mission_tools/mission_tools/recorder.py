@@ -46,6 +46,9 @@ TOPICS = {
     '/path_reference': ('geometry_msgs/msg/PoseStamped', False),
     '/mission_complete': ('std_msgs/msg/Bool', True),
     '/diagnostics': ('diagnostic_msgs/msg/DiagnosticArray', False),
+    '/current_estimate': ('geometry_msgs/msg/Vector3Stamped', False),
+    '/mission_failed': ('std_msgs/msg/String', True),
+    '/guidance_paused': ('std_msgs/msg/Bool', True),
 }
 PER_STEP = ('/clock', '/odom', '/rudder_cmd', '/rudder_angle', '/shaft_speed', '/heading_ref',
             '/cross_track_error', '/path_reference')
