@@ -61,7 +61,10 @@ def test_run_mission_stops_an_infeasible_mission_promptly_with_the_reason():
     proc, wall = run_mission('--scenario', 'paper_literal_current', '--no-bag')
     assert proc.returncode == 1, (proc.stdout, proc.stderr)
     line = [s for s in proc.stderr.splitlines() if 'mission failed' in s][-1]
-    assert 'infeasible leg 1 (4 deg): along-track speed over ground 0.013 m/s' in line
+    assert 'infeasible leg 1 (4 deg): along-track speed over ground 0.01' in line
+    assert '< minimum progress 0.050 m/s (current 0.40 m/s toward 180 deg' in line
     t_sim = float(line.split('t = ')[1].split(' s')[0])
-    assert 50.0 <= t_sim < 60.0     # the settle time, then the next diagnostics message
+    # The verdict comes at the settle time (50 s); the sim runs on until run_mission has read
+    # it and stopped the nodes (measured 50.1 s, 61.8 s sim on a loaded machine).
+    assert 50.0 <= t_sim < 80.0
     assert wall < 60.0

@@ -26,6 +26,7 @@ from mission_tools.bag_series import load_series, replay_guidance
 from mission_tools.batch import run_batch
 from mission_tools.metrics import compute_metrics
 from mission_tools.mission import load_config
+from mission_tools.recorder import TOPICS as RECORDED
 
 PER_STEP = ('/odom', '/clock', '/rudder_cmd', '/rudder_angle', '/heading_ref',
             '/cross_track_error', '/path_reference')
@@ -126,7 +127,7 @@ def test_bag_follows_rosbag2_conventions(missions):
         assert ch.metadata['topic_type_hash'].startswith('RIHS01_')
         qos = yaml.safe_load(ch.metadata['offered_qos_profiles'])
         assert qos and all(q['reliability'] == 'reliable' for q in qos)
-        expect = 'transient_local' if ch.topic in ('/path', '/mission_complete') else 'volatile'
+        expect = 'transient_local' if RECORDED[ch.topic][1] else 'volatile'   # latched?
         assert all(q['durability'] == expect for q in qos), ch.topic
         topic_meta = next(t['topic_metadata'] for t in info['topics_with_message_count']
                           if t['topic_metadata']['name'] == ch.topic)

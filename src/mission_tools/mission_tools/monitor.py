@@ -30,7 +30,9 @@ class Monitor:
         self.node.create_subscription(Odometry, '/odom', self._odom, 10)
         self.node.create_subscription(Float64, '/cross_track_error', self._cte, 10)
         self.node.create_subscription(Bool, '/mission_complete', self._done, LATCHED)
-        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 10)
+        # Deep: a loaded machine can starve this process for seconds, and the waypoint
+        # manager's verdict (an infeasible leg) is one message among every node's statuses.
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 1000)
         self.node.create_subscription(String, K.MISSION_FAILED_TOPIC, self._failed, LATCHED)
 
     def _odom(self, msg: Odometry) -> None:

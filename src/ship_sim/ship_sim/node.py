@@ -136,15 +136,13 @@ class ShipSimNode(Node):
 
     def publish_state(self) -> None:
         """
-        Publish /speed_through_water, /odom, /clock and /rudder_angle of the state at t_k.
+        Publish /odom, /clock, /rudder_angle and /speed_through_water of the state at t_k.
 
-        /odom goes first after the log: it starts the control chain, whose computations use its
-        stamp, not the node clocks (which may lag /clock by a step).
+        /odom goes first: it starts the control chain, whose computations use its stamp, not
+        the node clocks (which may lag /clock by a step).
         """
         u, v = self.plant.over_ground(self.x)
         s = self.settings.value
-        # The log first, so the observer has it when /odom of the same state arrives.
-        self.pub_log.publish(Float64(data=float(self.x.u_r)))
         self.pub_odom.publish(fill_odometry(Odometry(), self.t_ns, self.x.x, self.x.y,
                                             self.x.psi, u, v, self.x.r, s.frame_id,
                                             s.child_frame_id))
@@ -153,6 +151,8 @@ class ShipSimNode(Node):
         clk.clock.sec, clk.clock.nanosec = sec, nsec
         self.pub_clock.publish(clk)
         self.pub_rudder.publish(Float64(data=self.x.delta))
+        # The log last: it is off the control chain's path (the observer takes the latest).
+        self.pub_log.publish(Float64(data=float(self.x.u_r)))
         self.sent_at = time.monotonic()
 
     def step(self) -> None:
