@@ -1,11 +1,14 @@
 """In-process node tests: /waypoints at run time, /current_estimate, /mission_failed."""
 
+import math
+
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Vector3Stamped
 from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import Bool, Float64, String
 
+from ship_common.angles import wrap_to_pi
 from ship_common.node_support import LATCHED
 from ship_common.ros_conversions import fill_odometry, fill_path
 from waypoint_manager import diag_keys as K
@@ -105,3 +108,28 @@ def test_waypoint_passed_far_off_the_path_fails_the_mission(h):
     assert st.message == 'mission failed: passed waypoint 2 at 30 m off the path'
     assert vals[K.FAILURE] == failed[-1].data and vals[K.LEG] == '1'
     assert h.spin_until(lambda: done) and not done[-1].data
+
+
+def test_new_waypoints_clear_a_failure(h):
+    odom = h.publisher(Odometry, '/odom')
+    failed = h.listen(String, K.MISSION_FAILED_TOPIC, LATCHED)
+    assert h.wait_matched(odom)
+    odom.publish(fill_odometry(Odometry(), 0, 101.0, -30.0, 0.0, 0.4, 0.0, 0.0))
+    assert h.spin_until(lambda: failed and failed[-1].data)
+    send(h, [(0.0, 0.0), (0.0, 50.0)])
+    assert h.spin_until(lambda: failed[-1].data == '' and not h.node.state.failure)
+
+
+def test_heading_loops_are_a_warning_on_diagnostics(h):
+    odom = h.publisher(Odometry, '/odom')
+    diags = h.listen(DiagnosticArray, '/diagnostics')
+    assert h.wait_matched(odom)
+    # On leg 1, turning clockwise through 370 deg in 10 deg steps.
+    for k in range(38):
+        psi = math.radians(10.0 * k)
+        odom.publish(fill_odometry(Odometry(), k * 100_000_000, 50.0, 0.0, psi, 0.4, 0.0, 0.0))
+        h.spin_until(lambda: h.node.cstate.loops.psi == pytest.approx(wrap_to_pi(psi)), 1.0)
+    assert h.spin_until(lambda: diags and diag_values(diags)[1].get(K.HEADING_LOOPS) == '1')
+    st, vals = diag_values(diags)
+    assert st.level == b'\x01' and '1 heading loop(s) on this leg' in st.message
+    assert vals[K.LEG_HEADING_LOOPS] == '1'
