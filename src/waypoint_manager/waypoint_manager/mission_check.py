@@ -71,7 +71,7 @@ class LegFeasibility:
     def describe(self, v_c: float, beta_c: float, minimum: float) -> str:
         """One line with the numbers, e.g. for /diagnostics."""
         where = ('leg %d (%.0f deg): ' % (self.leg + 1, math.degrees(self.gamma_p) % 360.0))
-        cur = ('current %.2f m/s toward %.0f deg, speed through the water %.2f m/s'
+        cur = ('estimated current %.2f m/s toward %.0f deg, speed through the water %.2f m/s'
                % (v_c, math.degrees(beta_c) % 360.0, self.u_water))
         if math.isnan(self.speed_along):
             return (where + 'cross-current %.2f m/s exceeds the speed through the water: no '
