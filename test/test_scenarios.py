@@ -14,7 +14,8 @@ SCENARIOS = sorted(glob.glob(os.path.join(ROOT, 'config', 'scenarios', '*.yaml')
 CHOICES = {'current_speed', 'current_direction_deg', 'path_type', 'model_variant', 'title',
            'time_limit'}
 # Deliberate, commented departures from a default, per scenario.
-DEPARTURES = {'paper_curved': {'ref_omega'}, 'hard_start': {'y0', 'psi0_deg'}}
+DEPARTURES = {'paper_curved': {'ref_omega'}, 'hard_start': {'y0', 'psi0_deg'},
+              'short_two_legs': {'waypoints_ned'}}
 
 
 def test_there_are_the_four_scenarios():
@@ -27,7 +28,8 @@ def test_scenario_values_equal_code_defaults(path):
     cfg = load_config(path)
     name = os.path.basename(path)[:-5]
     allowed = CHOICES | DEPARTURES.get(name, set())
-    for section in (cfg.mission, cfg.ship, cfg.waypoints, cfg.guidance, cfg.autopilot):
+    for section in (cfg.mission, cfg.ship, cfg.waypoints, cfg.guidance, cfg.autopilot,
+                    cfg.observer, cfg.checks):
         for f in dataclasses.fields(section):
             if f.name in allowed:
                 continue

@@ -35,6 +35,7 @@ setup(
             'batch_run = mission_tools.batch:main',
             'compare_laws = mission_tools.compare:main',
             'convergence = mission_tools.convergence:main',
+            'send_waypoints = mission_tools.send_waypoints:main',
         ],
     },
 )

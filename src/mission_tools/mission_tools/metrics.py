@@ -13,9 +13,8 @@ Definitions (README, Metrics):
   until the next change (NaN if it never does);
 * saturation share: share of samples with |delta| >= delta_max - 1e-6 rad;
 * heading error: wrap(psi - psi_d), psi_d the guidance's heading (eq. 43);
-* heading loops: full turns of the heading within a leg, floor((max - min) / 2 pi) of the
-  unwrapped heading over the leg's samples, summed over the legs (a ship circling twice on a
-  leg counts 2; a 350 deg swing and back counts 0);
+* heading loops: full 360 deg turns on one leg (waypoint_manager.mission_check, the counter the
+  waypoint manager reports on /diagnostics), in all and per leg;
 * guidance_law: the law that ran (from the series' ``meta``), when known.
 """
 
@@ -24,7 +23,8 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from ship_common.angles import TWO_PI, wrap_to_pi
+from ship_common.angles import wrap_to_pi
+from waypoint_manager.mission_check import heading_loops_per_leg
 
 APPROACH_BAND = 1.0  # [m]
 SETTLE_BAND = 1.0    # [m]
@@ -38,25 +38,6 @@ def _rms(a: np.ndarray) -> float:
 def _max_abs(a: np.ndarray) -> float:
     a = a[np.isfinite(a)]
     return float(np.max(np.abs(a))) if len(a) else float('nan')
-
-
-def heading_loops(psi: np.ndarray, leg: np.ndarray) -> dict[str, int]:
-    """
-    Count the full 360 deg turns of the heading on each leg (see module docstring).
-
-    :param psi: heading [rad], wrapped or not
-    :param leg: leg index of each sample
-    :returns: leg index (as a string) to the number of loops on it
-    """
-    out = {}
-    for k in np.unique(leg):
-        p = psi[(leg == k) & np.isfinite(psi)]
-        if len(p) < 2:
-            out[str(int(k))] = 0
-            continue
-        u = np.unwrap(p)
-        out[str(int(k))] = int(math.floor((np.max(u) - np.min(u)) / TWO_PI))
-    return out
 
 
 def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
@@ -94,7 +75,7 @@ def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
             settle[str(int(leg[a]))] = float('nan')
     m['settling_after_switch_s'] = settle
     if 'psi' in data:
-        loops = heading_loops(np.asarray(data['psi'], float), leg)
+        loops = heading_loops_per_leg(data['psi'], leg)
         m['heading_loops'] = int(sum(loops.values()))
         m['heading_loops_per_leg'] = loops
     law = (getattr(ts, 'meta', None) or {}).get('guidance_law')

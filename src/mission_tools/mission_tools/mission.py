@@ -23,6 +23,8 @@ from ship_common.scenario import (check_keys, load_scenario, node_parameters, re
                                   SHARED_KEY, write_scenario)
 from ship_sim.esso_osaka import ShipParams
 from vf_guidance.guidance import GuidanceParams
+from waypoint_manager.current_observer import ObserverParams
+from waypoint_manager.mission_check import CheckParams
 from waypoint_manager.path import PathParams
 
 NODE_SHIP = 'ship_sim'
@@ -40,7 +42,9 @@ SECTION_CLASSES = {
     NODE_MISSION: ('mission_tools.mission:MissionParams',),
     NODE_SHIP: ('ship_sim.esso_osaka:ShipParams', 'ship_sim.node:SimNodeSettings'),
     NODE_WAYPOINTS: ('waypoint_manager.path:PathParams',
-                     'waypoint_manager.node:WaypointNodeSettings'),
+                     'waypoint_manager.node:WaypointNodeSettings',
+                     'waypoint_manager.current_observer:ObserverParams',
+                     'waypoint_manager.mission_check:CheckParams'),
     NODE_GUIDANCE: ('vf_guidance.guidance:GuidanceParams',
                     'vf_guidance.node:GuidanceNodeSettings'),
     NODE_AUTOPILOT: ('heading_autopilot.smc:AutopilotParams',
@@ -77,6 +81,8 @@ class SuiteConfig:
     guidance: GuidanceParams
     autopilot: AutopilotParams
     raw: dict[str, dict[str, Any]]
+    observer: ObserverParams = ObserverParams()   #: the waypoint manager's current observer
+    checks: CheckParams = CheckParams()           #: and its feasibility check
 
 
 @functools.cache
@@ -144,7 +150,9 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
         waypoints=from_mapping(PathParams, node_parameters(raw, NODE_WAYPOINTS)),
         guidance=from_mapping(GuidanceParams, node_parameters(raw, NODE_GUIDANCE)),
         autopilot=from_mapping(AutopilotParams, node_parameters(raw, NODE_AUTOPILOT)),
-        raw=raw)
+        raw=raw,
+        observer=from_mapping(ObserverParams, node_parameters(raw, NODE_WAYPOINTS)),
+        checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)))
 
 
 def write_params_file(cfg: SuiteConfig, path: str) -> str:

@@ -8,7 +8,8 @@ and bag folders can be written), then sets the DDS environment (LOCALHOST discov
 scenario as the nodes' parameter file, starts the four nodes as separate processes (and the
 bag recorder unless ``--no-bag``), waits for the graph, shows progress (sim time, leg,
 cross-track error) on one updating line, and stops everything - SIGINT, then a deadline -
-when the mission completes, a node dies, the sim-time limit or the wall-clock limit passes,
+when the mission completes, the waypoint manager reports it failed (/mission_failed) or a
+leg infeasible (/diagnostics), a node dies, the sim-time limit or the wall-clock limit passes,
 sim time stops advancing, a second /clock, /odom (or control-chain) publisher appears, or on
 Ctrl-C. Exit status: 0 only on completion; 1 on failure; 2 for a bad scenario or arguments
 (one line, before anything starts); 130 on Ctrl-C. No process outlives it.
@@ -354,6 +355,12 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             print('run_mission: mission complete at t = %.1f s (sim), %.1f s wall'
                   % (monitor.sim_time, time.monotonic() - t0))
             return 0
+        if monitor.failure:
+            if tty:
+                print()
+            print('run_mission: mission failed at t = %.1f s (sim), %.1f s wall: %s'
+                  % (monitor.sim_time, time.monotonic() - t0, monitor.failure), file=sys.stderr)
+            return 1
         reason = guard.check(monitor.sim_time, time.monotonic() - t0)
         if reason:
             return stop(reason)

@@ -8,6 +8,8 @@ Publishes
     ``/rudder_angle`` (std_msgs/Float64): actual rudder angle after the servo [rad], positive
     turns the ship to starboard.
     ``/shaft_speed`` (std_msgs/Float64): propeller shaft speed set by the governor [rev/s].
+    ``/speed_through_water`` (std_msgs/Float64): surge speed through the water u_r [m/s] of
+    the state at t_k, as a ship's log measures it (the current observer's input).
 Also subscribes
     ``/mission_complete`` (std_msgs/Bool, transient local): with ``halt_on_mission_complete``
     the sim stops stepping at the final state.
@@ -113,6 +115,7 @@ class ShipSimNode(Node):
         self.pub_odom = fast_publisher(self, Odometry, '/odom')
         self.pub_rudder = fast_publisher(self, Float64, '/rudder_angle')
         self.pub_shaft = fast_publisher(self, Float64, '/shaft_speed')
+        self.pub_log = fast_publisher(self, Float64, '/speed_through_water')
         self.diag = Diagnostics(self, 'ship_sim: plant')
         fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd)
         self.halted = False
@@ -140,7 +143,7 @@ class ShipSimNode(Node):
 
     def publish_state(self) -> None:
         """
-        Publish /odom, /clock and /rudder_angle of the state at t_k.
+        Publish /odom, /clock, /rudder_angle and /speed_through_water of the state at t_k.
 
         /odom goes first: it starts the control chain, whose computations use its stamp, not
         the node clocks (which may lag /clock by a step).
@@ -155,6 +158,8 @@ class ShipSimNode(Node):
         clk.clock.sec, clk.clock.nanosec = sec, nsec
         self.pub_clock.publish(clk)
         self.pub_rudder.publish(Float64(data=self.x.delta))
+        # The log last: it is off the control chain's path (the observer takes the latest).
+        self.pub_log.publish(Float64(data=float(self.x.u_r)))
         self.sent_at = time.monotonic()
 
     def step(self) -> None:

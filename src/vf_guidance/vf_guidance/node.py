@@ -21,6 +21,11 @@ The law (``guidance_law``) and its parameters are ROS parameters (see
 :class:`vf_guidance.guidance.GuidanceParams`). The law's state (ILOS integral, ALOS estimate,
 crab-angle filter) lives here between evaluations; a run-time change of ``guidance_law`` or
 ``crab_source`` restarts it from zero and says so on /diagnostics.
+
+Services (std_srvs/Trigger) ``~/pause`` and ``~/resume`` (``/vf_guidance/pause``,
+``/vf_guidance/resume``): paused, no heading reference is published, the latched
+``/guidance_paused`` (std_msgs/Bool) is true, and the autopilot holds the rudder amidships at
+once (it listens to /guidance_paused, so it need not wait for its input timeout).
 """
 
 import math
@@ -31,10 +36,11 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
 from rclpy.node import Node
-from std_msgs.msg import Float64
+from std_msgs.msg import Bool, Float64
+from std_srvs.srv import Trigger
 
-from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, OK,
-                                      ParamBinding, run_node, STEADY, WARN)
+from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED,
+                                      OK, ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import (heading_to_topic, Measurement, odometry_to_measurement,
                                          path_reference_to_ned, PathPose)
@@ -82,6 +88,27 @@ class GuidanceNode(Node):
                       guidance_law=self.params.value.guidance_law)
         self.get_logger().info('guidance law: %s' % self.params.value.guidance_law)
         self.active = (self.params.value.guidance_law, self.params.value.crab_source)
+        self.paused = False
+        self.pub_paused = self.create_publisher(Bool, '/guidance_paused', LATCHED)
+        self.pub_paused.publish(Bool(data=False))
+        self.create_service(Trigger, '~/pause', lambda req, res: self._set_paused(True, res))
+        self.create_service(Trigger, '~/resume', lambda req, res: self._set_paused(False, res))
+
+    def _set_paused(self, paused: bool, res: Trigger.Response) -> Trigger.Response:
+        """Pause or resume the heading reference; answer the Trigger service."""
+        was, self.paused = self.paused, paused
+        self.pub_paused.publish(Bool(data=paused))
+        res.success = True
+        res.message = ('%s: %s' % ('already' if was == paused else 'now',
+                                   'paused, no heading reference (autopilot holds rudder '
+                                   'amidships)' if paused else 'guiding'))
+        self.get_logger().info('guidance %s' % res.message)
+        if paused:
+            self.diag.set(WARN, 'paused: no heading reference', paused='true')
+        else:
+            self.diag.set(OK, 'resumed: waiting for input', paused='false')
+        self.diag.publish()
+        return res
 
     def on_params(self, new: GuidanceParams) -> None:
         """Restart the law's state when the law or the crab-angle source changed."""
@@ -133,7 +160,7 @@ class GuidanceNode(Node):
                                throttle_duration_sec=5.0)
 
     def _compute(self, m: Measurement, ref: PathPose) -> None:
-        if self._is_stale(m.t):
+        if self.paused or self._is_stale(m.t):
             return
         dt = 0.0 if self.law_t is None else max(m.t - self.law_t, 0.0)
         out, self.law_state = guidance(m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p,
