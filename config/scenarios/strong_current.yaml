@@ -38,7 +38,7 @@ vf_guidance:
     delta: 6.5                  # [m] Delta = 2 Lpp
     theta_0: 1.0                # theta(t, y_e) = theta_0 + theta_gain |y_e|  (paper: 1 + 0.4 |y_e|)
     theta_gain: 0.4             # [1/m]
-    crab_compensation: true     # eq. (43)
+    crab_source: measured       # measured | filtered | none (eq. 43: atan2(v, u) over ground)
 
 heading_autopilot:
   ros__parameters:

@@ -35,14 +35,14 @@ from mission_tools.batch import COLUMNS, TimeSeries
 from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
 from ship_common.frames import pose_ned_from_enu, PoseENU
+from ship_common.registry import float_columns
 from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
                                          odometry_to_measurement, path_reference_to_ned)
 from vf_guidance.guidance import (crab_angle, cross_track_error, guidance, GuidanceParams,
                                   initial_guidance_state)
 from waypoint_manager.path import make_path, PathState, StraightPath
 
-FLOAT_TOPICS = {'/rudder_cmd': 'delta_c', '/rudder_angle': 'delta', '/cross_track_error': 'y_e',
-                '/heading_ref': 'psi_d', '/shaft_speed': 'n'}
+FLOAT_TOPICS = float_columns()   # {topic: column} (ship_common.registry)
 NEEDS_SCENARIO = 'the scenario (stored in the bag, or --scenario FILE)'
 #: Switching radius of the polyline made of the /path points [m]: legs switch as they end.
 POLYLINE_RADIUS = 1e-6

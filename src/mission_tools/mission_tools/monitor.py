@@ -43,7 +43,7 @@ class Monitor:
         # Deep: a loaded machine can starve this process for seconds, and the waypoint
         # manager's verdict (an infeasible leg) is one message among every node's statuses.
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 1000)
-        self.node.create_subscription(String, K.MISSION_FAILED_TOPIC, self._failed, LATCHED)
+        self.node.create_subscription(String, '/mission_failed', self._failed, LATCHED)
 
     def _odom(self, msg: Odometry) -> None:
         self.sim_time = to_seconds(msg.header.stamp.sec, msg.header.stamp.nanosec)

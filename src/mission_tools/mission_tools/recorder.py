@@ -37,27 +37,12 @@ from mission_tools.bag_io import BagError, BagWriter, decode_stamp_ns, message_c
 from mission_tools.placement import CLOCK, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY
+from ship_common.registry import per_step_topics, recorded_topics
 from vf_guidance.guidance import GuidanceParams
 
-#: topic -> (type, latched)
-TOPICS = {
-    '/clock': ('rosgraph_msgs/msg/Clock', False),
-    '/odom': ('nav_msgs/msg/Odometry', False),
-    '/rudder_cmd': ('std_msgs/msg/Float64', False),
-    '/rudder_angle': ('std_msgs/msg/Float64', False),
-    '/shaft_speed': ('std_msgs/msg/Float64', False),
-    '/heading_ref': ('std_msgs/msg/Float64', False),
-    '/cross_track_error': ('std_msgs/msg/Float64', False),
-    '/path': ('nav_msgs/msg/Path', True),
-    '/path_reference': ('geometry_msgs/msg/PoseStamped', False),
-    '/mission_complete': ('std_msgs/msg/Bool', True),
-    '/diagnostics': ('diagnostic_msgs/msg/DiagnosticArray', False),
-    '/current_estimate': ('geometry_msgs/msg/Vector3Stamped', False),
-    '/mission_failed': ('std_msgs/msg/String', True),
-    '/guidance_paused': ('std_msgs/msg/Bool', True),
-}
-PER_STEP = ('/clock', '/odom', '/rudder_cmd', '/rudder_angle', '/shaft_speed', '/heading_ref',
-            '/cross_track_error', '/path_reference')
+#: topic -> (type, latched), from ship_common.registry
+TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
+PER_STEP = per_step_topics()
 
 
 def git_revision() -> str:

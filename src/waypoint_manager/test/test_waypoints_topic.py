@@ -95,7 +95,7 @@ def test_current_estimate_in_map_enu(h):
 
 def test_waypoint_passed_far_off_the_path_fails_the_mission(h):
     odom = h.publisher(Odometry, '/odom')
-    failed = h.listen(String, K.MISSION_FAILED_TOPIC, LATCHED)
+    failed = h.listen(String, '/mission_failed', LATCHED)
     done = h.listen(Bool, '/mission_complete', LATCHED)
     diags = h.listen(DiagnosticArray, '/diagnostics')
     assert h.wait_matched(odom)
@@ -112,7 +112,7 @@ def test_waypoint_passed_far_off_the_path_fails_the_mission(h):
 
 def test_new_waypoints_clear_a_failure(h):
     odom = h.publisher(Odometry, '/odom')
-    failed = h.listen(String, K.MISSION_FAILED_TOPIC, LATCHED)
+    failed = h.listen(String, '/mission_failed', LATCHED)
     assert h.wait_matched(odom)
     odom.publish(fill_odometry(Odometry(), 0, 101.0, -30.0, 0.0, 0.4, 0.0, 0.0))
     assert h.spin_until(lambda: failed and failed[-1].data)

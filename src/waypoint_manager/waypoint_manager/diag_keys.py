@@ -16,6 +16,3 @@ FEASIBILITY_DETAIL = 'feasibility_detail'  #: one line with the numbers of the w
 HEADING_LOOPS = 'heading_loops'      #: full 360 deg turns on one leg, whole mission
 LEG_HEADING_LOOPS = 'leg_heading_loops'  #: the same on the active leg
 WAYPOINTS_REFUSED = 'waypoints_refused'  #: '-' or why the last /waypoints was refused
-
-#: Latched topic (std_msgs/String): '' while the mission stands, else why it failed.
-MISSION_FAILED_TOPIC = '/mission_failed'

@@ -98,7 +98,7 @@ class WaypointManagerNode(Node):
         self.pub_ref = fast_publisher(self, PoseStamped, '/path_reference')
         self.pub_path = self.create_publisher(PathMsg, '/path', LATCHED)
         self.pub_done = self.create_publisher(Bool, '/mission_complete', LATCHED)
-        self.pub_failed = self.create_publisher(String, K.MISSION_FAILED_TOPIC, LATCHED)
+        self.pub_failed = self.create_publisher(String, '/mission_failed', LATCHED)
         self.pub_current = fast_publisher(self, Vector3Stamped, '/current_estimate')
         self.diag = Diagnostics(self, K.STATUS_NAME)
         fast_subscription(self, Odometry, '/odom', self.on_odom)
