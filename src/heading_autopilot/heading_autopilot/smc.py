@@ -23,13 +23,18 @@ makes the kick scale with w^3: on the paper's straight legs w = 0.5 rad/s keeps 
 largest change after a switch at 8 deg per 0.1 s step (w = 1: 38 deg, to saturation), for a
 cross-track RMS of 0.72 m instead of 0.39 m. A spline has no heading steps, so the curved
 scenario uses w = 1 (README, Reference filter).
+
+One ship or many: the functions take floats or numpy arrays (one element per run) through the
+op namespace of :mod:`ship_common.xp`; branches on the state are written with ``where``.
 """
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
-from ship_common.angles import wrap_to_pi
+from ship_common.integrate import rk4_step
 from ship_common.params import param, validate_fields
+from ship_common.xp import ops
 
 
 @dataclass(frozen=True)
@@ -66,16 +71,16 @@ class AutopilotParams:
 class ReferenceState:
     """Third-order reference filter state: psi_d [rad], r_d [rad/s], a_d [rad/s^2]."""
 
-    psi: float
-    r: float
-    a: float
+    psi: Any
+    r: Any
+    a: Any
 
 
 @dataclass(frozen=True)
 class AutopilotState:
     """Controller state: the heading-error integral z [rad s] and the reference filter."""
 
-    z: float = 0.0
+    z: Any = 0.0
     ref: ReferenceState | None = None
 
 
@@ -83,16 +88,16 @@ class AutopilotState:
 class AutopilotOutput:
     """One controller step."""
 
-    delta_c: float      #: rudder command, limited [rad]
-    delta_u: float      #: rudder command before the limit [rad]
-    s: float            #: sliding variable of eq. (21) [rad/s]
-    psi_tilde: float    #: wrapped heading error psi - psi_d [rad]
-    psi_d: float        #: filtered desired heading [rad]
-    r_d: float          #: desired yaw rate [rad/s]
-    saturated: bool     #: the rudder command hit the limit
+    delta_c: Any        #: rudder command, limited [rad]
+    delta_u: Any        #: rudder command before the limit [rad]
+    s: Any              #: sliding variable of eq. (21) [rad/s]
+    psi_tilde: Any      #: wrapped heading error psi - psi_d [rad]
+    psi_d: Any          #: filtered desired heading [rad]
+    r_d: Any            #: desired yaw rate [rad/s]
+    saturated: Any      #: the rudder command hit the limit (bool)
 
 
-def reference_filter_step(ref: ReferenceState, psi_ref: float, dt: float,
+def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
                           p: AutopilotParams) -> ReferenceState:
     """
     Advance the third-order reference filter by dt [s].
@@ -105,44 +110,41 @@ def reference_filter_step(ref: ReferenceState, psi_ref: float, dt: float,
     w, z2 = p.ref_omega, 2.0 * p.ref_zeta + 1.0
     w3, w2 = w ** 3, w * w
     rmax = p.ref_max_rate
+    xp = ops(psi_ref)
 
-    def f(psi: float, r: float, a: float) -> tuple[float, float, float]:
-        r = min(max(r, -rmax), rmax)
-        return r, a, w3 * wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
+    def f(y: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
+        psi, r, a = y
+        r = xp.clip(r, -rmax, rmax)
+        return r, a, w3 * xp.wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
 
     n = max(int(math.ceil(dt * w / 0.5)), 1)
     h = dt / n
-    psi, r, a = ref.psi, ref.r, ref.a
+    y = (ref.psi, ref.r, ref.a)
     for _ in range(n):
-        k1 = f(psi, r, a)
-        k2 = f(psi + 0.5 * h * k1[0], r + 0.5 * h * k1[1], a + 0.5 * h * k1[2])
-        k3 = f(psi + 0.5 * h * k2[0], r + 0.5 * h * k2[1], a + 0.5 * h * k2[2])
-        k4 = f(psi + h * k3[0], r + h * k3[1], a + h * k3[2])
-        psi += h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-        r += h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        a += h / 6.0 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
-        if abs(r) >= rmax:
-            r = math.copysign(rmax, r)
-            if a * r > 0.0:
-                a = 0.0
-    return ReferenceState(wrap_to_pi(psi), r, a)
+        psi, r, a = rk4_step(f, y, h)
+        limited = xp.abs(r) >= rmax
+        r = xp.where(limited, xp.copysign(rmax, r), r)
+        a = xp.where(limited & (a * r > 0.0), 0.0, a)
+        y = (psi, r, a)
+    return ReferenceState(xp.wrap_to_pi(y[0]), y[1], y[2])
 
 
-def smc_law(psi: float, r: float, ref: ReferenceState, z: float,
+def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
             p: AutopilotParams) -> AutopilotOutput:
     """Evaluate eqs. (21)-(24) for a given reference and integral state (no state update)."""
-    psi_t = wrap_to_pi(psi - ref.psi)
+    xp = ops(psi)
+    psi_t = xp.wrap_to_pi(psi - ref.psi)
     r_t = r - ref.r
     lam = p.lam
     s = r_t + 2.0 * lam * psi_t + lam * lam * z
     r_r = r - s
     r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
-    delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * math.tanh(s / p.phi)) / p.nomoto_k
-    delta_c = min(max(delta_u, -p.delta_max), p.delta_max)
+    delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
+    delta_c = xp.clip(delta_u, -p.delta_max, p.delta_max)
     return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
 
 
-def autopilot_step(state: AutopilotState, psi: float, r: float, psi_ref: float, dt: float,
+def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: float,
                    p: AutopilotParams) -> tuple[AutopilotOutput, AutopilotState]:
     """
     One autopilot step: filter the guidance heading, evaluate the SMC law, integrate.
@@ -154,7 +156,8 @@ def autopilot_step(state: AutopilotState, psi: float, r: float, psi_ref: float, 
     :param dt: time since the previous step [s]; 0 on the first step
     :returns: the output and the new state
     """
-    ref = state.ref if state.ref is not None else ReferenceState(wrap_to_pi(psi), r, 0.0)
+    xp = ops(psi)
+    ref = state.ref if state.ref is not None else ReferenceState(xp.wrap_to_pi(psi), r, 0.0)
     ref = reference_filter_step(ref, psi_ref, dt, p)
     out = smc_law(psi, r, ref, state.z, p)
     z = state.z
@@ -162,8 +165,7 @@ def autopilot_step(state: AutopilotState, psi: float, r: float, psi_ref: float, 
         dz = out.psi_tilde * dt
         # dz > 0 lowers delta: skip it when the command is already at the lower limit, and
         # likewise the other way round.
-        windup = (out.delta_u > p.delta_max and dz < 0.0) or (
-            out.delta_u < -p.delta_max and dz > 0.0)
-        if not windup:
-            z = min(max(z + dz, -p.integral_limit), p.integral_limit)
+        windup = ((out.delta_u > p.delta_max) & (dz < 0.0)) | (
+            (out.delta_u < -p.delta_max) & (dz > 0.0))
+        z = xp.where(windup, z, xp.clip(z + dz, -p.integral_limit, p.integral_limit))
     return out, replace(state, z=z, ref=ref)

@@ -14,15 +14,21 @@ command delta_c [rad] and the shaft speed n [rev/s].
 Plant as a function (python-control's ``updfcn``, Fossen's PythonVehicleSimulator): ``rhs`` is
 pure, ``step`` integrates it with fixed-step RK4 at ``integration_step`` (finer than the
 control period), and nothing is global.
+
+One ship or many: every function takes floats or numpy arrays (one element per run, e.g. the
+current of each run) through the op namespace of :mod:`ship_common.xp`; the variant is a
+property of the plant object, so a batch shares it.
 """
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from ship_common.angles import wrap_to_pi
 from ship_common.frames import rudder_to_sname
+from ship_common.integrate import rk4_step
 from ship_common.params import param, validate_fields
+from ship_common.xp import ops
 
 KNOT = 0.5144  # [m/s]
 
@@ -115,8 +121,14 @@ U_EPS = 1e-3  # [m/s] floor of U and c in divisions
 class EssoOsaka:
     """The plant: derived constants of one :class:`ShipParams`, pure ``rhs`` and ``step``."""
 
-    def __init__(self, p: ShipParams, u_equilibrium: float) -> None:
-        """Derive the constants; c0 is taken at straight-ahead equilibrium at u_equilibrium."""
+    def __init__(self, p: ShipParams, u_equilibrium: float,
+                 current: tuple[Any, Any] | None = None) -> None:
+        """
+        Derive the constants; c0 is taken at straight-ahead equilibrium at u_equilibrium.
+
+        :param current: (V_c [m/s], beta_c [rad]) in place of the parameters' current, floats or
+            arrays with one element per run (a batch of ships that differ only in the current)
+        """
         self.p = p
         lam = p.scale
         self.L = L = 325.0 / lam
@@ -139,8 +151,12 @@ class EssoOsaka:
         det = a * d - b * c
         self.inv = (d / det, -b / det, -c / det, a / det)
         self.literal = p.model_variant == 'literal'
-        self.beta_c = math.radians(p.current_direction_deg)
-        self.Vc = p.current_speed
+        if current is None:
+            current = (p.current_speed, math.radians(p.current_direction_deg))
+        self.Vc, self.beta_c = current
+        #: the current's velocity in NED (north, east) [m/s]
+        xp = ops(self.beta_c)
+        self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
         self._k = self._constants()
         #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
@@ -149,9 +165,9 @@ class EssoOsaka:
     def induced_velocity(self, u: float, n: float) -> float:
         """Induced axial velocity uA behind the propeller disk [m/s]."""
         w = self.p.wake_fraction
-        return -(1 - w) * u + math.sqrt((1 - w) ** 2 * u * u
-                                        + (8.0 / math.pi) * self.p.thrust_coefficient
-                                        * (n * self.D) ** 2)
+        return -(1 - w) * u + ops(u).sqrt((1 - w) ** 2 * u * u
+                                          + (8.0 / math.pi) * self.p.thrust_coefficient
+                                          * (n * self.D) ** 2)
 
     def rudder_inflow(self, u: float, n: float) -> tuple[float, float]:
         """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
@@ -162,7 +178,7 @@ class EssoOsaka:
             c2 = (ratio * ((1 - w) * u + k * uA)) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
         else:
             c2 = ratio * ((1 - w) * u + k * uA) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
-        return math.sqrt(c2), uA
+        return ops(c2).sqrt(c2), uA
 
     def shaft_speed_for(self, u: float) -> float:
         """Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion."""
@@ -174,16 +190,18 @@ class EssoOsaka:
 
     def current_body(self, psi: float) -> tuple[float, float]:
         """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
-        return (self.Vc * math.cos(self.beta_c - psi), self.Vc * math.sin(self.beta_c - psi))
+        xp = ops(psi)
+        return (self.Vc * xp.cos(self.beta_c - psi), self.Vc * xp.sin(self.beta_c - psi))
 
     # --- dynamics -----------------------------------------------------------------------------
     def forces(self, u: float, v: float, r: float, delta: float,
                n: float) -> tuple[float, float, float]:
         """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
         k = self._k
-        U = max(math.sqrt(u * u + v * v), U_EPS)
+        xp = ops(u)
+        U = xp.maximum(xp.sqrt(u * u + v * v), U_EPS)
         c, uA = self.rudder_inflow(u, n)
-        c = max(c, U_EPS)
+        c = xp.maximum(c, U_EPS)
         dc = c - self.c0
         L = self.L
         if self.literal:
@@ -223,42 +241,42 @@ class EssoOsaka:
             'nvrr': N_VRR * rp * L5, 'neee': N_EEE * rp * L3,
         }
 
-    def rhs(self, t: float, x: tuple[float, ...], delta_c: float, n: float) -> tuple[float, ...]:
+    def rhs(self, t: float, x: tuple[Any, ...], delta_c: Any, n: Any) -> tuple[Any, ...]:
         """State derivative of ``x`` (see module docstring) for inputs delta_c [rad], n [rev/s]."""
         del t
         u, v, r, _xn, _ye, psi, delta = x
+        xp = ops(u)
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n)
         i11, i12, i21, i22 = self.inv
         p = self.p
         lim = p.rudder_limit
-        target = min(max(delta_c, -lim), lim)
-        ddelta = min(max((target - delta) / p.rudder_time_constant, -p.rudder_rate_limit),
-                     p.rudder_rate_limit)
-        cpsi, spsi = math.cos(psi), math.sin(psi)
+        target = xp.clip(delta_c, -lim, lim)
+        ddelta = xp.clip((target - delta) / p.rudder_time_constant, -p.rudder_rate_limit,
+                         p.rudder_rate_limit)
+        cpsi, spsi = xp.cos(psi), xp.sin(psi)
+        cn, ce = self.current_ned
         return (X / self.m11,
                 i11 * Y + i12 * N,
                 i21 * Y + i22 * N,
-                u * cpsi - v * spsi + self.Vc * math.cos(self.beta_c),
-                u * spsi + v * cpsi + self.Vc * math.sin(self.beta_c),
+                u * cpsi - v * spsi + cn,
+                u * spsi + v * cpsi + ce,
                 r,
                 ddelta)
 
-    def step(self, x: ShipState, delta_c: float, n: float, dt: float) -> ShipState:
+    def step(self, x: ShipState, delta_c: Any, n: Any, dt: float) -> ShipState:
         """Integrate over dt [s] with RK4 substeps no longer than ``integration_step``."""
         steps = max(int(math.ceil(dt / self.p.integration_step - 1e-9)), 1)
         h = dt / steps
         s = tuple(x)
-        f = self.rhs
+
+        def f(y: tuple[Any, ...]) -> tuple[Any, ...]:
+            return self.rhs(0.0, y, delta_c, n)
         for _ in range(steps):
-            k1 = f(0.0, s, delta_c, n)
-            k2 = f(0.0, tuple(a + 0.5 * h * b for a, b in zip(s, k1)), delta_c, n)
-            k3 = f(0.0, tuple(a + 0.5 * h * b for a, b in zip(s, k2)), delta_c, n)
-            k4 = f(0.0, tuple(a + h * b for a, b in zip(s, k3)), delta_c, n)
-            s = tuple(a + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
-                      for a, b1, b2, b3, b4 in zip(s, k1, k2, k3, k4))
+            s = rk4_step(f, s, h)
         lim = self.p.rudder_limit
-        return ShipState(s[0], s[1], s[2], s[3], s[4], wrap_to_pi(s[5]),
-                         min(max(s[6], -lim), lim))
+        xp = ops(s[0])
+        return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
+                         xp.clip(s[6], -lim, lim))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
@@ -270,11 +288,11 @@ class EssoOsaka:
 class GovernorState:
     """Surge-speed governor state: integral of the speed error [m]."""
 
-    integral: float = 0.0
+    integral: Any = 0.0
 
 
-def governor_step(state: GovernorState, u_r: float, dt: float, plant: EssoOsaka
-                  ) -> tuple[float, GovernorState]:
+def governor_step(state: GovernorState, u_r: Any, dt: float, plant: EssoOsaka
+                  ) -> tuple[Any, GovernorState]:
     """
     Shaft speed n [rev/s] holding ``desired_speed`` through the water: feed-forward + PI.
 
@@ -285,10 +303,12 @@ def governor_step(state: GovernorState, u_r: float, dt: float, plant: EssoOsaka
     err = p.desired_speed - u_r
     n_ff = plant.shaft_speed_for(p.desired_speed)
     n_u = n_ff + p.speed_kp * err + p.speed_ki * state.integral
-    n = min(max(n_u, 0.0), p.shaft_speed_max)
+    xp = ops(u_r)
+    n = xp.clip(n_u, 0.0, p.shaft_speed_max)
     integral = state.integral
-    if dt > 0.0 and not ((n_u > p.shaft_speed_max and err > 0) or (n_u < 0.0 and err < 0)):
-        integral += err * dt
+    if dt > 0.0:
+        windup = ((n_u > p.shaft_speed_max) & (err > 0)) | ((n_u < 0.0) & (err < 0))
+        integral = xp.where(windup, integral, integral + err * dt)
     return n, GovernorState(integral)
 
 

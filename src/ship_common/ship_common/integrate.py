@@ -1,0 +1,27 @@
+"""
+The one fixed-step RK4 of the suite (plant and reference filter).
+
+States are tuples of components; each component is a float or a numpy array (one element per
+run), so the same step integrates one ship or a batch of ships.
+"""
+
+from typing import Any, Callable
+
+State = tuple[Any, ...]
+
+
+def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
+    """
+    Advance y' = f(y) by one classical Runge-Kutta step of length h [s].
+
+    :param f: right-hand side, state to derivative (autonomous: inputs held over the step)
+    :param y: state components
+    :param h: step length [s]
+    :returns: the state after h
+    """
+    k1 = f(y)
+    k2 = f(tuple(a + 0.5 * h * b for a, b in zip(y, k1)))
+    k3 = f(tuple(a + 0.5 * h * b for a, b in zip(y, k2)))
+    k4 = f(tuple(a + h * b for a, b in zip(y, k3)))
+    return tuple(a + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+                 for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4))

@@ -1,0 +1,49 @@
+"""The op namespaces (floats and arrays agree) and the one RK4 step."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ship_common.angles import wrap_to_pi
+from ship_common.integrate import rk4_step
+from ship_common.xp import ARRAY, ops, SCALAR
+
+
+def test_ops_picks_by_type():
+    assert ops(1.0) is SCALAR
+    assert ops(np.zeros(3)) is ARRAY
+
+
+@pytest.mark.parametrize('a', [math.pi, -math.pi, 3 * math.pi, -3 * math.pi, 4 * math.pi, 0.0,
+                               -1e-17, 7.5, -7.5])
+def test_array_wrap_matches_scalar(a):
+    got = ARRAY.wrap_to_pi(np.array([a]))[0]
+    assert got == wrap_to_pi(a)
+    assert -math.pi <= got < math.pi
+
+
+def test_where_clip_agree():
+    x = np.array([-2.0, 0.5, 3.0])
+    assert ARRAY.clip(x, -1.0, 1.0).tolist() == [SCALAR.clip(v, -1.0, 1.0) for v in x]
+    assert ARRAY.where(x > 0, x, -x).tolist() == [SCALAR.where(v > 0, v, -v) for v in x]
+
+
+def test_rk4_one_step_is_the_fourth_order_taylor_polynomial():
+    # y' = -y: one RK4 step of h gives 1 - h + h^2/2 - h^3/6 + h^4/24 exactly.
+    h = 0.3
+    (y,) = rk4_step(lambda s: (-s[0],), (1.0,), h)
+    assert y == pytest.approx(1 - h + h ** 2 / 2 - h ** 3 / 6 + h ** 4 / 24, abs=1e-15)
+
+
+def test_rk4_on_arrays_equals_per_element():
+    def f(s):
+        x, v = s
+        return v, -ops(x).sin(x)
+    x0 = np.array([0.1, 1.0, 2.5])
+    v0 = np.array([0.0, -0.3, 0.2])
+    xa, va = rk4_step(f, (x0, v0), 0.1)
+    for i in range(3):
+        xs, vs = rk4_step(f, (float(x0[i]), float(v0[i])), 0.1)
+        assert xa[i] == pytest.approx(xs, abs=1e-15)
+        assert va[i] == pytest.approx(vs, abs=1e-15)
