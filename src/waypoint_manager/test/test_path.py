@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from ship_common.params import ParameterError
-from waypoint_manager.path import (PAPER_WAYPOINTS, HermitePath, PathParams, PathState,
-                                   StraightPath, check_waypoints, make_path, pchip_slopes)
+from waypoint_manager.path import (batch_path_state, PAPER_WAYPOINTS, HermitePath, PathParams,
+                                   PathState, StraightPath, check_waypoints, make_path,
+                                   pchip_slopes)
 
 L_SHAPE = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 100.0]])
 
@@ -146,3 +147,24 @@ def test_user_tangents_are_used():
     assert path.gamma(0.0) == pytest.approx(math.pi / 2)
     with pytest.raises(ParameterError, match='one \\(north, east\\) pair per waypoint'):
         PathParams(path_type='hermite', tangents_ned=(1.0, 0.0))
+
+
+@pytest.mark.parametrize('path_type', ['straight', 'hermite'])
+def test_query_batch_equals_query_per_ship(path_type):
+    path = make_path(PathParams(path_type=path_type))
+    rng = np.random.default_rng(3)
+    n = 200
+    x = rng.uniform(20.0, 460.0, n)
+    y = rng.uniform(-10.0, 50.0, n)
+    legs = rng.integers(0, 6, n)
+    thetas = path.length * legs / 6.0
+    done = rng.random(n) < 0.1
+    state = PathState(legs, thetas, done)
+    assert batch_path_state(n).leg.shape == (n,)
+    ref, new = path.query_batch(x, y, state)
+    for i in range(n):
+        r, s = path.query(float(x[i]), float(y[i]),
+                          PathState(int(legs[i]), float(thetas[i]), bool(done[i])))
+        assert (ref.leg[i], ref.complete[i], new.leg[i]) == (r.leg, r.complete, s.leg)
+        for f in ('x_p', 'y_p', 'gamma_p', 'theta', 'progress'):
+            assert getattr(ref, f)[i] == pytest.approx(getattr(r, f), abs=1e-12)

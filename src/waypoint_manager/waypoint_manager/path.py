@@ -11,17 +11,20 @@ Two paths share one interface, :class:`Path`:
 
 Both are pure and pass state explicitly: ``ref, state = path.query(x, y, state)``. Coordinates
 are NED (x north, y east) [m]; gamma_p is eq. (2), clockwise from North [rad].
+``query_batch`` answers for many ships at once: the same fields, one array element per ship
+(each ship on its own leg); ``switched`` is not reported there.
 """
 
 import bisect
 import math
 from dataclasses import dataclass
-from typing import Protocol, Sequence
+from typing import Any, Protocol, Sequence
 
 import numpy as np
 import numpy.typing as npt
 
 from ship_common.params import ParameterError, param, validate_fields
+from ship_common.xp import ops
 
 #: The paper's waypoints (section 6), (north, east) [m].
 PAPER_WAYPOINTS: tuple[tuple[float, float], ...] = (
@@ -130,8 +133,17 @@ class Path(Protocol):
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """Project the ship's position (north x, east y) [m] onto the path."""
 
+    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                    state: PathState) -> tuple[PathReference, PathState]:
+        """Project many ships at once; ``state`` and the answer hold one element per ship."""
+
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points (north, east) [m] along the path, about ``step`` apart."""
+
+
+def batch_path_state(n: int) -> PathState:
+    """Return the initial :class:`PathState` of ``n`` ships (arrays) for ``query_batch``."""
+    return PathState(np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(n, dtype=bool))
 
 
 class StraightPath:
@@ -149,17 +161,27 @@ class StraightPath:
         self.length = float(self.cum[-1])
         self.n_legs = len(self.leg_len)
 
+    def _leg_end_rules(self, x: Any, y: Any, k: Any) -> tuple[Any, Any]:
+        """
+        Return (in the circle, passed the end) of leg k for ships at (x, y) [m].
+
+        Floats and an int leg, or arrays with one leg index per ship: the circle of acceptance
+        of radius R around the leg's end, and the along-leg distance past the leg's length.
+        """
+        ex, ey = self.wps[k + 1, 0], self.wps[k + 1, 1]
+        s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
+        return ops(x).hypot(x - ex, y - ey) <= self.radius, s >= self.leg_len[k]
+
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """Project onto the active leg, switching legs by the circle or passed-end rules."""
         k = min(max(state.leg, 0), self.n_legs - 1)
         complete = state.complete
         switched = ''
         while not complete:
-            ex, ey = self.wps[k + 1]
-            s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
-            if math.hypot(x - ex, y - ey) <= self.radius:
+            circle, passed = self._leg_end_rules(x, y, k)
+            if circle:
                 rule = 'circle'
-            elif s >= self.leg_len[k]:
+            elif passed:
                 rule = 'passed'
             else:
                 break
@@ -176,6 +198,32 @@ class StraightPath:
         progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
         ref = PathReference(x_p, y_p, float(self.gamma[k]), k, theta, progress, complete,
                             switched)
+        return ref, PathState(k, theta, complete)
+
+    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                    state: PathState) -> tuple[PathReference, PathState]:
+        """
+        :meth:`query` for many ships, each on its own leg (fancy indexing by leg).
+
+        The same rules in the same order: each pass switches every ship whose active leg's
+        circle or end it has reached, until none switches (at most one pass per leg).
+        """
+        k = np.clip(state.leg, 0, self.n_legs - 1)
+        complete = state.complete.copy()
+        for _ in range(self.n_legs):
+            circle, passed = self._leg_end_rules(x, y, k)
+            hit = ~complete & (circle | passed)
+            if not hit.any():
+                break
+            last = k == self.n_legs - 1
+            complete |= hit & last
+            k = np.where(hit & ~last, k + 1, k)
+        s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
+        x_p = self.wps[k, 0] + s * self.unit[k, 0]
+        y_p = self.wps[k, 1] + s * self.unit[k, 1]
+        theta = self.cum[k] + s
+        progress = np.where(complete, 1.0, np.clip(theta / self.length, 0.0, 1.0))
+        ref = PathReference(x_p, y_p, self.gamma[k], k, theta, progress, complete)
         return ref, PathState(k, theta, complete)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
@@ -395,6 +443,22 @@ class HermitePath:
                             float(progress), complete, switched)
         return ref, PathState(seg, float(theta), complete)
 
+    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                    state: PathState) -> tuple[PathReference, PathState]:
+        """
+        :meth:`query` for many ships: one scalar query per ship (not vectorised).
+
+        The projection's bracket search and Newton refinement stop after a different number
+        of iterations for each ship, so this loops over the ships in Python.
+        """
+        refs = [self.query(float(xi), float(yi), PathState(int(k), float(th), bool(c)))[0]
+                for xi, yi, k, th, c in zip(x, y, state.leg, state.theta, state.complete)]
+        col = {f: np.array([getattr(r, f) for r in refs])
+               for f in ('x_p', 'y_p', 'gamma_p', 'leg', 'theta', 'progress', 'complete')}
+        ref = PathReference(col['x_p'], col['y_p'], col['gamma_p'], col['leg'], col['theta'],
+                            col['progress'], col['complete'])
+        return ref, PathState(col['leg'], col['theta'], col['complete'])
+
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points about ``step`` apart in theta, waypoints included."""
         n = max(int(math.ceil(self.length / step)), 1)
@@ -413,4 +477,4 @@ def make_path(params: PathParams) -> Path:
 
 
 __all__ = ['PAPER_WAYPOINTS', 'HermitePath', 'Path', 'PathParams', 'PathReference', 'PathState',
-           'StraightPath', 'check_waypoints', 'make_path', 'pchip_slopes']
+           'StraightPath', 'batch_path_state', 'check_waypoints', 'make_path', 'pchip_slopes']
