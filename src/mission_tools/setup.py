@@ -22,8 +22,8 @@ setup(
     maintainer='vf-path-following maintainers',
     maintainer_email='maintainers@vf-path-following.invalid',
     description=(
-        'Mission tools: in-process batch runner, launch-free bring-up, MCAP bag '
-        'recorder, player and analysis.'),
+        'Mission tools: in-process batch runner, vectorised campaigns on Dask, launch-free '
+        'bring-up, MCAP bag recorder, player and analysis.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     entry_points={
@@ -33,6 +33,7 @@ setup(
             'play_bag = mission_tools.play_bag:main',
             'bag_recorder = mission_tools.recorder:main',
             'batch_run = mission_tools.batch:main',
+            'campaign = mission_tools.campaign:main',
         ],
     },
 )

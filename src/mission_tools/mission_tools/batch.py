@@ -14,15 +14,17 @@ import json
 import sys
 import time
 from dataclasses import dataclass, field
+from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
-from heading_autopilot.smc import AutopilotState, autopilot_step
+from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_step
 from mission_tools.mission import SuiteConfig, load_config
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
-from ship_sim.esso_osaka import EssoOsaka, GovernorState, governor_step, initial_state
-from vf_guidance.guidance import guidance, initial_guidance_state
-from waypoint_manager.path import PathState, make_path
+from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
+                                 ShipState)
+from vf_guidance.guidance import guidance, GuidanceParams, GuidanceState, initial_guidance_state
+from waypoint_manager.path import make_path, PathReference, PathState
 
 #: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
 COLUMNS = ('t', 'x', 'y', 'psi', 'u', 'v', 'r', 'delta_c', 'delta', 'y_e', 'chi_d', 'psi_d',
@@ -47,6 +49,44 @@ class TimeSeries:
         return len(self.data['t'])
 
 
+class ControlState(NamedTuple):
+    """The controllers' states between two control steps (floats, or arrays over runs)."""
+
+    path: PathState
+    guidance: GuidanceState
+    autopilot: AutopilotState
+    governor: GovernorState
+
+
+def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlState,
+                 plant: EssoOsaka,
+                 query: Callable[[Any, Any, PathState], tuple[PathReference, PathState]],
+                 gparams: GuidanceParams, aparams: AutopilotParams
+                 ) -> tuple[tuple, Any, Any, Any, ControlState]:
+    """
+    One control step of the suite at time t [s]: what the four nodes do for one /odom.
+
+    The plant state is measured (velocity over ground), the path is queried (eqs. 5-7), the
+    guidance gives psi_d (eqs. 6, 13, 43 or another law), the autopilot filters it and
+    computes the rudder (eqs. 21-24) and the governor sets the shaft speed. One ship (floats,
+    ``query`` = ``path.query``) or many (arrays, ``path.query_batch``) with the same code.
+
+    :param dt_k: time since the previous step [s], 0 on the first
+    :param dt: control period [s] (the governor's step)
+    :returns: (the row of :data:`COLUMNS`, mission complete, rudder command [rad], shaft
+        speed [rev/s], the new controller states); the caller then steps the plant
+    """
+    u, v = plant.over_ground(x)
+    ref, pstate = query(x.x, x.y, cs.path)
+    g, lstate = guidance(x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, cs.guidance, gparams,
+                         dt_k)
+    out, astate = autopilot_step(cs.autopilot, x.psi, x.r, g.psi_d, dt_k, aparams)
+    n, gstate = governor_step(cs.governor, x.u_r, dt, plant)
+    row = (t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d, g.psi_d,
+           g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s, out.saturated)
+    return row, ref.complete, out.delta_c, n, ControlState(pstate, lstate, astate, gstate)
+
+
 def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     """Run a scenario to completion (or the time limit) in-process; return its time series."""
     plant = EssoOsaka(cfg.ship, cfg.ship.u0)
@@ -55,33 +95,20 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     dt = period_ns * 1e-9
     limit = cfg.mission.time_limit if time_limit is None else time_limit
     x = initial_state(cfg.ship)
-    pstate = PathState()
-    astate = AutopilotState()
-    gstate = GovernorState()
-    lstate = initial_guidance_state()
+    cs = ControlState(PathState(), initial_guidance_state(), AutopilotState(), GovernorState())
     rows: list[tuple] = []
     k = 0
-    complete = False
     t_prev = None
     while True:
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
-        u, v = plant.over_ground(x)
-        ref, pstate = path.query(x.x, x.y, pstate)
         dt_k = 0.0 if t_prev is None else t - t_prev
-        g, lstate = guidance(x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, lstate,
-                             cfg.guidance, dt_k)
-        out, astate = autopilot_step(astate, x.psi, x.r, g.psi_d, dt_k, cfg.autopilot)
         t_prev = t
-        n, gstate = governor_step(gstate, x.u_r, dt, plant)
-        rows.append((t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d,
-                     g.psi_d, g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s,
-                     float(out.saturated)))
-        if ref.complete:
-            complete = True
+        row, complete, delta_c, n, cs = control_step(t, dt_k, dt, x, cs, plant, path.query,
+                                                     cfg.guidance, cfg.autopilot)
+        rows.append(row)
+        if complete or t >= limit:
             break
-        if t >= limit:
-            break
-        x = plant.step(x, out.delta_c, n, dt)
+        x = plant.step(x, delta_c, n, dt)
         k += 1
     arr = np.array(rows, dtype=float)
     data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ship_common.angles import TWO_PI, wrap_to_pi
+from ship_common.angles import wrap_to_pi
 
 
 def _where(cond: bool, a: Any, b: Any) -> Any:
@@ -22,12 +22,6 @@ def _where(cond: bool, a: Any, b: Any) -> Any:
 
 def _clip(a: float, lo: float, hi: float) -> float:
     return min(max(a, lo), hi)
-
-
-def _wrap_array(a: Any) -> Any:
-    """Wrap to [-pi, pi) elementwise, the convention of :func:`ship_common.angles.wrap_to_pi`."""
-    w = np.remainder(a + math.pi, TWO_PI) - math.pi
-    return np.where(w >= math.pi, w - TWO_PI, w)
 
 
 def _clip_array(a: Any, lo: Any, hi: Any) -> Any:
@@ -54,7 +48,7 @@ SCALAR = Ops('scalar', abs=abs, where=_where, clip=_clip, minimum=min, maximum=m
 
 #: Elementwise operations on numpy arrays (one element per run).
 ARRAY = Ops('array', abs=np.abs, where=np.where, clip=_clip_array, minimum=np.minimum,
-            maximum=np.maximum, wrap_to_pi=_wrap_array,
+            maximum=np.maximum, wrap_to_pi=wrap_to_pi,
             **{n: getattr(np, {'atan': 'arctan', 'atan2': 'arctan2'}.get(n, n))
                for n in _NAMES})
 

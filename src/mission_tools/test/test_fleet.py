@@ -1,0 +1,48 @@
+"""The vectorised closed loop equals the scalar in-process runner, run by run."""
+
+import numpy as np
+import pytest
+
+from mission_tools.batch import COLUMNS, run_batch
+from mission_tools.fleet import batch_key, run_fleet
+from mission_tools.mission import load_config
+
+LIMIT = 150.0  # [s] short missions keep the test fast
+
+
+def _variants(name, variant):
+    runs = [{}, {'psi0_deg': 90.0, 'current_speed': 0.2, 'current_direction_deg': 60.0},
+            {'y0': 30.0, 'psi0_deg': -40.0},
+            # Starts near the end: completes long before the others (masking).
+            {'x0': 350.0, 'y0': 25.0, 'psi0_deg': 80.0}]
+    return [load_config(name, {'ship_sim': {**r, 'model_variant': variant},
+                               'vf_guidance': {'delta': 12.0 if 'y0' in r else 6.5}})
+            for r in runs]
+
+
+@pytest.mark.parametrize('name, variant', [('paper_straight', 'literal'),
+                                           ('paper_curved', 'literal'),
+                                           ('paper_straight', 'consistent')])
+def test_fleet_equals_run_batch(name, variant):
+    cfgs = _variants(name, variant)
+    fleet = run_fleet(cfgs, time_limit=LIMIT)
+    ends = set()
+    for cfg, got in zip(cfgs, fleet):
+        want = run_batch(cfg, time_limit=LIMIT)
+        assert (len(got), got.complete, got.end_time) == (len(want), want.complete,
+                                                          want.end_time)
+        for c in COLUMNS:
+            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
+        ends.add(got.end_time)
+    assert len(ends) > 1          # the runs did end at different times
+    assert any(ts.complete for ts in fleet) and not all(ts.complete for ts in fleet)
+
+
+def test_fleet_refuses_runs_that_cannot_share_a_batch():
+    a = load_config('paper_straight')
+    b = load_config('paper_straight', {'ship_sim': {'model_variant': 'consistent'}})
+    assert batch_key(a) != batch_key(b)
+    with pytest.raises(ValueError, match='per-run fields'):
+        run_fleet([a, b])
+    with pytest.raises(ValueError, match='unknown columns'):
+        run_fleet([a], columns=('t', 'nope'))
