@@ -199,7 +199,8 @@ class EssoOsaka:
         """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
         k = self._k
         xp = ops(u)
-        U = xp.maximum(xp.sqrt(u * u + v * v), U_EPS)
+        uu, vv = u * u, v * v
+        U = xp.maximum(xp.sqrt(uu + vv), U_EPS)
         c, uA = self.rudder_inflow(u, n)
         c = xp.maximum(c, U_EPS)
         dc = c - self.c0
@@ -212,18 +213,26 @@ class EssoOsaka:
             e = delta - v / c + 0.5 * L * r / c
             C = u
             sy = -1.0
+        # Products used more than once (fewer operations on arrays of runs).
         c2 = c * c
+        c2e2 = c2 * (e * e)
+        c2e3 = c2e2 * e
+        c2d = c2 * delta
         ua2 = 0.25 * uA * uA
         vr = v * r
         rr = r * r
-        X = (k['uu'] * u * u + k['un'] * u * n + k['nn'] * n * n + k['vv'] * v * v
-             + k['ee'] * c2 * e * e + k['rr'] * rr + k['vr'] * vr + k['vvrr'] * vr * vr / (U * U))
-        Y = (k['y0'] * ua2 + k['yv'] * U * v + sy * k['yd2'] * dc * v
-             + (Y_R * U - M_P * C) * k['l3'] * r - sy * 0.5 * k['yd3'] * dc * r
-             + k['yd2'] * c2 * delta + k['yvrr'] * v * rr / U + k['yeee'] * c2 * e ** 3)
-        N = (k['n0'] * ua2 + k['nv'] * U * v - k['nd3'] * dc * v
-             + (N_R * U - M_P * self.xg * C) * k['l4'] * r + 0.5 * k['nd4'] * dc * r
-             + k['nd3'] * c2 * delta + k['nvrr'] * v * rr / U + k['neee'] * c2 * e ** 3)
+        Uv = U * v
+        dcv = dc * v
+        dcr = dc * r
+        vrr_U = v * rr / U
+        X = (k['uu'] * uu + k['un'] * (u * n) + k['nn'] * (n * n) + k['vv'] * vv
+             + k['ee'] * c2e2 + k['rr'] * rr + k['vr'] * vr + k['vvrr'] * (vr * vr) / (U * U))
+        Y = (k['y0'] * ua2 + k['yv'] * Uv + (sy * k['yd2']) * dcv
+             + (Y_R * U - M_P * C) * (k['l3'] * r) - (sy * 0.5 * k['yd3']) * dcr
+             + k['yd2'] * c2d + k['yvrr'] * vrr_U + k['yeee'] * c2e3)
+        N = (k['n0'] * ua2 + k['nv'] * Uv - k['nd3'] * dcv
+             + (N_R * U - M_P * self.xg * C) * (k['l4'] * r) + (0.5 * k['nd4']) * dcr
+             + k['nd3'] * c2d + k['nvrr'] * vrr_U + k['neee'] * c2e3)
         return X, Y, N
 
     def _constants(self) -> dict[str, float]:
