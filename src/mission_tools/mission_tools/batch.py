@@ -87,29 +87,40 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     return row, ref.complete, out.delta_c, n, ControlState(pstate, lstate, astate, gstate)
 
 
-def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
-    """Run a scenario to completion (or the time limit) in-process; return its time series."""
+def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: int = 0,
+             t_prev: float | None = None) -> tuple[list[tuple], bool]:
+    """
+    Step one ship's closed loop from control step k until complete or the time limit.
+
+    :param x: plant state at step k
+    :param cs: controller states after step k - 1
+    :param limit: time limit [s]
+    :param t_prev: time of step k - 1 [s] (None at k = 0)
+    :returns: the rows of :data:`COLUMNS` from step k on, and whether the mission completed
+    """
     plant = EssoOsaka(cfg.ship, cfg.ship.u0)
-    path = make_path(cfg.waypoints)
+    query = make_path(cfg.waypoints).query
     period_ns = seconds_to_ns(cfg.mission.control_period)
     dt = period_ns * 1e-9
-    limit = cfg.mission.time_limit if time_limit is None else time_limit
-    x = initial_state(cfg.ship)
-    cs = ControlState(PathState(), initial_guidance_state(), AutopilotState(), GovernorState())
     rows: list[tuple] = []
-    k = 0
-    t_prev = None
     while True:
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t
-        row, complete, delta_c, n, cs = control_step(t, dt_k, dt, x, cs, plant, path.query,
+        row, complete, delta_c, n, cs = control_step(t, dt_k, dt, x, cs, plant, query,
                                                      cfg.guidance, cfg.autopilot)
         rows.append(row)
         if complete or t >= limit:
-            break
+            return rows, complete
         x = plant.step(x, delta_c, n, dt)
         k += 1
+
+
+def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
+    """Run a scenario to completion (or the time limit) in-process; return its time series."""
+    limit = cfg.mission.time_limit if time_limit is None else time_limit
+    cs = ControlState(PathState(), initial_guidance_state(), AutopilotState(), GovernorState())
+    rows, complete = run_loop(cfg, initial_state(cfg.ship), cs, limit)
     arr = np.array(rows, dtype=float)
     data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}
     return TimeSeries(data, complete, float(arr[-1, 0]),

@@ -5,6 +5,9 @@ batch: the in-process closed loop on ``paper_straight`` (best of three runs).
 suite: ``paper_straight`` in lockstep through the four node processes over DDS; a probe node
 in this process timestamps each /odom and the /rudder_cmd that answers it (wall clock), and
 reads each node's memory and CPU time before stopping them.
+campaign: a 256-run campaign of ``paper_straight`` variations (initial heading, offset, current
+speed and direction) on a local Dask cluster, one worker per core; the cluster's start-up is
+timed apart from the runs.
 bag: a bag of a 1000 s mission (the in-process run of ``no_current``, 10 Hz, every suite topic
 but /diagnostics) written with the suite's writer, then read and analysed (metrics) back.
 """
@@ -183,12 +186,46 @@ def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
             'bag_size_mb': os.path.getsize(os.path.join(folder, 'bench_0.mcap')) / 2 ** 20}
 
 
-UNITS = {'steps_per_s': 'steps/s', 'real_time_factor': 'x', 'ms': 'ms', 'mb': 'MiB', '_s': 's'}
+#: The bench campaign: 4 x 4 x 4 x 4 = 256 variations of paper_straight.
+BENCH_CAMPAIGN = {'base': 'paper_straight', 'sampling': 'grid', 'axes': {
+    'psi0_deg': [0.0, 26.0, 60.0, 90.0], 'y0': [0.0, 10.0, 20.0, 30.0],
+    'current_speed': [0.0, 0.1, 0.2, 0.4], 'current_direction_deg': [-30.0, 0.0, 30.0, 60.0]}}
+
+
+def bench_campaign(spec: dict | None = None) -> dict[str, float]:
+    """Run the bench campaign on a local cluster; return runs and control steps per second."""
+    from distributed import Client
+
+    from mission_tools.campaign import expand_spec, run_campaign, start_local_cluster
+    base, runs, opts = expand_spec(spec or BENCH_CAMPAIGN)
+    t0 = time.perf_counter()
+    cluster = start_local_cluster()
+    try:
+        with Client(cluster) as client:
+            workers = len(client.scheduler_info()['workers'])
+            start_s = time.perf_counter() - t0
+            rows, stats = run_campaign(client, base, runs, opts, progress=False)
+    finally:
+        cluster.close()
+    outcomes = {r['outcome'] for r in rows}
+    if len(rows) != len(runs):
+        raise RuntimeError('bench campaign: %d of %d runs came back' % (len(rows), len(runs)))
+    return {'campaign_runs_per_s': stats['runs_per_s'],
+            'campaign_steps_per_s': stats['steps_per_s'],
+            'campaign_wall_s': stats['wall_s'], 'campaign_cluster_start_s': start_s,
+            'campaign_workers': float(workers), 'campaign_runs': stats['runs'],
+            'campaign_steps': stats['steps'], 'campaign_outcome_kinds': float(len(outcomes))}
+
+
+UNITS = {'runs_per_s': 'runs/s', 'steps_per_s': 'steps/s', 'real_time_factor': 'x', 'ms': 'ms',
+         'mb': 'MiB', '_s': 's'}
 
 
 def _unit(name: str) -> str:
     if name.endswith('_messages'):
         return 'messages'
+    if name in ('campaign_workers', 'campaign_runs', 'campaign_steps', 'campaign_outcome_kinds'):
+        return ''
     if name.endswith('_per_10k_odom'):
         return 's'
     for suffix, unit in UNITS.items():
@@ -200,12 +237,15 @@ def _unit(name: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmarks selected on the command line (default: all available)."""
     ap = argparse.ArgumentParser(prog='bench')
-    ap.add_argument('parts', nargs='*', default=['batch', 'suite', 'bag'])
+    ap.add_argument('parts', nargs='*', default=['batch', 'campaign', 'suite', 'bag'])
     args = ap.parse_args(argv)
     if 'batch' in args.parts:
         r = bench_batch()
         print('batch_real_time_factor: %.0f x' % r['batch_real_time_factor'])
         print('batch_step_us: %.1f us' % r['batch_step_us'])
+    if 'campaign' in args.parts:
+        for name, value in bench_campaign().items():
+            print('%s: %.1f %s' % (name, value, _unit(name)))
     if 'bag' in args.parts:
         for name, value in bench_bag().items():
             print('%s: %.3f %s' % (name, value, _unit(name)))

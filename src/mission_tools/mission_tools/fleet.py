@@ -7,7 +7,10 @@ each control step is :func:`mission_tools.batch.control_step`, the step of ``run
 arrays (plant, governor, reference filter, SMC law and guidance laws are array-agnostic, see
 :mod:`ship_common.xp`; the straight path has a vectorised query, the Hermite path queries each
 ship in turn). Runs end at different times: a run that completed or reached the time limit is
-recorded up to that step and dropped from the arrays, so the others go on at full speed.
+recorded up to that step and dropped from the arrays. A step on arrays costs about the same
+for 2 runs as for 200 (numpy's per-call overhead), so when ``scalar_tail`` runs or fewer are
+left, each goes on alone with floats through :func:`mission_tools.batch.run_loop` (the same
+step): the few long runs at the end of a chunk cost what they cost in run_batch.
 
 The result is one :class:`mission_tools.batch.TimeSeries` per run, equal to run_batch's to
 rounding (tested to 1e-9 on the paper scenarios).
@@ -21,7 +24,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from heading_autopilot.smc import AutopilotState
-from mission_tools.batch import COLUMNS, control_step, ControlState, TimeSeries
+from mission_tools.batch import COLUMNS, control_step, ControlState, run_loop, TimeSeries
 from mission_tools.mission import SuiteConfig
 from ship_common.angles import wrap_to_pi
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
@@ -78,14 +81,34 @@ def _take(obj: Any, keep: np.ndarray) -> Any:
     return obj
 
 
+def _pick(obj: Any, j: int) -> Any:
+    """Return element j of every per-run array in a state object, as Python scalars."""
+    if isinstance(obj, np.ndarray):
+        return obj[j].item() if obj.ndim else obj.item()
+    if isinstance(obj, tuple):
+        vals = [_pick(v, j) for v in obj]
+        return type(obj)(*vals) if hasattr(obj, '_fields') else tuple(vals)
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return dataclasses.replace(obj, **{f.name: _pick(getattr(obj, f.name), j)
+                                           for f in dataclasses.fields(obj)})
+    return obj
+
+
+#: Runs left in a batch below which each goes on alone (floats): numpy's overhead per
+#: operation makes a step on a few runs slower than a few scalar steps.
+SCALAR_TAIL = 6
+
+
 def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
-              time_limit: float | None = None) -> list[TimeSeries]:
+              time_limit: float | None = None,
+              scalar_tail: int = SCALAR_TAIL) -> list[TimeSeries]:
     """
     Run missions that share a :func:`batch_key` together; return their time series in order.
 
     :param cfgs: the runs' configurations (they may differ only in :data:`PER_RUN`)
     :param columns: the columns to record (a subset of :data:`mission_tools.batch.COLUMNS`)
     :param time_limit: in place of the configurations' own (shared) time limit [s]
+    :param scalar_tail: with this many runs or fewer left, go on one run at a time
     :raises ValueError: for configurations that differ elsewhere, or an unknown column
     """
     if not cfgs:
@@ -125,6 +148,15 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     plant = EssoOsaka(base.ship, u0, current=(vc, beta_c))
     gparams = _per_run(base.guidance, {'delta': delta})
     while True:
+        if len(idx) <= scalar_tail:
+            for j, i in enumerate(idx):
+                rows, reached = run_loop(cfgs[i], _pick(x, j), _pick(cs, j), limit, k, t_prev)
+                arr = np.array(rows, dtype=float)
+                for c, ci in col:
+                    buf[c][k:k + len(rows), i] = arr[:, ci]
+                end[i] = k + len(rows) - 1
+                complete[i] = reached
+            break
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t

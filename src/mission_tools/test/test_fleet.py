@@ -20,12 +20,14 @@ def _variants(name, variant):
             for r in runs]
 
 
-@pytest.mark.parametrize('name, variant', [('paper_straight', 'literal'),
-                                           ('paper_curved', 'literal'),
-                                           ('paper_straight', 'consistent')])
-def test_fleet_equals_run_batch(name, variant):
+@pytest.mark.parametrize('name, variant, tail', [('paper_straight', 'literal', 0),
+                                                 ('paper_curved', 'literal', 0),
+                                                 ('paper_straight', 'consistent', 0),
+                                                 ('paper_straight', 'literal', 2)])
+def test_fleet_equals_run_batch(name, variant, tail):
+    # tail 0: arrays to the end; tail 2: the last two runs go on alone with floats.
     cfgs = _variants(name, variant)
-    fleet = run_fleet(cfgs, time_limit=LIMIT)
+    fleet = run_fleet(cfgs, time_limit=LIMIT, scalar_tail=tail)
     ends = set()
     for cfg, got in zip(cfgs, fleet):
         want = run_batch(cfg, time_limit=LIMIT)
@@ -46,3 +48,13 @@ def test_fleet_refuses_runs_that_cannot_share_a_batch():
         run_fleet([a, b])
     with pytest.raises(ValueError, match='unknown columns'):
         run_fleet([a], columns=('t', 'nope'))
+
+
+def test_fleet_equals_run_batch_on_the_whole_paper_mission():
+    cfgs = [load_config('paper_straight'),
+            load_config('paper_straight', {'ship_sim': {'psi0_deg': 60.0}})]
+    for cfg, got in zip(cfgs, run_fleet(cfgs, scalar_tail=0)):
+        want = run_batch(cfg)
+        assert got.complete and want.complete and got.end_time == want.end_time
+        for c in COLUMNS:
+            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
