@@ -212,13 +212,14 @@ def bench_campaign(spec: dict | None = None) -> dict[str, float]:
         raise RuntimeError('bench campaign: %d of %d runs came back' % (len(rows), len(runs)))
     return {'campaign_runs_per_s': stats['runs_per_s'],
             'campaign_steps_per_s': stats['steps_per_s'],
+            'campaign_steps_per_cpu_s': stats['steps_per_cpu_s'],
             'campaign_wall_s': stats['wall_s'], 'campaign_cluster_start_s': start_s,
             'campaign_workers': float(workers), 'campaign_runs': stats['runs'],
             'campaign_steps': stats['steps'], 'campaign_outcome_kinds': float(len(outcomes))}
 
 
-UNITS = {'runs_per_s': 'runs/s', 'steps_per_s': 'steps/s', 'real_time_factor': 'x', 'ms': 'ms',
-         'mb': 'MiB', '_s': 's'}
+UNITS = {'runs_per_s': 'runs/s', 'steps_per_s': 'steps/s', 'steps_per_cpu_s': 'steps/CPU s',
+         'real_time_factor': 'x', 'ms': 'ms', 'mb': 'MiB', '_s': 's'}
 
 
 def _unit(name: str) -> str:
@@ -228,7 +229,7 @@ def _unit(name: str) -> str:
         return ''
     if name.endswith('_per_10k_odom'):
         return 's'
-    for suffix, unit in UNITS.items():
+    for suffix, unit in sorted(UNITS.items(), key=lambda kv: -len(kv[0])):
         if name.endswith(suffix):
             return unit
     return ''

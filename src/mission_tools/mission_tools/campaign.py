@@ -222,12 +222,14 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[st
 
 
 def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
-              time_limit: float | None) -> list[dict[str, Any]]:
-    """One Dask task: run these runs as one batch; return their rows."""
+              time_limit: float | None) -> tuple[list[dict[str, Any]], float]:
+    """One Dask task: run these runs as one batch; return their rows and the CPU time [s]."""
     from mission_tools.fleet import run_fleet
+    cpu0 = time.process_time()
     cfgs = [config_for(base, run, time_limit) for _, run in runs]
     series = run_fleet(cfgs, RECORD)
-    return [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
+    rows = [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
+    return rows, time.process_time() - cpu0
 
 
 def plan_chunks(base: str, runs: list[dict[str, Any]], time_limit: float | None,
@@ -273,7 +275,9 @@ def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[
     """
     Run every run on the cluster behind ``client``; return the rows (in run order) and stats.
 
-    The stats: wall time [s], runs and control steps per second of wall time.
+    The stats: wall time [s], runs and control steps per second of wall time, and control
+    steps per second of the tasks' own CPU time (what one free core would give, whatever else
+    the machine runs).
     """
     from distributed import as_completed
     workers = max(len(client.scheduler_info()['workers']), 1)
@@ -282,8 +286,11 @@ def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[
     futures = [client.submit(run_chunk, base, c, opts['time_limit'], pure=False)
                for c in chunks]
     rows: list[dict[str, Any]] = []
+    cpu = 0.0
     for fut in as_completed(futures):
-        rows.extend(fut.result())
+        chunk_rows, chunk_cpu = fut.result()
+        rows.extend(chunk_rows)
+        cpu += chunk_cpu
         if progress:
             _progress(len(rows), len(runs), time.perf_counter() - t0)
     wall = time.perf_counter() - t0
@@ -293,7 +300,8 @@ def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[
     steps = float(sum(r['samples'] for r in rows))
     return rows, {'wall_s': wall, 'runs': float(len(rows)), 'steps': steps,
                   'runs_per_s': len(rows) / wall, 'steps_per_s': steps / wall,
-                  'tasks': float(len(chunks))}
+                  'tasks': float(len(chunks)), 'cpu_s': cpu, 'steps_per_cpu_s': steps / cpu,
+                  'workers': float(workers)}
 
 
 def _progress(done: int, total: int, elapsed: float) -> None:
@@ -326,10 +334,14 @@ def plot_failure_map(rows: list[dict[str, Any]], path: str) -> None:
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     laws = sorted({r['guidance_law'] for r in rows})
-    fig, axes = plt.subplots(1, len(laws), figsize=(5 * len(laws), 4.2), squeeze=False,
+    cols = min(3, len(laws))
+    nrows = math.ceil(len(laws) / cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(5 * cols, 4.2 * nrows), squeeze=False,
                              sharey=True)
     rng = np.random.default_rng(0)   # jitter so that runs in one grid cell stay visible
-    for ax, law in zip(axes[0], laws):
+    for ax in axes.flat[len(laws):]:
+        ax.set_visible(False)
+    for ax, law in zip(axes.flat, laws):
         mine = [r for r in rows if r['guidance_law'] == law]
         for outcome in OUTCOMES:
             sel = [r for r in mine if r['outcome'] == outcome]
@@ -344,7 +356,8 @@ def plot_failure_map(rows: list[dict[str, Any]], path: str) -> None:
         ax.set_xlabel('current direction (toward, from North) [deg]')
         ax.legend(fontsize=7, loc='best')
         ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel('current speed [m/s]')
+    for row in axes:
+        row[0].set_ylabel('current speed [m/s]')
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -19,7 +19,7 @@ rounding (tested to 1e-9 on the paper scenarios).
 import copy
 import dataclasses
 import math
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -68,30 +68,27 @@ def _per_run(params: Any, values: dict[str, np.ndarray]) -> Any:
     return out
 
 
-def _take(obj: Any, keep: np.ndarray) -> Any:
-    """Keep the elements ``keep`` (a mask) of every per-run array in a state object."""
+def _map_arrays(obj: Any, fn: Callable[[np.ndarray], Any]) -> Any:
+    """Apply ``fn`` to every numpy array in a state object (named tuples, dataclasses)."""
     if isinstance(obj, np.ndarray):
-        return obj[keep] if obj.ndim else obj
+        return fn(obj)
     if isinstance(obj, tuple):
-        vals = [_take(v, keep) for v in obj]
+        vals = [_map_arrays(v, fn) for v in obj]
         return type(obj)(*vals) if hasattr(obj, '_fields') else tuple(vals)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return dataclasses.replace(obj, **{f.name: _take(getattr(obj, f.name), keep)
+        return dataclasses.replace(obj, **{f.name: _map_arrays(getattr(obj, f.name), fn)
                                            for f in dataclasses.fields(obj)})
     return obj
+
+
+def _take(obj: Any, keep: np.ndarray) -> Any:
+    """Keep the elements ``keep`` (a mask) of every per-run array in a state object."""
+    return _map_arrays(obj, lambda a: a[keep] if a.ndim else a)
 
 
 def _pick(obj: Any, j: int) -> Any:
     """Return element j of every per-run array in a state object, as Python scalars."""
-    if isinstance(obj, np.ndarray):
-        return obj[j].item() if obj.ndim else obj.item()
-    if isinstance(obj, tuple):
-        vals = [_pick(v, j) for v in obj]
-        return type(obj)(*vals) if hasattr(obj, '_fields') else tuple(vals)
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return dataclasses.replace(obj, **{f.name: _pick(getattr(obj, f.name), j)
-                                           for f in dataclasses.fields(obj)})
-    return obj
+    return _map_arrays(obj, lambda a: a[j].item() if a.ndim else a.item())
 
 
 #: Runs left in a batch below which each goes on alone (floats): numpy's overhead per
