@@ -5,9 +5,9 @@ Many missions stepped together: the in-process closed loop vectorised over runs 
 pose, current, Delta) as one batch: every state is a numpy array with one element per run, and
 each control step is :func:`mission_tools.batch.control_step`, the step of ``run_batch``, on
 arrays (plant, governor, reference filter, SMC law and guidance laws are array-agnostic, see
-:mod:`ship_common.xp`; the straight path has a vectorised query, the Hermite path queries each
-ship in turn). Runs end at different times: a run that completed or reached the time limit is
-recorded up to that step and dropped from the arrays. A step on arrays costs about the same
+:mod:`ship_common.xp`; both paths have a vectorised ``query_batch``). Runs end at different
+times: a run that completed or reached the time limit is recorded up to that step and dropped
+from the arrays. A step on arrays costs about the same
 for 2 runs as for 200 (numpy's per-call overhead), so when ``scalar_tail`` runs or fewer are
 left, each goes on alone with floats through :func:`mission_tools.batch.run_loop` (the same
 step): the few long runs at the end of a chunk cost what they cost in run_batch.

@@ -11,8 +11,8 @@ Two paths share one interface, :class:`Path`:
 
 Both are pure and pass state explicitly: ``ref, state = path.query(x, y, state)``. Coordinates
 are NED (x north, y east) [m]; gamma_p is eq. (2), clockwise from North [rad].
-``query_batch`` answers for many ships at once: the same fields, one array element per ship
-(each ship on its own leg); ``switched`` is not reported there.
+``query_batch`` answers for many ships at once, vectorised for both paths: the same fields, one
+array element per ship (each ship on its own leg); ``switched`` is not reported there.
 """
 
 import bisect
@@ -353,6 +353,27 @@ class HermitePath:
         t = (th - self._knots_list[j]) / h
         (x0, y0), (x1, y1) = self._wps_list[j], self._wps_list[j + 1]
         (mx0, my0), (mx1, my1) = self._m_list[j], self._m_list[j + 1]
+        return self._basis(t, h, x0, y0, x1, y1, mx0, my0, mx1, my1)
+
+    def eval_array(self, theta: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
+        """:meth:`eval_scalar` elementwise: one theta per ship, each on its own segment."""
+        th = np.clip(theta, 0.0, self.length)
+        j = self.segments_of(th)
+        h = self.h[j]
+        t = (th - self.knots[j]) / h
+        w0, w1, m0, m1 = self.wps[j], self.wps[j + 1], self.m[j], self.m[j + 1]
+        return self._basis(t, h, w0[:, 0], w0[:, 1], w1[:, 0], w1[:, 1], m0[:, 0], m0[:, 1],
+                           m1[:, 0], m1[:, 1])
+
+    def segments_of(self, theta: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
+        """:meth:`segment_of` elementwise."""
+        th = np.clip(theta, 0.0, self.length)
+        return np.clip(np.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
+
+    @staticmethod
+    def _basis(t: Any, h: Any, x0: Any, y0: Any, x1: Any, y1: Any, mx0: Any, my0: Any,
+               mx1: Any, my1: Any) -> tuple[Any, ...]:
+        """Cubic Hermite point, first and second derivative at t in [0, 1] of a segment."""
         t2, t3 = t * t, t * t * t
         h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
         d00, d10, d11 = (6 * t2 - 6 * t) / h, 3 * t2 - 4 * t + 1, 3 * t2 - 2 * t
@@ -419,6 +440,67 @@ class HermitePath:
             th = new
         return th
 
+    def _normal_array(self, theta: npt.NDArray[np.float64], x: npt.NDArray[np.float64],
+                      y: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
+        """:meth:`_normal` elementwise."""
+        px, py, dx, dy, ddx, ddy = self.eval_array(theta)
+        return ((px - x) * dx + (py - y) * dy,
+                dx * dx + dy * dy + (px - x) * ddx + (py - y) * ddy)
+
+    def project_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                      theta_prev: npt.NDArray[np.float64],
+                      step: float = 0.5) -> npt.NDArray[np.float64]:
+        """
+        :meth:`project` for many ships, with the same steps: masks in place of branches.
+
+        Each ship leaves the bracket search and the Newton refinement on its own condition,
+        so each takes the iterations it takes in :meth:`project` (and gets its answer).
+        """
+        lo = np.maximum(theta_prev - 0.25 * self.window, 0.0)
+        hi = np.minimum(theta_prev + self.window, self.length)
+        th = np.minimum(np.maximum(theta_prev, lo), hi)
+        out = th.copy()
+        f0, _ = self._normal_array(th, x, y)
+        search = f0 != 0.0
+        direction = np.where(f0 > 0.0, -1.0, 1.0)
+        a, b = th.copy(), th.copy()
+        newton = np.zeros(len(x), dtype=bool)
+        while search.any():
+            i = np.flatnonzero(search)
+            bi = np.minimum(np.maximum(a[i] + direction[i] * step, lo[i]), hi[i])
+            end = bi == a[i]                    # window or path end: the answer is a
+            out[i[end]] = a[i[end]]
+            fb, _ = self._normal_array(bi, x[i], y[i])
+            zero = ~end & (fb == 0.0)
+            out[i[zero]] = bi[zero]
+            change = ~end & ~zero & ((fb > 0.0) == (f0[i] < 0.0))
+            b[i] = bi
+            newton[i[change]] = True
+            go_on = ~end & ~zero & ~change
+            a[i[go_on]] = bi[go_on]
+            search[i[~go_on]] = False
+        i = np.flatnonzero(newton)
+        lo_b, hi_b = np.minimum(a[i], b[i]), np.maximum(a[i], b[i])
+        th = 0.5 * (lo_b + hi_b)
+        active = np.ones(len(i), dtype=bool)
+        for _ in range(30):
+            if not active.any():
+                break
+            f, df = self._normal_array(th, x[i], y[i])
+            stop = active & (f == 0.0)
+            active &= ~stop
+            below = active & (f < 0.0)
+            lo_b = np.where(below, th, lo_b)
+            hi_b = np.where(active & ~below, th, hi_b)
+            with np.errstate(divide='ignore', invalid='ignore'):
+                new = np.where(df > 0.0, th - f / df, 0.5 * (lo_b + hi_b))
+            new = np.where((lo_b < new) & (new < hi_b), new, 0.5 * (lo_b + hi_b))
+            conv = active & (np.abs(new - th) < 1e-10)
+            th = np.where(active, new, th)
+            active &= ~conv
+        out[i] = th
+        return out
+
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """
         Project onto the spline; complete at the last circle or past the end line.
@@ -445,19 +527,22 @@ class HermitePath:
 
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
                     state: PathState) -> tuple[PathReference, PathState]:
-        """
-        :meth:`query` for many ships: one scalar query per ship (not vectorised).
-
-        The projection's bracket search and Newton refinement stop after a different number
-        of iterations for each ship, so this loops over the ships in Python.
-        """
-        refs = [self.query(float(xi), float(yi), PathState(int(k), float(th), bool(c)))[0]
-                for xi, yi, k, th, c in zip(x, y, state.leg, state.theta, state.complete)]
-        col = {f: np.array([getattr(r, f) for r in refs])
-               for f in ('x_p', 'y_p', 'gamma_p', 'leg', 'theta', 'progress', 'complete')}
-        ref = PathReference(col['x_p'], col['y_p'], col['gamma_p'], col['leg'], col['theta'],
-                            col['progress'], col['complete'])
-        return ref, PathState(col['leg'], col['theta'], col['complete'])
+        """:meth:`query` for many ships (vectorised projection, :meth:`project_batch`)."""
+        complete = state.complete.copy()
+        theta = state.theta.copy()
+        open_ = ~complete
+        if open_.any():
+            theta[open_] = self.project_batch(x[open_], y[open_], state.theta[open_])
+        ex, ey = self.wps[-1]
+        on_last = self.segments_of(theta) == self.n_seg - 1
+        circle = np.hypot(x - ex, y - ey) <= self.radius
+        passed = on_last & ((x - ex) * self.end_unit[0] + (y - ey) * self.end_unit[1] >= 0.0)
+        complete |= open_ & (circle | passed)
+        px, py, dx, dy, _, _ = self.eval_array(theta)
+        seg = self.segments_of(theta)
+        progress = np.where(complete, 1.0, theta / self.length)
+        ref = PathReference(px, py, np.arctan2(dy, dx), seg, theta, progress, complete)
+        return ref, PathState(seg, theta, complete)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points about ``step`` apart in theta, waypoints included."""
