@@ -257,8 +257,9 @@ def plan_chunks(base: str, runs: list[dict[str, Any]], time_limit: float | None,
     for members in groups.values():
         size = chunk_size or min(MAX_CHUNK, math.ceil(len(members) / max(workers, 1)))
         n = max(1, math.ceil(len(members) / size))
-        size = math.ceil(len(members) / n)
-        chunks.extend(members[j:j + size] for j in range(0, len(members), size))
+        # Dealt out in turn, so that each chunk holds a spread of every axis (and of run
+        # lengths): the chunks of a grid then take about as long as each other.
+        chunks.extend(members[j::n] for j in range(n))
     return chunks
 
 
