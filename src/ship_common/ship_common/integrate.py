@@ -1,13 +1,16 @@
 """
 The one fixed-step RK4 of the suite (plant and reference filter).
 
-States are tuples of components; each component is a float or a numpy array (one element per
-run), so the same step integrates one ship or a batch of ships.
+States are tuples of components, each a float or a numpy array (one element per run), or one
+numpy array holding the whole state (a row per component): the same step integrates one ship
+or a batch of ships.
 """
 
 from typing import Any, Callable
 
-State = tuple[Any, ...]
+import numpy as np
+
+State = Any
 
 
 def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
@@ -19,6 +22,12 @@ def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
     :param h: step length [s]
     :returns: the state after h
     """
+    if isinstance(y, np.ndarray):     # one array for the whole state: the same sums
+        k1 = f(y)
+        k2 = f(y + 0.5 * h * k1)
+        k3 = f(y + 0.5 * h * k2)
+        k4 = f(y + h * k3)
+        return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     k1 = f(y)
     k2 = f(tuple(a + 0.5 * h * b for a, b in zip(y, k1)))
     k3 = f(tuple(a + 0.5 * h * b for a, b in zip(y, k2)))

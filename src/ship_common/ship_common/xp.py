@@ -5,7 +5,8 @@ A core written with arithmetic operators plus these functions serves one ship an
 ships with the same code: :func:`ops` picks :data:`SCALAR` (``math``, fast on floats) or
 :data:`ARRAY` (numpy, elementwise over runs) from its argument. Conditionals are written
 branch-free with ``where`` (both branches are evaluated), logical and/or with ``&`` and ``|``
-(Python bools support them too).
+(Python bools support them too). ``stack`` makes one state out of components: a tuple of
+floats, or one array with a row per component (so that RK4 adds whole states at once).
 """
 
 import math
@@ -43,11 +44,12 @@ class Ops:
 _NAMES = ('sqrt', 'sin', 'cos', 'tanh', 'atan', 'atan2', 'exp', 'log', 'hypot', 'copysign')
 
 #: Operations on Python floats (``math``; ``where`` is a plain conditional expression).
-SCALAR = Ops('scalar', abs=abs, where=_where, clip=_clip, minimum=min, maximum=max,
+SCALAR = Ops('scalar', abs=abs, where=_where, clip=_clip, minimum=min, maximum=max, stack=tuple,
              wrap_to_pi=wrap_to_pi, **{n: getattr(math, n) for n in _NAMES})
 
 #: Elementwise operations on numpy arrays (one element per run).
 ARRAY = Ops('array', abs=np.abs, where=np.where, clip=_clip_array, minimum=np.minimum,
+            stack=np.array,
             maximum=np.maximum, wrap_to_pi=wrap_to_pi,
             **{n: getattr(np, {'atan': 'arctan', 'atan2': 'arctan2'}.get(n, n))
                for n in _NAMES})

@@ -276,14 +276,15 @@ class EssoOsaka:
         """Integrate over dt [s] with RK4 substeps no longer than ``integration_step``."""
         steps = max(int(math.ceil(dt / self.p.integration_step - 1e-9)), 1)
         h = dt / steps
-        s = tuple(x)
+        xp = ops(x.u_r)
+        # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
+        s = xp.stack(x)
 
-        def f(y: tuple[Any, ...]) -> tuple[Any, ...]:
-            return self.rhs(0.0, y, delta_c, n)
+        def f(y: Any) -> Any:
+            return xp.stack(self.rhs(0.0, y, delta_c, n))
         for _ in range(steps):
             s = rk4_step(f, s, h)
         lim = self.p.rudder_limit
-        xp = ops(s[0])
         return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
                          xp.clip(s[6], -lim, lim))
 
