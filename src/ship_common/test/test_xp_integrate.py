@@ -47,3 +47,13 @@ def test_rk4_on_arrays_equals_per_element():
         xs, vs = rk4_step(f, (float(x0[i]), float(v0[i])), 0.1)
         assert xa[i] == pytest.approx(xs, abs=1e-15)
         assert va[i] == pytest.approx(vs, abs=1e-15)
+
+
+def test_rk4_on_one_state_array_equals_the_tuple_of_components():
+    def f(s):
+        x, v = s
+        return ops(x).stack((v, -ops(x).sin(x)))
+    y = np.array([[0.1, 1.0, 2.5], [0.0, -0.3, 0.2]])
+    got = rk4_step(f, y, 0.1)
+    want = rk4_step(lambda s: (s[1], -np.sin(s[0])), (y[0], y[1]), 0.1)
+    assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
