@@ -238,9 +238,10 @@ def plan_chunks(base: str, runs: list[dict[str, Any]], time_limit: float | None,
     """
     Validate every run's configuration; group by batch key and cut into chunks.
 
-    Without a ``chunk_size``, each group is cut into about one chunk per worker (at most
-    :data:`MAX_CHUNK` runs): a step of the vectorised loop costs about the same for 16 or 256
-    runs, so big chunks are fast, and one per worker keeps every worker busy.
+    Without a ``chunk_size``, each group is one chunk, or is cut into as many as there are
+    workers per group when there are fewer groups than workers (at most :data:`MAX_CHUNK`
+    runs a chunk): a step of the vectorised loop costs about the same for 16 or 256 runs, so
+    few big chunks are fast, as long as every worker has one.
     """
     from mission_tools.fleet import batch_key
     groups: dict[tuple, list[tuple[int, dict[str, Any]]]] = {}
@@ -254,8 +255,9 @@ def plan_chunks(base: str, runs: list[dict[str, Any]], time_limit: float | None,
             _check_axis_is_a_parameter(cfg, list(run))
         groups.setdefault(batch_key(cfg), []).append((i, run))
     chunks = []
+    per_group = max(1, workers // len(groups))
     for members in groups.values():
-        size = chunk_size or min(MAX_CHUNK, math.ceil(len(members) / max(workers, 1)))
+        size = chunk_size or min(MAX_CHUNK, math.ceil(len(members) / per_group))
         n = max(1, math.ceil(len(members) / size))
         # Dealt out in turn, so that each chunk holds a spread of every axis (and of run
         # lengths): the chunks of a grid then take about as long as each other.
