@@ -429,12 +429,16 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     out = args.out or os.path.join('out', 'campaign',
                                    os.path.splitext(os.path.basename(args.spec))[0])
-    os.makedirs(out, exist_ok=True)
     from distributed import Client
     cluster = None
     try:
         if args.scheduler:
-            client = Client(args.scheduler, timeout=30)
+            try:
+                client = Client(args.scheduler, timeout=30)
+            except (OSError, TimeoutError) as exc:
+                print('campaign: cannot reach the scheduler at %s: %s' % (args.scheduler, exc),
+                      file=sys.stderr)
+                return 1
         else:
             cluster = start_local_cluster(args.workers)
             client = Client(cluster)
@@ -444,6 +448,7 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         if cluster is not None:
             cluster.close()
+    os.makedirs(out, exist_ok=True)
     write_parquet(rows, os.path.join(out, 'runs.parquet'))
     plot_failure_map(rows, os.path.join(out, 'failure_map.png'))
     plot_kpis(rows, os.path.join(out, 'kpis_per_law.png'))
