@@ -28,7 +28,7 @@ from ship_common.angles import wrap_to_pi
 from ship_common.frames import rudder_to_sname
 from ship_common.integrate import rk4_step
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops
+from ship_common.xp import ops, Ops, SCALAR
 
 KNOT = 0.5144  # [m/s]
 
@@ -162,23 +162,25 @@ class EssoOsaka:
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
 
     # --- auxiliaries --------------------------------------------------------------------------
-    def induced_velocity(self, u: float, n: float) -> float:
-        """Induced axial velocity uA behind the propeller disk [m/s]."""
+    def induced_velocity(self, u: float, n: float, xp: Ops | None = None) -> float:
+        """Induced axial velocity uA behind the propeller disk [m/s] (``xp``: ops of u)."""
         w = self.p.wake_fraction
-        return -(1 - w) * u + ops(u).sqrt((1 - w) ** 2 * u * u
-                                          + (8.0 / math.pi) * self.p.thrust_coefficient
-                                          * (n * self.D) ** 2)
+        root = (xp or ops(u)).sqrt
+        return -(1 - w) * u + root((1 - w) ** 2 * u * u
+                                   + (8.0 / math.pi) * self.p.thrust_coefficient
+                                   * (n * self.D) ** 2)
 
-    def rudder_inflow(self, u: float, n: float) -> tuple[float, float]:
+    def rudder_inflow(self, u: float, n: float, xp: Ops | None = None) -> tuple[float, float]:
         """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
+        xp = xp or ops(u)
         w, k = self.p.wake_fraction, self.p.slipstream_factor
-        uA = self.induced_velocity(u, n)
+        uA = self.induced_velocity(u, n, xp)
         ratio = self.A_P / self.A_R
         if self.literal:
             c2 = (ratio * ((1 - w) * u + k * uA)) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
         else:
             c2 = ratio * ((1 - w) * u + k * uA) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
-        return ops(c2).sqrt(c2), uA
+        return xp.sqrt(c2), uA
 
     def shaft_speed_for(self, u: float) -> float:
         """Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion."""
@@ -194,14 +196,14 @@ class EssoOsaka:
         return (self.Vc * xp.cos(self.beta_c - psi), self.Vc * xp.sin(self.beta_c - psi))
 
     # --- dynamics -----------------------------------------------------------------------------
-    def forces(self, u: float, v: float, r: float, delta: float,
-               n: float) -> tuple[float, float, float]:
+    def forces(self, u: float, v: float, r: float, delta: float, n: float,
+               xp: Ops | None = None) -> tuple[float, float, float]:
         """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
         k = self._k
-        xp = ops(u)
+        xp = xp or ops(u)
         uu, vv = u * u, v * v
         U = xp.maximum(xp.sqrt(uu + vv), U_EPS)
-        c, uA = self.rudder_inflow(u, n)
+        c, uA = self.rudder_inflow(u, n, xp)
         c = xp.maximum(c, U_EPS)
         dc = c - self.c0
         L = self.L
@@ -255,7 +257,7 @@ class EssoOsaka:
         del t
         u, v, r, _xn, _ye, psi, delta = x
         xp = ops(u)
-        X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n)
+        X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
         i11, i12, i21, i22 = self.inv
         p = self.p
         lim = p.rudder_limit
@@ -279,9 +281,11 @@ class EssoOsaka:
         xp = ops(x.u_r)
         # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
         s = xp.stack(x)
+        stack = xp.stack if xp is not SCALAR else None
 
         def f(y: Any) -> Any:
-            return xp.stack(self.rhs(0.0, y, delta_c, n))
+            d = self.rhs(0.0, y, delta_c, n)
+            return stack(d) if stack else d
         for _ in range(steps):
             s = rk4_step(f, s, h)
         lim = self.p.rudder_limit
