@@ -22,8 +22,8 @@ setup(
     maintainer='vf-path-following maintainers',
     maintainer_email='maintainers@vf-path-following.invalid',
     description=(
-        'Mission tools: in-process batch runner, launch-free bring-up, MCAP bag '
-        'recorder, player and analysis.'),
+        'Mission tools: in-process batch runner, vectorised campaigns on Dask, launch-free '
+        'bring-up, MCAP bag recorder, player and analysis.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     entry_points={
@@ -36,6 +36,7 @@ setup(
             'compare_laws = mission_tools.compare:main',
             'convergence = mission_tools.convergence:main',
             'send_waypoints = mission_tools.send_waypoints:main',
+            'campaign = mission_tools.campaign:main',
         ],
     },
 )

@@ -19,17 +19,20 @@ past its end) and switches no more: nothing is reported complete that was not do
 
 Both are pure and pass state explicitly: ``ref, state = path.query(x, y, state)``. Coordinates
 are NED (x north, y east) [m]; gamma_p is eq. (2), clockwise from North [rad].
+``query_batch`` answers for many ships at once, vectorised for both paths: the same fields, one
+array element per ship (each ship on its own leg); ``switched`` is not reported there.
 """
 
 import bisect
 import math
 from dataclasses import dataclass
-from typing import Protocol, Sequence
+from typing import Any, Protocol, Sequence
 
 import numpy as np
 import numpy.typing as npt
 
 from ship_common.params import ParameterError, param, validate_fields
+from ship_common.xp import ops
 
 #: The paper's waypoints (section 6), (north, east) [m].
 PAPER_WAYPOINTS: tuple[tuple[float, float], ...] = (
@@ -136,6 +139,17 @@ class PathReference:
     failure: str = ''   #: '' or why the mission failed (latched)
 
 
+def leg_end_masks(dx: Any, dy: Any, ux: Any, uy: Any, radius: float) -> tuple[Any, Any, Any]:
+    """
+    Return the tests of :func:`leg_end_rule`, elementwise (floats, or arrays of ships).
+
+    :returns: (within the circle of acceptance, past the normal at the end point, distance off
+        the path's tangent line at the end point [m])
+    """
+    xp = ops(dx)
+    return (xp.hypot(dx, dy) <= radius, dx * ux + dy * uy >= 0.0, xp.abs(dx * uy - dy * ux))
+
+
 def leg_end_rule(dx: float, dy: float, ux: float, uy: float, radius: float,
                  bound: float) -> tuple[str, float]:
     """
@@ -151,10 +165,10 @@ def leg_end_rule(dx: float, dy: float, ux: float, uy: float, radius: float,
         the end point), 'passed' (past the normal at the end, within ``bound`` of the path's
         tangent line there) or 'off' (past it, but farther off: the leg was not done)
     """
-    if math.hypot(dx, dy) <= radius:
+    circle, past, off = leg_end_masks(dx, dy, ux, uy, radius)
+    if circle:
         return 'circle', 0.0
-    if dx * ux + dy * uy >= 0.0:
-        off = abs(dx * uy - dy * ux)
+    if past:
         return ('passed' if off <= bound else 'off'), off
     return '', 0.0
 
@@ -172,8 +186,29 @@ class Path(Protocol):
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """Project the ship's position (north x, east y) [m] onto the path."""
 
+    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                    state: PathState) -> tuple[PathReference, PathState]:
+        """Project many ships at once; ``state`` and the answer hold one element per ship."""
+
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points (north, east) [m] along the path, about ``step`` apart."""
+
+
+def batch_path_state(n: int) -> PathState:
+    """
+    Return the initial :class:`PathState` of ``n`` ships (arrays) for ``query_batch``.
+
+    In a batch, ``failure`` is a boolean array (a leg end passed off the path); the reason
+    text of :func:`passed_off_reason` is the single-ship query's.
+    """
+    return PathState(np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(n, dtype=bool),
+                     np.zeros(n, dtype=bool))
+
+
+def _failed(state: PathState, n: int) -> npt.NDArray[np.bool_]:
+    """Return a batch state's failure flags as a new boolean array."""
+    f = state.failure
+    return f.copy() if isinstance(f, np.ndarray) else np.full(n, bool(f))
 
 
 class StraightPath:
@@ -222,6 +257,36 @@ class StraightPath:
         ref = PathReference(x_p, y_p, float(self.gamma[k]), k, theta, progress, complete,
                             switched, failure)
         return ref, PathState(k, theta, complete, failure)
+
+    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                    state: PathState) -> tuple[PathReference, PathState]:
+        """
+        :meth:`query` for many ships, each on its own leg (fancy indexing by leg).
+
+        The same rules in the same order: each pass switches every ship whose active leg's
+        circle or end it has reached, until none switches (at most one pass per leg).
+        """
+        k = np.clip(state.leg, 0, self.n_legs - 1)
+        complete = state.complete.copy()
+        failed = _failed(state, len(x))
+        for _ in range(self.n_legs):
+            circle, past, off = leg_end_masks(x - self.wps[k + 1, 0], y - self.wps[k + 1, 1],
+                                              self.unit[k, 0], self.unit[k, 1], self.radius)
+            open_ = ~complete & ~failed
+            failed |= open_ & ~circle & past & (off > self.bound)
+            hit = open_ & (circle | (past & (off <= self.bound)))
+            if not hit.any():
+                break
+            last = k == self.n_legs - 1
+            complete |= hit & last
+            k = np.where(hit & ~last, k + 1, k)
+        s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
+        x_p = self.wps[k, 0] + s * self.unit[k, 0]
+        y_p = self.wps[k, 1] + s * self.unit[k, 1]
+        theta = self.cum[k] + s
+        progress = np.where(complete, 1.0, np.clip(theta / self.length, 0.0, 1.0))
+        ref = PathReference(x_p, y_p, self.gamma[k], k, theta, progress, complete, '', failed)
+        return ref, PathState(k, theta, complete, failed)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return the waypoints and points about ``step`` apart on each leg."""
@@ -352,6 +417,27 @@ class HermitePath:
         t = (th - self._knots_list[j]) / h
         (x0, y0), (x1, y1) = self._wps_list[j], self._wps_list[j + 1]
         (mx0, my0), (mx1, my1) = self._m_list[j], self._m_list[j + 1]
+        return self._basis(t, h, x0, y0, x1, y1, mx0, my0, mx1, my1)
+
+    def eval_array(self, theta: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
+        """:meth:`eval_scalar` elementwise: one theta per ship, each on its own segment."""
+        th = np.clip(theta, 0.0, self.length)
+        j = self.segments_of(th)
+        h = self.h[j]
+        t = (th - self.knots[j]) / h
+        w0, w1, m0, m1 = self.wps[j], self.wps[j + 1], self.m[j], self.m[j + 1]
+        return self._basis(t, h, w0[:, 0], w0[:, 1], w1[:, 0], w1[:, 1], m0[:, 0], m0[:, 1],
+                           m1[:, 0], m1[:, 1])
+
+    def segments_of(self, theta: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
+        """:meth:`segment_of` elementwise."""
+        th = np.clip(theta, 0.0, self.length)
+        return np.clip(np.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
+
+    @staticmethod
+    def _basis(t: Any, h: Any, x0: Any, y0: Any, x1: Any, y1: Any, mx0: Any, my0: Any,
+               mx1: Any, my1: Any) -> tuple[Any, ...]:
+        """Cubic Hermite point, first and second derivative at t in [0, 1] of a segment."""
         t2, t3 = t * t, t * t * t
         h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
         d00, d10, d11 = (6 * t2 - 6 * t) / h, 3 * t2 - 4 * t + 1, 3 * t2 - 2 * t
@@ -418,6 +504,67 @@ class HermitePath:
             th = new
         return th
 
+    def _normal_array(self, theta: npt.NDArray[np.float64], x: npt.NDArray[np.float64],
+                      y: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
+        """:meth:`_normal` elementwise."""
+        px, py, dx, dy, ddx, ddy = self.eval_array(theta)
+        return ((px - x) * dx + (py - y) * dy,
+                dx * dx + dy * dy + (px - x) * ddx + (py - y) * ddy)
+
+    def project_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                      theta_prev: npt.NDArray[np.float64],
+                      step: float = 0.5) -> npt.NDArray[np.float64]:
+        """
+        :meth:`project` for many ships, with the same steps: masks in place of branches.
+
+        Each ship leaves the bracket search and the Newton refinement on its own condition,
+        so each takes the iterations it takes in :meth:`project` (and gets its answer).
+        """
+        lo = np.maximum(theta_prev - 0.25 * self.window, 0.0)
+        hi = np.minimum(theta_prev + self.window, self.length)
+        th = np.minimum(np.maximum(theta_prev, lo), hi)
+        out = th.copy()
+        f0, _ = self._normal_array(th, x, y)
+        search = f0 != 0.0
+        direction = np.where(f0 > 0.0, -1.0, 1.0)
+        a, b = th.copy(), th.copy()
+        newton = np.zeros(len(x), dtype=bool)
+        while search.any():
+            i = np.flatnonzero(search)
+            bi = np.minimum(np.maximum(a[i] + direction[i] * step, lo[i]), hi[i])
+            end = bi == a[i]                    # window or path end: the answer is a
+            out[i[end]] = a[i[end]]
+            fb, _ = self._normal_array(bi, x[i], y[i])
+            zero = ~end & (fb == 0.0)
+            out[i[zero]] = bi[zero]
+            change = ~end & ~zero & ((fb > 0.0) == (f0[i] < 0.0))
+            b[i] = bi
+            newton[i[change]] = True
+            go_on = ~end & ~zero & ~change
+            a[i[go_on]] = bi[go_on]
+            search[i[~go_on]] = False
+        i = np.flatnonzero(newton)
+        lo_b, hi_b = np.minimum(a[i], b[i]), np.maximum(a[i], b[i])
+        th = 0.5 * (lo_b + hi_b)
+        active = np.ones(len(i), dtype=bool)
+        for _ in range(30):
+            if not active.any():
+                break
+            f, df = self._normal_array(th, x[i], y[i])
+            stop = active & (f == 0.0)
+            active &= ~stop
+            below = active & (f < 0.0)
+            lo_b = np.where(below, th, lo_b)
+            hi_b = np.where(active & ~below, th, hi_b)
+            with np.errstate(divide='ignore', invalid='ignore'):
+                new = np.where(df > 0.0, th - f / df, 0.5 * (lo_b + hi_b))
+            new = np.where((lo_b < new) & (new < hi_b), new, 0.5 * (lo_b + hi_b))
+            conv = active & (np.abs(new - th) < 1e-10)
+            th = np.where(active, new, th)
+            active &= ~conv
+        out[i] = th
+        return out
+
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """
         Project onto the spline; complete by :func:`leg_end_rule` at the last waypoint.
@@ -445,6 +592,30 @@ class HermitePath:
                             float(progress), complete, switched, failure)
         return ref, PathState(seg, float(theta), complete, failure)
 
+    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
+                    state: PathState) -> tuple[PathReference, PathState]:
+        """:meth:`query` for many ships (vectorised projection, :meth:`project_batch`)."""
+        complete = state.complete.copy()
+        theta = state.theta.copy()
+        open_ = ~complete
+        if open_.any():
+            theta[open_] = self.project_batch(x[open_], y[open_], state.theta[open_])
+        ex, ey = self.wps[-1]
+        on_last = self.segments_of(theta) == self.n_seg - 1
+        circle, past, off = leg_end_masks(x - ex, y - ey, self.end_unit[0], self.end_unit[1],
+                                          self.radius)
+        failed = _failed(state, len(x))
+        open_ = ~complete & ~failed
+        past &= on_last
+        failed |= open_ & ~circle & past & (off > self.bound)
+        complete |= open_ & (circle | (past & (off <= self.bound)))
+        px, py, dx, dy, _, _ = self.eval_array(theta)
+        seg = self.segments_of(theta)
+        progress = np.where(complete, 1.0, theta / self.length)
+        ref = PathReference(px, py, np.arctan2(dy, dx), seg, theta, progress, complete, '',
+                            failed)
+        return ref, PathState(seg, theta, complete, failed)
+
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points about ``step`` apart in theta, waypoints included."""
         n = max(int(math.ceil(self.length / step)), 1)
@@ -464,5 +635,5 @@ def make_path(params: PathParams) -> Path:
 
 
 __all__ = ['PAPER_WAYPOINTS', 'HermitePath', 'Path', 'PathParams', 'PathReference', 'PathState',
-           'StraightPath', 'check_waypoints', 'leg_end_rule', 'make_path', 'passed_off_reason',
-           'pchip_slopes']
+           'StraightPath', 'batch_path_state', 'check_waypoints', 'leg_end_masks', 'leg_end_rule',
+           'make_path', 'passed_off_reason', 'pchip_slopes']
