@@ -12,7 +12,7 @@ cluster (``--scheduler tcp://host:port``). Each run gives one row: its inputs, i
 Outcomes, precisely (README, Campaigns):
 
 * ``completed_on_path``: the last waypoint was reached and the heading never turned through
-  more than 360 deg on one leg (:func:`mission_tools.metrics.heading_loops` is 0);
+  more than 360 deg on one leg (:func:`waypoint_manager.mission_check.heading_loops` is 0);
 * ``completed_with_loops``: reached, but with at least one such loop;
 * ``circling``: not reached by the time limit, and in the last ``WINDOW_S`` seconds the heading
   turned through more than 360 deg (range of the unwrapped heading);
@@ -34,9 +34,10 @@ import numpy as np
 
 from mission_tools.mission import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
                                    NODE_WAYPOINTS, SuiteConfig)
-from mission_tools.metrics import compute_metrics, heading_loops
+from mission_tools.metrics import compute_metrics
 from ship_common.params import ParameterError
 from ship_common.scenario import resolve_scenario, ScenarioError
+from waypoint_manager.mission_check import heading_loops
 
 #: Axes a spec may vary: name -> (scenario section, parameter, kind).
 AXES: dict[str, tuple[str, str, type]] = {
@@ -193,7 +194,7 @@ def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
             and np.all(np.isfinite(psi))):
         return 'diverged'
     if ts.complete:
-        loops = sum(heading_loops(psi, ts['leg']).values())
+        loops = heading_loops(psi, ts['leg'])
         return 'completed_with_loops' if loops else 'completed_on_path'
     last = t >= t[-1] - window_s
     turned = np.unwrap(psi[last])

@@ -185,5 +185,14 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
                        {'scenario': cfgs[i].name, 'title': cfgs[i].mission.title,
                         'guidance_law': cfgs[i].guidance.guidance_law,
                         'control_period': period},
-                       'passed a waypoint off the path' if off_path[i] else '')
+                       _reason(bool(complete[i]), bool(off_path[i]), limit))
             for i in range(n)]
+
+
+def _reason(complete: bool, off_path: bool, limit: float) -> str:
+    """Why a run ended, as :func:`mission_tools.batch.run_loop` says it (less the waypoint)."""
+    if complete:
+        return ''
+    if off_path:
+        return 'passed a waypoint off the path'
+    return 'sim-time limit %.0f s reached before completion' % limit

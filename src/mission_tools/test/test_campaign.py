@@ -14,7 +14,7 @@ import pytest
 
 from mission_tools.batch import TimeSeries
 from mission_tools.campaign import classify, expand_spec, main, OUTCOMES, SpecError
-from mission_tools.metrics import heading_loops
+from waypoint_manager.mission_check import heading_loops_per_leg as heading_loops
 
 TINY = """base: paper_straight
 sampling: grid

@@ -13,7 +13,9 @@ LIMIT = 150.0  # [s] short missions keep the test fast
 def _variants(name, variant):
     runs = [{}, {'psi0_deg': 90.0, 'current_speed': 0.2, 'current_direction_deg': 60.0},
             {'y0': 30.0, 'psi0_deg': -40.0},
-            # Starts near the end: completes long before the others (masking).
+            # Starts near the end and ends long before the others (masking): on the straight
+            # legs it passes waypoint 3 off the path and fails (issue 9's completion rule),
+            # on the spline it completes.
             {'x0': 350.0, 'y0': 25.0, 'psi0_deg': 80.0}]
     return [load_config(name, {'ship_sim': {**r, 'model_variant': variant},
                                'vf_guidance': {'delta': 12.0 if 'y0' in r else 6.5}})
@@ -36,8 +38,13 @@ def test_fleet_equals_run_batch(name, variant, tail):
         for c in COLUMNS:
             np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
         ends.add(got.end_time)
+        assert bool(got.reason) == bool(want.reason)
     assert len(ends) > 1          # the runs did end at different times
-    assert any(ts.complete for ts in fleet) and not all(ts.complete for ts in fleet)
+    last = fleet[-1]
+    assert last.end_time < LIMIT
+    assert (last.complete if name == 'paper_curved'
+            else last.reason == 'passed a waypoint off the path')
+    assert not all(ts.complete for ts in fleet)
 
 
 def test_fleet_refuses_runs_that_cannot_share_a_batch():
