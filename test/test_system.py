@@ -30,8 +30,9 @@ from mission_tools.metrics import compute_metrics
 from mission_tools.mission import load_config
 from mission_tools.recorder import TOPICS as RECORDED
 
-PER_STEP = ('/odom', '/clock', '/rudder_cmd', '/rudder_angle', '/heading_ref',
-            '/cross_track_error', '/path_reference')
+from ship_common.registry import per_step_topics
+
+PER_STEP = per_step_topics()
 ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BAGCHECK = os.path.join(ROOT, 'tools', 'bagcheck')
@@ -202,7 +203,7 @@ def test_every_mission_bag_decodes_with_rosbags(missions):
                 reader.deserialize(raw, conn.msgtype)
                 counts[conn.topic] = counts.get(conn.topic, 0) + 1
             assert {c.topic: c.msgcount for c in reader.connections} == counts, key
-        assert len(counts) == 11 and counts['/path'] == 1, key
+        assert set(counts) == set(RECORDED) and counts['/path'] == 1, key
 
 
 def test_scenario_is_stored_in_the_bag(missions):
