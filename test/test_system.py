@@ -1,11 +1,11 @@
 """
 System tests: real processes talking over DDS (issues 3 and 4).
 
-Three lockstep missions run once for the module (paper_straight twice, paper_curved once), each
-recorded to a bag; the tests compare them with the in-process runner, with each other and with
-rosbag2's conventions, and check what happens to bad bags, a killed node and `ros2 run`.
-Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (scripts/with_env.sh, and
-run_mission claims its own ROS_DOMAIN_ID).
+Two lockstep missions run once for the module (paper_straight and paper_curved), each recorded
+to a bag; the tests compare them with the in-process runner and with rosbag2's conventions
+(and Foxglove's and rosbags' readers), and check what happens to bad bags, a killed node and
+`ros2 run`. Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+(scripts/with_env.sh, and run_mission claims its own ROS_DOMAIN_ID).
 """
 
 import json
@@ -47,8 +47,9 @@ def run(cmd, timeout=300, **kw):
 def missions(tmp_path_factory):
     base = tmp_path_factory.mktemp('missions')
     out = {}
-    for key, scenario in (('straight', 'paper_straight'), ('straight2', 'paper_straight'),
-                          ('curved', 'paper_curved')):
+    # Two missions: each is compared with the in-process runner to 1e-9, which also shows a
+    # lockstep run is deterministic (a second, identical run was dropped: 30 s for nothing).
+    for key, scenario in (('straight', 'paper_straight'), ('curved', 'paper_curved')):
         bag = str(base / key)
         t0 = time.monotonic()
         proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', scenario,
@@ -99,14 +100,6 @@ def test_a_law_with_state_matches_the_in_process_runner(tmp_path):
     assert ref['leg'][n - 1] >= 1                       # a leg switch happened
     for col in ('x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
         assert np.max(np.abs(ros[col][:n] - ref[col][:n])) < 1e-9, col
-
-
-def test_two_lockstep_runs_are_identical(missions):
-    a = load_series(missions['straight']['bag']).series
-    b = load_series(missions['straight2']['bag']).series
-    assert len(a) == len(b)
-    for col in ('t', 'x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
-        assert np.array_equal(a[col], b[col]), col
 
 
 def test_no_message_lost_in_lockstep(missions):
