@@ -45,12 +45,14 @@ _NAMES = ('sqrt', 'sin', 'cos', 'tanh', 'atan', 'atan2', 'exp', 'log', 'hypot', 
 
 #: Operations on Python floats (``math``; ``where`` is a plain conditional expression).
 SCALAR = Ops('scalar', abs=abs, where=_where, clip=_clip, minimum=min, maximum=max, stack=tuple,
-             wrap_to_pi=wrap_to_pi, **{n: getattr(math, n) for n in _NAMES})
+             wrap_to_pi=wrap_to_pi, isnan=math.isnan,
+             nan_to_num=lambda v: 0.0 if math.isnan(v) else v,
+             **{n: getattr(math, n) for n in _NAMES})
 
 #: Elementwise operations on numpy arrays (one element per run).
 ARRAY = Ops('array', abs=np.abs, where=np.where, clip=_clip_array, minimum=np.minimum,
             stack=np.array,
-            maximum=np.maximum, wrap_to_pi=wrap_to_pi,
+            maximum=np.maximum, wrap_to_pi=wrap_to_pi, isnan=np.isnan, nan_to_num=np.nan_to_num,
             **{n: getattr(np, {'atan': 'arctan', 'atan2': 'arctan2'}.get(n, n))
                for n in _NAMES})
 

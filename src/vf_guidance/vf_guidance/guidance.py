@@ -20,9 +20,10 @@ Every law is one pure function with the same signature (:data:`LawFunction`)::
     theta    exponent of the vector field [-] (1 for the line-of-sight laws, NaN for Nelson's)
 
 Each argument may be a Python float or a numpy array of shape (N,): the laws are written once
-with elementwise operations of a backend ``xp`` (numpy's ufuncs for arrays, ``math`` for
-floats, which is 10 times faster on one value) and arithmetic masks instead of a Python ``if``
-on values, so one code path serves the suite's single ship and a vectorised batch of ships.
+with the elementwise operations of :func:`ship_common.xp.ops` (numpy's ufuncs for arrays,
+``math`` for floats, which is 10 times faster on one value) and arithmetic masks instead of a
+Python ``if`` on values, so one code path serves the suite's single ship and a vectorised
+batch of ships.
 :data:`LAWS` maps ``guidance_law`` names to the functions; :func:`guidance` evaluates eq. (6),
 the crab-angle source and the chosen law in one step, and is what both the guidance node and
 the in-process runner call::
@@ -66,13 +67,13 @@ time constant ``crab_filter_tau`` (started at the first measurement); ``none``, 
 
 import math
 from dataclasses import dataclass
-from types import SimpleNamespace
 from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
 from ship_common.angles import wrap_to_pi
 from ship_common.params import ParameterError, param, validate_fields
+from ship_common.xp import ops
 
 #: The guidance laws, by ``guidance_law`` name (the first is the default).
 LAW_NAMES = ('vector_field', 'los', 'ilos', 'alos', 'nelson')
@@ -81,23 +82,6 @@ CRAB_SOURCES = ('measured', 'filtered', 'none')
 
 Value = Any
 """A float or a numpy array of shape (N,) (one value per ship)."""
-
-#: Elementwise operations for floats (math) and for arrays (numpy), same names.
-_MATH = SimpleNamespace(
-    sin=math.sin, cos=math.cos, log=math.log, exp=math.exp, arctan=math.atan,
-    arctan2=math.atan2, hypot=math.hypot, sqrt=math.sqrt, abs=abs, copysign=math.copysign,
-    maximum=max, minimum=min, isnan=math.isnan,
-    nan_to_num=lambda v: 0.0 if math.isnan(v) else v)
-_NUMPY = SimpleNamespace(
-    sin=np.sin, cos=np.cos, log=np.log, exp=np.exp, arctan=np.arctan, arctan2=np.arctan2,
-    hypot=np.hypot, sqrt=np.sqrt, abs=np.abs, copysign=np.copysign, maximum=np.maximum,
-    minimum=np.minimum, isnan=np.isnan, nan_to_num=np.nan_to_num)
-
-
-def _xp(v: Value) -> SimpleNamespace:
-    """Return the backend for ``v``: numpy for arrays, math for floats."""
-    return _NUMPY if isinstance(v, np.ndarray) else _MATH
-
 
 ThetaFunction = Callable[[float], float]
 """theta(y_e): cross-track error [m] to the exponent [-] (the paper's theta(t, y_e))."""
@@ -216,7 +200,7 @@ def cross_track_error(x: Value, y: Value, x_p: Value, y_p: Value, gamma_p: Value
     :param y_p: origin of the path-tangential frame, east [m]
     :param gamma_p: path-tangential angle [rad]
     """
-    xp = _xp(x)
+    xp = ops(x)
     return -(x - x_p) * xp.sin(gamma_p) + (y - y_p) * xp.cos(gamma_p)
 
 
@@ -227,16 +211,16 @@ def vector_field_angle(y_e: Value, delta: Value, theta: Value) -> Value:
     With z = theta ln(|y_e|/Delta) and a = atan(e^-|z|): atan(e^z) = pi/2 - a for z > 0, a
     otherwise; e^-|z| <= 1 never overflows, y_e = 0 gives 0 and a huge exponent pi/2.
     """
-    xp = _xp(y_e)
+    xp = ops(y_e)
     z = theta * xp.log(xp.maximum(xp.abs(y_e) / delta, 1e-300))
-    a = xp.arctan(xp.exp(-xp.abs(z)))
+    a = xp.atan(xp.exp(-xp.abs(z)))
     return xp.copysign((z > 0.0) * (0.5 * math.pi - a) + (z <= 0.0) * a, y_e)
 
 
 def crab_angle(u: Value, v: Value, min_speed: float = 0.0) -> Value:
     """Crab angle beta = atan2(v, u) [rad] from the body velocity over ground (eq. 10)."""
-    xp = _xp(u)
-    return xp.arctan2(v, u) * (xp.hypot(u, v) > min_speed)
+    xp = ops(u)
+    return xp.atan2(v, u) * (xp.hypot(u, v) > min_speed)
 
 
 class LawResult(NamedTuple):
@@ -272,7 +256,7 @@ def law_los(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     (lookahead-based LOS steering); the paper's eq. (13) with theta = 1.
     """
     del dt
-    return LawResult(gamma_p - _xp(y_e).arctan(y_e / params.delta), beta_c, 1.0 + 0.0 * y_e,
+    return LawResult(gamma_p - ops(y_e).atan(y_e / params.delta), beta_c, 1.0 + 0.0 * y_e,
                      state)
 
 
@@ -287,12 +271,12 @@ def law_ilos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     used (the integral compensates the drift).
     """
     del beta_c
-    xp = _xp(y_e)
+    xp = ops(y_e)
     d, kappa = params.delta, params.ilos_kappa
     y_int = state.y_int
     y_int = y_int + dt * d * y_e / (d * d + (y_e + kappa * y_int) ** 2)
-    los = xp.arctan(y_e / d)
-    beta = xp.arctan((y_e + kappa * y_int) / d) - los
+    los = xp.atan(y_e / d)
+    beta = xp.atan((y_e + kappa * y_int) / d) - los
     return LawResult(gamma_p - los, beta, 1.0 + 0.0 * y_e, state._replace(y_int=y_int))
 
 
@@ -306,11 +290,11 @@ def law_alos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     is not used (beta_hat estimates the crab angle).
     """
     del beta_c
-    xp = _xp(y_e)
+    xp = ops(y_e)
     d, bmax = params.delta, params.alos_beta_max
     b = state.beta_hat + dt * params.alos_gamma * d * y_e / xp.sqrt(d * d + y_e * y_e)
     b = xp.minimum(xp.maximum(b, -bmax), bmax)
-    return LawResult(gamma_p - xp.arctan(y_e / d), b, 1.0 + 0.0 * y_e,
+    return LawResult(gamma_p - xp.atan(y_e / d), b, 1.0 + 0.0 * y_e,
                      state._replace(beta_hat=b))
 
 
@@ -323,7 +307,7 @@ def law_nelson(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     field (their sliding-mode course loop is replaced by the suite's autopilot); beta = beta_c.
     """
     del dt
-    chi = params.nelson_chi_inf * (2.0 / math.pi) * _xp(y_e).arctan(params.nelson_k * y_e)
+    chi = params.nelson_chi_inf * (2.0 / math.pi) * ops(y_e).atan(params.nelson_k * y_e)
     return LawResult(gamma_p - chi, beta_c, math.nan + 0.0 * y_e, state)
 
 
@@ -351,7 +335,7 @@ def crab_from_source(u: Value, v: Value, u_f: Value, v_f: Value, params: Guidanc
         return crab_angle(u, v, params.min_speed_for_crab), u_f, v_f
     if src == 'none':
         return 0.0 * u, u_f, v_f
-    xp = _xp(u)
+    xp = ops(u)
     fresh = xp.isnan(u_f)
     a = 1.0 - xp.exp(-dt / params.crab_filter_tau)
     u0, v0 = xp.nan_to_num(u_f), xp.nan_to_num(v_f)
