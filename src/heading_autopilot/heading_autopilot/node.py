@@ -15,6 +15,9 @@ the step dt comes from odometry stamps. Safe output: when odometry or the headin
 NaN, or older than ``input_timeout`` (sim time; /heading_ref has no stamp, so its receive time
 on the node's sim clock is used), the node publishes 0.0 (rudder amidships), says so on
 /diagnostics, and restarts the controller from the measured heading when inputs return.
+Likewise for an odometry stamp that goes backwards or jumps more than ``max_step`` ahead
+(:mod:`ship_common.stamp_guard`): the reference filter integrates over the step, so a bad
+stamp would ask it for an absurd number of substeps.
 """
 
 import math
@@ -27,10 +30,12 @@ from rclpy.node import Node
 from std_msgs.msg import Float64
 
 from heading_autopilot.smc import autopilot_step, AutopilotParams, AutopilotState
+from ship_common.stamp_guard import StampGuard, step_since
 from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription, OK,
                                       ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
-from ship_common.ros_conversions import heading_from_topic, Measurement, odometry_to_measurement
+from ship_common.ros_conversions import (float64_msg, heading_from_topic, Measurement,
+                                         MessageRefused, odometry_to_measurement)
 
 
 @dataclass(frozen=True)
@@ -41,6 +46,10 @@ class AutopilotNodeSettings:
                                  0.0, 3600.0, low_open=True)
     safe_output_period: float = param(0.1, 'Wall-clock period of the safe-output check', 's',
                                       0.0, 10.0, low_open=True)
+    max_step: float = param(0.5, 'Longest accepted step between odometry stamps (5 control '
+                            'periods of 0.1 s); a longer step or a stamp going backwards '
+                            'restarts the controller and holds the rudder amidships', 's',
+                            0.0, 3600.0, low_open=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""
@@ -53,7 +62,8 @@ class AutopilotNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
         super().__init__('heading_autopilot', **kwargs)
-        self.settings = ParamBinding(self, AutopilotNodeSettings)
+        self.settings = ParamBinding(self, AutopilotNodeSettings, on_change=self._new_settings)
+        self.stamps = StampGuard(self.settings.value.max_step)
         self.params = ParamBinding(self, AutopilotParams)
         self.state = AutopilotState()
         self.odom: Measurement | None = None
@@ -72,14 +82,25 @@ class AutopilotNode(Node):
                           clock=Clock(clock_type=STEADY))
         self.diag.set(OK, 'waiting for /odom and /heading_ref')
 
+    def _new_settings(self, settings: AutopilotNodeSettings) -> None:
+        self.stamps.max_step = settings.max_step
+
     def _now(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
     def on_odom(self, msg: Odometry) -> None:
         """Take a fresh state; compute if a fresh heading reference is waiting."""
-        m = odometry_to_measurement(msg)
+        try:
+            m = odometry_to_measurement(msg)
+        except MessageRefused as exc:
+            self.hold_safe('odometry refused: %s' % exc.reason)
+            return
         if not (math.isfinite(m.psi) and math.isfinite(m.r)):
             self.hold_safe('non-finite odometry')
+            return
+        step = self.stamps.check(m.t)
+        if not step.ok:
+            self.hold_safe('odometry %s' % step.reason)
             return
         self.odom, self.odom_fresh = m, True
         if self.first_odom_t is None:
@@ -101,35 +122,45 @@ class AutopilotNode(Node):
         m = self.odom
         assert m is not None and self.heading is not None
         self.odom_fresh = self.heading_fresh = False
-        dt = 0.0 if self.t_prev is None else max(m.t - self.t_prev, 0.0)
+        # Each odometry step is within max_step, but commands can skip states (a heading
+        # missing for a while): bound the step since the last command with the same rule.
+        step = step_since(self.t_prev, m.t, self.settings.value.max_step)
+        if not step.ok:
+            self.hold_safe('step since the last command refused: %s' % step.reason)
+            return
         self.t_prev = m.t
         p = self.params.value
-        out, self.state = autopilot_step(self.state, m.psi, m.r, self.heading, dt, p)
+        try:
+            out, self.state = autopilot_step(self.state, m.psi, m.r, self.heading, step.dt, p)
+        except ValueError as exc:
+            self.hold_safe('controller refused the step: %s' % exc, ERROR)
+            return
         cmd = out.delta_c
         if not math.isfinite(cmd):
-            self.hold_safe('non-finite command (controller reset)')
+            self.hold_safe('non-finite command (controller reset)', ERROR)
             return
         if self.safe_reason:
             self.get_logger().info('inputs good again: control resumed (%s cleared)'
                                    % self.safe_reason)
             self.safe_reason = ''
-        self.pub.publish(Float64(data=min(max(cmd, -p.delta_max), p.delta_max)))
+        self.pub.publish(float64_msg(min(max(cmd, -p.delta_max), p.delta_max)))
         self.diag.set(WARN if out.saturated else OK,
                       'rudder saturated' if out.saturated else 'steering',
                       s=out.s, heading_error_rad=out.psi_tilde, psi_d_filtered_rad=out.psi_d,
                       r_d_rad_s=out.r_d, integral_rad_s=self.state.z, rudder_cmd_rad=cmd,
                       saturated=str(out.saturated).lower(), safe_output='false')
 
-    def hold_safe(self, reason: str) -> None:
-        """Publish rudder amidships, reset the controller, and report why."""
+    def hold_safe(self, reason: str, level: bytes = WARN) -> None:
+        """Publish rudder amidships, reset the controller, and report why (at ``level``)."""
         if reason != self.safe_reason:
             self.get_logger().warn('holding rudder amidships: %s' % reason)
         self.safe_reason = reason
         self.state = AutopilotState()
         self.t_prev = None
+        self.stamps.reset()     # the controller restarts: no step is integrated across
         self.odom_fresh = self.heading_fresh = False
-        self.pub.publish(Float64(data=0.0))
-        self.diag.set(ERROR if 'command' in reason else WARN, 'safe output: %s' % reason,
+        self.pub.publish(float64_msg(0.0))
+        self.diag.set(level, 'safe output: %s' % reason,
                       safe_output='true', rudder_cmd_rad=0.0)
 
     def check_inputs(self) -> None:

@@ -31,6 +31,14 @@ from dataclasses import dataclass, replace
 from ship_common.angles import wrap_to_pi
 from ship_common.params import param, validate_fields
 
+#: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
+#: well below this; the core refuses a longer step instead of spinning for hours (one /odom
+#: stamped 2e9 s ahead once asked for ~2e9 substeps).
+MAX_FILTER_SUBSTEPS = 10_000
+
+#: The rudder stop of the plant and the paper's saturation, 35 deg [rad].
+RUDDER_STOP_RAD = math.radians(35.0)
+
 
 @dataclass(frozen=True)
 class AutopilotParams:
@@ -46,8 +54,11 @@ class AutopilotParams:
                        0.0, 10.0, low_open=True)
     phi: float = param(1.0, 'Boundary layer phi of eta tanh(s / phi) in place of sgn(s)',
                        'rad/s', 0.0, 1e3, low_open=True)
-    delta_max: float = param(math.radians(35.0), 'Rudder command limit (paper: 35 deg)', 'rad',
-                             0.0, 1.5, low_open=True)
+    # At most the plant's rudder stop: the paper saturates the rudder at 35 deg, and the Esso
+    # Osaka's servo (ship_sim) stops there too; a larger limit would only let the command run
+    # past what the rudder can do, and the integral would wind up against the stop.
+    delta_max: float = param(RUDDER_STOP_RAD, 'Rudder command limit, at most the rudder stop '
+                             '(paper: 35 deg)', 'rad', 0.0, RUDDER_STOP_RAD, low_open=True)
     integral_limit: float = param(30.0, 'Clamp of the heading-error integral z of eq. (21)',
                                   'rad s', 0.0, 1e6, low_open=True)
     ref_omega: float = param(0.5, 'Natural frequency of the third-order reference filter',
@@ -99,10 +110,17 @@ def reference_filter_step(ref: ReferenceState, psi_ref: float, dt: float,
 
     RK4 in substeps of at most 0.5 / ref_omega, so a fast filter stays stable at any control
     period; r_d is limited to +-ref_max_rate.
+
+    :raises ValueError: dt is not finite, or needs more than MAX_FILTER_SUBSTEPS substeps
     """
+    if not math.isfinite(dt):
+        raise ValueError('reference filter: dt = %r s is not finite' % (dt,))
     if dt <= 0.0:
         return ref
     w, z2 = p.ref_omega, 2.0 * p.ref_zeta + 1.0
+    if dt * w / 0.5 > MAX_FILTER_SUBSTEPS:
+        raise ValueError('reference filter: dt = %.6g s needs more than %d substeps at '
+                         'ref_omega = %g rad/s; refused' % (dt, MAX_FILTER_SUBSTEPS, w))
     w3, w2 = w ** 3, w * w
     rmax = p.ref_max_rate
 
@@ -153,6 +171,7 @@ def autopilot_step(state: AutopilotState, psi: float, r: float, psi_ref: float, 
     :param psi_ref: desired heading from the guidance, eq. (43) [rad]
     :param dt: time since the previous step [s]; 0 on the first step
     :returns: the output and the new state
+    :raises ValueError: dt is not finite or too long for the filter (see MAX_FILTER_SUBSTEPS)
     """
     ref = state.ref if state.ref is not None else ReferenceState(wrap_to_pi(psi), r, 0.0)
     ref = reference_filter_step(ref, psi_ref, dt, p)

@@ -93,8 +93,71 @@ def test_nan_odometry_holds_rudder_amidships(h):
 @pytest.mark.parametrize('name, value, match', [
     ('k_d', float('nan'), r'^Parameter k_d out of range .* value: nan$'),
     ('nomoto_k', 0.0, r'^nomoto_k: must be > 0'),
-    ('delta_max', 2.0, r'^Parameter delta_max out of range Min: 0.0, Max: 1.5'),
+    ('delta_max', 2.0, r'^Parameter delta_max out of range Min: 0.0, Max: 0.610865'),
+    ('delta_max', math.radians(36.0), r'^Parameter delta_max out of range'),
+    ('max_step', 0.0, r'max_step'),
 ])
 def test_bad_parameters_are_refused(h, name, value, match):
     res = h.node.set_parameters([Parameter(name, value=value)])[0]
     assert not res.successful and re.search(match, res.reason), res.reason
+
+
+def _pair(odom, heading, stamp_ns, psi_ref_deg=20.0):
+    odom.publish(fill_odometry(Odometry(), stamp_ns, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    heading.publish(Float64(data=heading_to_topic(math.radians(psi_ref_deg))))
+
+
+def test_a_stamp_far_ahead_or_backwards_holds_amidships_and_restarts(h):
+    odom, heading, clock, cmds = _io(h)
+    _pair(odom, heading, 10_000_000_000)
+    assert h.spin_until(lambda: len(cmds) == 1)
+    _pair(odom, heading, 10_100_000_000)
+    assert h.spin_until(lambda: len(cmds) == 2 and cmds[-1].data > 0.0)
+    # 20,000 s ahead (the fault was 2e9 s: ~2e9 filter substeps, hours): refused at once.
+    _pair(odom, heading, 20_000_000_000_000)
+    assert h.spin_until(lambda: 'jumped' in h.node.safe_reason and len(cmds) == 3)
+    assert cmds[-1].data == 0.0
+    assert 'max_step = 0.5 s' in h.node.diag.message
+    assert h.node.state.ref is None                      # the controller was restarted
+    # The next stamp starts the restarted controller (whatever the clock did); 0.1 s steps
+    # steer again, and a stamp going backwards is refused like a jump.
+    for stamp in (10_200_000_000, 10_300_000_000):
+        _pair(odom, heading, stamp)
+    assert h.spin_until(lambda: h.node.safe_reason == '' and cmds[-1].data > 0.0)
+    n = len(cmds)
+    _pair(odom, heading, 10_250_000_000)
+    assert h.spin_until(lambda: 'backwards by 0.05 s' in h.node.safe_reason and len(cmds) > n)
+    assert cmds[-1].data == 0.0
+
+
+def test_a_gap_between_commands_longer_than_max_step_restarts_the_controller(h):
+    odom, heading, clock, cmds = _io(h)
+    _pair(odom, heading, 10_000_000_000)
+    assert h.spin_until(lambda: len(cmds) == 1)
+    # States every 0.1 s but no heading for 0.6 s: the next command would integrate 0.6 s.
+    for k in range(1, 7):
+        odom.publish(fill_odometry(Odometry(), 10_000_000_000 + k * 100_000_000, 0.0, 0.0,
+                                   0.0, 0.4, 0.0, 0.0))
+    h.spin_for(0.2)
+    heading.publish(Float64(data=heading_to_topic(math.radians(20.0))))
+    assert h.spin_until(lambda: 'since the last command' in h.node.safe_reason and len(cmds) == 2)
+    assert cmds[-1].data == 0.0
+
+
+def test_a_zero_quaternion_holds_amidships_with_the_reason(h):
+    odom, heading, clock, cmds = _io(h)
+    reasons = []
+    hold = h.node.hold_safe
+    h.node.hold_safe = lambda reason, *a: (reasons.append(reason), hold(reason, *a))
+    # Asked to head north; a zero quaternion used to read as ENU yaw 0 (east), so the second
+    # command turned hard to port. It has no heading: amidships, with the reason.
+    for stamp in (0, 100_000_000):
+        msg = fill_odometry(Odometry(), stamp, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0)
+        o = msg.pose.pose.orientation
+        o.x = o.y = o.z = o.w = 0.0
+        odom.publish(msg)
+        heading.publish(Float64(data=heading_to_topic(0.0)))
+    assert h.spin_until(lambda: len(cmds) >= 2)
+    h.spin_for(0.2)
+    assert all(c.data == 0.0 for c in cmds)
+    assert reasons[0].startswith('odometry refused: zero orientation quaternion')

@@ -108,7 +108,30 @@ def test_reference_filter_ignores_zero_dt():
 
 
 @pytest.mark.parametrize('name, value', [('k_d', 0.0), ('lam', float('nan')),
-                                         ('nomoto_k', -0.1), ('delta_max', float('inf'))])
+                                         ('nomoto_k', -0.1), ('delta_max', float('inf')),
+                                         ('delta_max', math.radians(35.0) + 1e-9)])
 def test_bad_parameters_refused(name, value):
     with pytest.raises(ParameterError, match=name):
         AutopilotParams(**{name: value})
+
+
+def test_delta_max_stops_at_the_rudder_stop_of_35_deg():
+    assert AutopilotParams(delta_max=math.radians(35.0)).delta_max == math.radians(35.0)
+    with pytest.raises(ParameterError, match=r'delta_max: must be <= 0.610865'):
+        AutopilotParams(delta_max=math.radians(40.0))
+
+
+@pytest.mark.parametrize('dt', [1e5, float('inf'), float('nan')])
+def test_an_absurd_step_is_refused_not_substepped(dt):
+    # 2e9 s once asked the filter for ~2e9 substeps (hours); 1e5 s for 1e5. The core refuses
+    # anything past MAX_FILTER_SUBSTEPS (10,000: dt = 10,000 s at ref_omega = 0.5 rad/s).
+    ref = ReferenceState(0.1, 0.0, 0.0)
+    with pytest.raises(ValueError, match='reference filter: dt'):
+        reference_filter_step(ref, 1.0, dt, P)
+    with pytest.raises(ValueError, match='reference filter: dt'):
+        autopilot_step(AutopilotState(ref=ref), 0.1, 0.0, 1.0, dt, P)
+
+
+def test_the_longest_accepted_step_is_still_computed():
+    out, st = autopilot_step(AutopilotState(), 0.0, 0.0, 0.5, 9999.0, P)
+    assert math.isfinite(out.delta_c) and st.ref.psi == pytest.approx(0.5, abs=1e-6)

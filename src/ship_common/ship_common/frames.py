@@ -100,6 +100,27 @@ def quaternion_from_yaw(yaw: float) -> tuple[float, float, float, float]:
     return (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw))
 
 
+#: Quaternions shorter than this carry no rotation (a zero quaternion is not a yaw of 0).
+MIN_QUATERNION_NORM = 1e-6
+
+
+def quaternion_norm(x: float, y: float, z: float, w: float) -> float:
+    """Return the Euclidean norm of a quaternion (NaN or inf when a component is)."""
+    return math.sqrt(x * x + y * y + z * z + w * w)
+
+
 def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
-    """Return the yaw [rad] of a quaternion (the z-y-x Euler angle), wrapped to [-pi, pi)."""
+    """
+    Return the yaw [rad] of a quaternion (the z-y-x Euler angle), wrapped to [-pi, pi).
+
+    The quaternion is normalised first, so any non-zero multiple of a rotation gives its yaw
+    (ROS does not promise unit quaternions on the wire). A zero, near-zero or non-finite
+    quaternion has no rotation: the result is NaN, never 0 (callers refuse it;
+    ``ros_conversions`` says why).
+    """
+    n = quaternion_norm(x, y, z, w)
+    if not (math.isfinite(n) and n >= MIN_QUATERNION_NORM):
+        return float('nan')
+    if n != 1.0:
+        x, y, z, w = x / n, y / n, z / n, w / n
     return wrap_to_pi(math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))

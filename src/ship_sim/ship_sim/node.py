@@ -43,7 +43,7 @@ from std_msgs.msg import Bool, Float64
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
                                       ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
-from ship_common.ros_conversions import fill_odometry
+from ship_common.ros_conversions import fill_odometry, float64_msg
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
                                  ShipParams)
@@ -147,14 +147,14 @@ class ShipSimNode(Node):
         clk = ClockMsg()
         clk.clock.sec, clk.clock.nanosec = sec, nsec
         self.pub_clock.publish(clk)
-        self.pub_rudder.publish(Float64(data=self.x.delta))
+        self.pub_rudder.publish(float64_msg(self.x.delta))
         self.sent_at = time.monotonic()
 
     def step(self) -> None:
         """Integrate from t_k to t_k+1 with the current command; the governor sets n."""
         dt = self.period_ns * 1e-9
         n, self.gov = governor_step(self.gov, self.x.u_r, dt, self.plant)
-        self.pub_shaft.publish(Float64(data=n))
+        self.pub_shaft.publish(float64_msg(n))
         self.x = self.plant.step(self.x, self.cmd, n, dt)
         self.k += 1
         t = to_seconds(*split_ns(self.t_ns))

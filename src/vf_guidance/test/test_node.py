@@ -85,3 +85,69 @@ def test_good_parameter_is_applied(h):
     res = h.node.set_parameters([Parameter('delta', value=13.0)])[0]
     assert res.successful
     assert h.node.params.value.delta == 13.0
+
+
+def _zero_quaternion(msg, pose):
+    o = pose.orientation
+    o.x = o.y = o.z = o.w = 0.0
+    return msg
+
+
+def test_a_zero_quaternion_on_odometry_gives_no_heading_and_says_why(h):
+    odom, ref, heading, cte = _inputs(h)
+    # Read as yaw 0 (east) it turned a northbound ship on a northbound path hard to port.
+    msg = fill_odometry(Odometry(), 1_000_000_000, 10.0, 0.0, 0.0, 0.4, 0.0, 0.0)
+    odom.publish(_zero_quaternion(msg, msg.pose.pose))
+    ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 10.0, 0.0, 0.0))
+    h.spin_for(0.3)
+    assert not heading and not cte
+    assert h.node.dropped == 1
+    assert h.node.diag.message.startswith('dropped odometry: zero orientation quaternion')
+
+
+def test_a_zero_quaternion_on_the_path_reference_is_refused(h):
+    odom, ref, heading, cte = _inputs(h)
+    odom.publish(fill_odometry(Odometry(), 1_000_000_000, 10.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    msg = fill_path_reference(PoseStamped(), 1_000_000_000, 10.0, 0.0, 0.0)
+    ref.publish(_zero_quaternion(msg, msg.pose))
+    h.spin_for(0.3)
+    assert not heading and not cte
+    assert h.node.diag.message.startswith('dropped path reference: zero orientation')
+
+
+def test_a_non_unit_quaternion_is_normalised_and_counted(h):
+    odom, ref, heading, cte = _inputs(h)
+    msg = fill_odometry(Odometry(), 1_000_000_000, 10.0, 6.5, 0.0, 0.4, 0.0, 0.0)
+    o = msg.pose.pose.orientation
+    o.z, o.w = 3.0 * o.z, 3.0 * o.w
+    odom.publish(msg)
+    ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 10.0, 0.0, 0.0))
+    assert h.spin_until(lambda: heading and cte)
+    assert heading[0].data == pytest.approx(math.radians(135.0))   # as with the unit one
+    assert h.node.normalised == 1
+    assert h.node.diag.values['normalised_quaternions'] == 1
+
+
+@pytest.mark.parametrize('x', [1e308, -1e308, 2e7])
+def test_positions_of_absurd_magnitude_publish_nothing(h, x):
+    odom, ref, heading, cte = _inputs(h)
+    # 1e308 used to give y_e = inf on /cross_track_error.
+    odom.publish(fill_odometry(Odometry(), 1_000_000_000, x, x, 0.0, 0.4, 0.0, 0.0))
+    ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 0.0, 0.0, 0.0))
+    odom.publish(fill_odometry(Odometry(), 1_100_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    ref.publish(fill_path_reference(PoseStamped(), 1_100_000_000, x, -x, 0.0))
+    h.spin_for(0.4)
+    assert not heading and not cte
+    assert h.node.dropped == 2
+    assert 'beyond +-1e+07 m' in h.node.diag.message
+
+
+def test_odometry_stamped_far_ahead_or_backwards_is_dropped(h):
+    odom, ref, heading, cte = _inputs(h)
+    for stamp in (1_000_000_000, 2_000_000_000_000_000_000, 1_100_000_000):
+        odom.publish(fill_odometry(Odometry(), stamp, 10.0, 6.5, 0.0, 0.4, 0.0, 0.0))
+        ref.publish(fill_path_reference(PoseStamped(), stamp, 10.0, 0.0, 0.0))
+        h.spin_for(0.2)
+    assert len(heading) == 1      # the first; 2e9 s jumped, then 1.1 s went backwards
+    assert h.node.dropped == 2
+    assert 'went backwards' in h.node.diag.message

@@ -12,11 +12,17 @@ Publishes
     ``/diagnostics``: y_e, theta(t, y_e), beta, chi_d, stale or dropped inputs.
 
 Each path reference is paired with the odometry of the same stamp, whatever order they arrive
-in, so that the law uses one consistent instant. NaN inputs are dropped; when odometry is older
-than ``odom_timeout`` (sim time) no heading reference is published (the autopilot then holds
-the rudder amidships) and /diagnostics says so; output resumes when good input returns.
+in, so that the law uses one consistent instant. Inputs that no core can use are dropped and
+counted on /diagnostics with the reason (:mod:`ship_common.ros_conversions`: NaN, a zero
+quaternion, a position beyond 1e7 m; a non-unit quaternion is normalised and counted), and so
+is odometry whose stamp goes backwards or jumps more than ``max_step`` ahead
+(:mod:`ship_common.stamp_guard`); a non-finite result of the law is never published. When
+odometry is older than ``odom_timeout`` (sim time) no heading reference is published (the
+autopilot then holds the rudder amidships) and /diagnostics says so; output resumes when good
+input returns.
 """
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,8 +35,11 @@ from std_msgs.msg import Float64
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, OK,
                                       ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
-from ship_common.ros_conversions import (heading_to_topic, Measurement, odometry_to_measurement,
-                                         path_reference_to_ned, PathPose)
+from ship_common.ros_conversions import (float64_msg, heading_to_topic, Measurement,
+                                         MessageRefused, odometry_to_measurement,
+                                         path_reference_to_ned, PathPose,
+                                         quaternion_normalised)
+from ship_common.stamp_guard import StampGuard
 from vf_guidance.guidance import check_theta, guidance, GuidanceParams
 
 KEEP = 50  # unpaired messages kept per input
@@ -42,6 +51,11 @@ class GuidanceNodeSettings:
 
     odom_timeout: float = param(1.0, 'Odometry older than this (sim time) is stale', 's',
                                 0.0, 3600.0, low_open=True)
+    max_step: float = param(1.0, 'Longest accepted step between odometry stamps (10 control '
+                            'periods of 0.1 s, the default odom_timeout: a longer gap means '
+                            'the odometry went stale in between); odometry stamped further '
+                            'ahead, or going backwards, is dropped', 's', 0.0, 3600.0,
+                            low_open=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""
@@ -54,7 +68,11 @@ class GuidanceNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
         super().__init__('vf_guidance', **kwargs)
-        self.settings = ParamBinding(self, GuidanceNodeSettings)
+        self.settings = ParamBinding(
+            self, GuidanceNodeSettings,
+            on_change=lambda st: setattr(self.stamps, 'max_step', st.max_step))
+        self.stamps = StampGuard(self.settings.value.max_step)
+        self.normalised = 0
         self.params = ParamBinding(self, GuidanceParams, check=lambda p: check_theta(p.theta()))
         self.odom: dict[int, Measurement] = {}
         self.refs: dict[int, PathPose] = {}
@@ -71,10 +89,16 @@ class GuidanceNode(Node):
 
     def on_odom(self, msg: Odometry) -> None:
         """Store the odometry for pairing; compute if its path reference is already here."""
-        m = odometry_to_measurement(msg)
-        if not m.finite():
-            self._drop('non-finite odometry')
+        try:
+            m = odometry_to_measurement(msg)
+        except MessageRefused as exc:
+            self._drop('odometry: %s' % exc.reason)
             return
+        step = self.stamps.check(m.t)
+        if not step.ok:
+            self._drop('odometry: %s' % step.reason)
+            return
+        self._count_normalised(m.q_norm)
         self.last_odom_stamp = m.t
         self.odom[m.stamp_ns] = m
         self._trim(self.odom)
@@ -83,10 +107,15 @@ class GuidanceNode(Node):
 
     def on_ref(self, msg: PoseStamped) -> None:
         """Store the path reference for pairing; compute if its odometry is already here."""
-        ref = path_reference_to_ned(msg)
-        if not ref.finite():
-            self._drop('non-finite path reference')
+        try:
+            ref = path_reference_to_ned(msg)
+        except MessageRefused as exc:
+            self._drop('path reference: %s' % exc.reason)
             return
+        if not ref.finite():
+            self._drop('path reference: non-finite')
+            return
+        self._count_normalised(ref.q_norm)
         m = self.odom.pop(ref.stamp_ns, None)
         if m is None:
             self.refs[ref.stamp_ns] = ref
@@ -97,6 +126,14 @@ class GuidanceNode(Node):
     def _trim(self, store: dict) -> None:
         while len(store) > KEEP:
             store.pop(next(iter(store)))
+
+    def _count_normalised(self, q_norm: float) -> None:
+        if quaternion_normalised(q_norm):
+            self.normalised += 1
+            self.diag.set(self.diag.level, self.diag.message,
+                          normalised_quaternions=self.normalised)
+            self.get_logger().warn('normalised a quaternion of norm %.6g (%d so far)'
+                                   % (q_norm, self.normalised), throttle_duration_sec=5.0)
 
     def _drop(self, what: str) -> None:
         self.dropped += 1
@@ -109,8 +146,12 @@ class GuidanceNode(Node):
             return
         out = guidance(m.t, m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p,
                        self.params.value)
-        self.pub_cte.publish(Float64(data=out.y_e))
-        self.pub_heading.publish(Float64(data=heading_to_topic(out.psi_d)))
+        psi_d = heading_to_topic(out.psi_d)
+        if not (math.isfinite(out.y_e) and math.isfinite(psi_d)):
+            self._drop('result of the law: y_e = %r, psi_d = %r' % (out.y_e, psi_d))
+            return
+        self.pub_cte.publish(float64_msg(out.y_e))
+        self.pub_heading.publish(float64_msg(psi_d))
         if self.stale:
             self.get_logger().info('odometry is fresh again: heading reference resumed')
             self.stale = False

@@ -77,3 +77,48 @@ def test_short_leg_refused_at_run_time_with_its_name(h):
     assert 'leg 1 (waypoint 1 to 2) is 3 m long' in res.reason
     res = h.node.set_parameters([Parameter('path_type', value='spiral')])[0]
     assert not res.successful and 'path_type' in res.reason
+
+
+def test_a_too_fine_sample_step_is_coarsened_to_path_max_points(h):
+    paths = h.listen(Path, '/path', LATCHED)
+    assert h.spin_until(lambda: paths)
+    # 200 m at 0.001 m would be 200,001 points (11 MB); 0.0001 m froze the node (2 GB).
+    res = h.node.set_parameters([Parameter('path_sample_step', value=0.001)])[0]
+    assert res.successful
+    assert h.spin_until(lambda: len(paths) == 2, timeout=10.0)
+    assert 3 <= len(paths[-1].poses) <= 20000
+    used = h.node.diag.values['path_sample_step_m']
+    assert used == pytest.approx(200.0 / (20000 - 3 - 2))
+    corner = paths[-1].poses
+    assert (corner[-1].pose.position.x, corner[-1].pose.position.y) == pytest.approx(
+        (100.0, 100.0))
+
+
+@pytest.mark.parametrize('north', [1e5, 1e7])
+def test_a_very_long_leg_gives_a_bounded_path(h, north):
+    # 1e7 m at 0.5 m (2e7 points) froze the node; 1e5 m gave 200,001 points.
+    paths = h.listen(Path, '/path', LATCHED)
+    assert h.spin_until(lambda: paths)
+    res = h.node.set_parameters([Parameter('waypoints_ned', value=[0.0, 0.0, north, 0.0])])[0]
+    assert res.successful
+    assert h.spin_until(lambda: len(paths) == 2, timeout=10.0)
+    assert len(paths[-1].poses) <= 20000
+    assert paths[-1].poses[-1].pose.position.y == pytest.approx(north)
+
+
+def test_path_max_points_is_a_bounded_parameter(h):
+    res = h.node.set_parameters([Parameter('path_max_points', value=10)])[0]
+    assert not res.successful and 'path_max_points' in res.reason
+
+
+def test_odometry_with_a_zero_quaternion_is_dropped_with_the_reason(h):
+    odom = h.publisher(Odometry, '/odom')
+    refs = h.listen(PoseStamped, '/path_reference')
+    assert h.wait_matched(odom)
+    msg = fill_odometry(Odometry(), 0, 10.0, 0.0, 0.0, 0.4, 0.0, 0.0)
+    o = msg.pose.pose.orientation
+    o.x = o.y = o.z = o.w = 0.0
+    odom.publish(msg)
+    h.spin_for(0.3)
+    assert not refs and h.node.dropped == 1
+    assert 'zero orientation quaternion' in h.node.diag.message

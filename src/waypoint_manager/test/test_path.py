@@ -7,7 +7,8 @@ import pytest
 
 from ship_common.params import ParameterError
 from waypoint_manager.path import (PAPER_WAYPOINTS, HermitePath, PathParams, PathState,
-                                   StraightPath, check_waypoints, make_path, pchip_slopes)
+                                   StraightPath, check_waypoints, make_path, pchip_slopes,
+                                   sample_step_within)
 
 L_SHAPE = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 100.0]])
 
@@ -146,3 +147,14 @@ def test_user_tangents_are_used():
     assert path.gamma(0.0) == pytest.approx(math.pi / 2)
     with pytest.raises(ParameterError, match='one \\(north, east\\) pair per waypoint'):
         PathParams(path_type='hermite', tangents_ned=(1.0, 0.0))
+
+
+def test_sample_step_within_keeps_a_fitting_step_and_coarsens_one_that_does_not():
+    assert sample_step_within(1500.0, 7, 0.5, 20000) == 0.5           # 3,000 points: fits
+    # 0.0001 m on 1500 m (15 million points) and a 1e7 m leg at 0.5 m: coarsened to fit
+    assert sample_step_within(1500.0, 7, 1e-4, 20000) == pytest.approx(1500.0 / 19991)
+    step = sample_step_within(1e7, 2, 0.5, 20000)
+    path = StraightPath(np.array([[0.0, 0.0], [1e7, 0.0]]), 6.5)
+    assert len(path.sample(step)) <= 20000
+    # more waypoints than points: the coarsest step (the whole length)
+    assert sample_step_within(100.0, 50, 0.5, 40) == 100.0

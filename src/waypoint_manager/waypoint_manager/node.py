@@ -5,7 +5,8 @@ Subscribes
     ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), from ship_sim.
 Publishes
     ``/path`` (nav_msgs/Path, transient local): the planned path in ``map``, sampled every
-    ``path_sample_step`` m, for late joiners and displays.
+    ``path_sample_step`` m, for late joiners and displays; at most ``path_max_points`` points
+    (a finer step is coarsened to fit, and the node says so in its log and on /diagnostics).
     ``/path_reference`` (geometry_msgs/PoseStamped): for each odometry message, the origin
     (x_p(theta*), y_p(theta*)) of the path-tangential frame and its orientation gamma_p, in
     ``map`` (ENU yaw); stamp = the stamp of the odometry it answers.
@@ -13,10 +14,11 @@ Publishes
     reached; published on change.
     ``/diagnostics``: active leg, progress, theta*, switching rule, dropped messages.
 
-A NaN or inf pose is dropped (no reference is published for it) and counted on /diagnostics.
+Odometry no core can use (NaN or inf, a zero quaternion, a position beyond 1e7 m; see
+:mod:`ship_common.ros_conversions`) is dropped (no reference is published for it) and counted
+on /diagnostics with the reason.
 """
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,12 +27,12 @@ from nav_msgs.msg import Odometry, Path as PathMsg
 from rclpy.node import Node
 from std_msgs.msg import Bool
 
-from ship_common.frames import PoseNED, pose_enu_from_ned, quaternion_from_yaw
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
                                       ParamBinding, run_node, WARN)
 from ship_common.params import param, validate_fields
-from ship_common.ros_conversions import fill_path_reference, odometry_to_measurement
-from waypoint_manager.path import make_path, PathParams, PathState
+from ship_common.ros_conversions import (fill_path, fill_path_reference, MessageRefused,
+                                         odometry_to_measurement)
+from waypoint_manager.path import make_path, PathParams, PathState, sample_step_within
 
 
 @dataclass(frozen=True)
@@ -39,6 +41,8 @@ class WaypointNodeSettings:
 
     path_sample_step: float = param(0.5, 'Spacing of the points published on /path', 'm',
                                     0.0, 100.0, low_open=True)
+    path_max_points: int = param(20000, 'Most points on /path (about 1 MB); a finer '
+                                 'path_sample_step is coarsened to fit', '1', 100, 1_000_000)
     frame_id: str = param('map', 'World frame of /path and /path_reference (ENU)')
 
     def __post_init__(self) -> None:
@@ -82,31 +86,31 @@ class WaypointManagerNode(Node):
         self.pub_done.publish(Bool(data=False))
 
     def _publish_path(self) -> None:
-        msg = PathMsg()
-        frame = self.settings.value.frame_id
-        msg.header.frame_id = frame
+        s = self.settings.value
+        n_wps = len(self.params.value.waypoints_ned) // 2
+        step = sample_step_within(self.path.length, n_wps, s.path_sample_step,
+                                  s.path_max_points)
+        if step != s.path_sample_step:
+            self.get_logger().warn(
+                'path_sample_step = %g m would put about %.3g points on /path, more than '
+                'path_max_points = %d: sampling every %.6g m instead'
+                % (s.path_sample_step, self.path.length / s.path_sample_step,
+                   s.path_max_points, step))
+        self.diag.set(self.diag.level, self.diag.message, path_sample_step_m=step)
+        msg = fill_path(PathMsg(), self.path.sample(step), s.frame_id)
         msg.header.stamp = self.get_clock().now().to_msg()
-        pts = self.path.sample(self.settings.value.path_sample_step)
-        for i, (n, e) in enumerate(pts):
-            j = min(i, len(pts) - 2)
-            gamma = math.atan2(pts[j + 1][1] - pts[j][1], pts[j + 1][0] - pts[j][0])
-            enu = pose_enu_from_ned(PoseNED(float(n), float(e), gamma))
-            ps = PoseStamped()
-            ps.header.frame_id = frame
-            ps.pose.position.x, ps.pose.position.y = enu.x, enu.y
-            o = ps.pose.orientation
-            o.x, o.y, o.z, o.w = quaternion_from_yaw(enu.yaw)
-            msg.poses.append(ps)
         self.pub_path.publish(msg)
 
     def on_odom(self, msg: Odometry) -> None:
         """Answer each odometry message with the path reference of the same stamp."""
-        m = odometry_to_measurement(msg)
-        if not m.finite():
+        try:
+            m = odometry_to_measurement(msg)
+        except MessageRefused as exc:
             self.dropped += 1
-            self.diag.set(WARN, 'dropped non-finite odometry', dropped_messages=self.dropped)
-            self.get_logger().warn('dropped non-finite odometry (%d so far)' % self.dropped,
-                                   throttle_duration_sec=5.0)
+            self.diag.set(WARN, 'dropped odometry: %s' % exc.reason,
+                          dropped_messages=self.dropped)
+            self.get_logger().warn('dropped odometry: %s (%d so far)'
+                                   % (exc.reason, self.dropped), throttle_duration_sec=5.0)
             return
         was_complete = self.state.complete
         ref, self.state = self.path.query(m.x, m.y, self.state)

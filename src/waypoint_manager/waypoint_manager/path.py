@@ -402,6 +402,28 @@ class HermitePath:
         return self.point(th)
 
 
+def sample_step_within(length: float, n_waypoints: int, step: float, max_points: int) -> float:
+    """
+    Return the sampling step [m] to draw a path with at most ``max_points`` points.
+
+    Both paths' ``sample(step)`` give at most ``length / step + n_waypoints + 2`` points (one
+    per ``step`` of arc length, plus the waypoints and both ends), so ``step`` is returned as
+    it is when that fits, and otherwise the smallest step that fits: a 1e7 m leg at 0.5 m, or
+    0.0001 m on the paper's path, made a 291 MB /path message and 2 GB of memory. When even
+    the waypoints alone exceed ``max_points``, the coarsest step (the whole length) is
+    returned.
+
+    :param length: arc length of the path [m]
+    :param step: the requested spacing [m], > 0
+    """
+    room = max_points - n_waypoints - 2
+    if room < 1:
+        return max(length, step)
+    if length / step <= room:
+        return step
+    return length / room
+
+
 def make_path(params: PathParams) -> Path:
     """Build the path a :class:`PathParams` describes."""
     wps = params.waypoints()
@@ -413,4 +435,4 @@ def make_path(params: PathParams) -> Path:
 
 
 __all__ = ['PAPER_WAYPOINTS', 'HermitePath', 'Path', 'PathParams', 'PathReference', 'PathState',
-           'StraightPath', 'check_waypoints', 'make_path', 'pchip_slopes']
+           'StraightPath', 'check_waypoints', 'make_path', 'pchip_slopes', 'sample_step_within']
