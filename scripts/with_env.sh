@@ -9,6 +9,13 @@ set +u
 # shellcheck disable=SC1091
 source "$root/install/setup.bash"
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+# LOCALHOST: Fast DDS listens on 127.0.0.1 only (config/dds; README, "DDS on the loopback"),
+# unless a profile of the user's own is named. Other discovery ranges keep Fast DDS's defaults.
+if [ "$ROS_AUTOMATIC_DISCOVERY_RANGE" = LOCALHOST ] && [ -z "${FASTDDS_DEFAULT_PROFILES_FILE:-}" ] \
+    && [ -z "${FASTRTPS_DEFAULT_PROFILES_FILE:-}" ]; then
+  export FASTDDS_DEFAULT_PROFILES_FILE="$root/config/dds/fastdds_localhost.xml"
+  export FASTRTPS_DEFAULT_PROFILES_FILE="$FASTDDS_DEFAULT_PROFILES_FILE"
+fi
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( (RANDOM % 90) + 10 ))}"
 if [ -z "${ROS_LOG_DIR:-}" ]; then
   export ROS_LOG_DIR="$(mktemp -d /tmp/vf-roslog.XXXXXX)"

@@ -7,6 +7,8 @@ package_name = 'mission_tools'
 # The workspace's scenario files are installed with the tools that run them.
 here = os.path.dirname(os.path.abspath(__file__))
 scenarios = sorted(glob.glob(os.path.join(here, '..', '..', 'config', 'scenarios', '*.yaml')))
+# ... and the Fast DDS profile that keeps LOCALHOST discovery on the loopback.
+dds_profiles = sorted(glob.glob(os.path.join(here, '..', '..', 'config', 'dds', '*.xml')))
 
 setup(
     name=package_name,
@@ -16,6 +18,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/scenarios', [os.path.relpath(p, here) for p in scenarios]),
+        ('share/' + package_name + '/dds', [os.path.relpath(p, here) for p in dds_profiles]),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -47,14 +47,50 @@ def claim_domain_id(first: int = 10, last: int = 101) -> int:
     raise RuntimeError('no free ROS_DOMAIN_ID in %d..%d' % (first, last))
 
 
+#: The Fast DDS profile that binds every listening socket to 127.0.0.1 (config/dds).
+LOOPBACK_PROFILE = 'fastdds_localhost.xml'
+#: Variables naming a Fast DDS XML profile file: Fast DDS 3 reads the first, 2.x the second.
+PROFILE_VARS = ('FASTDDS_DEFAULT_PROFILES_FILE', 'FASTRTPS_DEFAULT_PROFILES_FILE')
+
+
+def loopback_profile() -> str | None:
+    """
+    Return the path of the loopback Fast DDS profile, or None if it is not installed.
+
+    Looked up in the source tree's ``config/dds`` first, then in the install
+    (``share/mission_tools/dds``), like the scenario files.
+    """
+    here = os.path.dirname(os.path.abspath(__file__))
+    for up in range(2, 7):
+        cand = os.path.join(here, *(['..'] * up), 'config', 'dds', LOOPBACK_PROFILE)
+        if os.path.isfile(cand):
+            return os.path.normpath(cand)
+    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
+        cand = os.path.join(prefix, 'share', 'mission_tools', 'dds', LOOPBACK_PROFILE)
+        if prefix and os.path.isfile(cand):
+            return cand
+    return None
+
+
 def local_dds_env(domain_id: int, log_dir: str) -> dict[str, str]:
-    """Environment that keeps DDS on this machine: LOCALHOST discovery, domain, log folder."""
+    """
+    Environment that keeps DDS on this machine: LOCALHOST discovery, domain, log folder.
+
+    With LOCALHOST discovery (the default) it also names the loopback Fast DDS profile
+    (:data:`PROFILE_VARS`), unless the user names a profile of their own, so that the nodes'
+    sockets listen on 127.0.0.1 instead of 0.0.0.0. Another discovery range (SUBNET,
+    ROS_STATIC_PEERS across machines) keeps Fast DDS's defaults.
+    """
     env = dict(os.environ)
     env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     env['ROS_DOMAIN_ID'] = str(domain_id)
     env['ROS_LOG_DIR'] = log_dir
     env['RCUTILS_COLORIZED_OUTPUT'] = '0'
     env['PYTHONUNBUFFERED'] = '1'
+    profile = loopback_profile()
+    if (env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST' and profile
+            and not any(env.get(v) for v in PROFILE_VARS)):
+        env.update({v: profile for v in PROFILE_VARS})
     return env
 
 
