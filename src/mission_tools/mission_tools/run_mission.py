@@ -43,6 +43,23 @@ def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | Non
     return cmd
 
 
+def recorder_command(bag: str, scenario_path: str) -> list[str]:
+    """Command line of the bag recorder writing ``bag`` for the scenario file."""
+    return [processes.executable('mission_tools', 'bag_recorder'), '--output', bag,
+            '--scenario', scenario_path, '--ros-args', '-p', 'use_sim_time:=true']
+
+
+def start_node(name: str, cmd: list[str], env: dict[str, str], log_dir: str,
+               prefix: tuple[str, ...] = ()) -> processes.Child:
+    """
+    Start one suite process as run_mission does, optionally behind a command ``prefix``.
+
+    ``prefix`` runs it elsewhere, e.g. ``('ip', 'netns', 'exec', 'ns_a')`` in a network
+    namespace (test/test_across_hosts.py puts the nodes on two "computers" that way).
+    """
+    return processes.start(name, list(prefix) + cmd, env, log_dir)
+
+
 class Interrupted(Exception):
     """SIGINT or SIGTERM reached the supervisor."""
 
@@ -108,16 +125,15 @@ def main(argv: list[str] | None = None) -> int:
         from mission_tools.monitor import Monitor
         monitor = Monitor()
         if bag:
-            children.append(processes.start('recorder', [
-                processes.executable('mission_tools', 'bag_recorder'), '--output', bag,
-                '--scenario', cfg.path, '--ros-args', '-p', 'use_sim_time:=true'], env, log_dir))
+            children.append(start_node('recorder', recorder_command(bag, cfg.path), env,
+                                       log_dir))
         sim_params = {'mode': args.mode,
                       'real_time_factor': repr(float(args.real_time_factor)),
                       'lockstep_min_subscribers': str(n_subs),
                       'wait_for_recorder': 'true' if bag else 'false'}
         for node in SUITE_NODES:
-            children.append(processes.start(node, node_command(node, cfg.path, sim_params),
-                                            env, log_dir))
+            children.append(start_node(node, node_command(node, cfg.path, sim_params), env,
+                                       log_dir))
         print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d, logs in %s%s'
               % (cfg.name, cfg.mission.title, args.mode, domain, log_dir,
                  ', bag %s' % bag if bag else ''), flush=True)
