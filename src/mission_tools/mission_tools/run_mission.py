@@ -54,6 +54,23 @@ STALL_TIMEOUT = Spec('Wall time without sim-time progress that ends the mission'
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 
 
+def recorder_command(bag: str, scenario_path: str) -> list[str]:
+    """Command line of the bag recorder writing ``bag`` for the scenario file."""
+    return [processes.executable('mission_tools', 'bag_recorder'), '--output', bag,
+            '--scenario', scenario_path, '--ros-args', '-p', 'use_sim_time:=true']
+
+
+def start_node(name: str, cmd: list[str], env: dict[str, str], log_dir: str,
+               prefix: tuple[str, ...] = ()) -> processes.Child:
+    """
+    Start one suite process as run_mission does, optionally behind a command ``prefix``.
+
+    ``prefix`` runs it elsewhere, e.g. ``('ip', 'netns', 'exec', 'ns_a')`` in a network
+    namespace (test/test_across_hosts.py puts the nodes on two "computers" that way).
+    """
+    return processes.start(name, list(prefix) + cmd, env, log_dir)
+
+
 class Interrupted(Exception):
     """SIGINT or SIGTERM reached the supervisor."""
 
@@ -252,9 +269,7 @@ def main(argv: list[str] | None = None) -> int:
         params_file = write_params_file(cfg, os.path.join(log_dir, 'params.yaml'))
         commands = [(node, node_command(node, params_file, sim_params)) for node in SUITE_NODES]
         if bag:
-            commands.insert(0, ('recorder', [
-                processes.executable('mission_tools', 'bag_recorder'), '--output', bag,
-                '--scenario', cfg.path, '--ros-args', '-p', 'use_sim_time:=true']))
+            commands.insert(0, ('recorder', recorder_command(bag, cfg.path)))
     except (UsageError, FileNotFoundError, OSError) as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         return 2
@@ -266,8 +281,9 @@ def main(argv: list[str] | None = None) -> int:
                   args.stall_timeout or default_stall_timeout(
                       args.mode, args.real_time_factor, cfg.mission.control_period))
     env = processes.local_dds_env(domain, log_dir, args.discovery_range)
+    # The monitor (rclpy in this process) joins the same DDS set-up as the nodes.
     os.environ.update({k: env[k] for k in ('ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_DOMAIN_ID',
-                                           'ROS_LOG_DIR')})
+                                           'ROS_LOG_DIR', *processes.PROFILE_VARS) if k in env})
     old = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
     children: list[processes.Child] = []
     monitor = None
@@ -276,7 +292,7 @@ def main(argv: list[str] | None = None) -> int:
         from mission_tools.monitor import Monitor
         monitor = Monitor()
         for name, cmd in commands:
-            children.append(processes.start(name, cmd, env, log_dir))
+            children.append(start_node(name, cmd, env, log_dir))
         print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d%s, logs in %s%s'
               % (cfg.name, cfg.mission.title, args.mode, domain,
                  '' if args.discovery_range == 'LOCALHOST'

@@ -8,7 +8,7 @@ import pytest
 from ship_common.params import ParameterError
 from waypoint_manager.path import (batch_path_state, PAPER_WAYPOINTS, HermitePath, PathParams,
                                    PathState, StraightPath, check_waypoints, make_path,
-                                   pchip_slopes)
+                                   pchip_slopes, sample_step_within)
 
 L_SHAPE = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 100.0]])
 
@@ -168,3 +168,14 @@ def test_query_batch_equals_query_per_ship(path_type):
         assert (ref.leg[i], ref.complete[i], new.leg[i]) == (r.leg, r.complete, s.leg)
         for f in ('x_p', 'y_p', 'gamma_p', 'theta', 'progress'):
             assert getattr(ref, f)[i] == pytest.approx(getattr(r, f), abs=1e-12)
+
+
+def test_sample_step_within_keeps_a_fitting_step_and_coarsens_one_that_does_not():
+    assert sample_step_within(1500.0, 7, 0.5, 20000) == 0.5           # 3,000 points: fits
+    # 0.0001 m on 1500 m (15 million points) and a 1e7 m leg at 0.5 m: coarsened to fit
+    assert sample_step_within(1500.0, 7, 1e-4, 20000) == pytest.approx(1500.0 / 19991)
+    step = sample_step_within(1e7, 2, 0.5, 20000)
+    path = StraightPath(np.array([[0.0, 0.0], [1e7, 0.0]]), 6.5)
+    assert len(path.sample(step)) <= 20000
+    # more waypoints than points: the coarsest step (the whole length)
+    assert sample_step_within(100.0, 50, 0.5, 40) == 100.0

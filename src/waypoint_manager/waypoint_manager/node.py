@@ -14,7 +14,8 @@ Subscribes
     /diagnostics says why (``waypoints_refused``).
 Publishes
     ``/path`` (nav_msgs/Path, transient local): the planned path in ``map``, sampled every
-    ``path_sample_step`` m, for late joiners and displays.
+    ``path_sample_step`` m, for late joiners and displays; at most ``path_max_points`` points
+    (a finer step is coarsened to fit, and the node says so in its log and on /diagnostics).
     ``/path_reference`` (geometry_msgs/PoseStamped): for each odometry message, the origin
     (x_p(theta*), y_p(theta*)) of the path-tangential frame and its orientation gamma_p, in
     ``map`` (ENU yaw); stamp = the stamp of the odometry it answers.
@@ -28,7 +29,9 @@ Publishes
     feasibility of the remaining legs (ERROR when one is infeasible, WARN when slow), heading
     loops (WARN), the failure reason (ERROR). Keys: waypoint_manager.diag_keys.
 
-A NaN or inf pose is dropped (no reference is published for it) and counted on /diagnostics.
+Odometry no core can use (NaN or inf, a zero quaternion, a position beyond 1e7 m; see
+:mod:`ship_common.ros_conversions`) is dropped (no reference is published for it) and counted
+on /diagnostics with the reason.
 """
 
 import math
@@ -46,12 +49,13 @@ from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_s
                                       LATCHED, OK, ParamBinding, run_node, WARN)
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import (fill_path, fill_path_reference, fill_vector_ned,
-                                         odometry_to_measurement, path_to_points_ned)
+                                         MessageRefused, odometry_to_measurement,
+                                         path_to_points_ned)
 from waypoint_manager import diag_keys as K
 from waypoint_manager.current_observer import ObserverParams
 from waypoint_manager.mission_check import (CheckParams, CheckState, INFEASIBLE,
                                             leg_directions, LoopState, mission_check, SLOW)
-from waypoint_manager.path import make_path, PathParams, PathState
+from waypoint_manager.path import make_path, PathParams, PathState, sample_step_within
 
 #: /waypoints: reliable and volatile, so both volatile and transient-local publishers match.
 WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
@@ -64,6 +68,8 @@ class WaypointNodeSettings:
 
     path_sample_step: float = param(0.5, 'Spacing of the points published on /path', 'm',
                                     0.0, 100.0, low_open=True)
+    path_max_points: int = param(20000, 'Most points on /path (about 1 MB); a finer '
+                                 'path_sample_step is coarsened to fit', '1', 100, 1_000_000)
     frame_id: str = param('map', 'World frame of /path and /path_reference (ENU)')
     speed_through_water_timeout: float = param(
         1.0, 'A /speed_through_water older than this (sim time) is not used: the observer '
@@ -127,8 +133,18 @@ class WaypointManagerNode(Node):
         self.pub_done.publish(Bool(data=False))
 
     def _publish_path(self) -> None:
-        pts = self.path.sample(self.settings.value.path_sample_step)
-        self.pub_path.publish(fill_path(PathMsg(), pts, self.settings.value.frame_id,
+        s = self.settings.value
+        n_wps = len(self.params.value.waypoints_ned) // 2
+        step = sample_step_within(self.path.length, n_wps, s.path_sample_step,
+                                  s.path_max_points)
+        if step != s.path_sample_step:
+            self.get_logger().warn(
+                'path_sample_step = %g m would put about %.3g points on /path, more than '
+                'path_max_points = %d: sampling every %.6g m instead'
+                % (s.path_sample_step, self.path.length / s.path_sample_step,
+                   s.path_max_points, step))
+        self.diag.set(self.diag.level, self.diag.message, path_sample_step_m=step)
+        self.pub_path.publish(fill_path(PathMsg(), self.path.sample(step), s.frame_id,
                                         self.get_clock().now().nanoseconds))
 
     def on_speed(self, msg: Float64) -> None:
@@ -175,12 +191,14 @@ class WaypointManagerNode(Node):
 
     def on_odom(self, msg: Odometry) -> None:
         """Answer each odometry message with the path reference of the same stamp."""
-        m = odometry_to_measurement(msg)
-        if not m.finite():
+        try:
+            m = odometry_to_measurement(msg)
+        except MessageRefused as exc:
             self.dropped += 1
-            self.diag.set(WARN, 'dropped non-finite odometry', dropped_messages=self.dropped)
-            self.get_logger().warn('dropped non-finite odometry (%d so far)' % self.dropped,
-                                   throttle_duration_sec=5.0)
+            self.diag.set(WARN, 'dropped odometry: %s' % exc.reason,
+                          dropped_messages=self.dropped)
+            self.get_logger().warn('dropped odometry: %s (%d so far)'
+                                   % (exc.reason, self.dropped), throttle_duration_sec=5.0)
             return
         was_complete, was_failed = self.state.complete, self.state.failure
         ref, self.state = self.path.query(m.x, m.y, self.state)
