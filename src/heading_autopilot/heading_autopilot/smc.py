@@ -33,6 +33,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from ship_common.integrate import rk4_step
+from ship_common.limits import RUDDER_STOP_RAD
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops
 
@@ -40,9 +41,6 @@ from ship_common.xp import ops
 #: well below this; the core refuses a longer step instead of spinning for hours (one /odom
 #: stamped 2e9 s ahead once asked for ~2e9 substeps).
 MAX_FILTER_SUBSTEPS = 10_000
-
-#: The rudder stop of the plant and the paper's saturation, 35 deg [rad].
-RUDDER_STOP_RAD = math.radians(35.0)
 
 
 @dataclass(frozen=True)

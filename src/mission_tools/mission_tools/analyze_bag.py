@@ -18,7 +18,6 @@ exit code 2; a ``--replay`` that the bag cannot serve, exit code 1 after the met
 
 import argparse
 import json
-import math
 import os
 import sys
 
@@ -27,6 +26,7 @@ from mission_tools.bag_reader import closed_cleanly
 from mission_tools.bag_series import load_series, replay_guidance
 from mission_tools.metrics import (compute_metrics, format_metrics, jsonable as _jsonable,
                                    mark_missing)
+from ship_common.limits import RUDDER_STOP_RAD
 from ship_common.params import ParameterError
 from ship_common.scenario import ScenarioError
 
@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
         for path in args.bags:
             bs = load_series(path, args.scenario)
             loaded.append(bs)
-            delta_max = bs.config.autopilot.delta_max if bs.config else math.radians(35.0)
+            delta_max = bs.config.autopilot.delta_max if bs.config else RUDDER_STOP_RAD
             m = mark_missing(compute_metrics(bs.series, delta_max=delta_max), bs.missing)
             m['closed_cleanly'] = closed_cleanly(bs.bag)
             if bs.sources.get('y_e', '/cross_track_error') != '/cross_track_error':

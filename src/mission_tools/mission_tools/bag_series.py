@@ -35,6 +35,7 @@ from mission_tools.batch import COLUMNS, TimeSeries
 from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
 from ship_common.frames import pose_ned_from_enu, PoseENU
+from ship_common.limits import RUDDER_STOP_RAD, SATURATION_TOLERANCE_RAD
 from ship_common.registry import float_columns
 from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
                                          odometry_to_measurement, path_reference_to_ned)
@@ -259,14 +260,15 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
         for col in ('leg', 'theta', 'progress'):
             missing[col] = NEEDS_SCENARIO
         missing['u_r'] = NEEDS_SCENARIO + ': the current'
-        delta_max = math.radians(35.0)
+        delta_max = RUDDER_STOP_RAD
         if path_core is not None:
             sources['path'] = '/path'
     if 'y_e' in missing:
         _recompute_y_e(bag, data, stamps, path_core, missing, sources)
     if complete is None:
         missing['complete'] = '/mission_complete or ' + NEEDS_SCENARIO
-    data['saturated'] = (np.abs(data['delta_c']) >= delta_max - 1e-9).astype(float)
+    data['saturated'] = (np.abs(data['delta_c'])
+                         >= delta_max - SATURATION_TOLERANCE_RAD).astype(float)
     meta = {'scenario': bag.scenario.get('scenario_name') or (cfg.name if cfg else '')
             or os.path.basename(path.rstrip('/')),
             'title': bag.scenario.get('title', ''), 'bag': path,

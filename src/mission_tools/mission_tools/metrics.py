@@ -11,7 +11,8 @@ Definitions (README, Metrics):
 * first approach: ends at the first sample with |y_e| <= ``approach_band`` [m];
 * settling after a switch: time from a leg change until |y_e| stays within ``settle_band`` [m]
   until the next change (NaN if it never does);
-* saturation share: share of samples with |delta| >= delta_max - 1e-6 rad;
+* saturation share: share of samples with |delta| >= delta_max - 1e-9 rad
+  (``ship_common.limits.SATURATION_TOLERANCE_RAD``);
 * heading error: wrap(psi - psi_d), psi_d the guidance's heading (eq. 43);
 * heading loops: full 360 deg turns on one leg (waypoint_manager.mission_check, the counter the
   waypoint manager reports on /diagnostics), in all and per leg;
@@ -24,6 +25,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ship_common.angles import wrap_to_pi
+from ship_common.limits import RUDDER_STOP_RAD, SATURATION_TOLERANCE_RAD
 from waypoint_manager.mission_check import heading_loops_per_leg
 
 APPROACH_BAND = 1.0  # [m]
@@ -40,7 +42,7 @@ def _max_abs(a: np.ndarray) -> float:
     return float(np.max(np.abs(a))) if len(a) else float('nan')
 
 
-def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
+def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
                     approach_band: float = APPROACH_BAND,
                     settle_band: float = SETTLE_BAND) -> dict:
     """Compute the metrics of one time series (see module docstring)."""
@@ -94,7 +96,8 @@ def compute_metrics(ts: Mapping | object, delta_max: float = math.radians(35.0),
     else:
         m['rudder_rate_mean_abs_deg_s'] = 0.0
     sat_src = np.asarray(data.get('delta_c', delta), dtype=float)
-    m['rudder_saturated_share'] = (float(np.mean(np.abs(sat_src) >= delta_max - 1e-6))
+    m['rudder_saturated_share'] = (float(np.mean(np.abs(sat_src)
+                                                 >= delta_max - SATURATION_TOLERANCE_RAD))
                                    if len(t) else 0.0)
     if 'u' in data and 'v' in data:
         u = np.asarray(data['u'], float)

@@ -60,6 +60,8 @@ def main(argv: list[str] | None = None) -> int:
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
 
+    from ship_common.ros_conversions import fill_clock
+
     rclpy.init()
     node = rclpy.create_node('bag_player')
     pubs = {}
@@ -93,9 +95,7 @@ def main(argv: list[str] | None = None) -> int:
                 if delay > 0:
                     time.sleep(delay)
             if clock_pub is not None and log_ns != last_clock:
-                c = Clock()
-                c.clock.sec, c.clock.nanosec = divmod(log_ns, 1_000_000_000)
-                clock_pub.publish(c)
+                clock_pub.publish(fill_clock(Clock(), log_ns))
                 last_clock = log_ns
             if topic in pubs:
                 pubs[topic].publish(data)

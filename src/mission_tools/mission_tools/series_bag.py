@@ -13,8 +13,9 @@ from typing import Any, Iterator
 
 from mission_tools.batch import TimeSeries
 from mission_tools.mission import SuiteConfig
-from ship_common.ros_conversions import fill_odometry, fill_path_reference, heading_to_topic
-from ship_common.timeutil import seconds_to_ns, split_ns
+from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_path_reference,
+                                         heading_to_topic)
+from ship_common.timeutil import seconds_to_ns
 from waypoint_manager.path import make_path, PathState
 
 #: topic -> type of what :func:`series_messages` yields
@@ -59,9 +60,7 @@ def series_messages(ts: TimeSeries, cfg: SuiteConfig, path_sample_step: float = 
     done = False
     for i in range(len(ts)):
         ns = seconds_to_ns(float(d['t'][i]))
-        c = Clock()
-        c.clock.sec, c.clock.nanosec = split_ns(ns)
-        yield i, '/clock', c
+        yield i, '/clock', fill_clock(Clock(), ns)
         yield i, '/odom', fill_odometry(Odometry(), ns, float(d['x'][i]), float(d['y'][i]),
                                         float(d['psi'][i]), float(d['u'][i]),
                                         float(d['v'][i]), float(d['r'][i]))

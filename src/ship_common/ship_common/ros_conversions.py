@@ -130,6 +130,12 @@ def odometry_to_measurement(msg: Odometry) -> Measurement:
     return m
 
 
+def fill_clock(msg: Any, stamp_ns: int) -> Any:
+    """Fill a rosgraph_msgs/Clock with the time ``stamp_ns`` [ns]; return it."""
+    msg.clock.sec, msg.clock.nanosec = split_ns(int(stamp_ns))
+    return msg
+
+
 def fill_odometry(msg: Odometry, stamp_ns: int, x: float, y: float, psi: float, u: float,
                   v: float, r: float, frame_id: str = 'map',
                   child_frame_id: str = 'base_link') -> Odometry:

@@ -9,7 +9,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64
 
 from ship_common.frames import yaw_from_quaternion
-from ship_common.ros_conversions import (fill_odometry, fill_path, fill_path_reference,
+from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_path, fill_path_reference,
                                          float64_msg, MAX_POSITION_M, MessageRefused,
                                          odometry_to_measurement, path_reference_to_ned,
                                          quaternion_normalised)
@@ -103,3 +103,11 @@ def test_non_finite_velocity_is_refused():
     msg.twist.twist.angular.z = float('nan')
     with pytest.raises(MessageRefused, match='non-finite odometry'):
         odometry_to_measurement(msg)
+
+
+def test_clock_and_path_stamp_fills_split_nanoseconds():
+    from rosgraph_msgs.msg import Clock
+    c = _wire(fill_clock(Clock(), 586_600_000_001))
+    assert (c.clock.sec, c.clock.nanosec) == (586, 600_000_001)
+    p = fill_path(Path(), [(0.0, 0.0), (1.0, 0.0)], 'map', 3_500_000_000)
+    assert (p.header.stamp.sec, p.header.stamp.nanosec) == (3, 500_000_000)

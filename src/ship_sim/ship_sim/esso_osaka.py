@@ -27,6 +27,7 @@ from typing import Any, NamedTuple
 from ship_common.angles import wrap_to_pi
 from ship_common.frames import rudder_to_sname
 from ship_common.integrate import rk4_step
+from ship_common.limits import RUDDER_STOP_RAD
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops, Ops, SCALAR
 
@@ -58,7 +59,7 @@ class ShipParams:
     current_direction_deg: float = param(
         0.0, 'Direction the current flows toward, beta_c, clockwise from North', 'deg',
         -360.0, 360.0)
-    rudder_limit: float = param(math.radians(35.0), 'Rudder angle limit', 'rad', 0.0, 1.5,
+    rudder_limit: float = param(RUDDER_STOP_RAD, 'Rudder angle limit', 'rad', 0.0, 1.5,
                                 low_open=True)
     rudder_rate_limit: float = param(math.radians(23.3), 'Rudder rate limit (2.33 deg/s full '
                                      'scale)', 'rad/s', 0.0, 100.0, low_open=True)

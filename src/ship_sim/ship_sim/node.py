@@ -45,7 +45,7 @@ from std_msgs.msg import Bool, Float64
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
                                       ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
-from ship_common.ros_conversions import fill_odometry, float64_msg
+from ship_common.ros_conversions import fill_clock, fill_odometry, float64_msg
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
                                  ShipParams)
@@ -153,10 +153,7 @@ class ShipSimNode(Node):
         self.pub_odom.publish(fill_odometry(Odometry(), self.t_ns, self.x.x, self.x.y,
                                             self.x.psi, u, v, self.x.r, s.frame_id,
                                             s.child_frame_id))
-        sec, nsec = split_ns(self.t_ns)
-        clk = ClockMsg()
-        clk.clock.sec, clk.clock.nanosec = sec, nsec
-        self.pub_clock.publish(clk)
+        self.pub_clock.publish(fill_clock(ClockMsg(), self.t_ns))
         self.pub_rudder.publish(float64_msg(self.x.delta))
         # The log last: it is off the control chain's path (the observer takes the latest).
         self.pub_log.publish(float64_msg(self.x.u_r))
