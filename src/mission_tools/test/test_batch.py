@@ -19,17 +19,19 @@ def results():
     return out
 
 
-@pytest.mark.parametrize('name, rms_max, max_max', [
-    ('paper_straight', 1.0, 3.0),
-    ('paper_curved', 0.5, 1.5),
+# Measured (README, Results): time, RMS and max after the approach, saturated share; pinned
+# within about 10 % so that a change to a core that moves them is seen.
+@pytest.mark.parametrize('name, time_s, rms, max_, sat', [
+    ('paper_straight', 586.5, 0.72, 2.50, 0.047),
+    ('paper_curved', 570.2, 0.36, 1.00, 0.054),
 ])
-def test_paper_scenarios_reach_the_last_waypoint(results, name, rms_max, max_max):
+def test_paper_scenarios_reach_the_last_waypoint(results, name, time_s, rms, max_, sat):
     ts, m = results[name]
     assert ts.complete
-    assert m['time_to_complete_s'] < 700.0
-    assert m['cte_rms_after_approach_m'] < rms_max
-    assert m['cte_max_after_approach_m'] < max_max
-    assert m['rudder_saturated_share'] < 0.10
+    assert m['time_to_complete_s'] == pytest.approx(time_s, rel=0.02)
+    assert m['cte_rms_after_approach_m'] == pytest.approx(rms, rel=0.10)
+    assert m['cte_max_after_approach_m'] == pytest.approx(max_, rel=0.10)
+    assert m['rudder_saturated_share'] == pytest.approx(sat, rel=0.10)
     assert m['surge_through_water_mean_m_s'] == pytest.approx(0.41, abs=0.01)
     # The ship starts 17.5 m (straight) / 12.4 m (curved) to port of the first leg.
     assert ts['y_e'][0] < -10.0
@@ -49,15 +51,17 @@ def test_crab_compensation_matters_in_a_cross_current():
     without = compute_metrics(run_batch(load_config(
         'cross_current', {'vf_guidance': {'crab_source': 'none'}})))
     assert with_beta['complete'] and without['complete']
-    # Without eq. (43)'s beta the ship settles off the path, down-current.
-    assert without['cte_rms_after_approach_m'] > 1.5 * with_beta['cte_rms_after_approach_m']
+    # Without eq. (43)'s beta the ship settles off the path, down-current (measured 0.40 m
+    # with it, 3.61 m without).
+    assert with_beta['cte_rms_after_approach_m'] == pytest.approx(0.40, rel=0.10)
+    assert without['cte_rms_after_approach_m'] == pytest.approx(3.61, rel=0.10)
 
 
 def test_course_unstable_variant_is_held_on_the_path():
     ts = run_batch(load_config('paper_straight', {'ship_sim': {'model_variant': 'consistent'}}))
     m = compute_metrics(ts)
     assert ts.complete
-    assert m['cte_rms_after_approach_m'] < 1.5
+    assert m['cte_rms_after_approach_m'] == pytest.approx(0.58, rel=0.10)   # measured
 
 
 def test_time_limit_stops_an_unfinished_mission():
