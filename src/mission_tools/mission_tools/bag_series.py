@@ -1,7 +1,7 @@
 """
 Mission bags as time series, and the guidance replay.
 
-A bag becomes the columns of :data:`mission_tools.batch.COLUMNS`, from what it has; the replay
+A bag becomes the columns of :data:`mission_tools.series.COLUMNS`, from what it has; the replay
 re-runs the cores on a bag's recorded odometry. Any rosbag2 bag with /odom serves, ours or
 another recorder's (``ros2 bag record -s mcap``: wall-clock log times, no scenario record).
 
@@ -31,7 +31,7 @@ import numpy as np
 from heading_autopilot.smc import autopilot_step, AutopilotState
 from mission_tools.bag_io import BagError
 from mission_tools.bag_reader import BagContents, closed_cleanly, read_bag
-from mission_tools.batch import COLUMNS, TimeSeries
+from mission_tools.series import COLUMNS, TimeSeries
 from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
 from ship_common.frames import pose_ned_from_enu, PoseENU

@@ -17,42 +17,19 @@ import argparse
 import json
 import sys
 import time
-from dataclasses import dataclass, field
 from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
 from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_step
 from mission_tools.mission import SuiteConfig, load_config
+from mission_tools.series import COLUMNS, TimeSeries
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
                                  ShipState)
 from vf_guidance.guidance import guidance, GuidanceParams, GuidanceState, initial_guidance_state
 from waypoint_manager.path import make_path, PathReference, PathState
 from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
-
-#: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
-COLUMNS = ('t', 'x', 'y', 'psi', 'u', 'v', 'r', 'delta_c', 'delta', 'y_e', 'chi_d', 'psi_d',
-           'beta', 'leg', 'theta', 'progress', 'u_r', 'n', 's', 'saturated')
-
-
-@dataclass
-class TimeSeries:
-    """Time series of one mission, one numpy array per column, plus what ended it."""
-
-    data: dict[str, np.ndarray]
-    complete: bool
-    end_time: float
-    meta: dict = field(default_factory=dict)
-    reason: str = ''   #: why the mission ended without completing ('' if it completed)
-
-    def __getitem__(self, key: str) -> np.ndarray:
-        """Return column ``key``."""
-        return self.data[key]
-
-    def __len__(self) -> int:
-        """Return the number of samples."""
-        return len(self.data['t'])
 
 
 class ControlState(NamedTuple):

@@ -29,7 +29,8 @@ from typing import Any
 
 import yaml
 
-from mission_tools.batch import run_batch, TimeSeries
+from mission_tools.batch import run_batch
+from mission_tools.series import TimeSeries
 from mission_tools.metrics import compute_metrics
 from mission_tools.mission import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                    NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)

@@ -38,7 +38,8 @@ from typing import Any
 
 import numpy as np
 
-from mission_tools.batch import run_batch, TimeSeries
+from mission_tools.batch import run_batch
+from mission_tools.series import TimeSeries
 from mission_tools.metrics import jsonable
 from mission_tools.mission import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
                                    NODE_WAYPOINTS)

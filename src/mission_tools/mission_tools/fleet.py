@@ -24,8 +24,9 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from heading_autopilot.smc import AutopilotState
-from mission_tools.batch import COLUMNS, control_step, ControlState, run_loop, TimeSeries
+from mission_tools.batch import control_step, ControlState, run_loop
 from mission_tools.mission import SuiteConfig
+from mission_tools.series import COLUMNS, TimeSeries
 from ship_common.angles import wrap_to_pi
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import EssoOsaka, GovernorState, ShipState
@@ -103,7 +104,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     Run missions that share a :func:`batch_key` together; return their time series in order.
 
     :param cfgs: the runs' configurations (they may differ only in :data:`PER_RUN`)
-    :param columns: the columns to record (a subset of :data:`mission_tools.batch.COLUMNS`)
+    :param columns: the columns to record (a subset of :data:`mission_tools.series.COLUMNS`)
     :param time_limit: in place of the configurations' own (shared) time limit [s]
     :param scalar_tail: with this many runs or fewer left, go on one run at a time
     :raises ValueError: for configurations that differ elsewhere, or an unknown column

@@ -16,7 +16,7 @@ import matplotlib
 import numpy as np
 
 from mission_tools.bag_series import BagSeries
-from mission_tools.batch import TimeSeries
+from mission_tools.series import TimeSeries
 from mission_tools.mission import SuiteConfig
 from waypoint_manager.path import make_path
 

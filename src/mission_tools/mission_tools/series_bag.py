@@ -11,7 +11,7 @@ with our writer; the tests write them with another (rosbags) to check the reader
 
 from typing import Any, Iterator
 
-from mission_tools.batch import TimeSeries
+from mission_tools.series import TimeSeries
 from mission_tools.mission import SuiteConfig
 from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_path_reference,
                                          heading_to_topic)
@@ -38,7 +38,7 @@ def series_messages(ts: TimeSeries, cfg: SuiteConfig, path_sample_step: float = 
     """
     Yield (step index, topic, message) for the whole run; index -1 before the first step.
 
-    Columns are NED (:data:`mission_tools.batch.COLUMNS`); the messages ENU as on the topics.
+    Columns are NED (:data:`mission_tools.series.COLUMNS`); the messages ENU as on the topics.
     """
     from geometry_msgs.msg import PoseStamped
     from nav_msgs.msg import Odometry, Path

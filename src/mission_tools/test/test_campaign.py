@@ -12,7 +12,7 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from mission_tools.batch import TimeSeries
+from mission_tools.series import TimeSeries
 from mission_tools.campaign import classify, expand_spec, main, OUTCOMES, SpecError
 from waypoint_manager.mission_check import heading_loops_per_leg as heading_loops
 

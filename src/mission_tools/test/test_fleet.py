@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from mission_tools.batch import COLUMNS, run_batch
+from mission_tools.batch import run_batch
+from mission_tools.series import COLUMNS
 from mission_tools.fleet import batch_key, run_fleet
 from mission_tools.mission import load_config
 

@@ -22,7 +22,8 @@ from mission_tools import analyze_bag, play_bag
 from mission_tools.bag_io import BagWriter, MCAP_MAGIC, qos_dict
 from mission_tools.bag_reader import ROSBAGS
 from mission_tools.bag_series import load_series, replay_guidance
-from mission_tools.batch import run_batch, TimeSeries
+from mission_tools.batch import run_batch
+from mission_tools.series import TimeSeries
 from mission_tools.metrics import compute_metrics, mark_missing
 from mission_tools.mission import load_config
 from mission_tools.recorder import scenario_record

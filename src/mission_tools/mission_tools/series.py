@@ -1,0 +1,32 @@
+"""
+A mission's time series: the one table the in-process runner, the fleet and the bag reader make.
+
+Analysis (metrics, plots, comparisons) takes this data type from here, not from the runner.
+"""
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
+COLUMNS = ('t', 'x', 'y', 'psi', 'u', 'v', 'r', 'delta_c', 'delta', 'y_e', 'chi_d', 'psi_d',
+           'beta', 'leg', 'theta', 'progress', 'u_r', 'n', 's', 'saturated')
+
+
+@dataclass
+class TimeSeries:
+    """Time series of one mission, one numpy array per column, plus what ended it."""
+
+    data: dict[str, np.ndarray]
+    complete: bool
+    end_time: float
+    meta: dict = field(default_factory=dict)
+    reason: str = ''   #: why the mission ended without completing ('' if it completed)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        """Return column ``key``."""
+        return self.data[key]
+
+    def __len__(self) -> int:
+        """Return the number of samples."""
+        return len(self.data['t'])
