@@ -30,7 +30,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--topics', nargs='*', default=None, help='only these topics')
     ap.add_argument('--no-clock', action='store_true', help='do not synthesise /clock')
     ap.add_argument('--wait-subscribers', type=float, default=1.0,
-                    help='wall seconds to let subscribers connect before playing')
+                    help='wall seconds at most to wait for a subscriber on every topic '
+                    'before playing')
     args = ap.parse_args(argv)
     if not (math.isfinite(args.rate) and args.rate >= 0.0):
         print('play_bag: --rate must be a finite number >= 0', file=sys.stderr)
@@ -80,8 +81,14 @@ def main(argv: list[str] | None = None) -> int:
     if not bag.complete:
         print('play_bag: the bag was not closed cleanly; playing its %d readable messages'
               % len(msgs), file=sys.stderr)
+    # Wait until every topic has a subscriber (or the time is up), then a moment more for the
+    # subscriber's side of the match: what is published before the match is lost.
     end = time.monotonic() + args.wait_subscribers
-    while time.monotonic() < end:
+    while (time.monotonic() < end
+           and not all(p.get_subscription_count() > 0 for p in pubs.values())):
+        rclpy.spin_once(node, timeout_sec=0.05)
+    settle = min(time.monotonic() + 0.2, end)
+    while time.monotonic() < settle:
         rclpy.spin_once(node, timeout_sec=0.05)
     sent = 0
     try:
@@ -100,9 +107,14 @@ def main(argv: list[str] | None = None) -> int:
             if topic in pubs:
                 pubs[topic].publish(data)
                 sent += 1
-        # Reliable delivery: do not leave before the subscribers have everything.
-        for pub in pubs.values():
-            pub.wait_for_all_acked(Duration(seconds=10.0))
+        # Reliable delivery: do not leave before the subscribers have everything, and say so
+        # if they did not take it all.
+        unacked = [t for t, pub in pubs.items()
+                   if not pub.wait_for_all_acked(Duration(seconds=10.0))]
+        if unacked:
+            print('play_bag: subscribers did not acknowledge every message within 10 s on %s'
+                  % ' '.join(unacked), file=sys.stderr)
+            return 1
     except KeyboardInterrupt:
         print('play_bag: interrupted', file=sys.stderr)
         return 130
