@@ -22,7 +22,8 @@ from typing import Any, Callable, NamedTuple
 import numpy as np
 
 from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_step
-from mission_tools.mission import SuiteConfig, load_config
+from mission_tools.mission import (load_config, OFF_PATH_REASON, SuiteConfig,
+                                   time_limit_reason)
 from mission_tools.series import COLUMNS, TimeSeries
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
@@ -109,13 +110,11 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
             return rows, True, '', check
         if cs.path.failure:     # the reason text, or True from a batch state (fleet's tail)
             failure = cs.path.failure
-            return rows, False, (failure if isinstance(failure, str)
-                                 else 'passed a waypoint off the path'), check
+            return rows, False, (failure if isinstance(failure, str) else OFF_PATH_REASON), check
         if verdict:
             return rows, False, verdict, check
         if t >= limit:
-            reason = 'sim-time limit %.0f s reached before completion' % limit
-            return rows, False, reason, check
+            return rows, False, time_limit_reason(limit), check
         x = plant.step(x, delta_c, n, dt)
         k += 1
 

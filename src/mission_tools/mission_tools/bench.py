@@ -56,8 +56,7 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
     cfg = load_config(scenario)
     log_dir = tempfile.mkdtemp(prefix='vf-bench-')
     env = processes.local_dds_env(processes.claim_domain_id(), log_dir)
-    os.environ.update({k: env[k] for k in ('ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_DOMAIN_ID',
-                                           'ROS_LOG_DIR')})
+    processes.adopt_dds_env(env)   # the probe node joins the nodes' DDS set-up
     ctx = rclpy.Context()
     rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
     node = Node('bench_probe', context=ctx)

@@ -25,7 +25,7 @@ import numpy as np
 
 from heading_autopilot.smc import AutopilotState
 from mission_tools.batch import control_step, ControlState, run_loop
-from mission_tools.mission import SuiteConfig
+from mission_tools.mission import OFF_PATH_REASON, SuiteConfig, time_limit_reason
 from mission_tools.series import COLUMNS, TimeSeries
 from ship_common.angles import wrap_to_pi
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
@@ -195,5 +195,5 @@ def _reason(complete: bool, off_path: bool, limit: float) -> str:
     if complete:
         return ''
     if off_path:
-        return 'passed a waypoint off the path'
-    return 'sim-time limit %.0f s reached before completion' % limit
+        return OFF_PATH_REASON
+    return time_limit_reason(limit)

@@ -54,6 +54,15 @@ SECTION_CLASSES = {
 ROS_BUILTIN = ('use_sim_time',)
 
 
+#: Why a run ended at a leg end passed off the path, when the waypoint is not known (a batch).
+OFF_PATH_REASON = 'passed a waypoint off the path'
+
+
+def time_limit_reason(limit: float) -> str:
+    """Why a mission ended at its sim-time limit [s] (run_mission, run_batch, the fleet)."""
+    return 'sim-time limit %.0f s reached before completion' % limit
+
+
 @dataclass(frozen=True)
 class MissionParams:
     """Mission-level settings (the ``mission`` section and the sim's control period)."""

@@ -111,6 +111,18 @@ def local_dds_env(domain_id: int, log_dir: str,
     return env
 
 
+def adopt_dds_env(env: dict[str, str]) -> None:
+    """
+    Put the DDS part of ``env`` (from :func:`local_dds_env`) into this process's environment.
+
+    For a tool that runs an rclpy node of its own beside the nodes it starts (run_mission's
+    monitor, the benchmark's probe): discovery range, domain, log folder and the loopback
+    profile, so that it meets them and listens where they do.
+    """
+    os.environ.update({k: env[k] for k in ('ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_DOMAIN_ID',
+                                           'ROS_LOG_DIR', *PROFILE_VARS) if k in env})
+
+
 def _child_setup() -> None:
     libc = ctypes.CDLL('libc.so.6', use_errno=True)
     libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)

@@ -25,7 +25,8 @@ import time
 from dataclasses import dataclass
 
 from mission_tools import processes
-from mission_tools.mission import load_config, MissionParams, SUITE_NODES, write_params_file
+from mission_tools.mission import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
+                                   write_params_file)
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
@@ -154,7 +155,7 @@ class Guard:
     def check(self, sim_time: float, wall: float) -> str | None:
         """Return the reason to stop, or None; ``wall`` [s] since the supervisor started."""
         if sim_time > self.time_limit:
-            return 'sim-time limit %.0f s reached before completion' % self.time_limit
+            return time_limit_reason(self.time_limit)
         if wall > self.wall_limit:
             return ('wall-clock limit %.0f s reached at t = %.1f s (sim) before completion'
                     % (self.wall_limit, sim_time))
@@ -281,9 +282,7 @@ def main(argv: list[str] | None = None) -> int:
                   args.stall_timeout or default_stall_timeout(
                       args.mode, args.real_time_factor, cfg.mission.control_period))
     env = processes.local_dds_env(domain, log_dir, args.discovery_range)
-    # The monitor (rclpy in this process) joins the same DDS set-up as the nodes.
-    os.environ.update({k: env[k] for k in ('ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_DOMAIN_ID',
-                                           'ROS_LOG_DIR', *processes.PROFILE_VARS) if k in env})
+    processes.adopt_dds_env(env)   # the monitor (rclpy in this process) joins the same set-up
     old = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
     children: list[processes.Child] = []
     monitor = None
