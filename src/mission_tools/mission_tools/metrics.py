@@ -26,6 +26,7 @@ import numpy as np
 
 from ship_common.angles import wrap_to_pi
 from ship_common.limits import RUDDER_STOP_RAD, SATURATION_TOLERANCE_RAD
+from vf_guidance.guidance import crab_angle
 from waypoint_manager.mission_check import heading_loops_per_leg
 
 APPROACH_BAND = 1.0  # [m]
@@ -104,7 +105,7 @@ def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
         v = np.asarray(data['v'], float)
         sog = np.hypot(u, v)
         m['speed_over_ground_mean_m_s'] = float(np.mean(sog))
-        beta = np.arctan2(v, u)
+        beta = crab_angle(u, v)   # eq. (10), the guidance's own
         m['crab_angle_mean_abs_deg'] = math.degrees(float(np.mean(np.abs(beta))))
         m['crab_angle_max_abs_deg'] = math.degrees(_max_abs(beta))
     if 'u_r' in data:
