@@ -54,7 +54,11 @@ def test_whole_suite_in_realtime_at_10x_to_completion_with_the_bag(tmp_path):
     assert counts['/current_estimate'] > 0.9 * counts['/odom']
     assert counts['/mission_failed'] == 1
     assert np.nanmax(np.abs(ts['x'][-50:] - ref['x'][-1])) < 10.0
-    assert abs(ts['y_e'][-1]) < 1.0
+    # The last recorded cross-track error: in realtime the mission may end before the guidance
+    # answers the final state (its y_e is then missing, NaN; seen once in a clean-clone CI run).
+    y_e = ts['y_e'][np.isfinite(ts['y_e'])]
+    assert len(y_e) > 0.9 * counts['/odom']
+    assert abs(y_e[-1]) < 1.0
 
 
 def test_run_mission_stops_an_infeasible_mission_promptly_with_the_reason():
