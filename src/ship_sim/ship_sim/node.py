@@ -13,6 +13,8 @@ Publishes
 Also subscribes
     ``/mission_complete`` (std_msgs/Bool, transient local): with ``halt_on_mission_complete``
     the sim stops stepping at the final state.
+    ``/mission_failed`` (std_msgs/String, transient local): likewise once it is not empty (a
+    leg end passed off the path, an infeasible leg), as the in-process runner ends there.
     ``/diagnostics``: mode, sim time, steps, lockstep timeouts, last command.
 Subscribes
     ``/rudder_cmd`` (std_msgs/Float64): commanded rudder angle [rad], same sign. A non-finite
@@ -40,7 +42,7 @@ from rclpy.clock import Clock
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock as ClockMsg
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Bool, Float64, String
 
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
                                       ParamBinding, run_node, STEADY, WARN)
@@ -77,7 +79,8 @@ class SimNodeSettings:
     wait_for_recorder: bool = param(False, 'Lockstep: also wait for /recorder_ready before '
                                     'the first state (run_mission sets it when recording)')
     halt_on_mission_complete: bool = param(True, 'Stop stepping once /mission_complete is '
-                                           'true, so a recording ends at the final state')
+                                           'true or /mission_failed not empty, so a recording '
+                                           'ends at the final state')
     frame_id: str = param('map', 'World frame of /odom (ENU)')
     child_frame_id: str = param('base_link', 'Body frame of /odom twist (FLU)')
 
@@ -120,6 +123,7 @@ class ShipSimNode(Node):
         fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd)
         self.halted = False
         self.create_subscription(Bool, '/mission_complete', self.on_complete, LATCHED)
+        self.create_subscription(String, '/mission_failed', self.on_failed, LATCHED)
         self.recorder_ready = False
         self.create_subscription(Bool, '/recorder_ready', self.on_recorder_ready, LATCHED)
         steady = Clock(clock_type=STEADY)
@@ -183,6 +187,15 @@ class ShipSimNode(Node):
             self.halted = True
             self.get_logger().info('mission complete: halted at t = %.1f s' % (self.t_ns * 1e-9))
             self.diag.set(OK, 'halted: mission complete')
+            self.diag.publish()
+
+    def on_failed(self, msg: String) -> None:
+        """Halt at the state where the mission failed (if so configured)."""
+        if msg.data and self.settings.value.halt_on_mission_complete and not self.halted:
+            self.halted = True
+            self.get_logger().info('mission failed: halted at t = %.1f s (%s)'
+                                   % (self.t_ns * 1e-9, msg.data))
+            self.diag.set(OK, 'halted: mission failed')
             self.diag.publish()
 
     def on_cmd(self, msg: Float64) -> None:

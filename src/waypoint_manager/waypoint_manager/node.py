@@ -113,6 +113,7 @@ class WaypointManagerNode(Node):
         self._publish_path()
         self.pub_done.publish(Bool(data=False))
         self.pub_failed.publish(String(data=''))
+        self.infeasible_sent = False
         self.diag.set(OK, 'waiting for /odom', legs=self._n_legs(),
                       path_length_m=self.path.length, path_type=self.params.value.path_type)
 
@@ -127,6 +128,7 @@ class WaypointManagerNode(Node):
         self.cstate = CheckState(self.cstate.observer, LoopState())
         self.last_leg = -1
         self.pub_failed.publish(String(data=''))
+        self.infeasible_sent = False
         self.get_logger().info('new path: %s, %d legs, %.1f m; restarting at leg 1'
                                % (params.path_type, self._n_legs(), self.path.length))
         self._publish_path()
@@ -230,6 +232,11 @@ class WaypointManagerNode(Node):
             changed = True
         if changed and check.verdict == INFEASIBLE:
             self.get_logger().error('infeasible %s' % check.message)
+            if not (ref.failure or self.infeasible_sent):
+                # The in-process runner ends the mission here; the suite learns it the same way
+                # as any failure (run_mission stops, the sim halts), not only from /diagnostics.
+                self.infeasible_sent = True
+                self.pub_failed.publish(String(data='infeasible %s' % check.message))
         if changed or ref.leg != self.last_leg or ref.complete != was_complete:
             if ref.switched:
                 self.get_logger().info('leg %d of %d (switched by %s) at t = %.1f s'
