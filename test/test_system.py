@@ -30,10 +30,10 @@ from mission_tools.metrics import compute_metrics
 from mission_tools.mission import load_config
 from mission_tools.recorder import TOPICS as RECORDED
 
-from ship_common.registry import per_step_topics
+from ship_common.registry import every_step_topics
 
 # One message per state; /shaft_speed is published per step between two states (one fewer).
-PER_STEP = tuple(t for t in per_step_topics() if t != '/shaft_speed')
+PER_STEP = tuple(t for t in every_step_topics() if t != '/shaft_speed')
 ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BAGCHECK = os.path.join(ROOT, 'tools', 'bagcheck')

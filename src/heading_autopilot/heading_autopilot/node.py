@@ -12,9 +12,11 @@ Publishes
 Each command pairs one fresh odometry message with one fresh heading reference, whichever
 arrives second, so that in lockstep the command answers exactly the state it was computed for;
 the step dt comes from odometry stamps. Safe output: when odometry or the heading reference is
-NaN, or older than ``input_timeout`` (sim time; /heading_ref has no stamp, so its receive time
-on the node's sim clock is used), the node publishes 0.0 (rudder amidships), says so on
-/diagnostics, and restarts the controller from the measured heading when inputs return.
+NaN, or older than ``input_timeout`` (sim time, judged from the odometry stamps as
+:class:`ship_common.inputs.DataClock` reads them, so that /clock may be sparse; /heading_ref has
+no stamp, so its receive time on that clock is used), the node publishes 0.0 (rudder
+amidships), says so on /diagnostics, and restarts the controller from the measured heading when
+inputs return.
 While ``/guidance_paused`` (std_msgs/Bool, transient local, from vf_guidance) is true it does
 the same at once: rudder amidships for each odometry, 'safe output: guidance paused'.
 Likewise for an odometry stamp that goes backwards or jumps more than ``max_step`` ahead
@@ -32,12 +34,16 @@ from rclpy.node import Node
 from std_msgs.msg import Bool, Float64
 
 from heading_autopilot.smc import autopilot_step, AutopilotParams, AutopilotState
+from ship_common.inputs import DataClock, FreshPair, InputWatchdog
 from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
                                       LATCHED, OK, ParamBinding, run_node, STEADY, WARN)
 from ship_common.stamp_guard import StampGuard, step_since
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import (float64_msg, heading_from_topic, Measurement,
                                          MessageRefused, odometry_to_measurement)
+
+
+ODOM, HEADING = 'odometry', 'heading reference'    # the inputs, as /diagnostics names them
 
 
 @dataclass(frozen=True)
@@ -68,13 +74,10 @@ class AutopilotNode(Node):
         self.stamps = StampGuard(self.settings.value.max_step)
         self.params = ParamBinding(self, AutopilotParams)
         self.state = AutopilotState()
-        self.odom: Measurement | None = None
-        self.odom_fresh = False
-        self.heading: float | None = None
-        self.heading_fresh = False
-        self.heading_rx: float | None = None     # sim time the heading arrived [s]
+        self.pair: FreshPair[Measurement, float] = FreshPair()   # odometry, heading [rad]
+        self.clock = DataClock()
+        self.watch = InputWatchdog((ODOM, HEADING))
         self.t_prev: float | None = None
-        self.first_odom_t: float | None = None
         self.safe_reason = ''
         self.pub = fast_publisher(self, Float64, '/rudder_cmd')
         self.diag = Diagnostics(self, 'heading_autopilot: SMC')
@@ -90,7 +93,7 @@ class AutopilotNode(Node):
         self.stamps.max_step = settings.max_step
 
     def _now(self) -> float:
-        return self.get_clock().now().nanoseconds * 1e-9
+        return self.clock.now(self.get_clock().now().nanoseconds * 1e-9)
 
     def on_paused(self, msg: Bool) -> None:
         """Guidance paused: hold the rudder amidships now; resumed: wait for its reference."""
@@ -98,7 +101,7 @@ class AutopilotNode(Node):
         if self.guidance_paused:
             self.hold_safe('guidance paused')
         elif was:
-            self.heading_rx = self._now()   # the reference's timeout counts from the resume
+            self.watch.fed(HEADING, self._now())   # its timeout counts from the resume
 
     def on_odom(self, msg: Odometry) -> None:
         """Take a fresh state; compute if a fresh heading reference is waiting."""
@@ -114,30 +117,26 @@ class AutopilotNode(Node):
         if not step.ok:
             self.hold_safe('odometry %s' % step.reason)
             return
+        self.clock.saw(m.t)
+        self.watch.fed(ODOM, m.t)
         if self.guidance_paused:
-            self.odom = m
             self.hold_safe('guidance paused')   # one amidships command per state (lockstep)
             return
-        self.odom, self.odom_fresh = m, True
-        if self.first_odom_t is None:
-            self.first_odom_t = m.t
-        self._try_compute()
+        pair = self.pair.put_a(m)
+        if pair is not None:
+            self._compute(*pair)
 
     def on_heading(self, msg: Float64) -> None:
         """Take a fresh heading reference; compute if a fresh state is waiting."""
         if not math.isfinite(msg.data):
             self.hold_safe('non-finite heading reference')
             return
-        self.heading, self.heading_fresh = heading_from_topic(msg.data), True
-        self.heading_rx = self._now()
-        self._try_compute()
+        self.watch.fed(HEADING, self._now())
+        pair = self.pair.put_b(heading_from_topic(msg.data))
+        if pair is not None:
+            self._compute(*pair)
 
-    def _try_compute(self) -> None:
-        if not (self.odom_fresh and self.heading_fresh):
-            return
-        m = self.odom
-        assert m is not None and self.heading is not None
-        self.odom_fresh = self.heading_fresh = False
+    def _compute(self, m: Measurement, heading: float) -> None:
         # Each odometry step is within max_step, but commands can skip states (a heading
         # missing for a while): bound the step since the last command with the same rule.
         step = step_since(self.t_prev, m.t, self.settings.value.max_step)
@@ -147,7 +146,7 @@ class AutopilotNode(Node):
         self.t_prev = m.t
         p = self.params.value
         try:
-            out, self.state = autopilot_step(self.state, m.psi, m.r, self.heading, step.dt, p)
+            out, self.state = autopilot_step(self.state, m.psi, m.r, heading, step.dt, p)
         except ValueError as exc:
             self.hold_safe('controller refused the step: %s' % exc, ERROR)
             return
@@ -174,25 +173,18 @@ class AutopilotNode(Node):
         self.state = AutopilotState()
         self.t_prev = None
         self.stamps.reset()     # the controller restarts: no step is integrated across
-        self.odom_fresh = self.heading_fresh = False
+        self.pair.clear()
         self.pub.publish(float64_msg(0.0))
         self.diag.set(level, 'safe output: %s' % reason,
                       safe_output='true', rudder_cmd_rad=0.0)
 
     def check_inputs(self) -> None:
         """Hold the safe output while odometry or the heading reference is stale."""
-        now = self._now()
-        limit = self.settings.value.input_timeout
-        if self.guidance_paused or (self.odom is None and self.heading is None):
+        if self.guidance_paused:
             return
-        if self.odom is None or now - self.odom.t > limit:
-            self.hold_safe('stale odometry')
-        else:
-            # Never received: count from the first odometry, in sim time, so that a lockstep
-            # start (sim time standing still) is never taken for a dead guidance.
-            since = self.heading_rx if self.heading_rx is not None else self.first_odom_t
-            if since is not None and now - since > limit:
-                self.hold_safe('stale heading reference')
+        stale = self.watch.stale(self._now(), self.settings.value.input_timeout)
+        if stale:
+            self.hold_safe('stale %s' % stale[0])
 
 
 def main(args: list[str] | None = None) -> int:

@@ -19,13 +19,16 @@ class TopicSpec:
     publisher: str        #: node that publishes it ('' for users and tools)
     meaning: str          #: quantity, unit, frame and sign
     latched: bool = False     #: transient-local publisher: late joiners get the last message
-    per_step: bool = False    #: one message per control step in lockstep
+    per_step: bool = False    #: published with the control steps, by the step chain
+    sparse: bool = False      #: per-step, but only every few steps (``/clock``)
     column: str = ''          #: time-series column of a Float64 topic (see mission_tools)
     recorded: bool = True     #: the bag recorder records it
 
 
 TOPICS: tuple[TopicSpec, ...] = (
-    TopicSpec('/clock', 'rosgraph_msgs/msg/Clock', 'ship_sim', 'simulation time', per_step=True),
+    TopicSpec('/clock', 'rosgraph_msgs/msg/Clock', 'ship_sim',
+              'simulation time, every clock_publish_period of sim time (the data carry theirs '
+              'in their stamps)', per_step=True, sparse=True),
     TopicSpec('/odom', 'nav_msgs/msg/Odometry', 'ship_sim',
               'pose in map (ENU), twist in base_link (FLU), velocity over ground; stamp = sim '
               'time of the state', per_step=True),
@@ -83,8 +86,13 @@ def recorded_topics() -> tuple[TopicSpec, ...]:
 
 
 def per_step_topics() -> tuple[str, ...]:
-    """Return the names of the topics that carry one message per control step."""
+    """Return the names of the topics published with the control steps (/clock included)."""
     return tuple(t.name for t in TOPICS if t.per_step)
+
+
+def every_step_topics() -> tuple[str, ...]:
+    """Return the names of the topics that carry one message per control step in lockstep."""
+    return tuple(t.name for t in TOPICS if t.per_step and not t.sparse)
 
 
 def float_columns() -> dict[str, str]:

@@ -2,7 +2,12 @@
 ship_sim node: the simulated Esso Osaka; owns time.
 
 Publishes
-    ``/clock`` (rosgraph_msgs/Clock): sim time, whole multiples of ``control_period``.
+    ``/clock`` (rosgraph_msgs/Clock): sim time, whole multiples of ``control_period``, with
+    the first state, then every ``clock_publish_period`` of sim time (0: with every state),
+    and with the state a halt stops at. The nodes judge ages from message stamps
+    (:class:`ship_common.inputs.DataClock`), so /clock only keeps their clocks (log and
+    diagnostics stamps) within that period; every node that wakes for /clock costs CPU per
+    message, which in lockstep bounds the suite's speed.
     ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), twist in ``base_link`` (FLU),
     velocity over ground; header.stamp = sim time of the state.
     ``/rudder_angle`` (std_msgs/Float64): actual rudder angle after the servo [rad], positive
@@ -70,6 +75,9 @@ class SimNodeSettings:
                                     0.0, 1000.0, low_open=True, read_only=True)
     control_period: float = param(0.1, 'Control period: the sim publishes a state each period',
                                   's', 0.0, 10.0, low_open=True, read_only=True)
+    clock_publish_period: float = param(
+        1.0, 'Sim time between two /clock messages (0: with every state); message stamps '
+        'carry the time of the data', 's', 0.0, 3600.0)
     lockstep_timeout: float = param(2.0, 'Lockstep: wall time to wait for /rudder_cmd', 's',
                                     0.0, 3600.0, low_open=True)
     lockstep_min_subscribers: int = param(3, 'Lockstep: /odom subscribers to wait for before '
@@ -113,6 +121,7 @@ class ShipSimNode(Node):
         self.gate = GateState()          # waiting -> settling -> running (start_gate)
         self.gate_logged_at = -math.inf
         self.sent_at = 0.0
+        self.clock_sent_ns: int | None = None   # sim time of the last /clock [ns]
         self.wall_start = 0.0
         self.pub_clock = fast_publisher(self, ClockMsg, '/clock')
         self.pub_odom = fast_publisher(self, Odometry, '/odom')
@@ -157,11 +166,19 @@ class ShipSimNode(Node):
         self.pub_odom.publish(fill_odometry(Odometry(), self.t_ns, self.x.x, self.x.y,
                                             self.x.psi, u, v, self.x.r, s.frame_id,
                                             s.child_frame_id))
-        self.pub_clock.publish(fill_clock(ClockMsg(), self.t_ns))
+        period_ns = seconds_to_ns(s.clock_publish_period)
+        if self.clock_sent_ns is None or self.t_ns - self.clock_sent_ns >= period_ns:
+            self.publish_clock()
         self.pub_rudder.publish(float64_msg(self.x.delta))
         # The log last: it is off the control chain's path (the observer takes the latest).
         self.pub_log.publish(float64_msg(self.x.u_r))
         self.sent_at = time.monotonic()
+
+    def publish_clock(self) -> None:
+        """Publish /clock at the current state's sim time (once per state at most)."""
+        if self.clock_sent_ns != self.t_ns:
+            self.pub_clock.publish(fill_clock(ClockMsg(), self.t_ns))
+            self.clock_sent_ns = self.t_ns
 
     def step(self) -> None:
         """Integrate from t_k to t_k+1 with the current command; the governor sets n."""
@@ -185,6 +202,7 @@ class ShipSimNode(Node):
         """Halt at the final state when the mission is complete (if so configured)."""
         if msg.data and self.settings.value.halt_on_mission_complete and not self.halted:
             self.halted = True
+            self.publish_clock()
             self.get_logger().info('mission complete: halted at t = %.1f s' % (self.t_ns * 1e-9))
             self.diag.set(OK, 'halted: mission complete')
             self.diag.publish()
@@ -193,6 +211,7 @@ class ShipSimNode(Node):
         """Halt at the state where the mission failed (if so configured)."""
         if msg.data and self.settings.value.halt_on_mission_complete and not self.halted:
             self.halted = True
+            self.publish_clock()
             self.get_logger().info('mission failed: halted at t = %.1f s (%s)'
                                    % (self.t_ns * 1e-9, msg.data))
             self.diag.set(OK, 'halted: mission failed')

@@ -6,9 +6,10 @@ import pytest
 from nav_msgs.msg import Odometry
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Float64
+from std_msgs.msg import Bool, Float64
 
 from ship_common.frames import yaw_from_quaternion
+from ship_common.node_support import LATCHED
 from ship_common.testing import RosHarness
 from ship_sim.node import ShipSimNode
 
@@ -39,8 +40,38 @@ def test_lockstep_publishes_the_initial_state_then_steps_per_command(h):
     cmd.publish(Float64(data=math.radians(10.0)))
     assert h.spin_until(lambda: len(odoms) == 2)
     assert odoms[1].header.stamp.nanosec == 100_000_000
-    assert h.spin_until(lambda: len(clocks) == 2)
-    assert clocks[-1].clock.nanosec == 100_000_000
+    h.spin_for(0.2)
+    # /clock with the first state, then every clock_publish_period (1 s) of sim time only
+    assert [(c.clock.sec, c.clock.nanosec) for c in clocks] == [(0, 0)]
+
+
+@pytest.mark.parametrize('period, expected_ms', [(0.3, [0, 300, 600]),
+                                                 (0.0, [0, 100, 200, 300, 400, 500, 600, 700])])
+def test_clock_is_published_every_clock_publish_period_and_at_a_halt(period, expected_ms):
+    harness = RosHarness(ShipSimNode, [Parameter('lockstep_min_subscribers', value=1),
+                                       Parameter('start_delay', value=0.0),
+                                       Parameter('clock_publish_period', value=period)])
+    try:
+        odoms = harness.listen(Odometry, '/odom')
+        clocks = harness.listen(Clock, '/clock')
+        cmd = harness.publisher(Float64, '/rudder_cmd')
+        done = harness.publisher(Bool, '/mission_complete', LATCHED)
+        assert harness.spin_until(lambda: odoms) and harness.wait_matched(cmd)
+        for k in range(1, 8):                   # states 1..7 (0.1 .. 0.7 s)
+            cmd.publish(Float64(data=0.0))
+            assert harness.spin_until(lambda: len(odoms) == k + 1)
+        harness.spin_for(0.2)
+        ms = [c.clock.sec * 1000 + c.clock.nanosec // 1_000_000 for c in clocks]
+        assert ms == expected_ms
+        # A halt publishes the /clock of the state it stops at (0.7 s), once.
+        assert harness.wait_matched(done)
+        done.publish(Bool(data=True))
+        assert harness.spin_until(lambda: harness.node.halted)
+        harness.spin_for(0.2)
+        ms = [c.clock.sec * 1000 + c.clock.nanosec // 1_000_000 for c in clocks]
+        assert ms == sorted(set(expected_ms) | {700})
+    finally:
+        harness.close()
 
 
 def test_positive_rudder_turns_to_starboard(h):

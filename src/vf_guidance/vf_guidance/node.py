@@ -18,9 +18,10 @@ counted on /diagnostics with the reason (:mod:`ship_common.ros_conversions`: NaN
 quaternion, a position beyond 1e7 m; a non-unit quaternion is normalised and counted), and so
 is odometry whose stamp goes backwards or jumps more than ``max_step`` ahead
 (:mod:`ship_common.stamp_guard`); a non-finite result of the law is never published. When
-odometry is older than ``odom_timeout`` (sim time) no heading reference is published (the
-autopilot then holds the rudder amidships) and /diagnostics says so; output resumes when good
-input returns.
+odometry is older than ``odom_timeout`` (sim time, judged from the odometry stamps as
+:class:`ship_common.inputs.DataClock` reads them, so that /clock may be sparse) no heading
+reference is published (the autopilot then holds the rudder amidships) and /diagnostics says
+so; output resumes when good input returns.
 
 The law (``guidance_law``) and its parameters are ROS parameters (see
 :class:`vf_guidance.guidance.GuidanceParams`). The law's state (ILOS integral, ALOS estimate,
@@ -44,6 +45,7 @@ from rclpy.node import Node
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 
+from ship_common.inputs import DataClock, is_stale, StampPairer
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED,
                                       OK, ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
@@ -54,8 +56,6 @@ from ship_common.ros_conversions import (float64_msg, heading_to_topic, Measurem
 from ship_common.stamp_guard import StampGuard
 from vf_guidance.guidance import (check_theta, guidance, GuidanceParams,
                                   initial_guidance_state)
-
-KEEP = 50  # unpaired messages kept per input
 
 
 @dataclass(frozen=True)
@@ -90,8 +90,8 @@ class GuidanceNode(Node):
                                    check=lambda p: check_theta(p.theta()))
         self.law_state = initial_guidance_state()
         self.law_t: float | None = None   # stamp of the last evaluation [s]
-        self.odom: dict[int, Measurement] = {}
-        self.refs: dict[int, PathPose] = {}
+        self.pairs: StampPairer[Measurement, PathPose] = StampPairer(keep=50)
+        self.clock = DataClock()
         self.last_odom_stamp: float | None = None
         self.dropped = 0
         self.stale = False
@@ -153,11 +153,11 @@ class GuidanceNode(Node):
             self._drop('odometry: %s' % step.reason)
             return
         self._count_normalised(m.q_norm)
+        self.clock.saw(m.t)
         self.last_odom_stamp = m.t
-        self.odom[m.stamp_ns] = m
-        self._trim(self.odom)
-        if m.stamp_ns in self.refs:
-            self._compute(m, self.refs.pop(m.stamp_ns))
+        ref = self.pairs.add_a(m.stamp_ns, m)
+        if ref is not None:
+            self._compute(m, ref)
 
     def on_ref(self, msg: PoseStamped) -> None:
         """Store the path reference for pairing; compute if its odometry is already here."""
@@ -170,16 +170,9 @@ class GuidanceNode(Node):
             self._drop('path reference: non-finite')
             return
         self._count_normalised(ref.q_norm)
-        m = self.odom.pop(ref.stamp_ns, None)
-        if m is None:
-            self.refs[ref.stamp_ns] = ref
-            self._trim(self.refs)
-        else:
+        m = self.pairs.add_b(ref.stamp_ns, ref)
+        if m is not None:
             self._compute(m, ref)
-
-    def _trim(self, store: dict) -> None:
-        while len(store) > KEEP:
-            store.pop(next(iter(store)))
 
     def _count_normalised(self, q_norm: float) -> None:
         if quaternion_normalised(q_norm):
@@ -217,10 +210,10 @@ class GuidanceNode(Node):
                       psi_d_rad=out.psi_d, dropped_messages=self.dropped)
 
     def _now(self) -> float:
-        return self.get_clock().now().nanoseconds * 1e-9
+        return self.clock.now(self.get_clock().now().nanoseconds * 1e-9)
 
     def _is_stale(self, stamp: float | None) -> bool:
-        return stamp is None or self._now() - stamp > self.settings.value.odom_timeout
+        return is_stale(stamp, self._now(), self.settings.value.odom_timeout)
 
     def check_stale(self) -> None:
         """Report stale odometry (in sim time) once the clock has moved past the timeout."""

@@ -45,6 +45,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool, Float64, String
 
+from ship_common.inputs import DataClock, is_stale
 from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
                                       LATCHED, OK, ParamBinding, run_node, WARN)
 from ship_common.params import param, validate_fields
@@ -98,6 +99,7 @@ class WaypointManagerNode(Node):
         self.verdict = ''
         self.loops = 0
         self.u_water: tuple[float, float] | None = None   # (value [m/s], sim time [s])
+        self.clock = DataClock()
         self.refused = '-'
         self.dropped = 0
         self.last_leg = -1
@@ -152,7 +154,7 @@ class WaypointManagerNode(Node):
     def on_speed(self, msg: Float64) -> None:
         """Keep the latest speed through the water (a log) with its receive time (sim)."""
         if math.isfinite(msg.data):
-            self.u_water = (float(msg.data), self.get_clock().now().nanoseconds * 1e-9)
+            self.u_water = (float(msg.data), self._now())
 
     def on_waypoints(self, msg: PathMsg) -> None:
         """Validate new waypoints (through the ``waypoints_ned`` parameter) and apply them."""
@@ -184,12 +186,16 @@ class WaypointManagerNode(Node):
                       **{K.WAYPOINTS_REFUSED: self.refused})
         self.diag.publish()
 
-    def _speed_through_water(self, t: float) -> float | None:
+    def _speed_through_water(self) -> float | None:
         if self.u_water is None:
             return None
         value, rx = self.u_water
-        now = self.get_clock().now().nanoseconds * 1e-9
-        return value if now - rx <= self.settings.value.speed_through_water_timeout else None
+        stale = is_stale(rx, self._now(), self.settings.value.speed_through_water_timeout)
+        return None if stale else value
+
+    def _now(self) -> float:
+        """Sim time [s]: the node clock, or the newest odometry stamp if later (DataClock)."""
+        return self.clock.now(self.get_clock().now().nanoseconds * 1e-9)
 
     def on_odom(self, msg: Odometry) -> None:
         """Answer each odometry message with the path reference of the same stamp."""
@@ -202,13 +208,14 @@ class WaypointManagerNode(Node):
             self.get_logger().warn('dropped odometry: %s (%d so far)'
                                    % (exc.reason, self.dropped), throttle_duration_sec=5.0)
             return
+        self.clock.saw(m.t)
         was_complete, was_failed = self.state.complete, self.state.failure
         ref, self.state = self.path.query(m.x, m.y, self.state)
         frame = self.settings.value.frame_id
         self.pub_ref.publish(fill_path_reference(PoseStamped(), m.stamp_ns, ref.x_p, ref.y_p,
                                                  ref.gamma_p, frame))
         check, self.cstate = mission_check(self.cstate, m.t, ref.leg, m.u, m.v, m.psi,
-                                           self._speed_through_water(m.t), self.gammas,
+                                           self._speed_through_water(), self.gammas,
                                            self.observer.value, self.checks.value)
         cur = check.current
         self.pub_current.publish(fill_vector_ned(Vector3Stamped(), m.stamp_ns, cur.v_n,
