@@ -32,6 +32,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from ship_common.executor import LeanExecutor
 from ship_common.params import check_value, coerce, ParameterError, Spec
 
 T = TypeVar('T')
@@ -242,14 +243,17 @@ class Diagnostics:
         self.pub.publish(msg)
 
 
-def make_executor() -> Any:
+def make_executor(context: Any = None) -> Any:
     """
-    Return the executor the nodes spin in.
+    Return the executor the nodes spin in: :class:`ship_common.executor.LeanExecutor`.
 
-    SingleThreadedExecutor. rclpy 7.1.6's experimental EventsExecutor was measured and
-    rejected: our nodes spun at 100 % CPU under it without starting and ignored SIGINT.
+    ``VF_EXECUTOR=rclpy`` picks rclpy's SingleThreadedExecutor instead (to compare). rclpy
+    7.1.6's experimental EventsExecutor was measured and rejected: our nodes spun at 100 % CPU
+    under it without starting and ignored SIGINT.
     """
-    return SingleThreadedExecutor()
+    if os.environ.get('VF_EXECUTOR') == 'rclpy':
+        return SingleThreadedExecutor(context=context)
+    return LeanExecutor(context=context)
 
 
 def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:

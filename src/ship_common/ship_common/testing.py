@@ -12,9 +12,10 @@ import time
 from typing import Any, Callable
 
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
+
+from ship_common.node_support import make_executor
 
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 _counter = [0]
@@ -34,7 +35,7 @@ class RosHarness:
         self.context = rclpy.Context()
         rclpy.init(args=[], context=self.context, domain_id=unique_domain_id(),
                    signal_handler_options=SignalHandlerOptions.NO)
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = make_executor(self.context)   # the nodes' own (LeanExecutor)
         self.probe = Node('test_probe', context=self.context)
         self.executor.add_node(self.probe)
         self.node = None
