@@ -330,6 +330,38 @@ def governor_step(state: GovernorState, u_r: Any, dt: float, plant: EssoOsaka
     return n, GovernorState(integral)
 
 
+def advance(plant: EssoOsaka, x: ShipState, gov: GovernorState, delta_c: Any, dt: float
+            ) -> tuple[ShipState, GovernorState, Any]:
+    """
+    One control period of the ship from t_k to t_k + dt: the governor, then the plant.
+
+    The governor sets the shaft speed from the state at t_k (:func:`governor_step`)::
+
+        n = clip(n_ss(u_d) + k_p (u_d - u_r) + k_i integral(u_d - u_r) dt, 0, n_max)
+
+    and the plant (:meth:`EssoOsaka.rhs`, RK4 at ``integration_step``) is integrated over dt
+    with n and the rudder command held::
+
+        (m' - X'_udot) rho' L^3 u_r_dot = X(u_r, v_r, r, delta, n)
+        M_vr [v_r_dot, r_dot] = [Y, N](u_r, v_r, r, delta, n)
+        x_dot = u_r cos psi - v_r sin psi + V_c cos beta_c,   psi_dot = r
+        y_dot = u_r sin psi + v_r cos psi + V_c sin beta_c
+        delta_dot = clip((clip(delta_c, +-delta_max) - delta) / T_delta, +-delta_dot_max)
+
+    Floats for one ship or arrays for many, like the rest of the plant.
+
+    :param x: state at t_k (velocities through the water [m/s, rad/s], pose in NED [m, rad],
+        rudder [rad])
+    :param gov: governor state after the previous period
+    :param delta_c: rudder command [rad], positive turns to starboard
+    :param dt: control period [s]
+    :returns: (state at t_k + dt, new governor state, shaft speed n held over the period
+        [rev/s])
+    """
+    n, gov = governor_step(gov, x.u_r, dt, plant)
+    return plant.step(x, delta_c, n, dt), gov, n
+
+
 def initial_state(p: ShipParams) -> ShipState:
     """Return the scenario's initial state: at (x0, y0), heading psi0, surge u0, at rest in yaw."""
     return ShipState(p.u0, 0.0, 0.0, p.x0, p.y0, wrap_to_pi(math.radians(p.psi0_deg)), 0.0)

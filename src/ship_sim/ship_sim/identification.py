@@ -13,8 +13,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ship_sim.esso_osaka import (EssoOsaka, GovernorState, ShipParams, governor_step,
-                                 initial_state)
+from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipParams
 
 
 class NomotoFit(NamedTuple):
@@ -41,11 +40,10 @@ def zigzag(params: ShipParams, amplitude_deg: float = 10.0, duration: float = 40
             cmd = -amp
         elif cmd < 0 and x.psi <= -amp:
             cmd = amp
-        n, gov = governor_step(gov, x.u_r, dt, plant)
         ts.append(k * dt)
         rs.append(x.r)
         ds.append(x.delta)
-        x = plant.step(x, cmd, n, dt)
+        x, gov, _ = advance(plant, x, gov, cmd, dt)
     return np.array(ts), np.array(rs), np.array(ds)
 
 

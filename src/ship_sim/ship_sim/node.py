@@ -49,7 +49,7 @@ from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscrip
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import fill_clock, fill_odometry, float64_msg
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
-from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
+from ship_sim.esso_osaka import (advance, EssoOsaka, GovernorState, initial_state,
                                  ShipParams)
 from ship_sim.start_gate import (gate_step, GateInputs, GateSettings, GateState, RUNNING,
                                  WAITING, waiting_for)
@@ -166,9 +166,8 @@ class ShipSimNode(Node):
     def step(self) -> None:
         """Integrate from t_k to t_k+1 with the current command; the governor sets n."""
         dt = self.period_ns * 1e-9
-        n, self.gov = governor_step(self.gov, self.x.u_r, dt, self.plant)
+        self.x, self.gov, n = advance(self.plant, self.x, self.gov, self.cmd, dt)
         self.pub_shaft.publish(float64_msg(n))
-        self.x = self.plant.step(self.x, self.cmd, n, dt)
         self.k += 1
         t = to_seconds(*split_ns(self.t_ns))
         wall = time.monotonic() - self.wall_start

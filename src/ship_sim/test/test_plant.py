@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from ship_common.params import ParameterError
-from ship_sim.esso_osaka import (EssoOsaka, GovernorState, ShipParams, ShipState,
-                                 governor_step, initial_state)
+from ship_sim.esso_osaka import (advance, EssoOsaka, GovernorState, initial_state,
+                                 ShipParams, ShipState)
 from ship_sim.identification import identify_nomoto
 
 P = ShipParams()
@@ -88,8 +88,7 @@ def governed(rudder_deg, duration=300.0):
     gov = GovernorState()
     us, ns = [], []
     for _ in range(int(duration / 0.1)):
-        n, gov = governor_step(gov, x.u_r, 0.1, plant)
-        x = plant.step(x, math.radians(rudder_deg), n, 0.1)
+        x, gov, n = advance(plant, x, gov, math.radians(rudder_deg), 0.1)
         us.append(x.u_r)
         ns.append(n)
     return np.array(us), np.array(ns)
