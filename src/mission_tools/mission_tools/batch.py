@@ -10,7 +10,8 @@ observer fed with the plant's u_r as the log would, feasibility of the remaining
 loops): the run ends, as ``run_mission`` does, when the mission completes, fails (a leg end
 passed off the path) or a leg is judged infeasible, with the reason in ``TimeSeries.reason``.
 The result is a table of time series (:class:`TimeSeries`) with the
-columns of :data:`COLUMNS`, the same table :mod:`mission_tools.bag_io` reads out of a bag.
+columns of :data:`COLUMNS`, the same table :func:`mission_tools.bag_series.load_series`
+reads out of a bag.
 """
 
 import argparse
@@ -26,11 +27,14 @@ from mission_tools.mission import (load_config, OFF_PATH_REASON, SuiteConfig,
                                    time_limit_reason)
 from mission_tools.series import COLUMNS, TimeSeries
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
-from ship_sim.esso_osaka import (EssoOsaka, GovernorState, governor_step, initial_state,
-                                 ShipState)
+from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
 from vf_guidance.guidance import guidance, GuidanceParams, GuidanceState, initial_guidance_state
 from waypoint_manager.path import make_path, PathReference, PathState
 from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
+
+
+#: A path's query: (north [m], east [m], state) -> (reference, new state); floats or arrays.
+PathQuery = Callable[[Any, Any, PathState], tuple[PathReference, PathState]]
 
 
 class ControlState(NamedTuple):
@@ -43,32 +47,32 @@ class ControlState(NamedTuple):
 
 
 def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlState,
-                 plant: EssoOsaka,
-                 query: Callable[[Any, Any, PathState], tuple[PathReference, PathState]],
-                 gparams: GuidanceParams, aparams: AutopilotParams
-                 ) -> tuple[tuple, Any, Any, Any, ControlState]:
+                 plant: EssoOsaka, query: PathQuery, gparams: GuidanceParams,
+                 aparams: AutopilotParams
+                 ) -> tuple[tuple, Any, ShipState, ControlState]:
     """
     One control step of the suite at time t [s]: what the four nodes do for one /odom.
 
     The plant state is measured (velocity over ground), the path is queried (eqs. 5-7), the
     guidance gives psi_d (eqs. 6, 13, 43 or another law), the autopilot filters it and
-    computes the rudder (eqs. 21-24) and the governor sets the shaft speed. One ship (floats,
-    ``query`` = ``path.query``) or many (arrays, ``path.query_batch``) with the same code.
+    computes the rudder (eqs. 21-24), and the governor and the plant advance to t + dt
+    (:func:`ship_sim.esso_osaka.advance`). One ship (floats, ``query`` = ``path.query``) or
+    many (arrays, ``path.query_batch``) with the same code.
 
     :param dt_k: time since the previous step [s], 0 on the first
-    :param dt: control period [s] (the governor's step)
-    :returns: (the row of :data:`COLUMNS`, mission complete, rudder command [rad], shaft
-        speed [rev/s], the new controller states); the caller then steps the plant
+    :param dt: control period [s] (the governor's and the plant's step)
+    :returns: (the row of :data:`COLUMNS` at t, mission complete, the plant state at t + dt,
+        the new controller states)
     """
     u, v = plant.over_ground(x)
     ref, pstate = query(x.x, x.y, cs.path)
     g, lstate = guidance(x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, cs.guidance, gparams,
                          dt_k)
     out, astate = autopilot_step(cs.autopilot, x.psi, x.r, g.psi_d, dt_k, aparams)
-    n, gstate = governor_step(cs.governor, x.u_r, dt, plant)
+    x_next, gstate, n = advance(plant, x, cs.governor, out.delta_c, dt)
     row = (t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d, g.psi_d,
            g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s, out.saturated)
-    return row, ref.complete, out.delta_c, n, ControlState(pstate, lstate, astate, gstate)
+    return row, ref.complete, x_next, ControlState(pstate, lstate, astate, gstate)
 
 
 def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: int = 0,
@@ -98,8 +102,8 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t
-        row, complete, delta_c, n, cs = control_step(t, dt_k, dt, x, cs, plant, query,
-                                                     cfg.guidance, cfg.autopilot)
+        row, complete, x_next, cs = control_step(t, dt_k, dt, x, cs, plant, query,
+                                                 cfg.guidance, cfg.autopilot)
         rows.append(row)
         verdict = ''
         if check is not None:
@@ -115,7 +119,7 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
             return rows, False, verdict, check
         if t >= limit:
             return rows, False, time_limit_reason(limit), check
-        x = plant.step(x, delta_c, n, dt)
+        x = x_next
         k += 1
 
 

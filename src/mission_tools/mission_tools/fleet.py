@@ -161,7 +161,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t
-        row, reached, delta_c, n_shaft, cs = control_step(
+        row, reached, x_next, cs = control_step(
             t, dt_k, dt, x, cs, plant, path.query_batch, gparams, base.autopilot)
         for c, i in col:
             buf[c][k, idx] = row[i]
@@ -174,11 +174,11 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
             keep = ~done
             if not keep.any():
                 break
-            x, cs, delta_c, n_shaft = _take((x, cs, delta_c, n_shaft), keep)
+            x_next, cs = _take((x_next, cs), keep)
             idx, vc, beta_c, delta = idx[keep], vc[keep], beta_c[keep], delta[keep]
             plant = EssoOsaka(base.ship, u0, current=(vc, beta_c))
             gparams = _per_run(base.guidance, {'delta': delta})
-        x = plant.step(x, delta_c, n_shaft, dt)
+        x = x_next
         k += 1
     period = period_ns * 1e-9
     return [TimeSeries({c: buf[c][:end[i] + 1, i].copy() for c in columns}, bool(complete[i]),
