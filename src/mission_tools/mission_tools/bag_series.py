@@ -31,6 +31,7 @@ import numpy as np
 from heading_autopilot.smc import autopilot_step, AutopilotState
 from mission_tools.bag_io import BagError
 from mission_tools.bag_reader import BagContents, closed_cleanly, read_bag
+from mission_tools.batch import guide_step
 from mission_tools.series import COLUMNS, TimeSeries
 from mission_tools.mission import load_config, SuiteConfig
 from ship_common.angles import wrap_to_pi
@@ -39,7 +40,7 @@ from ship_common.limits import RUDDER_STOP_RAD, SATURATION_TOLERANCE_RAD
 from ship_common.registry import float_columns
 from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
                                          odometry_to_measurement, path_reference_to_ned)
-from vf_guidance.guidance import (crab_angle, cross_track_error, guidance, GuidanceParams,
+from vf_guidance.guidance import (crab_angle, cross_track_error, GuidanceParams,
                                   initial_guidance_state)
 from waypoint_manager.path import make_path, PathState, StraightPath
 
@@ -283,11 +284,14 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
     """
     Re-run waypoint manager, guidance and autopilot cores on the recorded /odom.
 
-    The guidance's heading is compared with the recorded /heading_ref (as the ENU yaw the node
-    publishes) and the autopilot, fed the recorded heading like the node, with the recorded
-    /rudder_cmd. Returns the largest absolute differences [rad] and the samples compared. It
-    stops at the first placement hole of a lagging recorder (the autopilot's input in it is not
-    known), and says so (``stopped_at_s``).
+    The path query and the guidance are the in-process runner's
+    (:func:`mission_tools.batch.guide_step`); their heading is compared with the recorded
+    /heading_ref (as the ENU yaw the node publishes). The autopilot is fed the recorded
+    heading, as the node was (not the recomputed one, so that a guidance difference does not
+    show up as an autopilot one), and compared with the recorded /rudder_cmd. Returns the
+    largest absolute differences [rad] and the samples compared. It stops at the first
+    placement hole of a lagging recorder (the autopilot's input in it is not known), and says
+    so (``stopped_at_s``).
     """
     cfg = bs.config
     if cfg is None:
@@ -311,10 +315,9 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
         if stop_ns is not None and bs.stamps_ns[i] >= stop_ns:
             break
         t, x, y, psi = d['t'][i], d['x'][i], d['y'][i], d['psi'][i]
-        ref, pst = path_core.query(float(x), float(y), pst)
-        g, lst = guidance(float(x), float(y), float(d['u'][i]), float(d['v'][i]), ref.x_p,
-                          ref.y_p, ref.gamma_p, lst, cfg.guidance,
-                          0.0 if t_prev_g is None else float(t) - t_prev_g)
+        _, g, pst, lst = guide_step(float(x), float(y), float(d['u'][i]), float(d['v'][i]),
+                                    0.0 if t_prev_g is None else float(t) - t_prev_g, pst,
+                                    lst, path_core.query, cfg.guidance)
         t_prev_g = float(t)
         rec_h = d['psi_d'][i]
         if not math.isfinite(rec_h):

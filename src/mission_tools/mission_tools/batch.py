@@ -28,7 +28,8 @@ from mission_tools.mission import (load_config, OFF_PATH_REASON, SuiteConfig,
 from mission_tools.series import COLUMNS, TimeSeries
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
-from vf_guidance.guidance import guidance, GuidanceParams, GuidanceState, initial_guidance_state
+from vf_guidance.guidance import (guidance, GuidanceOutput, GuidanceParams, GuidanceState,
+                                  initial_guidance_state)
 from waypoint_manager.path import make_path, PathReference, PathState
 from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
 
@@ -46,6 +47,28 @@ class ControlState(NamedTuple):
     governor: GovernorState
 
 
+def guide_step(x: Any, y: Any, u: Any, v: Any, dt: Any, pstate: PathState,
+               gstate: GuidanceState, query: PathQuery, gparams: GuidanceParams
+               ) -> tuple[PathReference, GuidanceOutput, PathState, GuidanceState]:
+    """
+    Run the waypoint manager and the guidance on one measurement (one /odom).
+
+    The path is queried at the ship's position (theta*, x_p, y_p, gamma_p: eqs. 5-7) and the
+    guidance law evaluated on it (y_e eq. 6, psi_d eqs. 13, 43 or another law). Floats with
+    ``path.query``, arrays with ``path.query_batch``.
+
+    :param x: ship north [m]
+    :param y: ship east [m]
+    :param u: surge speed over ground [m/s]
+    :param v: sway speed over ground [m/s], positive to starboard
+    :param dt: time since the guidance's previous measurement [s], 0 on the first
+    :returns: (path reference, guidance output, new path state, new guidance state)
+    """
+    ref, pstate = query(x, y, pstate)
+    g, gstate = guidance(x, y, u, v, ref.x_p, ref.y_p, ref.gamma_p, gstate, gparams, dt)
+    return ref, g, pstate, gstate
+
+
 def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlState,
                  plant: EssoOsaka, query: PathQuery, gparams: GuidanceParams,
                  aparams: AutopilotParams
@@ -53,9 +76,9 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     """
     One control step of the suite at time t [s]: what the four nodes do for one /odom.
 
-    The plant state is measured (velocity over ground), the path is queried (eqs. 5-7), the
-    guidance gives psi_d (eqs. 6, 13, 43 or another law), the autopilot filters it and
-    computes the rudder (eqs. 21-24), and the governor and the plant advance to t + dt
+    The plant state is measured (velocity over ground), the path is queried and the guidance
+    gives psi_d (:func:`guide_step`), the autopilot filters it and computes the rudder (eqs.
+    21-24), and the governor and the plant advance to t + dt
     (:func:`ship_sim.esso_osaka.advance`). One ship (floats, ``query`` = ``path.query``) or
     many (arrays, ``path.query_batch``) with the same code.
 
@@ -65,9 +88,8 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
         the new controller states)
     """
     u, v = plant.over_ground(x)
-    ref, pstate = query(x.x, x.y, cs.path)
-    g, lstate = guidance(x.x, x.y, u, v, ref.x_p, ref.y_p, ref.gamma_p, cs.guidance, gparams,
-                         dt_k)
+    ref, g, pstate, lstate = guide_step(x.x, x.y, u, v, dt_k, cs.path, cs.guidance, query,
+                                        gparams)
     out, astate = autopilot_step(cs.autopilot, x.psi, x.r, g.psi_d, dt_k, aparams)
     x_next, gstate, n = advance(plant, x, cs.governor, out.delta_c, dt)
     row = (t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d, g.psi_d,
