@@ -22,12 +22,12 @@ import yaml
 from mcap.reader import make_reader
 from mcap.writer import Writer
 
-from mission_tools.bag_io import message_definition, type_hash
 from mission_tools.bag_reader import read_bag
 from mission_tools.bag_series import load_series, replay_guidance
 from mission_tools.batch import run_batch
 from mission_tools.metrics import compute_metrics
 from mission_tools.mission import load_config
+from mission_tools.msg_schema import message_definition, type_hash
 from mission_tools.recorder import TOPICS as RECORDED
 
 from ship_common.registry import per_step_topics

@@ -21,7 +21,7 @@ import json
 import os
 import sys
 
-from mission_tools.bag_io import BagError
+from mission_tools.bag_format import BagError
 from mission_tools.bag_reader import closed_cleanly
 from mission_tools.bag_series import load_series, replay_guidance
 from mission_tools.metrics import (compute_metrics, format_metrics, jsonable as _jsonable,

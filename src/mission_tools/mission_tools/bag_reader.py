@@ -25,7 +25,7 @@ from rosbags.highlevel import AnyReader, AnyReaderError
 from rosbags.interfaces import QosDurability
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
-from mission_tools.bag_io import BagError, MCAP_MAGIC, SCENARIO_RECORD
+from mission_tools.bag_format import BagError, MCAP_MAGIC, SCENARIO_RECORD
 
 ROSBAGS = 'rosbags'
 #: Which topics to read: all (None), a set, or a function of the set of topics the bag has.

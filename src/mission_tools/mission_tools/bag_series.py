@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from heading_autopilot.smc import autopilot_step, AutopilotState
-from mission_tools.bag_io import BagError
+from mission_tools.bag_format import BagError
 from mission_tools.bag_reader import BagContents, closed_cleanly, read_bag
 from mission_tools.batch import guide_step
 from mission_tools.series import COLUMNS, TimeSeries

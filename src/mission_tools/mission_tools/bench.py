@@ -129,8 +129,8 @@ def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
 
     from rclpy.serialization import serialize_message
 
-    from mission_tools.bag_io import BagWriter, qos_dict
     from mission_tools.bag_series import load_series
+    from mission_tools.bag_writer import BagWriter, qos_dict
     from mission_tools.metrics import compute_metrics
     from mission_tools.recorder import scenario_record
     from mission_tools.series_bag import series_messages, TOPIC_TYPES

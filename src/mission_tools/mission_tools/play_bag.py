@@ -17,8 +17,9 @@ import os
 import sys
 import time
 
-from mission_tools.bag_io import BagError, message_class
+from mission_tools.bag_format import BagError
 from mission_tools.bag_reader import read_bag
+from mission_tools.cdr import message_class
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -33,7 +33,9 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.utilities import remove_ros_args
 from std_msgs.msg import Bool
 
-from mission_tools.bag_io import BagError, BagWriter, decode_stamp_ns, message_class, qos_dict
+from mission_tools.bag_format import BagError
+from mission_tools.bag_writer import BagWriter, qos_dict
+from mission_tools.cdr import decode_stamp_ns, message_class
 from mission_tools.placement import CLOCK, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY

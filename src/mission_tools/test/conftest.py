@@ -34,12 +34,12 @@ class FullDisk:
 @pytest.fixture
 def full_disk(monkeypatch):
     """Return ``fill(room)``: from then on BagWriter's .mcap files hold ``room`` bytes."""
-    from mission_tools import bag_io
+    from mission_tools import bag_writer
 
     def fill(room):
         def fake_open(path, mode='r', *args, **kw):
             if str(path).endswith('.mcap'):
                 return FullDisk(path, room)
             return builtins.open(path, mode, *args, **kw)
-        monkeypatch.setattr(bag_io, 'open', fake_open, raising=False)
+        monkeypatch.setattr(bag_writer, 'open', fake_open, raising=False)
     return fill

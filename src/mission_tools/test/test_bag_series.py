@@ -7,8 +7,8 @@ from nav_msgs.msg import Odometry
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Bool, Float64
 
-from mission_tools.bag_io import BagWriter, qos_dict
 from mission_tools.bag_series import load_series
+from mission_tools.bag_writer import BagWriter, qos_dict
 from mission_tools.metrics import compute_metrics
 from ship_common.ros_conversions import fill_odometry, heading_to_topic
 

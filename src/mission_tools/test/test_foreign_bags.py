@@ -19,9 +19,10 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_typestore, Stores
 
 from mission_tools import analyze_bag, play_bag
-from mission_tools.bag_io import BagWriter, MCAP_MAGIC, qos_dict
+from mission_tools.bag_format import MCAP_MAGIC
 from mission_tools.bag_reader import ROSBAGS
 from mission_tools.bag_series import load_series, replay_guidance
+from mission_tools.bag_writer import BagWriter, qos_dict
 from mission_tools.batch import run_batch
 from mission_tools.series import TimeSeries
 from mission_tools.metrics import compute_metrics, mark_missing

@@ -8,9 +8,10 @@ from nav_msgs.msg import Odometry
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Float64
 
-from mission_tools.bag_io import (_interface_file, BagError, BagWriter, MCAP_MAGIC,
-                                  message_definition, qos_dict, type_hash)
+from mission_tools.bag_format import BagError, MCAP_MAGIC
 from mission_tools.bag_reader import FALLBACK, read_bag, ROSBAGS
+from mission_tools.bag_writer import BagWriter, qos_dict
+from mission_tools.msg_schema import _interface_file, message_definition, type_hash
 from ship_common.ros_conversions import fill_odometry
 
 

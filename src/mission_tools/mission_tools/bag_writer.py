@@ -3,10 +3,12 @@ The one bag writer of the suite: rosbag2 layout, MCAP storage (DESIGN.md, Bags).
 
 A bag is a folder with ``metadata.yaml`` (rosbag2_bagfile_information, version 9) and
 ``<name>_0.mcap``: profile ``ros2``, schemas in ``ros2msg`` encoding (the .msg text, then each
-dependency after a line of 80 ``=`` and ``MSG: pkg/Type``, as rosbag2 joins them), message
-encoding ``cdr``, channel metadata ``offered_qos_profiles`` (YAML text) and
-``topic_type_hash`` (RIHS01). The scenario (file text, parameters, software version) is stored
-as an MCAP metadata record ``vf_path_following/scenario`` and, in short, in ``custom_data``.
+dependency after a line of 80 ``=`` and ``MSG: pkg/Type``, as rosbag2 joins them:
+:mod:`mission_tools.msg_schema`), message encoding ``cdr``, channel metadata
+``offered_qos_profiles`` (YAML text, :func:`qos_dict`) and ``topic_type_hash`` (RIHS01). The
+scenario (file text, parameters, software version) is stored as an MCAP metadata record
+``vf_path_following/scenario`` (:data:`mission_tools.bag_format.SCENARIO_RECORD`) and, in
+short, in ``custom_data``.
 
 Crash safety: chunks are small and flushed as they close; ``metadata.yaml`` is written at the
 start with ``closed_cleanly: 'false'`` and rewritten at the end. A write error (a full disk)
@@ -16,99 +18,17 @@ the disk took it: a prefix of the MCAP stream, never a gap in it. Reading is
 killed up to its last complete chunk and says the bag was not closed cleanly.
 """
 
-import json
 import os
-import re
-import struct
-import sys
 from dataclasses import dataclass
 from typing import Any, BinaryIO
 
 import yaml
 from mcap.writer import CompressionType, Writer
 
-SCENARIO_RECORD = 'vf_path_following/scenario'
-PRIMITIVES = {'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16', 'uint16',
-              'int32', 'uint32', 'int64', 'uint64', 'string', 'wstring'}
-DELIMITER = '=' * 80
+from mission_tools.bag_format import BagError, SCENARIO_RECORD
+from mission_tools.msg_schema import message_definition, type_hash
+
 INFINITE = {'sec': 9223372036, 'nsec': 854775807}
-MCAP_MAGIC = b'\x89MCAP0\r\n'
-
-
-class BagError(Exception):
-    """A bag that cannot be read: the message is one line for the user."""
-
-
-# --- type information -----------------------------------------------------------------------
-def _share_dirs() -> list[str]:
-    dirs = [os.path.join(p, 'share') for p in os.environ.get('AMENT_PREFIX_PATH', '').split(
-        os.pathsep) if p]
-    dirs.append(os.path.join(sys.prefix, 'share'))
-    return dirs
-
-
-def _interface_file(type_name: str, ext: str) -> str:
-    pkg, kind, name = type_name.split('/')
-    for d in _share_dirs():
-        path = os.path.join(d, pkg, kind, name + ext)
-        if os.path.isfile(path):
-            return path
-    raise BagError('no %s definition found for %s' % (ext, type_name))
-
-
-def _field_types(text: str, package: str) -> set[str]:
-    """
-    Return the non-primitive field types of a .msg text, as the fields spell them.
-
-    A type without a package gets the package of the message it appears in (``Header`` in a
-    std_msgs message is ``std_msgs/Header``); constants and comments are skipped.
-    """
-    deps = set()
-    for line in text.splitlines():
-        words = line.split('#', 1)[0].split()
-        if not words or (len(words) > 1 and '=' in words[1]):
-            continue  # blank, comment or a constant
-        base = re.sub(r'\[.*\]$', '', words[0]).split('<=')[0]
-        if base in PRIMITIVES:
-            continue
-        deps.add(base if '/' in base else package + '/' + base)
-    return deps
-
-
-def message_definition(type_name: str) -> str:
-    """
-    Return the complete ros2msg definition of ``pkg/msg/Type``, as rosbag2 writes it.
-
-    Like rosbag2_cpp's LocalMessageDefinitionSource: the root .msg text as shipped, then,
-    depth first and each only once, every dependency in sorted order of the names the fields
-    spell (``std_msgs/Header``, not ``std_msgs/msg/Header``): a newline, a line of 80 ``=``,
-    ``MSG: pkg/Type`` and that type's .msg text.
-    """
-    seen: set[str] = set()
-
-    def text_of(pkg: str, name: str) -> str:
-        with open(_interface_file('%s/msg/%s' % (pkg, name), '.msg'), encoding='utf-8') as f:
-            text = f.read()
-        out = [text]
-        for dep in sorted(_field_types(text, pkg)):
-            if dep not in seen:
-                seen.add(dep)
-                dep_pkg, dep_name = dep.split('/')
-                out.append('\n%s\nMSG: %s\n%s' % (DELIMITER, dep, text_of(dep_pkg, dep_name)))
-        return ''.join(out)
-
-    pkg, _, name = type_name.split('/')
-    return text_of(pkg, name)
-
-
-def type_hash(type_name: str) -> str:
-    """Return the RIHS01 type hash of ``pkg/msg/Type`` (from its type description JSON)."""
-    with open(_interface_file(type_name, '.json'), encoding='utf-8') as f:
-        doc = json.load(f)
-    for h in doc.get('type_hashes', []):
-        if h.get('type_name') == type_name:
-            return h['hash_string']
-    raise BagError('no type hash for %s' % type_name)
 
 
 def qos_dict(reliability: str, durability: str, depth: int = 0,
@@ -120,7 +40,6 @@ def qos_dict(reliability: str, durability: str, depth: int = 0,
             'avoid_ros_namespace_conventions': False}
 
 
-# --- writing --------------------------------------------------------------------------------
 @dataclass
 class _Topic:
     name: str
@@ -253,20 +172,3 @@ class BagWriter:
         with open(tmp, 'w', encoding='utf-8') as f:
             yaml.safe_dump({'rosbag2_bagfile_information': info}, f, sort_keys=False)
         os.replace(tmp, os.path.join(self.folder, 'metadata.yaml'))
-
-
-# --- helpers of the recorder and the player ---------------------------------------------------
-_STAMP = struct.Struct('<iI')
-
-
-def decode_stamp_ns(data: bytes) -> int:
-    """Return the leading builtin_interfaces/Time [ns] of a CDR message (a header or Clock)."""
-    sec, nsec = _STAMP.unpack_from(data, 4)    # after the 4-byte encapsulation header
-    return sec * 1_000_000_000 + nsec
-
-
-def message_class(type_name: str) -> Any:
-    """Import the Python class of ``pkg/msg/Type``."""
-    import importlib
-    pkg, _, name = type_name.split('/')
-    return getattr(importlib.import_module('%s.msg' % pkg), name)
