@@ -44,9 +44,9 @@ def test_turning_circle_35_deg_within_measured_bounds():
     psi = np.unwrap(a[:, 6])
     i90 = int(np.argmax(psi >= math.pi / 2))
     i180 = int(np.argmax(psi >= math.pi))
-    advance = a[i90, 4] / plant.L
+    advance_l = a[i90, 4] / plant.L      # the turning circle's advance, in ship lengths
     tactical = a[i180, 5] / plant.L
-    assert 2.0 <= advance <= 3.0, advance
+    assert 2.0 <= advance_l <= 3.0, advance_l
     assert 2.0 <= tactical <= 3.0, tactical
     # Positive rudder turns to starboard (clockwise, east of the start line).
     assert a[i180, 5] > 0.0 and a[-1, 3] > 0.0
