@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from ship_common.params import ParameterError
-from ship_sim.esso_osaka import (EssoOsaka, GovernorState, ShipParams, ShipState,
-                                 governor_step, initial_state)
+from ship_sim.esso_osaka import (advance, EssoOsaka, GovernorState, initial_state,
+                                 ShipParams, ShipState)
 from ship_sim.identification import identify_nomoto
 
 P = ShipParams()
@@ -44,9 +44,9 @@ def test_turning_circle_35_deg_within_measured_bounds():
     psi = np.unwrap(a[:, 6])
     i90 = int(np.argmax(psi >= math.pi / 2))
     i180 = int(np.argmax(psi >= math.pi))
-    advance = a[i90, 4] / plant.L
+    advance_l = a[i90, 4] / plant.L      # the turning circle's advance, in ship lengths
     tactical = a[i180, 5] / plant.L
-    assert 2.0 <= advance <= 3.0, advance
+    assert 2.0 <= advance_l <= 3.0, advance_l
     assert 2.0 <= tactical <= 3.0, tactical
     # Positive rudder turns to starboard (clockwise, east of the start line).
     assert a[i180, 5] > 0.0 and a[-1, 3] > 0.0
@@ -88,8 +88,7 @@ def governed(rudder_deg, duration=300.0):
     gov = GovernorState()
     us, ns = [], []
     for _ in range(int(duration / 0.1)):
-        n, gov = governor_step(gov, x.u_r, 0.1, plant)
-        x = plant.step(x, math.radians(rudder_deg), n, 0.1)
+        x, gov, n = advance(plant, x, gov, math.radians(rudder_deg), 0.1)
         us.append(x.u_r)
         ns.append(n)
     return np.array(us), np.array(ns)
