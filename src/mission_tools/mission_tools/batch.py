@@ -138,7 +138,7 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: run scenarios in-process and print their metrics."""
-    from mission_tools.metrics import compute_metrics, format_metrics
+    from mission_tools.metrics import compute_metrics, format_metrics, jsonable
     ap = argparse.ArgumentParser(prog='batch_run', description=__doc__.splitlines()[1])
     ap.add_argument('scenarios', nargs='+', help='scenario names or YAML paths')
     ap.add_argument('--json', help='write the metrics of all scenarios to this file')
@@ -162,7 +162,7 @@ def main(argv: list[str] | None = None) -> int:
         ok = ok and ts.complete
     if args.json:
         with open(args.json, 'w', encoding='utf-8') as f:
-            json.dump(results, f, indent=2, sort_keys=True)
+            json.dump(jsonable(results), f, indent=2, sort_keys=True)
     return 0 if ok else 1
 
 

@@ -34,7 +34,7 @@ import numpy as np
 
 from mission_tools.mission import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
                                    NODE_WAYPOINTS, SuiteConfig)
-from mission_tools.metrics import compute_metrics
+from mission_tools.metrics import compute_metrics, SCALAR_METRICS
 from ship_common.params import ParameterError
 from ship_common.scenario import resolve_scenario, ScenarioError
 from waypoint_manager.mission_check import heading_loops
@@ -215,9 +215,15 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[st
             row[name] = getattr(params, key)
     row['guidance_law'] = cfg.guidance.guidance_law
     row['outcome'] = classify(ts, cfg.ship.desired_speed)
-    for key, value in compute_metrics(ts, delta_max=cfg.autopilot.delta_max).items():
+    m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max)
+    missing = m.get('missing', {})
+    for key, value in m.items():
         if isinstance(value, (bool, int, float)):   # the per-leg dicts stay out
             row[key] = value
+    for key in SCALAR_METRICS:     # every row has every column (Parquet takes the first's)
+        if key not in row:
+            row[key] = None        # not computable for this run: null, why in 'missing'
+    row['missing'] = '; '.join('%s: %s' % kv for kv in sorted(missing.items()))
     row['end_time_s'] = float(ts.end_time)
     return row
 
@@ -376,7 +382,8 @@ def plot_kpis(rows: list[dict[str, Any]], path: str) -> None:
     fig, axes = plt.subplots(1, len(KPI_PLOTS), figsize=(4 * len(KPI_PLOTS), 4))
     for ax, (key, label) in zip(axes, KPI_PLOTS):
         data = [np.array([r[key] for r in rows if r['guidance_law'] == law
-                          and r['complete'] and math.isfinite(r.get(key, math.nan))])
+                          and r['complete'] and r.get(key) is not None
+                          and math.isfinite(r[key])])
                 for law in laws]
         ax.boxplot([d if len(d) else [np.nan] for d in data], tick_labels=laws)
         ax.set_title(label, fontsize=9)

@@ -13,8 +13,9 @@ KPIs (:mod:`mission_tools.metrics`): outcome (completed or time limit), time to 
 approach time (first |y_e| <= 1 m), cross-track RMS and max after the approach, heading loops
 (full turns of the heading on a leg), mean |rudder rate| and the share of time the rudder
 command is saturated. A KPI that does not exist for a run (no completion, no approach) is
-written as ``n/a`` (null in JSON), never as a number. Exit status: 0 when every run was
-computed, 1 when a run failed, 2 for bad arguments.
+written as ``n/a`` (null in JSON, empty in CSV), never as a number, and why is said under the
+table (and in kpi.json's ``missing``). Exit status: 0 when every run was computed, 1 when a
+run failed, 2 for bad arguments.
 """
 
 import argparse
@@ -100,11 +101,14 @@ def run_one(scenario: str, law: str, overrides: dict[str, dict[str, Any]]) -> Ru
     m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max)
     kpis = {'scenario': cfg.name, 'law': law,
             'outcome': 'completed' if ts.complete else 'time limit (%.0f s)' % ts.end_time}
+    why = m.get('missing', {})
     for key, _, _ in KPIS:
         v = m.get(key)
         if key == 'rudder_saturated_share' and v is not None:
             v = 100.0 * v
         kpis[key] = v if v is not None and math.isfinite(v) else None
+    kpis['missing'] = {key: why.get(key, 'not a finite number')
+                       for key, _, _ in KPIS if kpis[key] is None}
     return Run(cfg.name, law, ts, cfg, kpis)
 
 
@@ -123,6 +127,13 @@ def markdown_table(runs: list[Run]) -> str:
     return '\n'.join(lines)
 
 
+def missing_notes(runs: list[Run]) -> str:
+    """Return one line per ``n/a`` of the table: which run, which KPI and why."""
+    titles = {key: title for key, title, _ in KPIS}
+    return '\n'.join('n/a: %s / %s, %s: %s' % (r.scenario, r.law, titles[key], why)
+                     for r in runs for key, why in r.kpis['missing'].items())
+
+
 def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
     """Write kpi.md, kpi.csv, kpi.json and the figures; return the paths written."""
     from mission_tools.plots import draw_comparison
@@ -130,7 +141,8 @@ def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
     paths = []
     p = os.path.join(out_dir, 'kpi.md')
     with open(p, 'w', encoding='utf-8') as f:
-        f.write(markdown_table(runs) + '\n')
+        notes = missing_notes(runs)
+        f.write(markdown_table(runs) + '\n' + ('\n' + notes + '\n' if notes else ''))
     paths.append(p)
     cols = ['scenario', 'law', 'outcome'] + [key for key, _, _ in KPIS]
     p = os.path.join(out_dir, 'kpi.csv')
@@ -192,6 +204,9 @@ def main(argv: list[str] | None = None) -> int:
     if overrides:
         print('Overrides in every run: %s' % ', '.join(args.overrides))
     print(markdown_table(runs))
+    notes = missing_notes(runs)
+    if notes:
+        print('\n' + notes)
     try:
         for p in write_outputs(runs, out):
             print('written: %s' % p)

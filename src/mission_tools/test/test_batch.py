@@ -77,3 +77,30 @@ def test_the_law_that_ran_is_in_the_metrics_and_the_bag_record():
     assert compute_metrics(run_batch(cfg))['guidance_law'] == 'los'
     record, custom = scenario_record(cfg.path)
     assert record['guidance_law'] == custom['guidance_law'] == 'vector_field'
+
+
+def test_batch_run_prints_why_a_metric_is_missing(tmp_path, capsys):
+    # short_two_legs cut at 0.1 s: two states (t = 0, 0.1 s), 5 m off the first leg, not
+    # completed. batch_run exits 1 and says why there is no completion time or approach; the
+    # JSON holds no NaN (it is strict JSON) and lists the same reasons.
+    import json
+    from mission_tools.batch import main
+    from ship_common.scenario import resolve_scenario
+    scenario = tmp_path / 'cut.yaml'
+    text = open(resolve_scenario('short_two_legs'), encoding='utf-8').read()
+    scenario.write_text(text.replace('time_limit: 400.0', 'time_limit: 0.1'))
+    out = tmp_path / 'm.json'
+    assert main([str(scenario), '--json', str(out)]) == 1
+    printed = capsys.readouterr().out
+    lines = {ln.split(None, 1)[0]: ln.split(None, 1)[1] for ln in printed.splitlines()
+             if ln.startswith('  ') and len(ln.split(None, 1)) == 2}
+    assert lines['time_to_complete_s'] == (
+        'missing: the mission did not complete (sim-time limit 0 s reached before completion)')
+    assert lines['approach_time_s'] == 'missing: never within 1 m of the path'
+    assert lines['samples'] == '2' and lines['cte_max_m'] == '5'
+    assert float(lines['cte_rms_m']) == pytest.approx(5.0, abs=0.02)
+    assert 'nan' not in printed
+    m = json.loads(out.read_text(), parse_constant=lambda c: pytest.fail('JSON has ' + c))
+    m = m['cut']
+    assert m['missing']['approach_time_s'] == 'never within 1 m of the path'
+    assert 'time_to_complete_s' not in m and m['samples'] == 2

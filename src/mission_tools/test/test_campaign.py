@@ -104,6 +104,10 @@ def _check_outputs(out, n_runs):
     # 80 s is too short for any run to complete: each was still on its way.
     assert all(r['samples'] == 801 and not r['complete'] for r in table)
     assert all(math.isfinite(r['cte_rms_m']) for r in table)
+    # No completion time, never a number: null, with why in the row.
+    assert all(r['time_to_complete_s'] is None for r in table)
+    assert all('time_to_complete_s: the mission did not complete (sim-time limit 80 s'
+               in r['missing'] for r in table)
     for png in ('failure_map.png', 'kpis_per_law.png'):
         assert os.path.getsize(os.path.join(out, png)) > 10_000
     return table

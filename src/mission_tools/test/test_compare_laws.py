@@ -37,6 +37,17 @@ def test_table_files_and_missing_values(tmp_path, capsys):
     assert [r['law'] for r in rows] == ['vector_field', 'los']
     assert rows[0]['time_to_complete_s'] is None and rows[0]['approach_time_s'] is None
     assert rows[1]['approach_time_s'] == pytest.approx(57.7, rel=0.1)
+    # Each n/a says why, under the table and in kpi.json.
+    limit = 'the mission did not complete (sim-time limit 60 s reached before completion)'
+    assert rows[0]['missing'] == {'time_to_complete_s': limit,
+                                  'approach_time_s': 'never within 1 m of the path',
+                                  'cte_rms_after_approach_m': 'never within 1 m of the path',
+                                  'cte_max_after_approach_m': 'never within 1 m of the path'}
+    assert rows[1]['missing'] == {'time_to_complete_s': limit}
+    assert 'n/a: no_current / los, time to complete [s]: ' + limit in printed.splitlines()
+    assert ('n/a: no_current / vector_field, approach [s]: never within 1 m of the path'
+            in printed.splitlines())
+    assert 'n/a: no_current / los' in (tmp_path / 'kpi.md').read_text()
     with open(tmp_path / 'kpi.csv') as f:
         assert [r['law'] for r in csv.DictReader(f)] == ['vector_field', 'los']
     for name in ('kpi.md', 'no_current_trajectory.png', 'no_current_cte_rudder.png'):
