@@ -3,7 +3,10 @@
 import pytest
 import yaml
 
-from ship_common.scenario import check_keys, load_scenario, ScenarioError, write_scenario
+import os
+
+from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
+                                  ScenarioError, write_scenario)
 
 KNOWN = {'vf_guidance': {'delta', 'theta_0', 'use_sim_time'}, 'mission': {'title'}}
 
@@ -72,3 +75,65 @@ def test_written_file_reads_back_as_rcl_parameters(tmp_path):
     assert doc['n'] == {'ros__parameters': scenario['n']}
     assert load_scenario(path) == scenario
     assert '6.0' in open(path).read()        # a float stays a float for rclpy
+
+
+SMALL = 'a:\n  ros__parameters: {x: 1.5}\n'
+
+
+def test_a_name_is_found_on_vf_scenario_path_before_the_source_tree(tmp_path, monkeypatch):
+    # A folder of one's own, first on the path, hides a shipped scenario of the same name.
+    own = tmp_path / 'own'
+    own.mkdir()
+    (own / 'paper_straight.yaml').write_text(SMALL)
+    (own / 'mine.yaml').write_text(SMALL)
+    monkeypatch.setenv('VF_SCENARIO_PATH', str(own))
+    assert resolve_scenario('mine') == str(own / 'mine.yaml')
+    assert resolve_scenario('mine.yaml') == str(own / 'mine.yaml')
+    assert resolve_scenario('paper_straight') == str(own / 'paper_straight.yaml')
+    assert load_scenario('mine') == {'a': {'x': 1.5}}
+    # Without it the shipped one, from config/scenarios.
+    monkeypatch.delenv('VF_SCENARIO_PATH')
+    path = resolve_scenario('paper_straight')
+    assert path.endswith(os.path.join('scenarios', 'paper_straight.yaml'))
+    assert load_scenario('paper_straight')['waypoint_manager']['path_type'] == 'straight'
+
+
+def test_a_file_path_wins_over_a_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / 'paper_straight.yaml').write_text(SMALL)
+    assert resolve_scenario('paper_straight.yaml') == str(tmp_path / 'paper_straight.yaml')
+    assert resolve_scenario('paper_straight') != str(tmp_path / 'paper_straight.yaml')
+
+
+def test_an_unknown_name_says_where_it_looked(tmp_path, monkeypatch):
+    monkeypatch.setenv('VF_SCENARIO_PATH', str(tmp_path))
+    with pytest.raises(ScenarioError) as info:
+        resolve_scenario('no_such_scenario')
+    msg = str(info.value)
+    assert msg.startswith("scenario 'no_such_scenario' not found (looked in: %s, " % tmp_path)
+    assert '\n' not in msg
+
+
+@pytest.mark.parametrize('text, match', [
+    ('- a\n- b\n', 'top level must be a mapping of node names'),
+    ('', 'top level must be a mapping of node names'),           # empty file: None
+    ('a:\n  x: 1\n', "'a' needs a ros__parameters mapping"),
+    ('a:\n  ros__parameters: [1, 2]\n', "'a' needs a ros__parameters mapping"),
+    ('a: 3\n', "'a' needs a ros__parameters mapping"),
+])
+def test_files_that_are_no_parameter_files_are_refused(tmp_path, text, match):
+    path = _file(tmp_path, text)
+    with pytest.raises(ScenarioError, match=match) as info:
+        load_scenario(path)
+    assert str(info.value).startswith('scenario %s: ' % path)
+
+
+def test_a_node_gets_the_shared_keys_then_its_own():
+    scenario = {'/**': {'use_sim_time': True, 'control_period': 0.2},
+                'ship_sim': {'control_period': 0.05, 'x0': 3.0}}
+    assert node_parameters(scenario, 'ship_sim') == {'use_sim_time': True,
+                                                     'control_period': 0.05, 'x0': 3.0}
+    assert node_parameters(scenario, 'vf_guidance') == {'use_sim_time': True,
+                                                        'control_period': 0.2}
+    assert node_parameters({}, 'vf_guidance') == {}
+    assert scenario['/**']['control_period'] == 0.2          # not changed in place
