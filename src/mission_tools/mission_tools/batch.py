@@ -143,10 +143,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('scenarios', nargs='+', help='scenario names or YAML paths')
     ap.add_argument('--json', help='write the metrics of all scenarios to this file')
     args = ap.parse_args(argv)
+    from ship_common.params import ParameterError
+    from ship_common.scenario import ScenarioError
+    try:
+        cfgs = [load_config(name) for name in args.scenarios]
+    except (ScenarioError, ParameterError) as exc:
+        print('batch_run: %s' % str(exc).splitlines()[0], file=sys.stderr)
+        return 2
     results = {}
     ok = True
-    for name in args.scenarios:
-        cfg = load_config(name)
+    for cfg in cfgs:
         t0 = time.perf_counter()
         ts = run_batch(cfg)
         wall = time.perf_counter() - t0

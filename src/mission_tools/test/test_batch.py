@@ -104,3 +104,16 @@ def test_batch_run_prints_why_a_metric_is_missing(tmp_path, capsys):
     m = m['cut']
     assert m['missing']['approach_time_s'] == 'never within 1 m of the path'
     assert 'time_to_complete_s' not in m and m['samples'] == 2
+
+
+def test_batch_run_refuses_a_bad_scenario_in_one_line_with_2(tmp_path, capsys):
+    from mission_tools.batch import main
+    assert main(['no_such_scenario']) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("batch_run: scenario 'no_such_scenario' not found") and (
+        err.count('\n') == 1)
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('vf_guidance:\n  ros__parameters: {delta: -1.0}\n')
+    assert main(['short_two_legs', str(bad)]) == 2        # checked before anything runs
+    out, err = capsys.readouterr()
+    assert err == 'batch_run: delta: must be > 0, got -1\n' and out == ''
