@@ -164,15 +164,21 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
 
 def main(argv: list[str] | None = None) -> int:
     """Command line: run scenarios in-process and print their metrics."""
-    from mission_tools.metrics import compute_metrics, format_metrics
+    from mission_tools.metrics import compute_metrics, format_metrics, jsonable
     ap = argparse.ArgumentParser(prog='batch_run', description=__doc__.splitlines()[1])
     ap.add_argument('scenarios', nargs='+', help='scenario names or YAML paths')
     ap.add_argument('--json', help='write the metrics of all scenarios to this file')
     args = ap.parse_args(argv)
+    from ship_common.params import ParameterError
+    from ship_common.scenario import ScenarioError
+    try:
+        cfgs = [load_config(name) for name in args.scenarios]
+    except (ScenarioError, ParameterError) as exc:
+        print('batch_run: %s' % str(exc).splitlines()[0], file=sys.stderr)
+        return 2
     results = {}
     ok = True
-    for name in args.scenarios:
-        cfg = load_config(name)
+    for cfg in cfgs:
         t0 = time.perf_counter()
         ts = run_batch(cfg)
         wall = time.perf_counter() - t0
@@ -188,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
         ok = ok and ts.complete
     if args.json:
         with open(args.json, 'w', encoding='utf-8') as f:
-            json.dump(results, f, indent=2, sort_keys=True)
+            json.dump(jsonable(results), f, indent=2, sort_keys=True)
     return 0 if ok else 1
 
 
