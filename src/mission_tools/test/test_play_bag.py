@@ -10,7 +10,7 @@ from nav_msgs.msg import Odometry
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 
-from mission_tools.bag_io import BagWriter, qos_dict
+from mission_tools.bag_writer import BagWriter, qos_dict
 from mission_tools.bag_reader import read_bag
 from mission_tools.batch import run_batch
 from mission_tools.mission import load_config
