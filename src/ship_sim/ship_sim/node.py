@@ -272,6 +272,7 @@ class ShipSimNode(Node):
         if not self.got_command:
             self.get_logger().warn('no /rudder_cmd yet after %.1f s: republishing the initial '
                                    'state' % s.lockstep_timeout)
+            self.clock_sent_ns = None     # and its /clock, for whoever joined late
             self.publish_state()
             return
         self.get_logger().warn('no /rudder_cmd within %.1f s at t = %.1f s: stepping with the '

@@ -25,8 +25,9 @@ class Sim:
     """The sim under test, started, with its probe's topics and latched mission publishers."""
 
     def __init__(self, **params):
+        # /clock with every state, so that a step shows on /clock too
         overrides = {'lockstep_min_subscribers': 1, 'start_delay': 0.0,
-                     'lockstep_timeout': TIMEOUT}
+                     'lockstep_timeout': TIMEOUT, 'clock_publish_period': 0.0}
         overrides.update(params)
         params = [Parameter(k, value=v) for k, v in overrides.items()]
         self.h = h = RosHarness(ShipSimNode, params)
