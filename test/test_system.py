@@ -97,9 +97,8 @@ def test_a_law_with_state_matches_the_in_process_runner(tmp_path):
     ref = run_batch(load_config(str(scen)))
     assert ros.meta['guidance_law'] == 'ilos'
     n = min(len(ros), len(ref))
-    # run_mission stops the suite once sim time has passed the limit: the suite's run is at
-    # least as long, plus the supervisor's latency (measured 0-3 steps; 20 steps = 2 s sim).
-    assert n > 3400 and 0 <= len(ros) - len(ref) <= 20
+    # The sim halts at the time limit's state, where run_batch stops: the same length.
+    assert n > 3400 and len(ros) == len(ref) and ros.end_time == ref.end_time == 350.0
     assert ref['leg'][n - 1] >= 1                       # a leg switch happened
     for col in ('x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
         assert np.max(np.abs(ros[col][:n] - ref[col][:n])) < 1e-9, col

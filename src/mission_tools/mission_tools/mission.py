@@ -60,7 +60,7 @@ OFF_PATH_REASON = 'passed a waypoint off the path'
 
 def time_limit_reason(limit: float) -> str:
     """Why a mission ended at its sim-time limit [s] (run_mission, run_batch, the fleet)."""
-    return 'sim-time limit %.0f s reached before completion' % limit
+    return 'sim-time limit %g s reached before completion' % limit
 
 
 @dataclass(frozen=True)

@@ -154,7 +154,7 @@ class Guard:
 
     def check(self, sim_time: float, wall: float) -> str | None:
         """Return the reason to stop, or None; ``wall`` [s] since the supervisor started."""
-        if sim_time > self.time_limit:
+        if sim_time >= self.time_limit:
             return time_limit_reason(self.time_limit)
         if wall > self.wall_limit:
             return ('wall-clock limit %.0f s reached at t = %.1f s (sim) before completion'
@@ -262,7 +262,10 @@ def main(argv: list[str] | None = None) -> int:
         cfg, domain, log_dir, bag = preflight(args)
         # Subscribers of /odom the sim waits for: the three nodes, the monitor, the recorder.
         n_subs = 4 + (1 if bag else 0)
-        sim_params = {'mode': args.mode,
+        time_limit = cfg.mission.time_limit if args.time_limit is None else args.time_limit
+        # The sim halts at the limit itself, at the state run_batch ends at; the supervisor
+        # then sees sim time at the limit and stops the rest.
+        sim_params = {'mode': args.mode, 'time_limit': repr(float(time_limit)),
                       'real_time_factor': repr(float(args.real_time_factor)),
                       'lockstep_min_subscribers': str(n_subs),
                       'wait_for_recorder': 'true' if bag else 'false'}
@@ -274,7 +277,6 @@ def main(argv: list[str] | None = None) -> int:
     except (UsageError, FileNotFoundError, OSError) as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         return 2
-    time_limit = cfg.mission.time_limit if args.time_limit is None else args.time_limit
     guard = Guard(time_limit,
                   args.wall_limit or default_wall_limit(time_limit, args.mode,
                                                         args.real_time_factor,
@@ -360,13 +362,17 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
         elif not args.quiet and monitor.sim_time - last_print >= 60.0:
             print(line, flush=True)
             last_print = monitor.sim_time
-        if monitor.complete:
-            if tty:
-                print()
-            # The sim halts at the final state; let the last messages reach the recorder.
+        reason = guard.check(monitor.sim_time, time.monotonic() - t0)
+        if reason or monitor.complete:
+            # The sim halts at the final state (or at the time limit): let the last messages
+            # reach the recorder, and the verdict on that state reach the monitor, so that a
+            # mission completed (or failed) at the limit's state is reported as such.
             end = time.monotonic() + 0.5
             while time.monotonic() < end:
                 monitor.spin(0.05)
+        if monitor.complete:
+            if tty:
+                print()
             print('run_mission: mission complete at t = %.1f s (sim), %.1f s wall'
                   % (monitor.sim_time, time.monotonic() - t0))
             return 0
@@ -376,7 +382,6 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             print('run_mission: mission failed at t = %.1f s (sim), %.1f s wall: %s'
                   % (monitor.sim_time, time.monotonic() - t0, monitor.failure), file=sys.stderr)
             return 1
-        reason = guard.check(monitor.sim_time, time.monotonic() - t0)
         if reason:
             return stop(reason)
 

@@ -95,7 +95,7 @@ def test_batch_run_prints_why_a_metric_is_missing(tmp_path, capsys):
     lines = {ln.split(None, 1)[0]: ln.split(None, 1)[1] for ln in printed.splitlines()
              if ln.startswith('  ') and len(ln.split(None, 1)) == 2}
     assert lines['time_to_complete_s'] == (
-        'missing: the mission did not complete (sim-time limit 0 s reached before completion)')
+        'missing: the mission did not complete (sim-time limit 0.1 s reached before completion)')
     assert lines['approach_time_s'] == 'missing: never within 1 m of the path'
     assert lines['samples'] == '2' and lines['cte_max_m'] == '5'
     assert float(lines['cte_rms_m']) == pytest.approx(5.0, abs=0.02)

@@ -104,7 +104,10 @@ def test_guard_time_limit_wall_limit_and_stall():
     assert g.check(0.1, 13.9) is None
     assert g.check(0.1, 14.2) == ('sim time has not advanced from t = 0.1 s for 5 s (wall): the '
                                   'suite is stalled')
-    assert g.check(100.5, 15.0) == 'sim-time limit 100 s reached before completion'
+    assert g.check(99.9, 15.0) is None
+    assert g.check(100.0, 15.0) == 'sim-time limit 100 s reached before completion'
+    assert Guard(0.25, 50.0, 5.0).check(0.3, 1.0) == ('sim-time limit 0.25 s reached before '
+                                                      'completion')
     g = Guard(time_limit=100.0, wall_limit=50.0, stall_timeout=1e6)
     assert g.check(10.0, 50.5).startswith('wall-clock limit 50 s reached at t = 10.0 s (sim)')
 

@@ -20,6 +20,8 @@ Also subscribes
     the sim stops stepping at the final state.
     ``/mission_failed`` (std_msgs/String, transient local): likewise once it is not empty (a
     leg end passed off the path, an infeasible leg), as the in-process runner ends there.
+    With ``time_limit`` it also halts at the first state at or past that sim time, where the
+    in-process runner stops.
     ``/diagnostics``: mode, sim time, steps, lockstep timeouts, last command.
 Subscribes
     ``/rudder_cmd`` (std_msgs/Float64): commanded rudder angle [rad], same sign. A non-finite
@@ -86,6 +88,10 @@ class SimNodeSettings:
                                'state (lets the rest of the chain connect)', 's', 0.0, 60.0)
     wait_for_recorder: bool = param(False, 'Lockstep: also wait for /recorder_ready before '
                                     'the first state (run_mission sets it when recording)')
+    time_limit: float = param(
+        0.0, 'Sim time at which the sim halts, at the first state published at or after it '
+        '(0: never); run_mission sets the mission time limit, so that the run ends at the '
+        'state the in-process runner ends at', 's', 0.0, 1e9)
     halt_on_mission_complete: bool = param(True, 'Stop stepping once /mission_complete is '
                                            'true or /mission_failed not empty, so a recording '
                                            'ends at the final state')
@@ -173,6 +179,13 @@ class ShipSimNode(Node):
         # The log last: it is off the control chain's path (the observer takes the latest).
         self.pub_log.publish(float64_msg(self.x.u_r))
         self.sent_at = time.monotonic()
+        t = to_seconds(*split_ns(self.t_ns))      # as the nodes and run_batch read it
+        if s.time_limit > 0.0 and t >= s.time_limit and not self.halted:
+            self.halted = True
+            self.publish_clock()
+            self.get_logger().info('time limit %g s: halted at t = %.1f s' % (s.time_limit, t))
+            self.diag.set(OK, 'halted: time limit', sim_time_s=t, steps=self.k)
+            self.diag.publish()
 
     def publish_clock(self) -> None:
         """Publish /clock at the current state's sim time (once per state at most)."""
