@@ -26,7 +26,6 @@ import subprocess
 import sys
 from typing import Any
 
-import yaml
 from rclpy.clock import Clock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -36,11 +35,13 @@ from std_msgs.msg import Bool
 from mission_tools.bag_format import BagError
 from mission_tools.bag_writer import BagWriter, qos_dict
 from mission_tools.cdr import decode_stamp_ns, message_class
+from mission_tools.mission import load_config
 from mission_tools.placement import CLOCK, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY
+from ship_common.params import ParameterError
 from ship_common.registry import per_step_topics, recorded_topics
-from vf_guidance.guidance import GuidanceParams
+from ship_common.scenario import ScenarioError
 
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
@@ -59,28 +60,35 @@ def git_revision() -> str:
 
 
 def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
-    """Return (MCAP metadata record, rosbag2 custom_data) describing the scenario."""
+    """
+    Return (MCAP metadata record, rosbag2 custom_data) describing the scenario.
+
+    The values are those the nodes run with: the scenario loaded and checked by
+    :func:`mission_tools.mission.load_config`, defaults included (one reading of the file).
+    A scenario that does not load is still stored as text, with why it did not.
+    """
     record = {'software': 'vf-path-following %s' % __version__, 'git_revision': git_revision()}
     custom = {'software_version': __version__}
     if path:
         with open(path, encoding='utf-8') as f:
             text = f.read()
-        doc = yaml.safe_load(text) or {}
         name = os.path.splitext(os.path.basename(path))[0]
-        ship = (doc.get('ship_sim') or {}).get('ros__parameters', {})
-        wpm = (doc.get('waypoint_manager') or {}).get('ros__parameters', {})
-        title = (doc.get('mission') or {}).get('ros__parameters', {}).get('title', '')
-        law = (doc.get('vf_guidance') or {}).get('ros__parameters', {}).get(
-            'guidance_law', GuidanceParams.guidance_law)
         record.update({'scenario_name': name, 'scenario_file': os.path.abspath(path),
-                       'scenario_yaml': text, 'title': str(title),
-                       'model_variant': str(ship.get('model_variant', 'literal')),
-                       'current_speed': repr(ship.get('current_speed', 0.0)),
-                       'current_direction_deg': repr(ship.get('current_direction_deg', 0.0)),
-                       'path_type': str(wpm.get('path_type', 'straight')),
-                       'waypoints_ned': repr(wpm.get('waypoints_ned', [])),
-                       'guidance_law': str(law)})
-        custom.update({'scenario_name': name, 'title': str(title), 'guidance_law': str(law)})
+                       'scenario_yaml': text})
+        custom['scenario_name'] = name
+        try:
+            cfg = load_config(path)
+        except (ScenarioError, ParameterError, OSError) as exc:
+            record['scenario_error'] = ' '.join(str(exc).split())
+            return record, custom
+        record.update({'title': cfg.mission.title,
+                       'model_variant': cfg.ship.model_variant,
+                       'current_speed': repr(cfg.ship.current_speed),
+                       'current_direction_deg': repr(cfg.ship.current_direction_deg),
+                       'path_type': cfg.waypoints.path_type,
+                       'waypoints_ned': repr([float(v) for v in cfg.waypoints.waypoints_ned]),
+                       'guidance_law': cfg.guidance.guidance_law})
+        custom.update({'title': cfg.mission.title, 'guidance_law': cfg.guidance.guidance_law})
     return record, custom
 
 
