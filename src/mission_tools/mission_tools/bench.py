@@ -8,6 +8,10 @@ reads each node's memory and CPU time before stopping them.
 campaign: a 256-run campaign of ``paper_straight`` variations (initial heading, offset, current
 speed and direction) on a local Dask cluster, one worker per core; the cluster's start-up is
 timed apart from the runs.
+wake: the cost of one rclpy publish of a Float64 (no subscriber) in a tight loop and after the
+process slept 0.1 ms and 1 ms, as each lockstep node does between two messages: on a virtual
+machine whose idle vCPUs halt, the cold call costs ten times the hot one, and that, once per
+callback, not rclpy's executor, bounds the suite's speed here.
 bag: a bag of a 1000 s mission (the in-process run of ``no_current``, 10 Hz, every suite topic
 but /diagnostics) written with the suite's writer, then read and analysed (metrics) back.
 """
@@ -122,6 +126,41 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
     return out
 
 
+def bench_wake(repeats: int = 3000) -> dict[str, float]:
+    """Time ``publish`` of a Float64 hot, and after sleeping 0.1 ms and 1 ms [us per call]."""
+    import tempfile
+
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+    from std_msgs.msg import Float64
+
+    from mission_tools import processes
+
+    env = processes.local_dds_env(processes.claim_domain_id(), tempfile.mkdtemp(prefix='vf-'))
+    processes.adopt_dds_env(env)
+    ctx = rclpy.Context()
+    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    node = Node('bench_wake', context=ctx)
+    out = {}
+    try:
+        pub = node.create_publisher(Float64, '/bench_wake', 10)
+        msg = Float64(data=1.0)
+        for name, sleep_s in (('hot', 0.0), ('after_100us', 1e-4), ('after_1ms', 1e-3)):
+            total = 0.0
+            for _ in range(repeats):
+                if sleep_s:
+                    time.sleep(sleep_s)
+                t0 = time.perf_counter()
+                pub.publish(msg)
+                total += time.perf_counter() - t0
+            out['wake_publish_%s_us' % name] = total / repeats * 1e6
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=ctx)
+    return out
+
+
 def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
     """Write a 1000 s mission's bag with BagWriter, then time load_series + compute_metrics."""
     import math
@@ -194,7 +233,8 @@ def bench_campaign(spec: dict | None = None) -> dict[str, float]:
             'campaign_steps': stats['steps'], 'campaign_outcome_kinds': float(len(outcomes))}
 
 
-UNITS = {'runs_per_s': 'runs/s', 'steps_per_s': 'steps/s', 'steps_per_cpu_s': 'steps/CPU s',
+UNITS = {'_us': 'us', 'runs_per_s': 'runs/s', 'steps_per_s': 'steps/s',
+         'steps_per_cpu_s': 'steps/CPU s',
          'real_time_factor': 'x', 'ms': 'ms', 'mb': 'MiB', '_s': 's'}
 
 
@@ -214,7 +254,7 @@ def _unit(name: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmarks selected on the command line (default: all available)."""
     ap = argparse.ArgumentParser(prog='bench')
-    ap.add_argument('parts', nargs='*', default=['batch', 'campaign', 'suite', 'bag'])
+    ap.add_argument('parts', nargs='*', default=['batch', 'campaign', 'suite', 'wake', 'bag'])
     args = ap.parse_args(argv)
     if 'batch' in args.parts:
         r = bench_batch()
@@ -226,6 +266,9 @@ def main(argv: list[str] | None = None) -> int:
     if 'bag' in args.parts:
         for name, value in bench_bag().items():
             print('%s: %.3f %s' % (name, value, _unit(name)))
+    if 'wake' in args.parts:
+        for name, value in bench_wake().items():
+            print('%s: %.1f %s' % (name, value, _unit(name)))
     if 'suite' in args.parts:
         for name, value in bench_suite().items():
             print('%s: %.2f %s' % (name, value, _unit(name)))
