@@ -161,3 +161,22 @@ def test_a_zero_quaternion_holds_amidships_with_the_reason(h):
     h.spin_for(0.2)
     assert all(c.data == 0.0 for c in cmds)
     assert reasons[0].startswith('odometry refused: zero orientation quaternion')
+
+
+def test_a_dead_guidance_is_seen_from_the_odometry_stamps_alone(h):
+    # No /clock (sparse in lockstep): the odometry stamps carry sim time, so a heading
+    # reference that stops while states keep coming goes stale after input_timeout (1 s).
+    odom, heading, clock, cmds = _io(h)
+    odom.publish(fill_odometry(Odometry(), 50_000_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    heading.publish(Float64(data=heading_to_topic(math.radians(10.0))))
+    assert h.spin_until(lambda: len(cmds) == 1)
+    assert h.node.safe_reason == ''
+    for k in range(1, 10):                    # 0.9 s of states without a heading: not stale
+        odom.publish(fill_odometry(Odometry(), 50_000_000_000 + k * 100_000_000, 0.0, 0.0,
+                                   0.0, 0.4, 0.0, 0.0))
+        h.spin_for(0.05)
+    h.spin_for(0.2)                           # the 0.1 s check ran on that time
+    assert h.node.safe_reason == ''
+    odom.publish(fill_odometry(Odometry(), 51_100_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
+    assert h.spin_until(lambda: h.node.safe_reason == 'stale heading reference')
+    assert cmds[-1].data == 0.0

@@ -189,3 +189,46 @@ def test_odometry_stamped_far_ahead_or_backwards_is_dropped(h):
     assert len(heading) == 1      # the first; 2e9 s jumped, then 1.1 s went backwards
     assert h.node.dropped == 2
     assert 'went backwards' in h.node.diag.message
+
+
+def _pair(odom, ref, stamp_ns):
+    odom.publish(fill_odometry(Odometry(), stamp_ns, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
+    ref.publish(fill_path_reference(PoseStamped(), stamp_ns, 0.0, 0.0, 0.0))
+
+
+def test_odom_timeout_is_judged_from_stamps_with_no_clock_and_from_a_clock_ahead(h):
+    from rosgraph_msgs.msg import Clock
+    odom, ref, heading, cte = _inputs(h)
+    clock = h.publisher(Clock, '/clock')
+    assert h.wait_matched(clock)
+    # No /clock at all (the sim publishes it sparsely): stamps 100 s ahead of the node clock
+    # (0) are the newest data, hence fresh.
+    for k in range(3):
+        _pair(odom, ref, 100_000_000_000 + k * 100_000_000)
+        assert h.spin_until(lambda: len(heading) == k + 1)
+    assert h.node.diag.message == 'guiding'
+    # Still no /clock: an odometry whose reference comes only after a state 1.2 s newer has
+    # arrived is stale by the data's own time, and gives no heading.
+    odom.publish(fill_odometry(Odometry(), 100_300_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
+    odom.publish(fill_odometry(Odometry(), 101_000_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
+    odom.publish(fill_odometry(Odometry(), 101_500_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
+    h.spin_for(0.2)
+    ref.publish(fill_path_reference(PoseStamped(), 100_300_000_000, 0.0, 0.0, 0.0))
+    h.spin_for(0.3)
+    assert len(heading) == 3
+    ref.publish(fill_path_reference(PoseStamped(), 101_500_000_000, 0.0, 0.0, 0.0))
+    assert h.spin_until(lambda: len(heading) == 4)
+    # A /clock 1.5 s past the last stamp (odom_timeout 1 s): stale, no heading reference.
+    msg = Clock()
+    msg.clock.sec, msg.clock.nanosec = 103, 0
+    clock.publish(msg)
+    assert h.spin_until(lambda: h.node.diag.message == 'stale odometry: no heading reference')
+    assert h.node.stale
+    # A pair stamped 1.2 s behind that clock is stale too: still no heading.
+    _pair(odom, ref, 101_800_000_000)
+    h.spin_for(0.3)
+    assert len(heading) == 4
+    # A pair 0.9 s behind it is within odom_timeout: the heading resumes.
+    _pair(odom, ref, 102_100_000_000)
+    assert h.spin_until(lambda: len(heading) == 5)
+    assert not h.node.stale and h.node.diag.message == 'guiding'
