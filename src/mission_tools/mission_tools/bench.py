@@ -107,8 +107,10 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
         if j < len(cmd_rx):
             lat.append(cmd_rx[j] - t)
     # Leave out the start: before the chain is matched the sim may republish its first state
-    # after lockstep_timeout (2 s), which is start-up, not latency.
-    lat_ms = np.array(lat[10:]) * 1e3
+    # after lockstep_timeout (2 s), which is start-up, not latency. Count from the state the
+    # first command answered (the last one sent before it), then skip 10 more.
+    first = max((i for i, t in enumerate(odom_rx) if cmd_rx and t < cmd_rx[0]), default=0)
+    lat_ms = np.array(lat[first + 10:]) * 1e3
     if os.environ.get('VF_BENCH_DEBUG'):
         worst = np.argsort(lat_ms)[-10:]
         print('worst latencies (step, ms):', [(int(i), round(float(lat_ms[i]), 1)) for i in worst])
