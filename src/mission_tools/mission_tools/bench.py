@@ -39,8 +39,14 @@ def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str,
             'batch_step_us': best / len(ts) * 1e6}
 
 
-def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) -> dict:
-    """Run the suite in lockstep and measure steps/s, real-time factor, latency, memory."""
+def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
+                clock_publish_period: float | None = None) -> dict:
+    """
+    Run the suite in lockstep and measure steps/s, real-time factor, latency, memory.
+
+    :param clock_publish_period: the sim's /clock period [s] (None: its default; 0 gives the
+        /clock with every state the suite had before it judged ages from stamps)
+    """
     import tempfile
 
     import numpy as np
@@ -81,10 +87,13 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0) ->
     ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     children = []
+    sim_params = {'lockstep_min_subscribers': '4'}
+    if clock_publish_period is not None:
+        sim_params['clock_publish_period'] = repr(float(clock_publish_period))
     try:
         for name in SUITE_NODES:
             children.append(processes.start(name, node_command(
-                name, cfg.path, {'lockstep_min_subscribers': '4'}), env, log_dir))
+                name, cfg.path, sim_params), env, log_dir))
         while not odom_rx:
             ex.spin_once(timeout_sec=0.1)
         while not state['done'] and state['t'] < time_limit:
@@ -257,6 +266,9 @@ def main(argv: list[str] | None = None) -> int:
     """Print the benchmarks selected on the command line (default: all available)."""
     ap = argparse.ArgumentParser(prog='bench')
     ap.add_argument('parts', nargs='*', default=['batch', 'campaign', 'suite', 'wake', 'bag'])
+    ap.add_argument('--clock-publish-period', type=float, default=None, metavar='S',
+                    help="suite: the sim's /clock period [s] (default: the sim's; 0 = every "
+                    "state). VF_EXECUTOR=rclpy runs the nodes in rclpy's executor")
     args = ap.parse_args(argv)
     if 'batch' in args.parts:
         r = bench_batch()
@@ -272,7 +284,7 @@ def main(argv: list[str] | None = None) -> int:
         for name, value in bench_wake().items():
             print('%s: %.1f %s' % (name, value, _unit(name)))
     if 'suite' in args.parts:
-        for name, value in bench_suite().items():
+        for name, value in bench_suite(clock_publish_period=args.clock_publish_period).items():
             print('%s: %.2f %s' % (name, value, _unit(name)))
     return 0
 
