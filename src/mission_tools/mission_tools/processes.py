@@ -7,7 +7,6 @@ supervisor killed with SIGKILL takes its children with it.
 """
 
 import ctypes
-import fcntl
 import os
 import signal
 import subprocess
@@ -15,8 +14,9 @@ import time
 from dataclasses import dataclass, field
 from typing import IO
 
+from ship_common.domains import claim_domain_id, domain_lock_path, lock_domain_id  # noqa: F401
+
 PR_SET_PDEATHSIG = 1
-_LOCKS: list[IO] = []
 
 
 def executable(package: str, name: str) -> str:
@@ -31,31 +31,6 @@ def executable(package: str, name: str) -> str:
     if not os.access(path, os.X_OK):
         raise FileNotFoundError('No executable found: %s' % path)
     return path
-
-
-def domain_lock_path(domain_id: int) -> str:
-    """Lock file of a ROS_DOMAIN_ID on this machine."""
-    return '/tmp/vf-path-following-domain-%d.lock' % domain_id
-
-
-def lock_domain_id(domain_id: int) -> bool:
-    """Take the lock of ``domain_id`` for the life of this process; False if another holds it."""
-    f = open(domain_lock_path(domain_id), 'w')
-    try:
-        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        f.close()
-        return False
-    _LOCKS.append(f)   # held until this process exits
-    return True
-
-
-def claim_domain_id(first: int = 10, last: int = 101) -> int:
-    """Claim a ROS_DOMAIN_ID no other bring-up on this machine holds (a flock per id)."""
-    for dom in range(first, last + 1):
-        if lock_domain_id(dom):
-            return dom
-    raise RuntimeError('no free ROS_DOMAIN_ID in %d..%d' % (first, last))
 
 
 #: The Fast DDS profile that binds every listening socket to 127.0.0.1 (config/dds).

@@ -1,8 +1,9 @@
 """
 Helpers for in-process node tests: an isolated rclpy context and a probe node.
 
-Each :class:`RosHarness` has its own Context on its own ROS_DOMAIN_ID (from the process id), so
-tests of several packages run in parallel by colcon do not hear each other. Discovery stays on
+Each :class:`RosHarness` has its own Context on a ROS_DOMAIN_ID it claims for the test
+(:mod:`ship_common.domains`, 102-232), so tests run in parallel (colcon, several test runs,
+bring-ups) do not hear each other. Discovery stays on
 this machine when ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is set (scripts/with_env.sh sets it;
 this module sets it too if it is missing).
 """
@@ -15,16 +16,10 @@ import rclpy
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from ship_common.domains import claim_domain_id, release_domain_id
 from ship_common.node_support import make_executor
 
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-_counter = [0]
-
-
-def unique_domain_id() -> int:
-    """Return a domain id in 102..232 (above those bring-ups claim) from pid and a counter."""
-    _counter[0] += 1
-    return 102 + (os.getpid() * 7 + _counter[0]) % 130
 
 
 class RosHarness:
@@ -33,7 +28,9 @@ class RosHarness:
     def __init__(self, node_factory: Callable[..., Node] | None = None,
                  parameter_overrides: list | None = None) -> None:
         self.context = rclpy.Context()
-        rclpy.init(args=[], context=self.context, domain_id=unique_domain_id(),
+        # A domain of its own, claimed (above the 10-101 bring-ups take), for this test only.
+        self.domain_id = claim_domain_id(102, 232)
+        rclpy.init(args=[], context=self.context, domain_id=self.domain_id,
                    signal_handler_options=SignalHandlerOptions.NO)
         self.executor = make_executor(self.context)   # the nodes' own (LeanExecutor)
         self.probe = Node('test_probe', context=self.context)
@@ -79,6 +76,7 @@ class RosHarness:
             self.node.destroy_node()
         self.probe.destroy_node()
         rclpy.try_shutdown(context=self.context)
+        release_domain_id(self.domain_id)
 
     def __enter__(self) -> 'RosHarness':
         """Enter the context manager."""

@@ -1,0 +1,58 @@
+"""
+ROS_DOMAIN_ID claims on this machine: one flock per id (no rclpy).
+
+Missions, tests and benchmarks run side by side on one machine; two of them on one domain would
+hear each other. Whoever needs a domain claims one: :func:`claim_domain_id` takes the first id
+of a range whose lock file no other process holds. run_mission and the benchmarks claim 10-101
+and hold theirs for the life of the process; the in-process node tests claim 102-232 for one
+test each (:class:`ship_common.testing.RosHarness` releases it at close); scripts/with_env.sh
+takes the same locks with flock(1).
+"""
+
+import fcntl
+import os
+from typing import IO
+
+_HELD: dict[int, IO] = {}
+_NEXT: dict[tuple[int, int], int] = {}    #: where the next claim of a range starts
+
+
+def domain_lock_path(domain_id: int) -> str:
+    """Lock file of a ROS_DOMAIN_ID on this machine."""
+    return '/tmp/vf-path-following-domain-%d.lock' % domain_id
+
+
+def lock_domain_id(domain_id: int) -> bool:
+    """Take the lock of ``domain_id`` until :func:`release_domain_id` or this process ends."""
+    if domain_id in _HELD:
+        return False           # held here already: one claim per id, as across processes
+    f = open(domain_lock_path(domain_id), 'w')
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.close()
+        return False
+    _HELD[domain_id] = f
+    return True
+
+
+def release_domain_id(domain_id: int) -> None:
+    """Give a claimed ``domain_id`` back (nothing if this process does not hold it)."""
+    f = _HELD.pop(domain_id, None)
+    if f is not None:
+        f.close()
+
+
+def claim_domain_id(first: int = 10, last: int = 101) -> int:
+    """Claim a ROS_DOMAIN_ID in ``first..last`` no other process on this machine holds."""
+    n = last - first + 1
+    # Start from the process id (concurrent claimers spread over the range), then after the
+    # last id this process claimed, so that an id given back is not taken again at once
+    # (participants of the previous user may still be leaving the domain).
+    start = _NEXT.get((first, last), os.getpid() % n)
+    for i in range(n):
+        dom = first + (start + i) % n
+        if lock_domain_id(dom):
+            _NEXT[(first, last)] = (dom - first + 1) % n
+            return dom
+    raise RuntimeError('no free ROS_DOMAIN_ID in %d..%d' % (first, last))
