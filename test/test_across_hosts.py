@@ -8,10 +8,12 @@ pair (10.231.N.1/30 and .2/30, addresses that exist only inside the namespaces t
 makes) with a multicast route on it, and no route out: all DDS traffic between the two
 halves crosses the veth, and none leaves the namespaces. Discovery is
 ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET (multicast on the veth), transport UDPv4 only
-(FASTDDS_BUILTIN_TRANSPORTS; see the test). paper_straight must complete in lockstep with
-the same trajectory as the in-process runner (1e-9, as test/test_system.py checks on one
-host). Needs root and ``ip netns`` (CI runs as root); skipped otherwise. Namespaces and
-processes are removed afterwards, also on failure.
+(FASTDDS_BUILTIN_TRANSPORTS; see the test). short_two_legs (two legs, a leg switch, 1564
+steps) must complete in lockstep with the same trajectory as the in-process runner (1e-9, as
+test/test_system.py checks for the paper missions on one host): what this test adds is the
+network between the halves, which a longer mission would only cross more often. Needs root
+and ``ip netns`` (CI runs as root); skipped otherwise. Namespaces and processes are removed
+afterwards, also on failure.
 """
 
 import os
@@ -123,8 +125,8 @@ def _wait_for(child, text, deadline):
     return False
 
 
-def test_paper_straight_across_two_hosts_matches_the_in_process_runner(two_hosts):
-    cfg = load_config('paper_straight')
+def test_a_mission_across_two_hosts_matches_the_in_process_runner(two_hosts):
+    cfg = load_config('short_two_legs')
     log_dir = tempfile.mkdtemp(prefix='vf-two-hosts-')
     bag = os.path.join(log_dir, 'bag')
     # Discovery across the veth; no loopback-only profile (with_env.sh names it for the
@@ -164,7 +166,8 @@ def test_paper_straight_across_two_hosts_matches_the_in_process_runner(two_hosts
     print('two hosts: mission complete after %.1f s wall; veth A rx %d B, tx %d B'
           % (wall, rx, tx))
     # Every step crossed the veth: /odom from A to B, the heading and the command back to A.
-    assert rx > 500_000 and tx > 5_000_000, (rx, tx)   # measured: 1.2 MB and 22 MB
+    # Measured for the 1564 steps: 0.48 MB and 6.6 MB; at least 130 B and 1.3 kB a step.
+    assert rx > 200_000 and tx > 2_000_000, (rx, tx)
     ros = load_series(bag).series
     ref = run_batch(cfg)
     assert len(ros) == len(ref)
