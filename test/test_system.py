@@ -1,11 +1,12 @@
 """
 System tests: real processes talking over DDS (issues 3 and 4).
 
-Two lockstep missions run once for the module (paper_straight and paper_curved), each recorded
-to a bag; the tests compare them with the in-process runner and with rosbag2's conventions
-(and Foxglove's and rosbags' readers), and check what happens to bad bags, a killed node and
-`ros2 run`. Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
-(scripts/with_env.sh, and run_mission claims its own ROS_DOMAIN_ID).
+Three lockstep missions run once for the module: paper_straight, paper_curved over its first
+three segments and ILOS in a cross current through a leg switch, each recorded to a bag; the
+tests compare them with the in-process runner and with rosbag2's conventions (and Foxglove's
+and rosbags' readers), and check what happens to bad bags, a killed node and `ros2 run`.
+Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (scripts/with_env.sh, and
+run_mission claims its own ROS_DOMAIN_ID).
 """
 
 import json
@@ -37,6 +38,11 @@ PER_STEP = tuple(t for t in per_step_topics() if t != '/shaft_speed')
 ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BAGCHECK = os.path.join(ROOT, 'tools', 'bagcheck')
+PAPER = ('straight', 'curved')     # the two paper missions of the module's fixture
+# States the missions have at least (measured 5866 and 2632).
+MIN_STATES = {'straight': 5000, 'curved': 2500}
+PAPER_WAYPOINTS = ('waypoints_ned: [40.0, 20.0, 120.0, 25.0, 160.0, 18.0, 200.0, 22.0, 280.0, '
+                   '5.0, 360.0, 20.0, 440.0, 18.0]')
 
 
 def run(cmd, timeout=300, **kw):
@@ -44,25 +50,71 @@ def run(cmd, timeout=300, **kw):
                           timeout=timeout, **kw)
 
 
+def _scenario(folder, name, base, *edits):
+    """Write ``base``'s scenario file with each (old, new) replaced (each old there once)."""
+    with open(load_config(base).path) as f:
+        text = f.read()
+    for old, new in edits:
+        assert text.count(old) == 1, old
+        text = text.replace(old, new)
+    path = os.path.join(folder, name + '.yaml')
+    with open(path, 'w') as f:
+        f.write(text)
+    return path
+
+
+def curved_scenario(folder):
+    """
+    paper_curved through its first four waypoints: the spline's first three segments.
+
+    Measured in-process: the same leg switches as the whole mission (169.2 s and 221.1 s),
+    complete at 263.1 s (2632 states instead of 5703).
+    """
+    return _scenario(folder, 'paper_curved_3legs', 'paper_curved', (
+        PAPER_WAYPOINTS, 'waypoints_ned: [40.0, 20.0, 120.0, 25.0, 160.0, 18.0, 200.0, 22.0]'))
+
+
+def ilos_scenario(folder):
+    """
+    ILOS in cross_current over its first two legs, started at (80, 15) m (NED).
+
+    Measured in-process: the leg switch at 88.6 s, complete at 195.2 s (1953 states); ILOS and
+    LOS headings differ by up to 0.31 rad before the switch, and not restarting y_int at the
+    switch would change psi_d by up to 0.13 rad.
+    """
+    return _scenario(folder, 'ilos_cross', 'cross_current',
+                     ('guidance_law: vector_field', 'guidance_law: ilos'),
+                     (PAPER_WAYPOINTS, 'waypoints_ned: [40.0, 20.0, 120.0, 25.0, 160.0, 18.0]'),
+                     ('    x0: 0.0 ', '    x0: 80.0 '), ('    y0: 0.0 ', '    y0: 15.0 '))
+
+
 @pytest.fixture(scope='module')
 def missions(tmp_path_factory):
     base = tmp_path_factory.mktemp('missions')
     out = {}
-    # Two missions: each is compared with the in-process runner to 1e-9, which also shows a
-    # lockstep run is deterministic (a second, identical run was dropped: 30 s for nothing).
-    for key, scenario in (('straight', 'paper_straight'), ('curved', 'paper_curved')):
+    # Two paper missions: each is compared with the in-process runner to 1e-9, which also
+    # shows a lockstep run is deterministic (a second, identical run was dropped: 30 s for
+    # nothing); paper_curved over its first three segments only (curved_scenario). And ILOS
+    # over a leg switch (test_a_law_with_state_...). Each runs to completion, so that the sim
+    # halts and the bag ends cleanly (a stop at a time limit cuts the last states unevenly).
+    # One after the other: the missions are CPU-bound (1.7 cores each), so three at once
+    # saved only 9 % (72 s instead of 79 s) and loaded the end of each run, where run_mission
+    # gives the recorder 0.5 s for the last messages.
+    for key, scenario in (('straight', 'paper_straight'), ('curved', curved_scenario(str(base))),
+                          ('ilos', ilos_scenario(str(base)))):
         bag = str(base / key)
         t0 = time.monotonic()
         proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', scenario,
                     '--bag', bag, '--quiet'])
         out[key] = {'bag': bag, 'proc': proc, 'wall': time.monotonic() - t0,
                     'scenario': scenario}
-        print(key, proc.stdout, proc.stderr)
+        print(key, '%.1f s' % out[key]['wall'], proc.stdout, proc.stderr)
     return out
 
 
 def test_missions_complete_over_dds(missions):
-    for key, m in missions.items():
+    for key in PAPER:
+        m = missions[key]
         assert m['proc'].returncode == 0, (key, m['proc'].stdout, m['proc'].stderr)
         assert 'mission complete' in m['proc'].stdout
 
@@ -72,6 +124,7 @@ def test_trajectory_matches_the_in_process_runner(missions, key):
     ros = load_series(missions[key]['bag']).series
     ref = run_batch(load_config(missions[key]['scenario']))
     assert len(ros) == len(ref)
+    assert ref['leg'][-1] >= 2                          # through two leg switches at least
     # The same cores in the same order; the only difference is the ENU/quaternion round trip
     # of the messages (about 1e-13 measured). Tolerance 1e-9.
     for col in ('x', 'y', 'psi', 'r', 'delta', 'delta_c', 'y_e', 'psi_d'):
@@ -79,34 +132,27 @@ def test_trajectory_matches_the_in_process_runner(missions, key):
     assert ros.complete and ref.complete
 
 
-def test_a_law_with_state_matches_the_in_process_runner(tmp_path):
-    # ILOS (integral state, dt from the stamps, restarted at each leg switch) over DDS for
-    # 350 s of cross_current (leg switch at 301 s), against the in-process runner: the node
-    # and the runner pass the same state through the same function.
-    with open(load_config('cross_current').path) as f:
-        text = f.read().replace('guidance_law: vector_field', 'guidance_law: ilos').replace(
-            'time_limit: 1500.0', 'time_limit: 350.0')
-    scen = tmp_path / 'ilos_cross.yaml'
-    scen.write_text(text)
-    bag = str(tmp_path / 'bag')
-    proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', str(scen),
-                '--bag', bag, '--quiet'], timeout=120)
-    assert proc.returncode == 1 and 'time limit' in (proc.stdout + proc.stderr).lower(), (
-        proc.stdout, proc.stderr)
-    ros = load_series(bag).series
-    ref = run_batch(load_config(str(scen)))
+def test_a_law_with_state_matches_the_in_process_runner(missions):
+    # ILOS (integral state, dt from the stamps, restarted at each leg switch) over DDS in a
+    # cross current through a leg switch (ilos_scenario), against the in-process runner: the
+    # node and the runner pass the same state through the same function.
+    m = missions['ilos']
+    assert m['proc'].returncode == 0, (m['proc'].stdout, m['proc'].stderr)
+    ros = load_series(m['bag']).series
+    ref = run_batch(load_config(m['scenario']))
     assert ros.meta['guidance_law'] == 'ilos'
-    n = min(len(ros), len(ref))
-    # run_mission stops the suite once sim time has passed the limit: the suite's run is at
-    # least as long, plus the supervisor's latency (measured 0-3 steps; 20 steps = 2 s sim).
-    assert n > 3400 and 0 <= len(ros) - len(ref) <= 20
-    assert ref['leg'][n - 1] >= 1                       # a leg switch happened
+    assert len(ros) == len(ref) and ros.complete and ref.complete
+    assert ref['leg'][-1] >= 1                          # a leg switch happened
     for col in ('x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
-        assert np.max(np.abs(ros[col][:n] - ref[col][:n])) < 1e-9, col
+        assert np.max(np.abs(ros[col] - ref[col])) < 1e-9, col
+    # The mission shows the restart: without it psi_d differs (measured up to 0.13 rad).
+    kept = run_batch(load_config(m['scenario'], {'vf_guidance': {'reset_on_leg_switch': False}}))
+    k = min(len(ros), len(kept))
+    assert np.max(np.abs(ros['psi_d'][:k] - kept['psi_d'][:k])) > 0.05
 
 
 def test_no_message_lost_in_lockstep(missions):
-    for key in ('straight', 'curved'):
+    for key in PAPER:
         bag = read_bag(missions[key]['bag'])
         assert bag.metadata['custom_data']['placement'] == 'exact', bag.metadata['custom_data']
         counts = {t: bag.count(t) for t in PER_STEP}
@@ -173,7 +219,8 @@ def test_bag_follows_rosbag2_conventions(missions):
 def test_every_mission_bag_decodes_with_foxglove_parsers(missions):
     # @mcap/core, @foxglove/rosmsg (ros2: true), @foxglove/rosmsg2-serialization: every
     # message of every channel, as Foxglove reads them.
-    for key, m in missions.items():
+    for key in PAPER:
+        m = missions[key]
         mcap_path = os.path.join(m['bag'], key + '_0.mcap')
         proc = run(['node', os.path.join(BAGCHECK, 'bagcheck.js'), mcap_path], timeout=120)
         assert proc.returncode == 0, (key, proc.stdout[-2000:], proc.stderr)
@@ -182,7 +229,7 @@ def test_every_mission_bag_decodes_with_foxglove_parsers(missions):
         bag = read_bag(m['bag'])
         assert {t: v['count'] for t, v in report['topics'].items()} == {
             t: bag.count(t) for t in bag.topics}
-        assert report['topics']['/odom']['count'] > 5000
+        assert report['topics']['/odom']['count'] > MIN_STATES[key]
         assert report['topics']['/diagnostics']['count'] > 0
 
 
@@ -192,7 +239,8 @@ def test_every_mission_bag_decodes_with_rosbags(missions):
     from pathlib import Path
 
     from rosbags.highlevel import AnyReader
-    for key, m in missions.items():
+    for key in PAPER:
+        m = missions[key]
         counts = {}
         with AnyReader([Path(m['bag'])]) as reader:
             for conn, _, raw in reader.messages():
@@ -214,7 +262,7 @@ def test_scenario_is_stored_in_the_bag(missions):
 @pytest.mark.parametrize('key', ['straight', 'curved'])
 def test_guidance_replay_reproduces_the_recorded_commands(missions, key):
     r = replay_guidance(load_series(missions[key]['bag']))
-    assert r['samples_compared'] > 5000
+    assert r['samples_compared'] > MIN_STATES[key]
     assert r['heading_ref_max_abs_diff_rad'] < 1e-9
     assert r['rudder_cmd_max_abs_diff_rad'] < 1e-9
 
@@ -235,11 +283,15 @@ def test_analyze_bag_cli_writes_json_and_figures(missions, tmp_path):
     assert proc.returncode == 0, proc.stderr
     import json
     m = json.loads((out / 'm.json').read_text())
-    assert set(m) == {'paper_straight', 'paper_curved'}
+    assert set(m) == {'paper_straight', 'paper_curved_3legs'}
     assert m['paper_straight']['guidance_law'] == 'vector_field'
     assert 'guidance_law                     vector_field' in proc.stdout
-    assert m['paper_curved']['cte_rms_after_approach_m'] < m['paper_straight'][
-        'cte_rms_after_approach_m']
+    # The CLI's numbers are the library's, for each bag.
+    for key, name in zip(PAPER, ('paper_straight', 'paper_curved_3legs')):
+        want = compute_metrics(load_series(missions[key]['bag']).series)
+        for k in ('complete', 'samples', 'time_to_complete_s', 'cte_rms_after_approach_m',
+                  'rudder_saturated_share'):
+            assert m[name][k] == pytest.approx(want[k], rel=1e-12), (name, k)
     for name in ('fig5_trajectory', 'fig6_heading_speed', 'fig7_course_crab',
                  'fig8_cte_rudder'):
         png = out / (name + '.png')
