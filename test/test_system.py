@@ -445,7 +445,12 @@ def test_a_bag_whose_recorder_was_killed_still_opens(tmp_path):
         recorder = next((c for c in sup.children(recursive=True)
                          if 'bag_recorder' in ' '.join(c.cmdline())), None)
     assert recorder is not None
-    time.sleep(8.0)                                     # a few chunks into the mission
+    # A few chunks into the mission (32 KiB before compression each; about 400 B a state).
+    mcap = os.path.join(bag, 'killed_0.mcap')
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline and not (
+            os.path.exists(mcap) and os.path.getsize(mcap) > 300_000):
+        time.sleep(0.2)
     recorder.kill()
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 1 and 'recorder exited' in err
