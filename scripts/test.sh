@@ -7,8 +7,20 @@ cd "$root"
 env="$root/scripts/with_env.sh"
 status=0
 
-"$env" colcon --log-base log test --base-paths src --return-code-on-test-failure \
-  --event-handlers console_cohesion+ summary+ --pytest-args -q -p no:cacheprovider || status=1
+# mission_tools has the longest tests (about 40 s) and depends on every other package, so one
+# colcon test would start it only when the others are done. Two colcon runs, one worker each
+# (two cores): mission_tools alone, and the other five packages in the meantime. Each has its
+# own log base; the results go to build/<pkg>/ as usual.
+test_args=(--base-paths src --return-code-on-test-failure --parallel-workers 1
+  --event-handlers console_cohesion+ summary+ --pytest-args -q -p no:cacheprovider)
+mt_log="$(mktemp)"
+"$env" colcon --log-base log/mission_tools test --packages-select mission_tools \
+  "${test_args[@]}" >"$mt_log" 2>&1 &
+mt_pid=$!
+"$env" colcon --log-base log test --packages-skip mission_tools "${test_args[@]}" || status=1
+wait "$mt_pid" || status=1
+cat "$mt_log"
+rm -f "$mt_log"
 summary="$("$env" colcon test-result --test-result-base build --all | tail -n 1)"
 echo "colcon test-result: $summary"
 pkg_total=$(sed -n 's/^Summary: \([0-9]*\) tests\?, \([0-9]*\) errors\?, \([0-9]*\) failures\?.*/\1/p' <<<"$summary")
