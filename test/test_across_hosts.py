@@ -160,11 +160,19 @@ def test_a_mission_across_two_hosts_matches_the_in_process_runner(two_hosts):
         assert done, {c.name: c.tail() for c in children}
         dead = [c.name for c in children if c.proc.poll() is not None]
         assert not dead, {c.name: c.tail() for c in children}
+        # The sim halts at the final state; let its last messages cross the veth to the
+        # recorder (run_mission waits 0.5 s on one host): until the veth is quiet for 0.5 s.
+        quiet, seen, end = time.monotonic(), two_hosts.veth_bytes(0), time.monotonic() + 10.0
+        while time.monotonic() - quiet < 0.5 and time.monotonic() < end:
+            time.sleep(0.1)
+            now = two_hosts.veth_bytes(0)
+            if now != seen:
+                quiet, seen = time.monotonic(), now
     finally:
         processes.stop(sorted(children, key=lambda c: STOP_ORDER.index(c.name)))
     rx, tx = (a - b for a, b in zip(two_hosts.veth_bytes(0), before))
-    print('two hosts: mission complete after %.1f s wall; veth A rx %d B, tx %d B'
-          % (wall, rx, tx))
+    print('two hosts: mission complete after %.1f s wall, veth quiet %.1f s later; veth A rx %d '
+          'B, tx %d B' % (wall, quiet - t0 - wall, rx, tx))
     # Every step crossed the veth: /odom from A to B, the heading and the command back to A.
     # Measured for the 1564 steps: 0.48 MB and 6.6 MB; at least 130 B and 1.3 kB a step.
     assert rx > 200_000 and tx > 2_000_000, (rx, tx)

@@ -368,7 +368,9 @@ def test_play_bag_republishes_the_recording(missions):
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 text=True)
         assert h.spin_until(lambda: len(got) >= expected or proc.poll() is not None, 60)
-        h.spin_until(lambda: len(got) >= expected, 5)
+        # play_bag exits once every message is acknowledged; taking them all from the
+        # reader's queue can take a while on a loaded machine.
+        h.spin_until(lambda: len(got) >= expected, 60)
         out, err = proc.communicate(timeout=30)
     assert proc.returncode == 0, err
     assert len(got) == expected
