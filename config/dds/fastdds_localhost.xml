@@ -25,6 +25,18 @@
   </transport_descriptors>
   <participant profile_name="vf_localhost_participant" is_default_profile="true">
     <rtps>
+      <!-- Announce a new participant 30 times, 0.1 s apart (Fast DDS: 5 times), so that the
+           nodes of a bring-up, started within a second or two of each other, meet at once
+           instead of at the next periodic announcement (3 s): measured, run_mission's
+           start-up and shutdown 5.3-6.1 s -> 2.9-3.6 s. -->
+      <builtin>
+        <discovery_config>
+          <initialAnnouncements>
+            <count>30</count>
+            <period><sec>0</sec><nanosec>100000000</nanosec></period>
+          </initialAnnouncements>
+        </discovery_config>
+      </builtin>
       <useBuiltinTransports>false</useBuiltinTransports>
       <userTransports>
         <transport_id>vf_udpv4_loopback</transport_id>
