@@ -140,3 +140,27 @@ def test_a_sim_started_alone_says_what_its_start_gate_waits_for():
         assert not odoms
     finally:
         harness.close()
+
+
+def test_time_limit_halts_at_the_first_state_at_or_past_it():
+    # time_limit 0.25 s, period 0.1 s: states 0.0, 0.1, 0.2, 0.3 and then no more (run_batch
+    # ends at the first t >= limit too), with the final state's /clock and a halt on /diagnostics.
+    harness = RosHarness(ShipSimNode, [Parameter('lockstep_min_subscribers', value=1),
+                                       Parameter('start_delay', value=0.0),
+                                       Parameter('lockstep_timeout', value=0.2),
+                                       Parameter('time_limit', value=0.25)])
+    try:
+        odoms = harness.listen(Odometry, '/odom')
+        clocks = harness.listen(Clock, '/clock')
+        cmd = harness.publisher(Float64, '/rudder_cmd')
+        assert harness.spin_until(lambda: odoms) and harness.wait_matched(cmd)
+        for k in range(1, 6):
+            cmd.publish(Float64(data=0.0))
+            harness.spin_until(lambda: len(odoms) == k + 1, timeout=0.5)
+        harness.spin_for(1.0)                     # 5 lockstep timeouts: still no step
+        ns = [o.header.stamp.sec * 10**9 + o.header.stamp.nanosec for o in odoms]
+        assert ns == [0, 100_000_000, 200_000_000, 300_000_000]
+        assert harness.node.halted and harness.node.diag.message == 'halted: time limit'
+        assert (clocks[-1].clock.sec, clocks[-1].clock.nanosec) == (0, 300_000_000)
+    finally:
+        harness.close()
