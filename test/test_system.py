@@ -357,7 +357,7 @@ def test_play_bag_republishes_the_recording(missions):
     from std_msgs.msg import Float64
 
     from ship_common.testing import RosHarness
-    bag = missions['straight']['bag']
+    bag = missions['curved']['bag']                    # the shorter bag (2632 messages)
     expected = read_bag(bag).count('/cross_track_error')
     with RosHarness() as h:
         from rclpy.qos import HistoryPolicy, QoSProfile
