@@ -107,7 +107,7 @@ def default_wall_limit(time_limit: float, mode: str, real_time_factor: float,
     Wall-clock limit [s] when none is given: the sim-time limit at the slowest sane pace.
 
     Realtime runs at ``real_time_factor``: 1.5 times the sim-time limit at that pace. Lockstep
-    runs as fast as the machine allows (26x real time here): it is given real time, 1x. Plus
+    runs as fast as the machine allows (35-44x real time here): it is given real time, 1x. Plus
     the start-up timeout and 30 s to start and stop.
     """
     pace = real_time_factor / 1.5 if mode == 'realtime' else 1.0

@@ -113,7 +113,7 @@ def test_guard_time_limit_wall_limit_and_stall():
 
 
 def test_default_limits_follow_the_mode():
-    # lockstep (26x real time here) is given real time; realtime 1.5 x its pace
+    # lockstep (35-44x real time here) is given real time; realtime 1.5 x its pace
     assert default_wall_limit(1500.0, 'lockstep', 1.0, 30.0) == 1560.0
     assert default_wall_limit(1500.0, 'realtime', 5.0, 30.0) == pytest.approx(30 + 450 + 30)
     assert default_stall_timeout('lockstep', 1.0, 0.1) == 30.0
