@@ -91,8 +91,7 @@ class GuidanceNode(Node):
         self.law_state = initial_guidance_state()
         self.law_t: float | None = None   # stamp of the last evaluation [s]
         self.pairs: StampPairer[Measurement, PathPose] = StampPairer(keep=50)
-        self.clock = DataClock()
-        self.last_odom_stamp: float | None = None
+        self.clock = DataClock()      # .stamp: the newest accepted odometry stamp [s]
         self.dropped = 0
         self.stale = False
         self.pub_heading = fast_publisher(self, Float64, '/heading_ref')
@@ -154,7 +153,6 @@ class GuidanceNode(Node):
             return
         self._count_normalised(m.q_norm)
         self.clock.saw(m.t)
-        self.last_odom_stamp = m.t
         ref = self.pairs.add_a(m.stamp_ns, m)
         if ref is not None:
             self._compute(m, ref)
@@ -217,14 +215,14 @@ class GuidanceNode(Node):
 
     def check_stale(self) -> None:
         """Report stale odometry (in sim time) once the clock has moved past the timeout."""
-        if self.last_odom_stamp is None or not self._is_stale(self.last_odom_stamp):
+        if self.clock.stamp is None or not self._is_stale(self.clock.stamp):
             return
         if not self.stale:
             self.get_logger().warn('odometry stale (> %.2f s): no heading reference'
                                    % self.settings.value.odom_timeout)
             self.stale = True
         self.diag.set(WARN, 'stale odometry: no heading reference',
-                      odom_age_s=self._now() - self.last_odom_stamp)
+                      odom_age_s=self._now() - self.clock.stamp)
 
 
 def main(args: list[str] | None = None) -> int:
