@@ -180,12 +180,8 @@ class ShipSimNode(Node):
         self.pub_log.publish(float64_msg(self.x.u_r))
         self.sent_at = time.monotonic()
         t = to_seconds(*split_ns(self.t_ns))      # as the nodes and run_batch read it
-        if s.time_limit > 0.0 and t >= s.time_limit and not self.halted:
-            self.halted = True
-            self.publish_clock()
-            self.get_logger().info('time limit %g s: halted at t = %.1f s' % (s.time_limit, t))
-            self.diag.set(OK, 'halted: time limit', sim_time_s=t, steps=self.k)
-            self.diag.publish()
+        if s.time_limit > 0.0 and t >= s.time_limit:
+            self._halt('time limit', '%g s' % s.time_limit)
 
     def publish_clock(self) -> None:
         """Publish /clock at the current state's sim time (once per state at most)."""
@@ -212,22 +208,24 @@ class ShipSimNode(Node):
 
     def on_complete(self, msg: Bool) -> None:
         """Halt at the final state when the mission is complete (if so configured)."""
-        if msg.data and self.settings.value.halt_on_mission_complete and not self.halted:
-            self.halted = True
-            self.publish_clock()
-            self.get_logger().info('mission complete: halted at t = %.1f s' % (self.t_ns * 1e-9))
-            self.diag.set(OK, 'halted: mission complete')
-            self.diag.publish()
+        if msg.data and self.settings.value.halt_on_mission_complete:
+            self._halt('mission complete')
 
     def on_failed(self, msg: String) -> None:
         """Halt at the state where the mission failed (if so configured)."""
-        if msg.data and self.settings.value.halt_on_mission_complete and not self.halted:
-            self.halted = True
-            self.publish_clock()
-            self.get_logger().info('mission failed: halted at t = %.1f s (%s)'
-                                   % (self.t_ns * 1e-9, msg.data))
-            self.diag.set(OK, 'halted: mission failed')
-            self.diag.publish()
+        if msg.data and self.settings.value.halt_on_mission_complete:
+            self._halt('mission failed', msg.data)
+
+    def _halt(self, why: str, detail: str = '') -> None:
+        """Stop stepping at the current state (once), with its /clock; say why."""
+        if self.halted:
+            return
+        self.halted = True
+        self.publish_clock()
+        self.get_logger().info('%s: halted at t = %.1f s%s'
+                               % (why, self.t_ns * 1e-9, ' (%s)' % detail if detail else ''))
+        self.diag.set(OK, 'halted: %s' % why, sim_time_s=self.t_ns * 1e-9, steps=self.k)
+        self.diag.publish()
 
     def on_cmd(self, msg: Float64) -> None:
         """Take the rudder command; in lockstep it releases the next step."""
