@@ -45,7 +45,6 @@ class LeanExecutor(SingleThreadedExecutor):
         clients = [c for n in nodes for c in n.clients]
         guards = [g for n in nodes for g in n.guards] + [self._guard, self._sigint_gc]
         waitables = [(w, n) for n in nodes for w in n.waitables]
-        events = sum(w.get_num_entities().num_events for w, _ in waitables)
         extra = [w.get_num_entities() for w, _ in waitables]
         try:
             with self._context.handle:
@@ -54,7 +53,7 @@ class LeanExecutor(SingleThreadedExecutor):
                                     len(timers) + sum(e.num_timers for e in extra),
                                     len(clients) + sum(e.num_clients for e in extra),
                                     len(services) + sum(e.num_services for e in extra),
-                                    events, self._context.handle)
+                                    sum(e.num_events for e in extra), self._context.handle)
                 ws.clear_entities()
                 for s in subs:
                     ws.add_subscription(s.handle)
