@@ -16,26 +16,13 @@ if [ "$ROS_AUTOMATIC_DISCOVERY_RANGE" = LOCALHOST ] && [ -z "${FASTDDS_DEFAULT_P
   export FASTDDS_DEFAULT_PROFILES_FILE="$root/config/dds/fastdds_localhost.xml"
   export FASTRTPS_DEFAULT_PROFILES_FILE="$FASTDDS_DEFAULT_PROFILES_FILE"
 fi
-# A domain id of its own: claimed like run_mission's (ship_common.domains: a flock per id in
-# 10-101), held by an open descriptor that the command inherits, so for its whole life.
-if [ -z "${ROS_DOMAIN_ID:-}" ]; then
-  start=$(( $$ % 92 ))
-  for i in $(seq 0 91); do
-    dom=$(( 10 + (start + i) % 92 ))
-    exec {vf_domain_fd}>"/tmp/vf-path-following-domain-$dom.lock"
-    if flock -n "$vf_domain_fd"; then
-      export ROS_DOMAIN_ID="$dom"
-      break
-    fi
-    exec {vf_domain_fd}>&-
-  done
-  if [ -z "${ROS_DOMAIN_ID:-}" ]; then
-    echo "with_env.sh: no free ROS_DOMAIN_ID in 10..101" >&2
-    exit 1
-  fi
-fi
 if [ -z "${ROS_LOG_DIR:-}" ]; then
   export ROS_LOG_DIR="$(mktemp -d /tmp/vf-roslog.XXXXXX)"
 fi
 export RCUTILS_COLORIZED_OUTPUT=0
+# A domain id of its own unless one is set: claimed like run_mission's (ship_common.domains: a
+# flock per id in 10-101) and held by the command for its whole life.
+if [ -z "${ROS_DOMAIN_ID:-}" ]; then
+  exec python -m ship_common.domains "$@"
+fi
 exec "$@"

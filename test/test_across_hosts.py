@@ -30,6 +30,7 @@ from mission_tools.bag_series import load_series
 from mission_tools.batch import run_batch
 from mission_tools.mission import load_config
 from mission_tools.run_mission import node_command, recorder_command, start_node, STOP_ORDER
+from ship_common.domains import claim_domain_id
 
 HOST_A = ('ship_sim', 'heading_autopilot')
 HOST_B = ('waypoint_manager', 'vf_guidance', 'recorder')
@@ -131,7 +132,7 @@ def test_a_mission_across_two_hosts_matches_the_in_process_runner(two_hosts):
     bag = os.path.join(log_dir, 'bag')
     # Discovery across the veth; no loopback-only profile (with_env.sh names it for the
     # LOCALHOST suite).
-    env = {k: v for k, v in processes.local_dds_env(processes.claim_domain_id(), log_dir).items()
+    env = {k: v for k, v in processes.local_dds_env(claim_domain_id(), log_dir).items()
            if k not in processes.PROFILE_VARS}
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'SUBNET'
     # UDP only: the namespaces share the host's /dev/shm, where Fast DDS's shared-memory

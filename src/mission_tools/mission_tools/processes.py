@@ -14,8 +14,6 @@ import time
 from dataclasses import dataclass, field
 from typing import IO
 
-from ship_common.domains import claim_domain_id, domain_lock_path, lock_domain_id  # noqa: F401
-
 PR_SET_PDEATHSIG = 1
 
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from mission_tools import processes
 from mission_tools.mission import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
                                    write_params_file)
+from ship_common import domains
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
@@ -243,13 +244,13 @@ def preflight(args: argparse.Namespace) -> tuple:
             raise UsageError('cannot write the bag: %s' % problem)
     if args.domain_id is not None:
         domain = args.domain_id
-        if not processes.lock_domain_id(domain):
+        if not domains.lock_domain_id(domain):
             raise UsageError('ROS_DOMAIN_ID %d is in use by another mission on this machine '
                              '(%s is locked); give another --domain-id or leave it out'
-                             % (domain, processes.domain_lock_path(domain)))
+                             % (domain, domains.domain_lock_path(domain)))
     else:
         try:
-            domain = processes.claim_domain_id()
+            domain = domains.claim_domain_id()
         except RuntimeError as exc:
             raise UsageError(str(exc)) from None
     return cfg, domain, log_dir, bag

@@ -10,6 +10,7 @@ from mission_tools.mission import load_config, write_params_file
 from mission_tools.run_mission import (default_stall_timeout, default_wall_limit, Guard,
                                        output_dir_problem, parse_args, publisher_fault,
                                        UsageError)
+from ship_common import domains
 from ship_common.scenario import ScenarioError
 
 
@@ -47,13 +48,13 @@ def _main(capsys, argv):
 
 
 def test_explicit_domain_id_takes_the_same_lock(capsys, tmp_path):
-    dom = processes.claim_domain_id()          # as another run_mission would hold it
+    dom = domains.claim_domain_id()          # as another run_mission would hold it
     status, err = _main(capsys, ['--domain-id', str(dom), '--no-bag',
                                  '--log-dir', str(tmp_path)])
     assert status == 2
     assert err == ('run_mission: ROS_DOMAIN_ID %d is in use by another mission on this machine '
                    '(%s is locked); give another --domain-id or leave it out\n'
-                   % (dom, processes.domain_lock_path(dom)))
+                   % (dom, domains.domain_lock_path(dom)))
 
 
 def test_scenario_typo_stops_run_mission_with_2(capsys, tmp_path):

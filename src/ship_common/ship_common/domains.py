@@ -6,11 +6,13 @@ hear each other. Whoever needs a domain claims one: :func:`claim_domain_id` take
 of a range whose lock file no other process holds. run_mission and the benchmarks claim 10-101
 and hold theirs for the life of the process; the in-process node tests claim 102-232 for one
 test each (:class:`ship_common.testing.RosHarness` releases it at close); scripts/with_env.sh
-takes the same locks with flock(1).
+runs its command through ``python -m ship_common.domains CMD ...``, which claims one, exports
+it as ROS_DOMAIN_ID and execs CMD with the lock held (an inherited descriptor) for its life.
 """
 
 import fcntl
 import os
+import sys
 from typing import IO
 
 _HELD: dict[int, IO] = {}
@@ -56,3 +58,28 @@ def claim_domain_id(first: int = 10, last: int = 101) -> int:
             _NEXT[(first, last)] = (dom - first + 1) % n
             return dom
     raise RuntimeError('no free ROS_DOMAIN_ID in %d..%d' % (first, last))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m ship_common.domains CMD [ARG ...]``: run CMD on a claimed ROS_DOMAIN_ID."""
+    cmd = sys.argv[1:] if argv is None else argv
+    if not cmd:
+        print('usage: python -m ship_common.domains CMD [ARG ...]', file=sys.stderr)
+        return 2
+    try:
+        dom = claim_domain_id()
+    except RuntimeError as exc:
+        print('domains: %s' % exc, file=sys.stderr)
+        return 1
+    os.set_inheritable(_HELD[dom].fileno(), True)   # CMD holds the claim for its life
+    os.environ['ROS_DOMAIN_ID'] = str(dom)
+    try:
+        os.execvp(cmd[0], cmd)
+    except OSError as exc:
+        print('domains: cannot run %s: %s' % (cmd[0], exc.strerror), file=sys.stderr)
+        return 127
+    return 0    # not reached: execvp replaced this process
+
+
+if __name__ == '__main__':
+    sys.exit(main())

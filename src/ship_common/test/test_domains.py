@@ -41,3 +41,26 @@ def test_a_released_id_is_not_the_next_one_claimed():
     b = claim_domain_id(243, 246)
     release_domain_id(b)
     assert b != a
+
+
+def test_the_command_line_runs_its_command_on_a_claimed_domain_that_it_holds():
+    child = ('import os, sys, time\n'
+             'print(os.environ["ROS_DOMAIN_ID"], flush=True); time.sleep(30)\n')
+    proc = subprocess.Popen([sys.executable, '-m', 'ship_common.domains', sys.executable, '-c',
+                             child], stdout=subprocess.PIPE, text=True)
+    try:
+        dom = int(proc.stdout.readline())
+        assert 10 <= dom <= 101
+        assert not lock_domain_id(dom)            # the command holds the claim
+    finally:
+        proc.kill()
+        proc.wait()
+    assert lock_domain_id(dom)                    # and it ends with the command
+    release_domain_id(dom)
+    bad = subprocess.run([sys.executable, '-m', 'ship_common.domains', 'no-such-command-x'],
+                         capture_output=True, text=True)
+    assert bad.returncode == 127
+    assert bad.stderr == 'domains: cannot run no-such-command-x: No such file or directory\n'
+    usage = subprocess.run([sys.executable, '-m', 'ship_common.domains'],
+                           capture_output=True, text=True)
+    assert usage.returncode == 2 and usage.stderr.startswith('usage:')
