@@ -20,6 +20,7 @@ import argparse
 import os
 import sys
 import time
+from typing import Any
 
 from mission_tools.batch import run_batch
 from mission_tools.mission import load_config
@@ -39,6 +40,37 @@ def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str,
             'batch_step_us': best / len(ts) * 1e6}
 
 
+def _probe_node(name: str) -> tuple[dict[str, str], str, Any, Any]:
+    """
+    Claim a domain, take the nodes' DDS set-up, and start a probe node in this process.
+
+    :returns: (the environment for the nodes, their log folder, the probe's context, the node);
+        :func:`_close_probe` ends it
+    """
+    import tempfile
+
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+
+    from mission_tools import processes
+    from ship_common.domains import claim_domain_id
+
+    log_dir = tempfile.mkdtemp(prefix='vf-bench-')
+    env = processes.local_dds_env(claim_domain_id(), log_dir)
+    processes.adopt_dds_env(env)   # the probe joins the nodes' DDS set-up
+    ctx = rclpy.Context()
+    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    return env, log_dir, ctx, Node(name, context=ctx)
+
+
+def _close_probe(ctx: Any, node: Any) -> None:
+    """Destroy the probe node of :func:`_probe_node` and shut its context down."""
+    import rclpy
+    node.destroy_node()
+    rclpy.try_shutdown(context=ctx)
+
+
 def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
                 clock_publish_period: float | None = None) -> dict:
     """
@@ -47,14 +79,10 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
     :param clock_publish_period: the sim's /clock period [s] (None: its default; 0 gives the
         /clock with every state the suite had before it judged ages from stamps)
     """
-    import tempfile
-
     import numpy as np
     import psutil
     import rclpy
     from nav_msgs.msg import Odometry
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
     from std_msgs.msg import Bool, Float64
 
     from mission_tools import processes
@@ -64,12 +92,7 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
     from ship_common.node_support import LATCHED
 
     cfg = load_config(scenario)
-    log_dir = tempfile.mkdtemp(prefix='vf-bench-')
-    env = processes.local_dds_env(processes.claim_domain_id(), log_dir)
-    processes.adopt_dds_env(env)   # the probe node joins the nodes' DDS set-up
-    ctx = rclpy.Context()
-    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
-    node = Node('bench_probe', context=ctx)
+    env, log_dir, ctx, node = _probe_node('bench_probe')
     odom_rx: list[float] = []
     cmd_rx: list[float] = []
     state = {'done': False, 't': 0.0}
@@ -105,8 +128,7 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
     finally:
         processes.stop(sorted(children, key=lambda c: STOP_ORDER.index(c.name)))
         ex.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+        _close_probe(ctx, node)
     steps = len(odom_rx) - 1
     lat = []
     j = 0
@@ -139,20 +161,9 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
 
 def bench_wake(repeats: int = 3000) -> dict[str, float]:
     """Time ``publish`` of a Float64 hot, and after sleeping 0.1 ms and 1 ms [us per call]."""
-    import tempfile
-
-    import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
     from std_msgs.msg import Float64
 
-    from mission_tools import processes
-
-    env = processes.local_dds_env(processes.claim_domain_id(), tempfile.mkdtemp(prefix='vf-'))
-    processes.adopt_dds_env(env)
-    ctx = rclpy.Context()
-    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
-    node = Node('bench_wake', context=ctx)
+    _, _, ctx, node = _probe_node('bench_wake')
     out = {}
     try:
         pub = node.create_publisher(Float64, '/bench_wake', 10)
@@ -167,8 +178,7 @@ def bench_wake(repeats: int = 3000) -> dict[str, float]:
                 total += time.perf_counter() - t0
             out['wake_publish_%s_us' % name] = total / repeats * 1e6
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown(context=ctx)
+        _close_probe(ctx, node)
     return out
 
 
@@ -184,6 +194,7 @@ def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
     from mission_tools.metrics import compute_metrics
     from mission_tools.recorder import scenario_record
     from mission_tools.series_bag import series_messages, TOPIC_TYPES
+    from ship_common.registry import topic as topic_spec
     from ship_common.timeutil import seconds_to_ns
 
     cfg = load_config(scenario)
@@ -193,8 +204,8 @@ def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
     t0 = time.perf_counter()
     w = BagWriter(folder, custom, record)
     for t, ty in TOPIC_TYPES.items():
-        latched = t in ('/path', '/mission_complete')
-        w.add_topic(t, ty, [qos_dict('reliable', 'transient_local' if latched else 'volatile')])
+        w.add_topic(t, ty, [qos_dict('reliable', 'transient_local' if topic_spec(t).latched
+                                     else 'volatile')])
     t_s = ts.data['t']
     for i, topic, msg in series_messages(ts, cfg):
         w.write(topic, seconds_to_ns(float(t_s[max(i, 0)])), serialize_message(msg))

@@ -3,7 +3,8 @@ A mission's time series as the messages the suite's nodes publish (for bags made
 
 :func:`series_messages` turns an in-process run (:func:`mission_tools.batch.run_batch`) into
 the suite's topics, step by step in the order the nodes publish them: the latched /path and
-/mission_complete (false) first, then per control step /clock, /odom, /rudder_angle,
+/mission_complete (false) first, then per control step /clock (with every state, as the sim
+does with ``clock_publish_period`` 0), /odom, /rudder_angle,
 /shaft_speed, /path_reference, /cross_track_error, /heading_ref, /rudder_cmd, and
 /mission_complete (true) after the state that completed the mission. The bench writes them
 with our writer; the tests write them with another (rosbags) to check the reader.
@@ -13,24 +14,19 @@ from typing import Any, Iterator
 
 from mission_tools.series import TimeSeries
 from mission_tools.mission import SuiteConfig
+from ship_common.registry import topic as topic_spec
 from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_path_reference,
                                          heading_to_topic)
 from ship_common.timeutil import seconds_to_ns
 from waypoint_manager.path import make_path, PathState
 
-#: topic -> type of what :func:`series_messages` yields
-TOPIC_TYPES = {
-    '/path': 'nav_msgs/msg/Path', '/mission_complete': 'std_msgs/msg/Bool',
-    '/clock': 'rosgraph_msgs/msg/Clock', '/odom': 'nav_msgs/msg/Odometry',
-    '/rudder_angle': 'std_msgs/msg/Float64', '/shaft_speed': 'std_msgs/msg/Float64',
-    '/path_reference': 'geometry_msgs/msg/PoseStamped',
-    '/cross_track_error': 'std_msgs/msg/Float64', '/heading_ref': 'std_msgs/msg/Float64',
-    '/rudder_cmd': 'std_msgs/msg/Float64',
-}
-#: the Float64 topics and their columns, in publishing order within a step
-FLOAT_COLUMNS = (('/rudder_angle', 'delta'), ('/shaft_speed', 'n'),
-                 ('/cross_track_error', 'y_e'), ('/heading_ref', 'psi_d'),
-                 ('/rudder_cmd', 'delta_c'))
+#: the topics :func:`series_messages` yields, latched first, then in publishing order per step
+TOPICS = ('/path', '/mission_complete', '/clock', '/odom', '/rudder_angle', '/shaft_speed',
+          '/path_reference', '/cross_track_error', '/heading_ref', '/rudder_cmd')
+#: topic -> type, from ship_common.registry
+TOPIC_TYPES = {t: topic_spec(t).type_name for t in TOPICS}
+#: the Float64 topics and their columns (registry), in publishing order within a step
+FLOAT_COLUMNS = tuple((t, topic_spec(t).column) for t in TOPICS if topic_spec(t).column)
 
 
 def series_messages(ts: TimeSeries, cfg: SuiteConfig, path_sample_step: float = 0.5
