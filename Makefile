@@ -1,4 +1,4 @@
-# The suite's entry points (shared/DESIGN.md, Names). Each target does the set-up it needs.
+# The suite's entry points (docs/development.md). Each target does the set-up it needs.
 SHELL := /bin/bash
 .PHONY: build demo test bench lint clean
 

@@ -7,9 +7,9 @@ out="${DEMO_OUT:-$root/out/demo-$(date +%Y%m%d-%H%M%S)}"
 mkdir -p "$out/bags"
 env="$root/scripts/with_env.sh"
 for scenario in paper_straight paper_curved; do
-  "$env" ros2 run mission_tools run_mission --scenario "$scenario" \
+  "$env" ros2 run ship_bringup run_mission --scenario "$scenario" \
     --bag "$out/bags/$scenario" --log-dir "$out/logs/$scenario"
 done
-"$env" ros2 run mission_tools analyze_bag "$out/bags/paper_straight" "$out/bags/paper_curved" \
+"$env" ros2 run ship_lab analyze_bag "$out/bags/paper_straight" "$out/bags/paper_curved" \
   --replay --json "$out/metrics.json" --plot "$out/figures" | tee "$out/metrics.txt"
 echo "demo: output in $out (bags/, figures/, metrics.json, metrics.txt, logs/)"

@@ -7,20 +7,20 @@ cd "$root"
 env="$root/scripts/with_env.sh"
 status=0
 
-# mission_tools has the longest tests (about 40 s) and depends on every other package, so one
-# colcon test would start it only when the others are done. Two colcon runs, one worker each
-# (two cores): mission_tools alone, and the other five packages in the meantime. Each has its
-# own log base; the results go to build/<pkg>/ as usual.
+# Two colcon runs side by side, one worker each (two cores): the mission, bag and laboratory
+# packages (the longest tests, and they depend on every other package), and the other packages
+# in the meantime. Each has its own log base; the results go to build/<pkg>/ as usual.
 test_args=(--base-paths src --return-code-on-test-failure --parallel-workers 1
   --event-handlers console_cohesion+ summary+ --pytest-args -q -p no:cacheprovider)
-mt_log="$(mktemp)"
-"$env" colcon --log-base log/mission_tools test --packages-select mission_tools \
-  "${test_args[@]}" >"$mt_log" 2>&1 &
-mt_pid=$!
-"$env" colcon --log-base log test --packages-skip mission_tools "${test_args[@]}" || status=1
-wait "$mt_pid" || status=1
-cat "$mt_log"
-rm -f "$mt_log"
+heavy=(ship_mission ship_bags ship_lab)
+heavy_log="$(mktemp)"
+"$env" colcon --log-base log/heavy test --packages-select "${heavy[@]}" \
+  "${test_args[@]}" >"$heavy_log" 2>&1 &
+heavy_pid=$!
+"$env" colcon --log-base log test --packages-skip "${heavy[@]}" "${test_args[@]}" || status=1
+wait "$heavy_pid" || status=1
+cat "$heavy_log"
+rm -f "$heavy_log"
 summary="$("$env" colcon test-result --test-result-base build --all | tail -n 1)"
 echo "colcon test-result: $summary"
 pkg_total=$(sed -n 's/^Summary: \([0-9]*\) tests\?, \([0-9]*\) errors\?, \([0-9]*\) failures\?.*/\1/p' <<<"$summary")

@@ -25,12 +25,12 @@ import time
 import numpy as np
 import pytest
 
-from mission_tools import processes
-from mission_tools.bag_series import load_series
-from mission_tools.batch import run_batch
-from mission_tools.mission import load_config
-from mission_tools.run_mission import node_command, recorder_command, start_node, STOP_ORDER
+from ship_bags.bag_to_series import load_series
+from ship_bringup import processes
+from ship_bringup.run_mission import node_command, recorder_command, start_node, STOP_ORDER
 from ship_common.domains import claim_domain_id
+from ship_mission.closed_loop import run_batch
+from ship_mission.suite_config import load_config
 
 HOST_A = ('ship_sim', 'heading_autopilot')
 HOST_B = ('waypoint_manager', 'vf_guidance', 'recorder')

@@ -11,7 +11,7 @@ from std_srvs.srv import Trigger
 from heading_autopilot.node import AutopilotNode
 from ship_common.node_support import LATCHED
 from ship_common.ros_conversions import fill_odometry, fill_path_reference
-from ship_common.testing import RosHarness
+from ship_testing.node_harness import RosHarness
 from vf_guidance.node import GuidanceNode
 
 SIM = [Parameter('use_sim_time', value=True)]   # no /clock: the node clocks stand at 0

@@ -15,16 +15,16 @@ import numpy as np
 import pytest
 import yaml
 
-from mission_tools.bag_series import load_series
-from mission_tools.batch import run_batch
-from mission_tools.mission import load_config
+from ship_bags.bag_to_series import load_series
+from ship_mission.closed_loop import run_batch
+from ship_mission.suite_config import load_config
 
 ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
 
 
 def run_mission(*args, timeout=120):
     t0 = time.monotonic()
-    proc = subprocess.run(['ros2', 'run', 'mission_tools', 'run_mission', '--quiet', *args],
+    proc = subprocess.run(['ros2', 'run', 'ship_bringup', 'run_mission', '--quiet', *args],
                           env=ENV, capture_output=True, text=True, timeout=timeout)
     return proc, time.monotonic() - t0
 

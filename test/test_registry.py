@@ -13,7 +13,7 @@ PUBLISHERS = {
     'waypoint_manager': 'src/waypoint_manager/waypoint_manager/node.py',
     'vf_guidance': 'src/vf_guidance/vf_guidance/node.py',
     'heading_autopilot': 'src/heading_autopilot/heading_autopilot/node.py',
-    'bag_recorder': 'src/mission_tools/mission_tools/recorder.py',
+    'bag_recorder': 'src/ship_bags/ship_bags/bag_recorder.py',
 }
 # fast_publisher(self, Type, '/topic' ...) or self.create_publisher(Type, '/topic', QOS)
 PUB_RE = re.compile(r"(fast_publisher\(self, |create_publisher\()\w+, '(/\w+)'(, (\w+))?")

@@ -19,10 +19,10 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
-from mission_tools.mission import load_config
+from ship_mission.suite_config import load_config
 
 ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-CMD = ['ros2', 'run', 'mission_tools', 'run_mission', '--no-bag', '--quiet']
+CMD = ['ros2', 'run', 'ship_bringup', 'run_mission', '--no-bag', '--quiet']
 
 
 @contextlib.contextmanager

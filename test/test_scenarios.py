@@ -6,7 +6,7 @@ import os
 
 import pytest
 
-from mission_tools.mission import known_parameters, load_config, SUITE_NODES
+from ship_mission.suite_config import known_parameters, load_config, SUITE_NODES
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENARIOS = sorted(glob.glob(os.path.join(ROOT, 'config', 'scenarios', '*.yaml')))
@@ -51,7 +51,7 @@ def test_every_scenario_key_is_a_parameter_of_the_node_that_reads_it():
     # registry itself must be what the nodes declare, or a typo check would refuse good keys
     # or pass bad ones.
     from heading_autopilot.node import AutopilotNode
-    from ship_common.testing import RosHarness
+    from ship_testing.node_harness import RosHarness
     from ship_sim.node import ShipSimNode
     from vf_guidance.node import GuidanceNode
     from waypoint_manager.node import WaypointManagerNode

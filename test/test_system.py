@@ -23,13 +23,13 @@ import yaml
 from mcap.reader import make_reader
 from mcap.writer import Writer
 
-from mission_tools.bag_reader import read_bag
-from mission_tools.bag_series import load_series, replay_guidance
-from mission_tools.batch import run_batch
-from mission_tools.metrics import compute_metrics
-from mission_tools.mission import load_config
-from mission_tools.msg_schema import message_definition, type_hash
-from mission_tools.recorder import TOPICS as RECORDED
+from ship_bags.bag_reader import read_bag
+from ship_bags.bag_recorder import TOPICS as RECORDED
+from ship_bags.bag_to_series import load_series, replay_guidance
+from ship_bags.msg_schema import message_definition, type_hash
+from ship_mission.closed_loop import run_batch
+from ship_mission.metrics import compute_metrics
+from ship_mission.suite_config import load_config
 
 from ship_common.registry import every_step_topics
 
@@ -104,7 +104,7 @@ def missions(tmp_path_factory):
                           ('ilos', ilos_scenario(str(base)))):
         bag = str(base / key)
         t0 = time.monotonic()
-        proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', scenario,
+        proc = run(['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario', scenario,
                     '--bag', bag, '--quiet'])
         out[key] = {'bag': bag, 'proc': proc, 'wall': time.monotonic() - t0,
                     'scenario': scenario}
@@ -277,7 +277,7 @@ def test_bag_metrics_equal_the_in_process_metrics(missions):
 
 def test_analyze_bag_cli_writes_json_and_figures(missions, tmp_path):
     out = tmp_path / 'report'
-    proc = run(['ros2', 'run', 'mission_tools', 'analyze_bag', missions['straight']['bag'],
+    proc = run(['ros2', 'run', 'ship_lab', 'analyze_bag', missions['straight']['bag'],
                 missions['curved']['bag'], '--json', str(out / 'm.json'), '--plot',
                 str(out)])
     assert proc.returncode == 0, proc.stderr
@@ -311,7 +311,7 @@ def test_truncated_bag_is_read_up_to_the_cut(missions, tmp_path):
     assert 0.4 * len(full.messages) < len(part.messages) < 0.75 * len(full.messages)
     # Every message read is one of the originals.
     assert set(part.messages) <= set(full.messages)
-    proc = run(['ros2', 'run', 'mission_tools', 'analyze_bag', str(cut)])
+    proc = run(['ros2', 'run', 'ship_lab', 'analyze_bag', str(cut)])
     assert proc.returncode == 0, proc.stderr
     assert 'not closed cleanly' in proc.stdout
 
@@ -324,18 +324,18 @@ def _one_line_error(proc):
 
 
 def test_bad_bags_give_a_one_line_error(tmp_path):
-    assert 'no such bag' in _one_line_error(run(['ros2', 'run', 'mission_tools', 'analyze_bag',
+    assert 'no such bag' in _one_line_error(run(['ros2', 'run', 'ship_lab', 'analyze_bag',
                                                  str(tmp_path / 'missing')]))
     junk = tmp_path / 'junk.mcap'
     junk.write_bytes(b'this is not an mcap file at all')
-    assert 'not an MCAP file' in _one_line_error(run(['ros2', 'run', 'mission_tools',
+    assert 'not an MCAP file' in _one_line_error(run(['ros2', 'run', 'ship_lab',
                                                       'analyze_bag', str(junk)]))
     wrong = tmp_path / 'wrong.mcap'
     with open(wrong, 'wb') as f:
         w = Writer(f)
         w.start(profile='ros1', library='test')
         w.finish()
-    assert "profile is 'ros1'" in _one_line_error(run(['ros2', 'run', 'mission_tools',
+    assert "profile is 'ros1'" in _one_line_error(run(['ros2', 'run', 'ship_lab',
                                                        'analyze_bag', str(wrong)]))
     empty = tmp_path / 'noodom.mcap'
     with open(empty, 'wb') as f:
@@ -345,10 +345,10 @@ def test_bad_bags_give_a_one_line_error(tmp_path):
         cid = w.register_channel('/x', 'cdr', sid, {'offered_qos_profiles': ''})
         w.add_message(cid, 0, b'\x00\x01\x00\x00' + bytes(8), 0)
         w.finish()
-    assert 'no /odom topic' in _one_line_error(run(['ros2', 'run', 'mission_tools',
+    assert 'no /odom topic' in _one_line_error(run(['ros2', 'run', 'ship_lab',
                                                     'analyze_bag', str(empty)]))
     (tmp_path / 'emptydir').mkdir()
-    err = _one_line_error(run(['ros2', 'run', 'mission_tools', 'analyze_bag',
+    err = _one_line_error(run(['ros2', 'run', 'ship_lab', 'analyze_bag',
                                str(tmp_path / 'emptydir')]))
     assert 'no .mcap or .db3 file' in err
 
@@ -356,14 +356,14 @@ def test_bad_bags_give_a_one_line_error(tmp_path):
 def test_play_bag_republishes_the_recording(missions):
     from std_msgs.msg import Float64
 
-    from ship_common.testing import RosHarness
+    from ship_testing.node_harness import RosHarness
     bag = missions['curved']['bag']                    # the shorter bag (2632 messages)
     expected = read_bag(bag).count('/cross_track_error')
     with RosHarness() as h:
         from rclpy.qos import HistoryPolicy, QoSProfile
         got = h.listen(Float64, '/cross_track_error', QoSProfile(history=HistoryPolicy.KEEP_ALL))
         env = dict(ENV, ROS_DOMAIN_ID=str(h.context.get_domain_id()))
-        proc = subprocess.Popen(['ros2', 'run', 'mission_tools', 'play_bag', bag, '--rate', '0',
+        proc = subprocess.Popen(['ros2', 'run', 'ship_bags', 'play_bag', bag, '--rate', '0',
                                  '--topics', '/cross_track_error', '--wait-subscribers', '3'],
                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                 text=True)
@@ -379,7 +379,7 @@ def test_play_bag_republishes_the_recording(missions):
 
 
 def test_killing_a_node_stops_the_mission_and_leaves_no_process(tmp_path):
-    proc = subprocess.Popen(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario',
+    proc = subprocess.Popen(['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario',
                              'paper_straight', '--no-bag', '--quiet'], env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     sup = psutil.Process(proc.pid)
@@ -406,7 +406,7 @@ def test_bad_scenario_value_is_refused_before_anything_starts(tmp_path):
         text = f.read().replace('delta: 6.5 ', 'delta: -1.0 ')
     bad = tmp_path / 'bad.yaml'
     bad.write_text(text)
-    proc = run(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario', str(bad),
+    proc = run(['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario', str(bad),
                 '--no-bag'], timeout=60)
     assert proc.returncode == 2
     assert 'delta: must be > 0, got -1' in proc.stderr
@@ -436,7 +436,7 @@ def test_ros2_run_follows_ros2cli():
 
 def test_a_bag_whose_recorder_was_killed_still_opens(tmp_path):
     bag = str(tmp_path / 'killed')
-    proc = subprocess.Popen(['ros2', 'run', 'mission_tools', 'run_mission', '--scenario',
+    proc = subprocess.Popen(['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario',
                              'paper_straight', '--bag', bag, '--quiet'], env=ENV,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     sup = psutil.Process(proc.pid)
@@ -459,6 +459,6 @@ def test_a_bag_whose_recorder_was_killed_still_opens(tmp_path):
     contents = read_bag(bag)
     assert not contents.complete
     assert contents.count('/odom') > 500
-    res = run(['ros2', 'run', 'mission_tools', 'analyze_bag', bag])
+    res = run(['ros2', 'run', 'ship_lab', 'analyze_bag', bag])
     assert res.returncode == 0, res.stderr
     assert 'not closed cleanly' in res.stdout

@@ -1,4 +1,4 @@
-# Campaign spec (ros2 run mission_tools campaign config/campaigns/current_sweep.yaml):
+# Campaign spec (ros2 run ship_lab campaign config/campaigns/current_sweep.yaml):
 # the paper's straight legs under currents from every direction, two starts, five laws.
 base: paper_straight          # scenario name or path; every run starts from its values
 sampling: grid                # grid: every combination | random: `samples` seeded draws

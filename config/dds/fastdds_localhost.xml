@@ -3,7 +3,7 @@
   Fast DDS profile for ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST: DDS on the loopback only.
 
   Set through FASTDDS_DEFAULT_PROFILES_FILE (and FASTRTPS_DEFAULT_PROFILES_FILE, the name Fast
-  DDS 2.x reads) by mission_tools.processes.local_dds_env and scripts/with_env.sh, only when
+  DDS 2.x reads) by ship_bringup.processes.local_dds_env and scripts/with_env.sh, only when
   discovery is LOCALHOST. Written for Fast DDS 2.14 (the ros-fastrtps wheel): the UDPv4
   whitelist is <interfaceWhiteList> (Fast DDS 3 renamed it <interfaces><allowlist>).
 

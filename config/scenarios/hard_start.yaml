@@ -1,6 +1,6 @@
 # Scenario 'hard_start': Paper waypoints, straight legs, no current, start 82 m off the path heading away from it
 # ROS 2 parameter file: the nodes read it with --ros-args --params-file, the in-process runner
-# (mission_tools.batch) reads the same keys. Values equal the code defaults where they overlap,
+# (ship_mission.closed_loop) reads the same keys. Values equal the code defaults where they overlap,
 # except where a comment says otherwise (test/test_scenarios.py checks both).
 /**:
   ros__parameters:
@@ -14,7 +14,7 @@ mission:
 
 ship_sim:
   ros__parameters:
-    model_variant: literal        # literal | consistent (esso_osaka_model.md)
+    model_variant: literal        # literal | consistent (docs/plant.md)
     current_speed: 0.0           # [m/s] V_c
     current_direction_deg: 0.0   # [deg] beta_c, the direction the current flows TOWARD (NED)
     x0: 0.0                     # [m] north

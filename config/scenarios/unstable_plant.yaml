@@ -1,6 +1,6 @@
 # Scenario 'unstable_plant': Paper section 6 waypoints and current on the course-unstable plant (model_variant consistent)
 # ROS 2 parameter file: the nodes read it with --ros-args --params-file, the in-process runner
-# (mission_tools.batch) reads the same keys. Values equal the code defaults where they overlap,
+# (ship_mission.closed_loop) reads the same keys. Values equal the code defaults where they overlap,
 # except where a comment says otherwise (test/test_scenarios.py checks both).
 /**:
   ros__parameters:
@@ -9,12 +9,12 @@
 mission:
   ros__parameters:
     title: 'Paper section 6 waypoints and current on the course-unstable plant (model_variant consistent)'
-    # Current: as paper_straight, 0.4 m/s toward 0 deg (north, along the path; see paper_straight for the reading of beta_c = 180 deg). The plant is the course-unstable consistent variant (esso_osaka_model.md).
+    # Current: as paper_straight, 0.4 m/s toward 0 deg (north, along the path; see paper_straight for the reading of beta_c = 180 deg). The plant is the course-unstable consistent variant (docs/plant.md).
     time_limit: 1500.0          # [s] sim time after which the mission is aborted
 
 ship_sim:
   ros__parameters:
-    model_variant: consistent        # literal | consistent (esso_osaka_model.md)
+    model_variant: consistent        # literal | consistent (docs/plant.md)
     current_speed: 0.4           # [m/s] V_c
     current_direction_deg: 0.0   # [deg] beta_c, the direction the current flows TOWARD (NED)
     x0: 0.0                     # [m] north

@@ -37,10 +37,10 @@ from heading_autopilot.smc import autopilot_step, AutopilotParams, AutopilotStat
 from ship_common.inputs import DataClock, FreshPair, InputWatchdog
 from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
                                       LATCHED, OK, ParamBinding, run_node, STEADY, WARN)
-from ship_common.stamp_guard import StampGuard, step_since
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import (float64_msg, heading_from_topic, Measurement,
                                          MessageRefused, odometry_to_measurement)
+from ship_common.stamp_guard import StampGuard, step_since
 
 
 ODOM, HEADING = 'odometry', 'heading reference'    # the inputs, as /diagnostics names them

@@ -11,7 +11,7 @@ from std_msgs.msg import Float64
 
 from heading_autopilot.node import AutopilotNode
 from ship_common.ros_conversions import fill_odometry, heading_to_topic
-from ship_common.testing import RosHarness
+from ship_testing.node_harness import RosHarness
 
 
 @pytest.fixture

@@ -5,7 +5,7 @@ Missions, tests and benchmarks run side by side on one machine; two of them on o
 hear each other. Whoever needs a domain claims one: :func:`claim_domain_id` takes the first id
 of a range whose lock file no other process holds. run_mission and the benchmarks claim 10-101
 and hold theirs for the life of the process; the in-process node tests claim 102-232 for one
-test each (:class:`ship_common.testing.RosHarness` releases it at close); scripts/with_env.sh
+test each (:class:`ship_testing.node_harness.RosHarness` releases it at close); scripts/with_env.sh
 runs its command through ``python -m ship_common.domains CMD ...``, which claims one, exports
 it as ROS_DOMAIN_ID and execs CMD with the lock held (an inherited descriptor) for its life.
 """

@@ -4,9 +4,8 @@ LeanExecutor: a single-threaded executor that rebuilds no more than it must for 
 rclpy 7.1's SingleThreadedExecutor, for every message, filters every entity of every node
 through its callback group, enters each handle in an ExitStack, builds a new wait set, wraps the
 callback in a Task (a coroutine), and then triggers its own guard condition twice, so that every
-callback costs a second, empty pass through all of it. Measured with cProfile on the lockstep
-suite (``VF_PROFILE_DIR``): about 1.8 wait-set rebuilds per message taken and some 300 us of
-Python per rebuild, more than the node's own work.
+callback costs a second, empty pass through all of it: more Python per message than the node's
+own work (profiled with ``VF_PROFILE_DIR``; the figures are in docs/benchmarks.md).
 
 This executor waits on the same entities (subscriptions, timers, services, clients, guard
 conditions, waitables, the executor's own guard and SIGINT guard) and runs what is ready

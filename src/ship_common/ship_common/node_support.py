@@ -190,8 +190,8 @@ LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 
 #: History depth of the per-step publishers. The bag recorder is not part of the lockstep
 #: loop: under CPU load it may fall behind, and a reliable keep-last writer drops what a slow
-#: reader has not acknowledged once its history is full (depth 10 lost 4 of 5866 /odom in a
-#: loaded CI run). 1000 steps is 100 s of sim time of slack, about 0.7 MB per publisher.
+#: reader has not acknowledged once its history is full (docs/benchmarks.md has the losses a
+#: shallow history gave). 1000 steps is 100 s of sim time of slack, about 0.7 MB per publisher.
 STEP_DEPTH = 1000
 
 

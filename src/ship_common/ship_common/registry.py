@@ -21,7 +21,7 @@ class TopicSpec:
     latched: bool = False     #: transient-local publisher: late joiners get the last message
     per_step: bool = False    #: published with the control steps, by the step chain
     sparse: bool = False      #: per-step, but only every few steps (``/clock``)
-    column: str = ''          #: time-series column of a Float64 topic (see mission_tools)
+    column: str = ''          #: time-series column of a Float64 topic (ship_mission.time_series)
     recorded: bool = True     #: the bag recorder records it
 
 

@@ -14,6 +14,8 @@ from typing import Any, Collection, Mapping
 
 import yaml
 
+from ship_common.resources import config_dirs
+
 SHARED_KEY = '/**'
 
 #: YAML 1.2 floats that YAML 1.1 (PyYAML) leaves as strings: an exponent without a dot or
@@ -47,17 +49,7 @@ class ScenarioError(ValueError):
 def scenario_dirs() -> list[str]:
     """Folders searched for ``<name>.yaml``: $VF_SCENARIO_PATH, the source tree, the install."""
     dirs = [d for d in os.environ.get('VF_SCENARIO_PATH', '').split(os.pathsep) if d]
-    here = os.path.dirname(os.path.abspath(__file__))
-    for up in range(2, 7):
-        cand = os.path.join(here, *(['..'] * up), 'config', 'scenarios')
-        if os.path.isdir(cand):
-            dirs.append(os.path.normpath(cand))
-            break
-    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
-        cand = os.path.join(prefix, 'share', 'mission_tools', 'scenarios')
-        if prefix and os.path.isdir(cand):
-            dirs.append(cand)
-    return dirs
+    return dirs + config_dirs('scenarios')
 
 
 def resolve_scenario(name_or_path: str) -> str:

@@ -10,8 +10,8 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, Float64, String
 
 from ship_common.node_support import LATCHED, WARN
-from ship_common.testing import RosHarness
 from ship_sim.node import ShipSimNode
+from ship_testing.node_harness import RosHarness
 
 TIMEOUT = 0.2   # [s] wall: lockstep_timeout of these tests (2 s by default)
 PERIOD = 0.1    # [s] control period (default)

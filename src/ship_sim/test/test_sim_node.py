@@ -10,8 +10,8 @@ from std_msgs.msg import Bool, Float64
 
 from ship_common.frames import yaw_from_quaternion
 from ship_common.node_support import LATCHED
-from ship_common.testing import RosHarness
 from ship_sim.node import ShipSimNode
+from ship_testing.node_harness import RosHarness
 
 
 @pytest.fixture

@@ -3,8 +3,8 @@
 import pytest
 from rclpy.parameter import Parameter
 
-from ship_common.testing import RosHarness
 from ship_sim.node import ShipSimNode
+from ship_testing.node_harness import RosHarness
 
 
 def _set(h, name, value):

@@ -3,7 +3,7 @@
 import pytest
 from rclpy.parameter import Parameter
 
-from ship_common.testing import RosHarness
+from ship_testing.node_harness import RosHarness
 from waypoint_manager.node import WaypointManagerNode
 
 #: (0, 0) -> (100 N, 0) -> (100 N, 100 E), R = 5 m.

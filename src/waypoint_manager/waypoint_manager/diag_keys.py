@@ -1,7 +1,7 @@
 """
 Names the waypoint manager publishes and the mission supervisor reads (one home for both).
 
-``mission_tools.monitor`` (run_mission) and ``waypoint_manager.node`` import these; a key
+``ship_bringup.monitor`` (run_mission) and ``waypoint_manager.node`` import these; a key
 renamed here is renamed for both.
 """
 

@@ -1,1 +1,0 @@
-"""Mission tools: batch runner, bring-up, bag recorder, player and analysis."""

@@ -1,0 +1,30 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>ship_bags</name>
+  <version>0.1.0</version>
+  <description>Mission bags in the rosbag2 MCAP layout: writer, reader, message schemas, CDR helpers, step placement, the bag recorder node, play_bag and the bag-to-series conversion.</description>
+  <maintainer email="maintainers@vf-path-following.invalid">vf-path-following maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>heading_autopilot</exec_depend>
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>ship_common</exec_depend>
+  <exec_depend>ship_mission</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>vf_guidance</exec_depend>
+  <exec_depend>waypoint_manager</exec_depend>
+  <exec_depend>python3-mcap</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-rosbags</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+
+  <test_depend>nav_msgs</test_depend>
+  <test_depend>ship_testing</test_depend>
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

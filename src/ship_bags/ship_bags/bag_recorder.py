@@ -1,0 +1,233 @@
+"""
+bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
+
+``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--ros-args ...]``
+
+Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
+keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched. A
+topic's channel is registered at its first message with the QoS its publishers offer.
+
+Log times are sim time. /clock, /odom and /path_reference carry theirs. Any other message is
+logged at the sim time of the latest state the sim had published before it was sent (by the
+publishers' source timestamps; :class:`ship_bags.placement.StepPlacer`), so a command is
+logged at the step it answers even when the executor hands this node the next /odom first or
+the recorder lags. What a lagging recorder lost, and where it could not place messages for
+sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or ``inexact``, and
+``placement_report``, JSON). Chunks are flushed every half second; SIGINT closes the bag.
+
+A write error (a full disk) stops the recorder with the reason and exit code 3, which stops
+the mission; the bag stays readable up to its last complete chunk.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+from typing import Any
+
+from rclpy.clock import Clock
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.utilities import remove_ros_args
+from std_msgs.msg import Bool
+
+from ship_bags.bag_format import BagError
+from ship_bags.bag_writer import BagWriter, qos_dict
+from ship_bags.cdr import decode_stamp_ns, message_class
+from ship_bags.placement import CLOCK, STAMPED, STATE, StepPlacer
+from ship_common import __version__
+from ship_common.node_support import LATCHED, run_node, STEADY
+from ship_common.params import ParameterError
+from ship_common.registry import per_step_topics, recorded_topics
+from ship_common.scenario import ScenarioError
+from ship_mission.suite_config import load_config
+
+#: topic -> (type, latched), from ship_common.registry
+TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
+PER_STEP = per_step_topics()
+
+
+def git_revision() -> str:
+    """Return the source tree's git revision, or '' outside a checkout."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        out = subprocess.run(['git', '-C', here, 'rev-parse', '--short', 'HEAD'],
+                             capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() if out.returncode == 0 else ''
+    except (OSError, subprocess.SubprocessError):
+        return ''
+
+
+def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
+    """
+    Return (MCAP metadata record, rosbag2 custom_data) describing the scenario.
+
+    The values are those the nodes run with: the scenario loaded and checked by
+    :func:`ship_mission.suite_config.load_config`, defaults included (one reading of the file).
+    A scenario that does not load is still stored as text, with why it did not.
+    """
+    record = {'software': 'vf-path-following %s' % __version__, 'git_revision': git_revision()}
+    custom = {'software_version': __version__}
+    if path:
+        with open(path, encoding='utf-8') as f:
+            text = f.read()
+        name = os.path.splitext(os.path.basename(path))[0]
+        record.update({'scenario_name': name, 'scenario_file': os.path.abspath(path),
+                       'scenario_yaml': text})
+        custom['scenario_name'] = name
+        try:
+            cfg = load_config(path)
+        except (ScenarioError, ParameterError, OSError) as exc:
+            record['scenario_error'] = ' '.join(str(exc).split())
+            return record, custom
+        record.update({'title': cfg.mission.title,
+                       'model_variant': cfg.ship.model_variant,
+                       'current_speed': repr(cfg.ship.current_speed),
+                       'current_direction_deg': repr(cfg.ship.current_direction_deg),
+                       'path_type': cfg.waypoints.path_type,
+                       'waypoints_ned': repr([float(v) for v in cfg.waypoints.waypoints_ned]),
+                       'guidance_law': cfg.guidance.guidance_law})
+        custom.update({'title': cfg.mission.title, 'guidance_law': cfg.guidance.guidance_law})
+    return record, custom
+
+
+class BagRecorder(Node):
+    """Raw subscriptions to the suite's topics, written through :class:`BagWriter`."""
+
+    def __init__(self, output: str, scenario: str | None, **node_kw: Any) -> None:
+        super().__init__('bag_recorder', **node_kw)
+        record, custom = scenario_record(scenario)
+        self.writer = BagWriter(output, custom_data=custom, scenario_record=record)
+        self.placer = StepPlacer()
+        self.warned_lag = False
+        self.counts = {t: 0 for t in TOPICS}
+        self._subs: dict[str, Any] = {}
+        for topic, (type_name, latched) in TOPICS.items():
+            qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
+                             else DurabilityPolicy.VOLATILE)
+            self._subs[topic] = self.create_subscription(
+                message_class(type_name), topic,
+                lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
+        self.create_timer(0.5, self.flush, clock=Clock(clock_type=STEADY))
+        # Ready once every per-step subscription has matched its publisher: a sim started with
+        # wait_for_recorder waits for this, so the first messages are not missed.
+        self.ready = False
+        self.pub_ready = self.create_publisher(Bool, '/recorder_ready', LATCHED)
+        self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
+        self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
+
+    def check_ready(self) -> None:
+        """Publish /recorder_ready once all per-step topics have a matched publisher."""
+        if self.ready:
+            return
+        if all(self._subs[t].get_publisher_count() >= 1 for t in PER_STEP):
+            self.ready = True
+            self.pub_ready.publish(Bool(data=True))
+            self.get_logger().info('all per-step topics matched: ready')
+
+    def _offered(self, topic: str) -> list:
+        out = []
+        for info in self.get_publishers_info_by_topic(topic):
+            q = info.qos_profile
+            out.append(qos_dict(
+                'reliable' if q.reliability == ReliabilityPolicy.RELIABLE else 'best_effort',
+                'transient_local' if q.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                else 'volatile'))
+        return out
+
+    def on_message(self, topic: str, data: Any, info: dict) -> None:
+        """Hand an arrival to the placer; write what it places."""
+        data = bytes(data)
+        stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
+        # Sequence numbers count per publisher: only the per-step topics have one each.
+        seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
+        placed = self.placer.on_message(topic, int(info.get('source_timestamp', 0)), data,
+                                        stamp, seq)
+        for t, log_time, raw in placed:
+            self._write(t, log_time, raw)
+        if not self.warned_lag and self.placer.lost:
+            self.warned_lag = True
+            self.get_logger().warn('the recorder lags: DDS dropped messages it did not take in '
+                                   'time (%s so far); the bag will say so'
+                                   % ', '.join('%s %d' % kv for kv in self.placer.lost.items()))
+
+    def _write(self, topic: str, log_time: int, data: bytes) -> None:
+        try:
+            if topic not in self.writer.topics:
+                self.writer.add_topic(topic, TOPICS[topic][0], self._offered(topic))
+            self.writer.write(topic, log_time, data)
+        except (BagError, OSError) as exc:
+            self.fail(exc)
+        self.counts[topic] += 1
+
+    def flush(self) -> None:
+        """Push completed chunks to the disk (timer)."""
+        try:
+            self.writer.flush()
+        except (BagError, OSError) as exc:
+            self.fail(exc)
+
+    def fail(self, exc: Exception) -> None:
+        """Stop on a write error: the reason, what the bag holds, exit code 3."""
+        self.get_logger().error('cannot write the bag: %s; stopping the recording (the bag '
+                                'keeps what reached the disk, read up to its last complete '
+                                'chunk)' % exc)
+        self.writer.close()
+        raise SystemExit(3)
+
+    def placement_summary(self) -> str:
+        """Return one line on what the placer lost or could not place for sure."""
+        rep = self.placer.report()
+        parts = []
+        if rep['lost']:
+            lost = sorted(rep['lost'].items())
+            parts.append('lost by DDS: %s' % ', '.join('%s %d' % kv for kv in lost))
+        if rep['recovered_from_clock_ns']:
+            parts.append('%d states placed from /clock (their /odom lost)'
+                         % len(rep['recovered_from_clock_ns']))
+        if rep['holes_ns']:
+            parts.append('%d messages not placed for sure between %s' % (
+                sum(rep['uncertain'].values()), ', '.join(
+                    't = %.1f-%.1f s' % (a * 1e-9, b * 1e-9) for a, b in rep['holes_ns'])))
+        return '; '.join(parts)
+
+    def destroy_node(self) -> None:
+        """Write what is still held, store the placement report, close the bag, then the node."""
+        if not self.writer.closed:
+            try:
+                for t, log_time, raw in self.placer.finish():
+                    self._write(t, log_time, raw)
+            except SystemExit:
+                pass
+        exact = self.placer.exact()
+        self.writer.custom_data['placement'] = 'exact' if exact else 'inexact'
+        if not exact:
+            rep = self.placer.report()
+            rep['recovered_from_clock'] = len(rep.pop('recovered_from_clock_ns'))
+            self.writer.custom_data['placement_report'] = json.dumps(rep, sort_keys=True)
+            self.get_logger().warn('placement inexact: %s' % self.placement_summary())
+        self.writer.close()
+        self.get_logger().info('bag closed: %s' % ', '.join(
+            '%s %d' % (t, c) for t, c in self.counts.items() if c))
+        super().destroy_node()
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run ship_bags bag_recorder``."""
+    argv = sys.argv if argv is None else argv
+    ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
+    ap.add_argument('--output', required=True, help='bag folder to create')
+    ap.add_argument('--scenario', default=None, help='scenario file to store in the bag')
+    args = ap.parse_args(remove_ros_args(argv)[1:])
+    try:
+        return run_node(lambda: BagRecorder(args.output, args.scenario), argv)
+    except (BagError, OSError) as exc:      # the bag folder cannot be created or written
+        print('bag_recorder: cannot record to %s: %s' % (args.output, exc), file=sys.stderr)
+        return 2
+
+
+if __name__ == '__main__':
+    sys.exit(main())

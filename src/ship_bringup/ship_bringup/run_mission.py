@@ -1,0 +1,399 @@
+"""
+Launch-free bring-up: ``ros2 run ship_bringup run_mission --scenario paper_straight``.
+
+Checks everything it can before any process starts (every command-line value against its
+parameter's range, the scenario's sections, keys and values, the domain-id lock, that the log
+and bag folders can be written), then sets the DDS environment (LOCALHOST discovery unless
+``--discovery-range``, a free or the given ROS_DOMAIN_ID, a log folder), writes the checked
+scenario as the nodes' parameter file, starts the four nodes as separate processes (and the
+bag recorder unless ``--no-bag``), waits for the graph, shows progress (sim time, leg,
+cross-track error) on one updating line, and stops everything - SIGINT, then a deadline -
+when the mission completes, the waypoint manager reports it failed (/mission_failed) or a
+leg infeasible (/diagnostics), a node dies, the sim-time limit or the wall-clock limit passes,
+sim time stops advancing, a second /clock, /odom (or control-chain) publisher appears, or on
+Ctrl-C. Exit status: 0 only on completion; 1 on failure; 2 for a bad scenario or arguments
+(one line, before anything starts); 130 on Ctrl-C. No process outlives it.
+"""
+
+import argparse
+import math
+import os
+import signal
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+
+from ship_bringup import processes
+from ship_common import domains
+from ship_common.params import number_from_text, ParameterError, Spec, spec_of
+from ship_common.registry import node as node_spec, STOP_ORDER
+from ship_common.scenario import ScenarioError
+from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
+                                       write_params_file)
+from ship_sim.node import SimNodeSettings
+
+
+def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | None = None
+                 ) -> list[str]:
+    """Command line of one suite node with the scenario file (and ship_sim's overrides)."""
+    spec = node_spec(node)
+    cmd = [processes.executable(spec.package, spec.executable), '--ros-args', '--params-file',
+           scenario_path]
+    if node == 'ship_sim':
+        for key, value in (sim_params or {}).items():
+            cmd += ['-p', '%s:=%s' % (key, value)]
+    return cmd
+
+
+#: ROS_DOMAIN_ID values Fast DDS accepts (its port formula overflows past 232).
+DOMAIN_ID = Spec('ROS_DOMAIN_ID', '', 0, 232)
+#: Limits of the supervisor's own options.
+STARTUP_TIMEOUT = Spec('Wall time to wait for the graph', 's', 0.0, 3600.0, low_open=True)
+WALL_LIMIT = Spec('Wall-clock limit of the whole mission', 's', 0.0, 1e7, low_open=True)
+STALL_TIMEOUT = Spec('Wall time without sim-time progress that ends the mission', 's', 0.0,
+                     1e6, low_open=True)
+DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
+
+
+def recorder_command(bag: str, scenario_path: str) -> list[str]:
+    """Command line of the bag recorder writing ``bag`` for the scenario file."""
+    return [processes.executable('ship_bags', 'bag_recorder'), '--output', bag,
+            '--scenario', scenario_path, '--ros-args', '-p', 'use_sim_time:=true']
+
+
+def start_node(name: str, cmd: list[str], env: dict[str, str], log_dir: str,
+               prefix: tuple[str, ...] = ()) -> processes.Child:
+    """
+    Start one suite process as run_mission does, optionally behind a command ``prefix``.
+
+    ``prefix`` runs it elsewhere, e.g. ``('ip', 'netns', 'exec', 'ns_a')`` in a network
+    namespace (test/test_across_hosts.py puts the nodes on two "computers" that way).
+    """
+    return processes.start(name, list(prefix) + cmd, env, log_dir)
+
+
+class Interrupted(Exception):
+    """SIGINT or SIGTERM reached the supervisor."""
+
+
+class UsageError(Exception):
+    """A command-line value was refused (exit status 2, one line)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:   # one line instead of usage + message + exit
+        raise UsageError(message)
+
+
+def _number(spec: Spec, integer: bool = False):
+    """Argparse type: a number checked against ``spec`` (finite, in range)."""
+    def parse(text: str) -> float:
+        try:
+            if integer:
+                try:
+                    value = int(text)
+                except ValueError:
+                    raise ParameterError('', 'must be a whole number, got %r' % text) from None
+                return int(number_from_text('', str(value), spec))
+            return number_from_text('', text, spec)
+        except ParameterError as exc:
+            raise argparse.ArgumentTypeError(exc.reason) from None
+    return parse
+
+
+def default_wall_limit(time_limit: float, mode: str, real_time_factor: float,
+                       startup_timeout: float) -> float:
+    """
+    Wall-clock limit [s] when none is given: the sim-time limit at the slowest sane pace.
+
+    Realtime runs at ``real_time_factor``: 1.5 times the sim-time limit at that pace. Lockstep
+    runs as fast as the machine allows (well above real time): it is given real time, 1x. Plus
+    the start-up timeout and 30 s to start and stop.
+    """
+    pace = real_time_factor / 1.5 if mode == 'realtime' else 1.0
+    return startup_timeout + time_limit / pace + 30.0
+
+
+def default_stall_timeout(mode: str, real_time_factor: float, control_period: float) -> float:
+    """
+    Wall time [s] without sim-time progress that ends a mission, when none is given.
+
+    A lockstep sim steps on its own after ``lockstep_timeout`` (2 s) without a command once it
+    has one, so only a frozen chain stops sim time: 30 s. Realtime: 30 s or 10 control periods
+    of wall time, whichever is longer.
+    """
+    if mode == 'realtime':
+        return max(30.0, 10.0 * control_period / real_time_factor)
+    return 30.0
+
+
+def publisher_fault(counts: dict[str, int], domain_id: int) -> str | None:
+    """Reason to stop when a topic of one publisher has more (another mission on the domain)."""
+    extra = ['%s has %d publishers' % (t, n) for t, n in sorted(counts.items()) if n > 1]
+    if not extra:
+        return None
+    return ('%s: another mission or node publishes on ROS_DOMAIN_ID %d, and the two would mix'
+            % (', '.join(extra), domain_id))
+
+
+@dataclass
+class Guard:
+    """
+    Decides, from what the supervisor sees, whether a running mission must be stopped (pure).
+
+    :param time_limit: sim-time limit [s]
+    :param wall_limit: wall-clock limit [s] since the supervisor started
+    :param stall_timeout: wall time [s] sim time may stand still
+    """
+
+    time_limit: float
+    wall_limit: float
+    stall_timeout: float
+    _sim: float = -math.inf
+    _since: float = 0.0
+
+    def check(self, sim_time: float, wall: float) -> str | None:
+        """Return the reason to stop, or None; ``wall`` [s] since the supervisor started."""
+        if sim_time >= self.time_limit:
+            return time_limit_reason(self.time_limit)
+        if wall > self.wall_limit:
+            return ('wall-clock limit %.0f s reached at t = %.1f s (sim) before completion'
+                    % (self.wall_limit, sim_time))
+        if sim_time != self._sim:
+            self._sim, self._since = sim_time, wall
+        elif wall - self._since > self.stall_timeout:
+            return ('sim time has not advanced from t = %.1f s for %.0f s (wall): the suite is '
+                    'stalled' % (sim_time, wall - self._since))
+        return None
+
+
+def output_dir_problem(folder: str) -> str | None:
+    """Create ``folder`` if needed and try a file in it; return what is wrong, or None."""
+    try:
+        os.makedirs(folder, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as exc:
+        return '%s: %s' % (exc.filename or folder, exc.strerror or exc)
+    return None
+
+
+def _raise_interrupt(signum: int, frame: object) -> None:
+    raise Interrupted(signal.Signals(signum).name)
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    """Command-line interface; a refused value raises UsageError (one line)."""
+    ap = _Parser(prog='run_mission', description=__doc__.splitlines()[1])
+    ap.add_argument('--scenario', default='paper_straight',
+                    help='scenario name (config/scenarios/NAME.yaml) or a YAML path')
+    ap.add_argument('--mode', choices=spec_of(SimNodeSettings, 'mode').choices,
+                    default='lockstep')
+    rtf = spec_of(SimNodeSettings, 'real_time_factor')
+    ap.add_argument('--real-time-factor', default=1.0, type=_number(rtf),
+                    help="ship_sim's real_time_factor: %s" % rtf.text())
+    limit = spec_of(MissionParams, 'time_limit')
+    ap.add_argument('--time-limit', default=None, type=_number(limit),
+                    help="%s (default: the scenario's mission.time_limit)" % limit.text())
+    ap.add_argument('--wall-limit', default=None, type=_number(WALL_LIMIT),
+                    help='wall-clock limit [s] (default: the sim-time limit at real time in '
+                    'lockstep, 1.5 x its wall time at the real-time factor in realtime, plus '
+                    'the start-up timeout and 30 s)')
+    ap.add_argument('--stall-timeout', default=None, type=_number(STALL_TIMEOUT),
+                    help='end the mission when sim time has not advanced for this many wall '
+                    'seconds (default: 30, realtime: at least 10 control periods)')
+    ap.add_argument('--bag', default=None, help='bag folder to record to (default: '
+                    'bags/<scenario>-<time>)')
+    ap.add_argument('--no-bag', action='store_true', help='do not record a bag')
+    ap.add_argument('--log-dir', default=None, help="folder for the nodes' logs")
+    ap.add_argument('--domain-id', default=None, type=_number(DOMAIN_ID, integer=True),
+                    help='ROS_DOMAIN_ID 0-232 (default: a free one in 10-101); locked like '
+                    'an automatic one, so two missions never share it')
+    ap.add_argument('--discovery-range', choices=DISCOVERY_RANGES, default='LOCALHOST',
+                    help='ROS_AUTOMATIC_DISCOVERY_RANGE for the nodes (default LOCALHOST; '
+                    'ROS_STATIC_PEERS passes through)')
+    ap.add_argument('--startup-timeout', default=30.0, type=_number(STARTUP_TIMEOUT),
+                    help='wall seconds to wait for the graph')
+    ap.add_argument('--quiet', action='store_true', help='no progress line')
+    return ap.parse_args(argv)
+
+
+def preflight(args: argparse.Namespace) -> tuple:
+    """
+    Check everything before any process starts; return (cfg, domain, log_dir, bag).
+
+    Raises UsageError with the one line to print.
+    """
+    try:
+        cfg = load_config(args.scenario)
+    except (ScenarioError, ParameterError) as exc:
+        raise UsageError(str(exc)) from None
+    log_dir = args.log_dir or tempfile.mkdtemp(prefix='vf-mission-%s-' % cfg.name)
+    problem = output_dir_problem(log_dir)
+    if problem:
+        raise UsageError('cannot write the log folder: %s' % problem)
+    bag = None
+    if not args.no_bag:
+        bag = os.path.abspath(args.bag or os.path.join(
+            'bags', '%s-%s' % (cfg.name, time.strftime('%Y%m%d-%H%M%S'))))
+        if os.path.exists(bag):
+            raise UsageError('bag folder %s exists already' % bag)
+        problem = output_dir_problem(os.path.dirname(bag))
+        if problem:
+            raise UsageError('cannot write the bag: %s' % problem)
+    if args.domain_id is not None:
+        domain = args.domain_id
+        if not domains.lock_domain_id(domain):
+            raise UsageError('ROS_DOMAIN_ID %d is in use by another mission on this machine '
+                             '(%s is locked); give another --domain-id or leave it out'
+                             % (domain, domains.domain_lock_path(domain)))
+    else:
+        try:
+            domain = domains.claim_domain_id()
+        except RuntimeError as exc:
+            raise UsageError(str(exc)) from None
+    return cfg, domain, log_dir, bag
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Bring a mission up, watch it, and bring it down."""
+    try:
+        args = parse_args(argv)
+        cfg, domain, log_dir, bag = preflight(args)
+        # Subscribers of /odom the sim waits for: the three nodes, the monitor, the recorder.
+        n_subs = 4 + (1 if bag else 0)
+        time_limit = cfg.mission.time_limit if args.time_limit is None else args.time_limit
+        # The sim halts at the limit itself, at the state run_batch ends at; the supervisor
+        # then sees sim time at the limit and stops the rest.
+        sim_params = {'mode': args.mode, 'time_limit': repr(float(time_limit)),
+                      'real_time_factor': repr(float(args.real_time_factor)),
+                      'lockstep_min_subscribers': str(n_subs),
+                      'wait_for_recorder': 'true' if bag else 'false'}
+        # The checked scenario, each value in its parameter's type, is what the nodes read.
+        params_file = write_params_file(cfg, os.path.join(log_dir, 'params.yaml'))
+        commands = [(node, node_command(node, params_file, sim_params)) for node in SUITE_NODES]
+        if bag:
+            commands.insert(0, ('recorder', recorder_command(bag, cfg.path)))
+    except (UsageError, FileNotFoundError, OSError) as exc:
+        print('run_mission: %s' % exc, file=sys.stderr)
+        return 2
+    guard = Guard(time_limit,
+                  args.wall_limit or default_wall_limit(time_limit, args.mode,
+                                                        args.real_time_factor,
+                                                        args.startup_timeout),
+                  args.stall_timeout or default_stall_timeout(
+                      args.mode, args.real_time_factor, cfg.mission.control_period))
+    env = processes.local_dds_env(domain, log_dir, args.discovery_range)
+    processes.adopt_dds_env(env)   # the monitor (rclpy in this process) joins the same set-up
+    old = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
+    children: list[processes.Child] = []
+    monitor = None
+    status = 1
+    try:
+        from ship_bringup.monitor import Monitor
+        monitor = Monitor()
+        for name, cmd in commands:
+            children.append(start_node(name, cmd, env, log_dir))
+        print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d%s, logs in %s%s'
+              % (cfg.name, cfg.mission.title, args.mode, domain,
+                 '' if args.discovery_range == 'LOCALHOST'
+                 else ', discovery %s' % args.discovery_range, log_dir,
+                 ', bag %s' % bag if bag else ''), flush=True)
+        status = supervise(monitor, children, guard, domain, args)
+    except Interrupted as exc:
+        print('\nrun_mission: %s: stopping' % exc, file=sys.stderr)
+        status = 130
+    except FileNotFoundError as exc:
+        print('run_mission: %s' % exc, file=sys.stderr)
+        status = 2
+    finally:
+        for s, h in old.items():
+            signal.signal(s, signal.SIG_IGN)
+        order = sorted(children, key=lambda c: STOP_ORDER.index(c.name))
+        processes.stop(order)
+        if monitor is not None:
+            monitor.close()
+        for s, h in old.items():
+            signal.signal(s, h)
+    if bag and status in (0, 1) and os.path.isdir(bag):
+        print('run_mission: bag written to %s' % bag)
+    return status
+
+
+def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
+              args: argparse.Namespace) -> int:
+    """Wait for the graph, show progress, and decide how the mission ended."""
+    tty = sys.stdout.isatty() and not args.quiet
+    t0 = time.monotonic()
+
+    def stop(reason: str) -> int:
+        if tty:
+            print()
+        print('run_mission: %s' % reason, file=sys.stderr)
+        return 1
+
+    while not monitor.graph_ready(SUITE_NODES):
+        dead = [c for c in children if c.proc.poll() is not None]
+        if dead:
+            return report_dead(dead)
+        if time.monotonic() - t0 > args.startup_timeout:
+            return stop('the graph did not come up within %.0f s (missing: %s)'
+                        % (args.startup_timeout, ', '.join(monitor.missing(SUITE_NODES))))
+        monitor.spin(0.05)
+    last_print = -1e9
+    last_graph = -1e9
+    while True:
+        monitor.spin(0.05)
+        dead = [c for c in children if c.proc.poll() is not None]
+        if dead:
+            if tty:
+                print()
+            return report_dead(dead)
+        wall = time.monotonic() - t0
+        if wall - last_graph >= 0.5:
+            last_graph = wall
+            reason = publisher_fault(monitor.publisher_counts(), domain)
+            if reason:
+                return stop(reason)
+        line = monitor.progress_line()
+        if tty:
+            sys.stdout.write('\r' + line.ljust(100)[:100])
+            sys.stdout.flush()
+        elif not args.quiet and monitor.sim_time - last_print >= 60.0:
+            print(line, flush=True)
+            last_print = monitor.sim_time
+        reason = guard.check(monitor.sim_time, time.monotonic() - t0)
+        if reason or monitor.complete:
+            # The sim halts at the final state (or at the time limit): let the last messages
+            # reach the recorder, and the verdict on that state reach the monitor, so that a
+            # mission completed (or failed) at the limit's state is reported as such.
+            end = time.monotonic() + 0.5
+            while time.monotonic() < end:
+                monitor.spin(0.05)
+        if monitor.complete:
+            if tty:
+                print()
+            print('run_mission: mission complete at t = %.1f s (sim), %.1f s wall'
+                  % (monitor.sim_time, time.monotonic() - t0))
+            return 0
+        if monitor.failure:
+            if tty:
+                print()
+            print('run_mission: mission failed at t = %.1f s (sim), %.1f s wall: %s'
+                  % (monitor.sim_time, time.monotonic() - t0, monitor.failure), file=sys.stderr)
+            return 1
+        if reason:
+            return stop(reason)
+
+
+def report_dead(dead: list) -> int:
+    """Say which node died and show the end of its log."""
+    for c in dead:
+        print('run_mission: %s exited with code %s; last output:\n%s'
+              % (c.name, c.proc.returncode, c.tail()), file=sys.stderr)
+    return 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

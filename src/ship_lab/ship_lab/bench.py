@@ -1,0 +1,304 @@
+"""
+Benchmarks as ``name: value unit`` lines (``make bench``); numbers, not assertions.
+
+batch: the in-process closed loop on ``paper_straight`` (best of three runs).
+suite: ``paper_straight`` in lockstep through the four node processes over DDS; a probe node
+in this process timestamps each /odom and the /rudder_cmd that answers it (wall clock), and
+reads each node's memory and CPU time before stopping them.
+campaign: a 256-run campaign of ``paper_straight`` variations (initial heading, offset, current
+speed and direction) on a local Dask cluster, one worker per core; the cluster's start-up is
+timed apart from the runs.
+wake: the cost of one rclpy publish of a Float64 (no subscriber) in a tight loop and after the
+process slept 0.1 ms and 1 ms, as each lockstep node does between two messages: on a virtual
+machine whose idle vCPUs halt, the cold call costs many times the hot one, and that, once per
+callback, can bound the suite's speed (docs/benchmarks.md).
+bag: a bag of a 1000 s mission (the in-process run of ``no_current``, 10 Hz, every suite topic
+but /diagnostics) written with the suite's writer, then read and analysed (metrics) back.
+"""
+
+import argparse
+import os
+import sys
+import time
+from typing import Any
+
+from ship_mission.closed_loop import run_batch
+from ship_mission.suite_config import load_config
+
+
+def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str, float]:
+    """Time the in-process runner; return simulated seconds per wall second and us per step."""
+    cfg = load_config(scenario)
+    best = float('inf')
+    ts = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        ts = run_batch(cfg)
+        best = min(best, time.perf_counter() - t0)
+    assert ts is not None
+    return {'batch_real_time_factor': ts.end_time / best,
+            'batch_step_us': best / len(ts) * 1e6}
+
+
+def _probe_node(name: str) -> tuple[dict[str, str], str, Any, Any]:
+    """
+    Claim a domain, take the nodes' DDS set-up, and start a probe node in this process.
+
+    :returns: (the environment for the nodes, their log folder, the probe's context, the node);
+        :func:`_close_probe` ends it
+    """
+    import tempfile
+
+    import rclpy
+    from rclpy.node import Node
+    from rclpy.signals import SignalHandlerOptions
+
+    from ship_bringup import processes
+    from ship_common.domains import claim_domain_id
+
+    log_dir = tempfile.mkdtemp(prefix='vf-bench-')
+    env = processes.local_dds_env(claim_domain_id(), log_dir)
+    processes.adopt_dds_env(env)   # the probe joins the nodes' DDS set-up
+    ctx = rclpy.Context()
+    rclpy.init(args=[], context=ctx, signal_handler_options=SignalHandlerOptions.NO)
+    return env, log_dir, ctx, Node(name, context=ctx)
+
+
+def _close_probe(ctx: Any, node: Any) -> None:
+    """Destroy the probe node of :func:`_probe_node` and shut its context down."""
+    import rclpy
+    node.destroy_node()
+    rclpy.try_shutdown(context=ctx)
+
+
+def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
+                clock_publish_period: float | None = None) -> dict:
+    """
+    Run the suite in lockstep and measure steps/s, real-time factor, latency, memory.
+
+    :param clock_publish_period: the sim's /clock period [s] (None: its default; 0 gives the
+        /clock with every state the suite had before it judged ages from stamps)
+    """
+    import numpy as np
+    import psutil
+    import rclpy
+    from nav_msgs.msg import Odometry
+    from std_msgs.msg import Bool, Float64
+
+    from ship_bringup import processes
+    from ship_mission.suite_config import SUITE_NODES
+    from ship_bringup.run_mission import node_command
+    from ship_common.registry import STOP_ORDER
+    from ship_common.node_support import LATCHED
+
+    cfg = load_config(scenario)
+    env, log_dir, ctx, node = _probe_node('bench_probe')
+    odom_rx: list[float] = []
+    cmd_rx: list[float] = []
+    state = {'done': False, 't': 0.0}
+
+    def on_odom(msg: Odometry) -> None:
+        odom_rx.append(time.perf_counter())
+        state['t'] = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+    node.create_subscription(Odometry, '/odom', on_odom, 100)
+    node.create_subscription(Float64, '/rudder_cmd', lambda m: cmd_rx.append(time.perf_counter()),
+                             100)
+    node.create_subscription(Bool, '/mission_complete',
+                             lambda m: state.__setitem__('done', state['done'] or m.data),
+                             LATCHED)
+    ex = rclpy.executors.SingleThreadedExecutor(context=ctx)
+    ex.add_node(node)
+    children = []
+    sim_params = {'lockstep_min_subscribers': '4'}
+    if clock_publish_period is not None:
+        sim_params['clock_publish_period'] = repr(float(clock_publish_period))
+    try:
+        for name in SUITE_NODES:
+            children.append(processes.start(name, node_command(
+                name, cfg.path, sim_params), env, log_dir))
+        while not odom_rx:
+            ex.spin_once(timeout_sec=0.1)
+        while not state['done'] and state['t'] < time_limit:
+            ex.spin_once(timeout_sec=0.1)
+        wall = odom_rx[-1] - odom_rx[0]
+        procs = {c.name: psutil.Process(c.proc.pid) for c in children}
+        mem = {n: p.memory_info().rss / 2 ** 20 for n, p in procs.items()}
+        cpu = {n: sum(p.cpu_times()[:2]) for n, p in procs.items()}
+    finally:
+        processes.stop(sorted(children, key=lambda c: STOP_ORDER.index(c.name)))
+        ex.shutdown()
+        _close_probe(ctx, node)
+    steps = len(odom_rx) - 1
+    lat = []
+    j = 0
+    for t in odom_rx:
+        while j < len(cmd_rx) and cmd_rx[j] < t:
+            j += 1
+        if j < len(cmd_rx):
+            lat.append(cmd_rx[j] - t)
+    # Leave out the start: before the chain is matched the sim may republish its first state
+    # after lockstep_timeout (2 s), which is start-up, not latency. Count from the state the
+    # first command answered (the last one sent before it), then skip 10 more.
+    first = max((i for i, t in enumerate(odom_rx) if cmd_rx and t < cmd_rx[0]), default=0)
+    lat_ms = np.array(lat[first + 10:]) * 1e3
+    if os.environ.get('VF_BENCH_DEBUG'):
+        worst = np.argsort(lat_ms)[-10:]
+        print('worst latencies (step, ms):', [(int(i), round(float(lat_ms[i]), 1)) for i in worst])
+        gaps = np.diff(odom_rx) * 1e3
+        print('worst step gaps (step, ms):', [(int(i), round(float(gaps[i]), 1))
+                                              for i in np.argsort(gaps)[-10:]])
+        print('odom', len(odom_rx), 'cmd', len(cmd_rx))
+    out = {'suite_steps_per_s': steps / wall, 'suite_real_time_factor': state['t'] / wall,
+           'suite_latency_p50_ms': float(np.percentile(lat_ms, 50)),
+           'suite_latency_p99_ms': float(np.percentile(lat_ms, 99)),
+           'suite_sim_time_s': state['t'], 'suite_wall_s': wall}
+    for n in mem:
+        out['suite_rss_%s_mb' % n] = mem[n]
+        out['suite_cpu_%s_s' % n] = cpu[n]
+    return out
+
+
+def bench_wake(repeats: int = 3000) -> dict[str, float]:
+    """Time ``publish`` of a Float64 hot, and after sleeping 0.1 ms and 1 ms [us per call]."""
+    from std_msgs.msg import Float64
+
+    _, _, ctx, node = _probe_node('bench_wake')
+    out = {}
+    try:
+        pub = node.create_publisher(Float64, '/bench_wake', 10)
+        msg = Float64(data=1.0)
+        for name, sleep_s in (('hot', 0.0), ('after_100us', 1e-4), ('after_1ms', 1e-3)):
+            total = 0.0
+            for _ in range(repeats):
+                if sleep_s:
+                    time.sleep(sleep_s)
+                t0 = time.perf_counter()
+                pub.publish(msg)
+                total += time.perf_counter() - t0
+            out['wake_publish_%s_us' % name] = total / repeats * 1e6
+    finally:
+        _close_probe(ctx, node)
+    return out
+
+
+def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
+    """Write a 1000 s mission's bag with BagWriter, then time load_series + compute_metrics."""
+    import math
+    import tempfile
+
+    from rclpy.serialization import serialize_message
+
+    from ship_bags.bag_to_series import load_series
+    from ship_bags.bag_writer import BagWriter, qos_dict
+    from ship_mission.metrics import compute_metrics
+    from ship_bags.bag_recorder import scenario_record
+    from ship_lab.series_to_bag import series_messages, TOPIC_TYPES
+    from ship_common.registry import topic as topic_spec
+    from ship_common.timeutil import seconds_to_ns
+
+    cfg = load_config(scenario)
+    ts = run_batch(cfg, time_limit=1000.0)
+    folder = os.path.join(tempfile.mkdtemp(prefix='vf-bench-bag-'), 'bench')
+    record, custom = scenario_record(cfg.path)
+    t0 = time.perf_counter()
+    w = BagWriter(folder, custom, record)
+    for t, ty in TOPIC_TYPES.items():
+        w.add_topic(t, ty, [qos_dict('reliable', 'transient_local' if topic_spec(t).latched
+                                     else 'volatile')])
+    t_s = ts.data['t']
+    for i, topic, msg in series_messages(ts, cfg):
+        w.write(topic, seconds_to_ns(float(t_s[max(i, 0)])), serialize_message(msg))
+    w.close()
+    write_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    bs = load_series(folder)
+    compute_metrics(bs.series)
+    analyze_s = time.perf_counter() - t0
+    n_odom = len(bs.series)
+    assert math.isclose(bs.series.end_time, ts.end_time)
+    return {'bag_write_s': write_s, 'bag_analyze_s': analyze_s,
+            'bag_odom_messages': float(n_odom),
+            'bag_analyze_s_per_10k_odom': analyze_s / n_odom * 1e4,
+            'bag_size_mb': os.path.getsize(os.path.join(folder, 'bench_0.mcap')) / 2 ** 20}
+
+
+#: The bench campaign: 4 x 4 x 4 x 4 = 256 variations of paper_straight.
+BENCH_CAMPAIGN = {'base': 'paper_straight', 'sampling': 'grid', 'axes': {
+    'psi0_deg': [0.0, 26.0, 60.0, 90.0], 'y0': [0.0, 10.0, 20.0, 30.0],
+    'current_speed': [0.0, 0.1, 0.2, 0.4], 'current_direction_deg': [-30.0, 0.0, 30.0, 60.0]}}
+
+
+def bench_campaign(spec: dict | None = None) -> dict[str, float]:
+    """Run the bench campaign on a local cluster; return runs and control steps per second."""
+    from distributed import Client
+
+    from ship_lab.campaign import expand_spec, run_campaign, start_local_cluster
+    base, runs, opts = expand_spec(spec or BENCH_CAMPAIGN)
+    t0 = time.perf_counter()
+    cluster = start_local_cluster()
+    try:
+        with Client(cluster) as client:
+            workers = len(client.scheduler_info()['workers'])
+            start_s = time.perf_counter() - t0
+            rows, stats = run_campaign(client, base, runs, opts, progress=False)
+    finally:
+        cluster.close()
+    outcomes = {r['outcome'] for r in rows}
+    if len(rows) != len(runs):
+        raise RuntimeError('bench campaign: %d of %d runs came back' % (len(rows), len(runs)))
+    return {'campaign_runs_per_s': stats['runs_per_s'],
+            'campaign_steps_per_s': stats['steps_per_s'],
+            'campaign_steps_per_cpu_s': stats['steps_per_cpu_s'],
+            'campaign_wall_s': stats['wall_s'], 'campaign_cluster_start_s': start_s,
+            'campaign_workers': float(workers), 'campaign_runs': stats['runs'],
+            'campaign_steps': stats['steps'], 'campaign_outcome_kinds': float(len(outcomes))}
+
+
+UNITS = {'_us': 'us', 'runs_per_s': 'runs/s', 'steps_per_s': 'steps/s',
+         'steps_per_cpu_s': 'steps/CPU s',
+         'real_time_factor': 'x', 'ms': 'ms', 'mb': 'MiB', '_s': 's'}
+
+
+def _unit(name: str) -> str:
+    if name.endswith('_messages'):
+        return 'messages'
+    if name in ('campaign_workers', 'campaign_runs', 'campaign_steps', 'campaign_outcome_kinds'):
+        return ''
+    if name.endswith('_per_10k_odom'):
+        return 's'
+    for suffix, unit in sorted(UNITS.items(), key=lambda kv: -len(kv[0])):
+        if name.endswith(suffix):
+            return unit
+    return ''
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the benchmarks selected on the command line (default: all available)."""
+    ap = argparse.ArgumentParser(prog='bench')
+    ap.add_argument('parts', nargs='*', default=['batch', 'campaign', 'suite', 'wake', 'bag'])
+    ap.add_argument('--clock-publish-period', type=float, default=None, metavar='S',
+                    help="suite: the sim's /clock period [s] (default: the sim's; 0 = every "
+                    "state). VF_EXECUTOR=rclpy runs the nodes in rclpy's executor")
+    args = ap.parse_args(argv)
+    if 'batch' in args.parts:
+        r = bench_batch()
+        print('batch_real_time_factor: %.0f x' % r['batch_real_time_factor'])
+        print('batch_step_us: %.1f us' % r['batch_step_us'])
+    if 'campaign' in args.parts:
+        for name, value in bench_campaign().items():
+            print('%s: %.1f %s' % (name, value, _unit(name)))
+    if 'bag' in args.parts:
+        for name, value in bench_bag().items():
+            print('%s: %.3f %s' % (name, value, _unit(name)))
+    if 'wake' in args.parts:
+        for name, value in bench_wake().items():
+            print('%s: %.1f %s' % (name, value, _unit(name)))
+    if 'suite' in args.parts:
+        for name, value in bench_suite(clock_publish_period=args.clock_publish_period).items():
+            print('%s: %.2f %s' % (name, value, _unit(name)))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

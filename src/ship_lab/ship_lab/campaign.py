@@ -1,0 +1,472 @@
+"""
+Campaigns: many variations of one scenario run on Dask (``campaign SPEC.yaml``).
+
+A spec (YAML) names a base scenario and axes to vary: a grid (every combination) or a seeded
+random sample. The runs are grouped into batches that :func:`ship_mission.fleet.run_fleet` can
+step together (same plant variant, path type and law), cut into chunks, and each chunk is one
+Dask task on a local cluster (one single-threaded worker process per core) or on an existing
+cluster (``--scheduler tcp://host:port``). Each run gives one row: its inputs, its outcome
+(:func:`classify`) and its KPIs (:func:`ship_mission.metrics.compute_metrics`), written as
+``runs.parquet``, with a failure map and KPI distributions per law (PNG).
+
+Outcomes, precisely (README, Campaigns):
+
+* ``completed_on_path``: the last waypoint was reached and the heading never turned through
+  more than 360 deg on one leg (:func:`waypoint_manager.mission_check.heading_loops` is 0);
+* ``completed_with_loops``: reached, but with at least one such loop;
+* ``circling``: not reached by the time limit, and in the last ``WINDOW_S`` seconds the heading
+  turned through more than 360 deg (range of the unwrapped heading);
+* ``no_progress``: not reached, not circling, and the path variable theta* grew by less than
+  ``PROGRESS_SHARE`` of what the desired speed through the water would cover in that window;
+* ``time_limit``: not reached, still making progress when the time limit came;
+* ``diverged``: the state became NaN or infinite (a numerical failure, never expected).
+"""
+
+import argparse
+import itertools
+import math
+import os
+import sys
+import time
+from typing import Any, Sequence
+
+import numpy as np
+
+from ship_common.params import ParameterError
+from ship_common.scenario import resolve_scenario, ScenarioError
+from ship_mission.metrics import compute_metrics, SCALAR_METRICS
+from ship_mission.suite_config import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
+                                       NODE_WAYPOINTS, SuiteConfig)
+from waypoint_manager.mission_check import heading_loops
+
+#: Axes a spec may vary: name -> (scenario section, parameter, kind).
+AXES: dict[str, tuple[str, str, type]] = {
+    'x0': (NODE_SHIP, 'x0', float),
+    'y0': (NODE_SHIP, 'y0', float),
+    'psi0_deg': (NODE_SHIP, 'psi0_deg', float),
+    'current_speed': (NODE_SHIP, 'current_speed', float),
+    'current_direction_deg': (NODE_SHIP, 'current_direction_deg', float),
+    'delta': (NODE_GUIDANCE, 'delta', float),
+    'model_variant': (NODE_SHIP, 'model_variant', str),
+    'path_type': (NODE_WAYPOINTS, 'path_type', str),
+    'guidance_law': (NODE_GUIDANCE, 'guidance_law', str),
+}
+SPEC_KEYS = ('base', 'sampling', 'samples', 'seed', 'time_limit', 'chunk_size', 'axes')
+OUTCOMES = ('completed_on_path', 'completed_with_loops', 'circling', 'no_progress',
+            'time_limit', 'diverged')
+WINDOW_S = 300.0        # [s] final window judged for circling and progress
+PROGRESS_SHARE = 0.1    # [-] share of the desired speed that counts as progress
+#: Columns run_fleet records for the KPIs and the outcome.
+RECORD = ('t', 'x', 'y', 'psi', 'u', 'v', 'delta_c', 'delta', 'y_e', 'psi_d', 'leg', 'theta',
+          'u_r')
+MAX_CHUNK = 256         # runs per Dask task at most, when the spec leaves chunk_size out
+
+
+class SpecError(ValueError):
+    """A campaign spec was refused (one line, for the command line)."""
+
+
+# --- spec ----------------------------------------------------------------------------------
+def _axis_values(name: str, value: Any, sampling: str) -> Any:
+    kind = AXES[name][2]
+    if isinstance(value, dict):
+        if sampling != 'random' or set(value) != {'uniform'} or kind is not float:
+            raise SpecError('axes.%s: {uniform: [low, high]} is for numeric axes of a random '
+                            'sample only' % name)
+        lo_hi = value['uniform']
+        if (not isinstance(lo_hi, list) or len(lo_hi) != 2
+                or not all(_is_number(v) for v in lo_hi) or not lo_hi[0] < lo_hi[1]):
+            raise SpecError('axes.%s: uniform needs [low, high], finite numbers with low < high'
+                            % name)
+        return ('uniform', float(lo_hi[0]), float(lo_hi[1]))
+    values = value if isinstance(value, list) else [value]
+    if not values:
+        raise SpecError('axes.%s: needs at least one value' % name)
+    for v in values:
+        if kind is float and not _is_number(v):
+            raise SpecError('axes.%s: %r is not a finite number' % (name, v))
+        if kind is str and not isinstance(v, str):
+            raise SpecError('axes.%s: %r is not a name' % (name, v))
+    return [float(v) if kind is float else v for v in values]
+
+
+def _is_number(v: Any) -> bool:
+    return (isinstance(v, (int, float)) and not isinstance(v, bool)
+            and math.isfinite(float(v)))
+
+
+def expand_spec(spec: Any) -> tuple[str, list[dict[str, Any]], dict[str, Any]]:
+    """
+    Check a spec and expand it into runs.
+
+    :returns: (base scenario path, one dict of axis values per run, options: time_limit,
+        chunk_size)
+    :raises SpecError: naming the offending key
+    """
+    if not isinstance(spec, dict):
+        raise SpecError('the spec must be a mapping with keys %s' % ', '.join(SPEC_KEYS))
+    unknown = sorted(set(spec) - set(SPEC_KEYS))
+    if unknown:
+        raise SpecError('unknown key %r (known: %s)' % (unknown[0], ', '.join(SPEC_KEYS)))
+    if not isinstance(spec.get('base'), str):
+        raise SpecError('base: needs a scenario name or path')
+    try:
+        base = resolve_scenario(spec['base'])
+    except ScenarioError as exc:
+        raise SpecError('base: %s' % exc) from None
+    sampling = spec.get('sampling', 'grid')
+    if sampling not in ('grid', 'random'):
+        raise SpecError('sampling: must be grid or random, got %r' % (sampling,))
+    axes = spec.get('axes', {})
+    if not isinstance(axes, dict):
+        raise SpecError('axes: must be a mapping of axis name to values')
+    for name in axes:
+        if name not in AXES:
+            raise SpecError('axes: unknown axis %r (known: %s)' % (name, ', '.join(AXES)))
+    values = {name: _axis_values(name, v, sampling) for name, v in axes.items()}
+    opts: dict[str, Any] = {'time_limit': None, 'chunk_size': None}
+    for key in ('samples', 'seed', 'chunk_size'):
+        if key in spec and not (isinstance(spec[key], int) and not isinstance(spec[key], bool)
+                                and spec[key] >= (0 if key == 'seed' else 1)):
+            raise SpecError('%s: must be a whole number >= %d, got %r'
+                            % (key, 0 if key == 'seed' else 1, spec[key]))
+    if 'chunk_size' in spec:
+        opts['chunk_size'] = spec['chunk_size']
+    if 'time_limit' in spec:
+        if not (_is_number(spec['time_limit']) and spec['time_limit'] > 0):
+            raise SpecError('time_limit: must be a positive number of seconds, got %r'
+                            % (spec['time_limit'],))
+        opts['time_limit'] = float(spec['time_limit'])
+    if sampling == 'grid':
+        for key in ('samples', 'seed'):
+            if key in spec:
+                raise SpecError('%s: is for sampling: random only' % key)
+        names = list(values)
+        runs = [dict(zip(names, combo)) for combo in itertools.product(
+            *(values[n] for n in names))]
+    else:
+        if 'samples' not in spec or 'seed' not in spec:
+            raise SpecError('sampling: random needs samples and seed')
+        rng = np.random.default_rng(spec['seed'])
+        runs = [{} for _ in range(spec['samples'])]
+        for name, vals in values.items():
+            if isinstance(vals, tuple):
+                draw = rng.uniform(vals[1], vals[2], len(runs))
+                for r, d in zip(runs, draw):
+                    r[name] = float(d)
+            else:
+                pick = rng.integers(0, len(vals), len(runs))
+                for r, i in zip(runs, pick):
+                    r[name] = vals[int(i)]
+    return base, runs, opts
+
+
+def config_for(base: str, run: dict[str, Any], time_limit: float | None = None) -> SuiteConfig:
+    """Build (and validate) the configuration of one run: the base plus its axis values."""
+    overrides: dict[str, dict[str, Any]] = {}
+    for name, value in run.items():
+        section, key, _ = AXES[name]
+        overrides.setdefault(section, {})[key] = value
+    if time_limit is not None:
+        overrides.setdefault(NODE_MISSION, {})['time_limit'] = time_limit
+    return load_config(base, overrides)
+
+
+def _check_axis_is_a_parameter(cfg: SuiteConfig, names: Sequence[str]) -> None:
+    sections = {NODE_SHIP: cfg.ship, NODE_WAYPOINTS: cfg.waypoints,
+                NODE_GUIDANCE: cfg.guidance}
+    for name in names:
+        section, key, _ = AXES[name]
+        if not hasattr(sections[section], key):
+            raise SpecError('axes.%s: this build has no parameter %s.%s' % (name, section, key))
+
+
+# --- outcome and row -----------------------------------------------------------------------
+def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
+             progress_share: float = PROGRESS_SHARE) -> str:
+    """
+    Classify a run's outcome (module docstring), from its t, x, y, psi, leg and theta.
+
+    :param desired_speed: surge speed through the water the governor holds [m/s]
+    """
+    t, psi, theta = ts['t'], ts['psi'], ts['theta']
+    if not (np.all(np.isfinite(ts['x'])) and np.all(np.isfinite(ts['y']))
+            and np.all(np.isfinite(psi))):
+        return 'diverged'
+    if ts.complete:
+        loops = heading_loops(psi, ts['leg'])
+        return 'completed_with_loops' if loops else 'completed_on_path'
+    last = t >= t[-1] - window_s
+    turned = np.unwrap(psi[last])
+    if float(np.max(turned) - np.min(turned)) > 2.0 * math.pi:
+        return 'circling'
+    span = float(t[-1] - t[last][0])
+    if float(theta[-1] - theta[last][0]) < progress_share * desired_speed * span:
+        return 'no_progress'
+    return 'time_limit'
+
+
+def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[str, Any]:
+    row: dict[str, Any] = {'run': run_id}
+    for name, (section, key, _) in AXES.items():
+        params = {NODE_SHIP: cfg.ship, NODE_WAYPOINTS: cfg.waypoints,
+                  NODE_GUIDANCE: cfg.guidance}[section]
+        if hasattr(params, key):
+            row[name] = getattr(params, key)
+    row['guidance_law'] = cfg.guidance.guidance_law
+    row['outcome'] = classify(ts, cfg.ship.desired_speed)
+    m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max)
+    missing = m.get('missing', {})
+    for key, value in m.items():
+        if isinstance(value, (bool, int, float)):   # the per-leg dicts stay out
+            row[key] = value
+    for key in SCALAR_METRICS:     # every row has every column (Parquet takes the first's)
+        if key not in row:
+            row[key] = None        # not computable for this run: null, why in 'missing'
+    row['missing'] = '; '.join('%s: %s' % kv for kv in sorted(missing.items()))
+    row['end_time_s'] = float(ts.end_time)
+    return row
+
+
+def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
+              time_limit: float | None) -> tuple[list[dict[str, Any]], float]:
+    """One Dask task: run these runs as one batch; return their rows and the CPU time [s]."""
+    from ship_mission.fleet import run_fleet
+    cpu0 = time.process_time()
+    cfgs = [config_for(base, run, time_limit) for _, run in runs]
+    series = run_fleet(cfgs, RECORD)
+    rows = [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
+    return rows, time.process_time() - cpu0
+
+
+def plan_chunks(base: str, runs: list[dict[str, Any]], time_limit: float | None,
+                chunk_size: int | None, workers: int = 1
+                ) -> list[list[tuple[int, dict[str, Any]]]]:
+    """
+    Validate every run's configuration; group by batch key and cut into chunks.
+
+    Without a ``chunk_size``, each group is one chunk, or is cut into as many as there are
+    workers per group when there are fewer groups than workers (at most :data:`MAX_CHUNK`
+    runs a chunk): a step of the vectorised loop costs about the same for 16 or 256 runs, so
+    few big chunks are fast, as long as every worker has one.
+    """
+    from ship_mission.fleet import batch_key
+    groups: dict[tuple, list[tuple[int, dict[str, Any]]]] = {}
+    for i, run in enumerate(runs):
+        try:
+            cfg = config_for(base, run, time_limit)
+        except (ParameterError, ScenarioError) as exc:
+            raise SpecError('run %d (%s): %s' % (i, ', '.join(
+                '%s=%s' % kv for kv in run.items()), exc)) from None
+        if i == 0:
+            _check_axis_is_a_parameter(cfg, list(run))
+        groups.setdefault(batch_key(cfg), []).append((i, run))
+    chunks = []
+    per_group = max(1, workers // len(groups))
+    for members in groups.values():
+        size = chunk_size or min(MAX_CHUNK, math.ceil(len(members) / per_group))
+        n = max(1, math.ceil(len(members) / size))
+        # Dealt out in turn, so that each chunk holds a spread of every axis (and of run
+        # lengths): the chunks of a grid then take about as long as each other.
+        chunks.extend(members[j::n] for j in range(n))
+    return chunks
+
+
+# --- running on Dask -----------------------------------------------------------------------
+def start_local_cluster(workers: int | None = None) -> Any:
+    """Start a LocalCluster on 127.0.0.1: one single-threaded worker per core, no dashboard."""
+    from distributed import LocalCluster
+    return LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                        processes=True, host='127.0.0.1', dashboard_address=None)
+
+
+def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[str, Any],
+                 progress: bool = True) -> tuple[list[dict[str, Any]], dict[str, float]]:
+    """
+    Run every run on the cluster behind ``client``; return the rows (in run order) and stats.
+
+    The stats: wall time [s], runs and control steps per second of wall time, and control
+    steps per second of the tasks' own CPU time (what one free core would give, whatever else
+    the machine runs).
+    """
+    from distributed import as_completed
+    workers = max(len(client.scheduler_info()['workers']), 1)
+    chunks = plan_chunks(base, runs, opts['time_limit'], opts['chunk_size'], workers)
+    t0 = time.perf_counter()
+    futures = [client.submit(run_chunk, base, c, opts['time_limit'], pure=False)
+               for c in chunks]
+    rows: list[dict[str, Any]] = []
+    cpu = 0.0
+    for fut in as_completed(futures):
+        chunk_rows, chunk_cpu = fut.result()
+        rows.extend(chunk_rows)
+        cpu += chunk_cpu
+        if progress:
+            _progress(len(rows), len(runs), time.perf_counter() - t0)
+    wall = time.perf_counter() - t0
+    if progress:
+        sys.stderr.write('\n')
+    rows.sort(key=lambda r: r['run'])
+    steps = float(sum(r['samples'] for r in rows))
+    return rows, {'wall_s': wall, 'runs': float(len(rows)), 'steps': steps,
+                  'runs_per_s': len(rows) / wall, 'steps_per_s': steps / wall,
+                  'tasks': float(len(chunks)), 'cpu_s': cpu, 'steps_per_cpu_s': steps / cpu,
+                  'workers': float(workers)}
+
+
+def _progress(done: int, total: int, elapsed: float) -> None:
+    width = 30
+    fill = int(width * done / max(total, 1))
+    sys.stderr.write('\rcampaign: [%s%s] %d/%d runs, %.1f s' % (
+        '#' * fill, '.' * (width - fill), done, total, elapsed))
+    sys.stderr.flush()
+
+
+# --- outputs -------------------------------------------------------------------------------
+def write_parquet(rows: list[dict[str, Any]], path: str) -> None:
+    """Write the rows as one Parquet table (one row per run)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+    pq.write_table(pa.Table.from_pylist(rows), path)
+
+
+OUTCOME_COLOURS = {'completed_on_path': 'tab:green', 'completed_with_loops': 'tab:olive',
+                   'circling': 'tab:red', 'no_progress': 'tab:purple',
+                   'time_limit': 'tab:orange', 'diverged': 'black'}
+KPI_PLOTS = (('cte_rms_after_approach_m', 'cross-track RMS after approach [m]'),
+             ('cte_max_m', 'max |y_e| [m]'), ('time_to_complete_s', 'time to complete [s]'),
+             ('rudder_rate_mean_abs_deg_s', 'mean |rudder rate| [deg/s]'))
+
+
+def plot_failure_map(rows: list[dict[str, Any]], path: str) -> None:
+    """Draw current speed x direction, one panel per law, each run a dot coloured by outcome."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    laws = sorted({r['guidance_law'] for r in rows})
+    cols = min(3, len(laws))
+    nrows = math.ceil(len(laws) / cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(5 * cols, 4.2 * nrows), squeeze=False,
+                             sharey=True)
+    rng = np.random.default_rng(0)   # jitter so that runs in one grid cell stay visible
+    for ax in axes.flat[len(laws):]:
+        ax.set_visible(False)
+    for ax, law in zip(axes.flat, laws):
+        mine = [r for r in rows if r['guidance_law'] == law]
+        for outcome in OUTCOMES:
+            sel = [r for r in mine if r['outcome'] == outcome]
+            if not sel:
+                continue
+            d = np.array([r['current_direction_deg'] for r in sel], float)
+            s = np.array([r['current_speed'] for r in sel], float)
+            ax.scatter(d + rng.uniform(-3, 3, len(d)), s + rng.uniform(-0.01, 0.01, len(s)),
+                       s=14, alpha=0.7, color=OUTCOME_COLOURS[outcome],
+                       label='%s (%d)' % (outcome, len(sel)))
+        ax.set_title('%s: %d runs' % (law, len(mine)))
+        ax.set_xlabel('current direction (toward, from North) [deg]')
+        ax.legend(fontsize=7, loc='best')
+        ax.grid(alpha=0.3)
+    for row in axes:
+        row[0].set_ylabel('current speed [m/s]')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_kpis(rows: list[dict[str, Any]], path: str) -> None:
+    """Distributions (box plots) of the main KPIs per law, completed runs only."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    laws = sorted({r['guidance_law'] for r in rows})
+    fig, axes = plt.subplots(1, len(KPI_PLOTS), figsize=(4 * len(KPI_PLOTS), 4))
+    for ax, (key, label) in zip(axes, KPI_PLOTS):
+        data = [np.array([r[key] for r in rows if r['guidance_law'] == law
+                          and r['complete'] and r.get(key) is not None
+                          and math.isfinite(r[key])])
+                for law in laws]
+        ax.boxplot([d if len(d) else [np.nan] for d in data], tick_labels=laws)
+        ax.set_title(label, fontsize=9)
+        ax.tick_params(axis='x', rotation=30)
+        ax.grid(alpha=0.3)
+    fig.suptitle('KPIs of the completed runs, per law')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def summary(rows: list[dict[str, Any]]) -> str:
+    """Outcome counts per law as a Markdown table."""
+    laws = sorted({r['guidance_law'] for r in rows})
+    lines = ['| law | ' + ' | '.join(OUTCOMES) + ' |',
+             '|---|' + '---|' * len(OUTCOMES)]
+    for law in laws:
+        counts = [sum(1 for r in rows if r['guidance_law'] == law and r['outcome'] == o)
+                  for o in OUTCOMES]
+        lines.append('| %s | ' % law + ' | '.join(str(c) for c in counts) + ' |')
+    return '\n'.join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: campaign SPEC.yaml [--scheduler ADDRESS] [--out DIR]."""
+    import yaml
+    ap = argparse.ArgumentParser(prog='campaign', description=__doc__.splitlines()[1])
+    ap.add_argument('spec', help='campaign spec (YAML)')
+    ap.add_argument('--scheduler', help='address of a running Dask scheduler, tcp://host:port '
+                    '(default: a local cluster, one worker process per core)')
+    ap.add_argument('--workers', type=int, help='workers of the local cluster (default: cores)')
+    ap.add_argument('--out', help='output folder (default: out/campaign/<spec name>)')
+    ap.add_argument('--no-progress', action='store_true', help='no progress bar on stderr')
+    args = ap.parse_args(argv)
+    try:
+        with open(args.spec, encoding='utf-8') as f:
+            spec = yaml.safe_load(f)
+        base, runs, opts = expand_spec(spec)
+        if not runs:
+            raise SpecError('the spec gives no runs')
+        plan_chunks(base, runs, opts['time_limit'], opts['chunk_size'])
+    except (OSError, yaml.YAMLError) as exc:
+        print('campaign: cannot read %s: %s' % (args.spec, str(exc).splitlines()[0]),
+              file=sys.stderr)
+        return 2
+    except SpecError as exc:
+        print('campaign: %s: %s' % (args.spec, exc), file=sys.stderr)
+        return 2
+    if args.workers is not None and args.workers < 1:
+        print('campaign: --workers must be >= 1', file=sys.stderr)
+        return 2
+    out = args.out or os.path.join('out', 'campaign',
+                                   os.path.splitext(os.path.basename(args.spec))[0])
+    from distributed import Client
+    cluster = None
+    try:
+        if args.scheduler:
+            try:
+                client = Client(args.scheduler, timeout=30)
+            except (OSError, TimeoutError) as exc:
+                print('campaign: cannot reach the scheduler at %s: %s' % (args.scheduler, exc),
+                      file=sys.stderr)
+                return 1
+        else:
+            cluster = start_local_cluster(args.workers)
+            client = Client(cluster)
+        with client:
+            workers = len(client.scheduler_info()['workers'])
+            rows, stats = run_campaign(client, base, runs, opts, not args.no_progress)
+    finally:
+        if cluster is not None:
+            cluster.close()
+    os.makedirs(out, exist_ok=True)
+    write_parquet(rows, os.path.join(out, 'runs.parquet'))
+    plot_failure_map(rows, os.path.join(out, 'failure_map.png'))
+    plot_kpis(rows, os.path.join(out, 'kpis_per_law.png'))
+    print(summary(rows))
+    print('campaign: %d runs, %d control steps in %.1f s on %d workers: %.1f runs/s, '
+          '%.0f steps/s' % (stats['runs'], stats['steps'], stats['wall_s'], workers,
+                            stats['runs_per_s'], stats['steps_per_s']))
+    print('campaign: wrote %s (runs.parquet, failure_map.png, kpis_per_law.png)' % out)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

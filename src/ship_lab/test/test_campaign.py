@@ -1,0 +1,178 @@
+"""Campaign specs, outcome classes, and campaigns on a local and on an external Dask cluster."""
+
+import math
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from ship_lab.campaign import classify, expand_spec, main, OUTCOMES, SpecError
+from ship_mission.time_series import TimeSeries
+from waypoint_manager.mission_check import heading_loops_per_leg as heading_loops
+
+TINY = """base: paper_straight
+sampling: grid
+time_limit: 80.0
+axes:
+  psi0_deg: [26.0, 150.0]
+  current_speed: [0.0, 0.4]
+  guidance_law: [vector_field, los]
+"""
+
+
+def test_grid_and_random_expansion():
+    _, runs, opts = expand_spec({'base': 'paper_straight', 'axes': {
+        'psi0_deg': [0.0, 90.0, 180.0], 'model_variant': ['literal', 'consistent']}})
+    assert len(runs) == 6 and opts['time_limit'] is None
+    assert runs[1] == {'psi0_deg': 0.0, 'model_variant': 'consistent'}
+    spec = {'base': 'paper_straight', 'sampling': 'random', 'samples': 5, 'seed': 7,
+            'axes': {'current_speed': {'uniform': [0.0, 0.5]},
+                     'path_type': ['straight', 'hermite']}}
+    a, b = expand_spec(spec)[1], expand_spec(spec)[1]
+    assert a == b and len(a) == 5
+    assert all(0.0 <= r['current_speed'] < 0.5 for r in a)
+
+
+@pytest.mark.parametrize('spec, match', [
+    ({'base': 'paper_straight', 'axes': {'wind': [1.0]}}, 'unknown axis'),
+    ({'base': 'paper_straight', 'axes': {'psi0_deg': ['north']}}, 'not a finite number'),
+    ({'base': 'paper_straight', 'axes': {'psi0_deg': [math.nan]}}, 'not a finite number'),
+    ({'base': 'paper_straight', 'axes': {'psi0_deg': []}}, 'at least one value'),
+    ({'base': 'paper_straight', 'sampling': 'random', 'seed': 1, 'axes': {}}, 'samples'),
+    ({'base': 'paper_straight', 'axes': {'current_speed': {'uniform': [0.0, 1.0]}}},
+     'random sample only'),
+    ({'base': 'no_such_scenario'}, 'not found'),
+    ({'base': 'paper_straight', 'time_limit': -1.0}, 'time_limit'),
+    ({'base': 'paper_straight', 'speed': 1}, 'unknown key'),
+])
+def test_bad_specs_are_refused(spec, match):
+    with pytest.raises(SpecError, match=match):
+        expand_spec(spec)
+
+
+def test_bad_value_is_refused_with_one_line_and_exit_2(tmp_path, capsys):
+    spec = tmp_path / 'bad.yaml'
+    spec.write_text('base: paper_straight\naxes:\n  current_speed: [0.1, -0.5]\n')
+    assert main([str(spec), '--out', str(tmp_path / 'out')]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert 'current_speed' in err and '-0.5' in err
+    assert not (tmp_path / 'out').exists()
+
+
+def _series(t, psi, leg, theta, complete):
+    n = len(t)
+    return TimeSeries({'t': t, 'psi': psi, 'leg': leg, 'theta': theta, 'x': np.zeros(n),
+                       'y': np.zeros(n)}, complete, float(t[-1]))
+
+
+def test_outcome_classes_by_hand():
+    t = np.arange(0.0, 1000.0, 1.0)
+    straight = np.zeros_like(t)
+    one_loop = np.concatenate([np.zeros(400), np.linspace(0.0, 2.2 * math.pi, 200),
+                               np.full(400, 2.2 * math.pi)])
+    wrap = (one_loop + math.pi) % (2 * math.pi) - math.pi
+    moving = 0.41 * t
+    legs = np.zeros_like(t)
+    assert heading_loops(wrap, legs) == {'0': 1}
+    # The same turn spread over two legs is no loop.
+    assert heading_loops(wrap, (t >= 500).astype(float)) == {'0': 0, '1': 0}
+    assert classify(_series(t, straight, legs, moving, True), 0.41) == 'completed_on_path'
+    assert classify(_series(t, wrap, legs, moving, True), 0.41) == 'completed_with_loops'
+    spin = (0.03 * t + math.pi) % (2 * math.pi) - math.pi   # 9 deg/s over the last 300 s
+    assert classify(_series(t, spin, legs, moving, False), 0.41) == 'circling'
+    # 0.03 m/s along the path is less than 10 % of 0.41 m/s.
+    assert classify(_series(t, straight, legs, 0.03 * t, False), 0.41) == 'no_progress'
+    assert classify(_series(t, straight, legs, moving, False), 0.41) == 'time_limit'
+    bad = straight.copy()
+    bad[-1] = math.nan
+    assert classify(_series(t, bad, legs, moving, False), 0.41) == 'diverged'
+
+
+def _check_outputs(out, n_runs):
+    table = pq.read_table(os.path.join(out, 'runs.parquet')).to_pylist()
+    assert [r['run'] for r in table] == list(range(n_runs))
+    assert all(r['outcome'] in OUTCOMES for r in table)
+    assert sorted((r['psi0_deg'], r['current_speed'], r['guidance_law']) for r in table) == [
+        (a, c, law) for a in (26.0, 150.0) for c in (0.0, 0.4) for law in ('los', 'vector_field')]
+    # 80 s is too short for any run to complete: each was still on its way.
+    assert all(r['samples'] == 801 and not r['complete'] for r in table)
+    assert all(math.isfinite(r['cte_rms_m']) for r in table)
+    # No completion time, never a number: null, with why in the row.
+    assert all(r['time_to_complete_s'] is None for r in table)
+    assert all('time_to_complete_s: the mission did not complete (sim-time limit 80 s'
+               in r['missing'] for r in table)
+    for png in ('failure_map.png', 'kpis_per_law.png'):
+        assert os.path.getsize(os.path.join(out, png)) > 10_000
+    return table
+
+
+def test_campaign_on_a_local_cluster(tmp_path, capsys):
+    spec = tmp_path / 'tiny.yaml'
+    spec.write_text(TINY)
+    out = str(tmp_path / 'out')
+    assert main([str(spec), '--out', out, '--workers', '1', '--no-progress']) == 0
+    _check_outputs(out, 8)
+    assert 'steps/s' in capsys.readouterr().out
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+def _dask():
+    exe = shutil.which('dask')
+    return [exe] if exe else [sys.executable, '-m', 'dask']
+
+
+def _wait_for_port(port, proc, timeout=60.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if proc.poll() is not None:
+            raise RuntimeError('dask scheduler exited with %s' % proc.returncode)
+        with socket.socket() as s:
+            if s.connect_ex(('127.0.0.1', port)) == 0:
+                return
+        time.sleep(0.2)
+    raise RuntimeError('dask scheduler did not listen on %d' % port)
+
+
+def test_campaign_on_an_external_cluster(tmp_path):
+    port = _free_port()
+    address = 'tcp://127.0.0.1:%d' % port
+    log = open(tmp_path / 'dask.log', 'w')
+    # The scheduler unpickles the tasks and the worker runs them: both import what we import.
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    procs = []
+    try:
+        procs.append(subprocess.Popen(
+            _dask() + ['scheduler', '--host', '127.0.0.1', '--port', str(port),
+                       '--no-dashboard'], stdout=log, stderr=subprocess.STDOUT, env=env))
+        _wait_for_port(port, procs[0])
+        procs.append(subprocess.Popen(
+            _dask() + ['worker', address, '--nworkers', '1', '--nthreads', '1',
+                       '--host', '127.0.0.1', '--no-dashboard'],
+            stdout=log, stderr=subprocess.STDOUT, env=env))
+        spec = tmp_path / 'tiny.yaml'
+        spec.write_text(TINY)
+        out = str(tmp_path / 'out')
+        assert main([str(spec), '--scheduler', address, '--out', out, '--no-progress']) == 0
+        _check_outputs(out, 8)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in reversed(procs):
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+        log.close()

@@ -1,0 +1,202 @@
+"""
+In-process closed loop: the four cores chained without ROS (``batch_run SCENARIO``).
+
+Each control step does what the nodes do over DDS, in the same order and with the same
+functions: the plant state at t_k is measured (velocity over ground), the waypoint manager
+projects it (eqs. 5-7), the guidance gives psi_d (eqs. 6, 13, 43), the autopilot filters it and
+computes the rudder (eqs. 21-24), the governor sets the shaft speed, and the plant is
+integrated to t_{k+1}. The waypoint manager's checks run on the same measurements (current
+observer fed with the plant's u_r as the log would, feasibility of the remaining legs, heading
+loops): the run ends, as ``run_mission`` does, when the mission completes, fails (a leg end
+passed off the path) or a leg is judged infeasible, with the reason in ``TimeSeries.reason``.
+The result is a table of time series (:class:`TimeSeries`) with the
+columns of :data:`COLUMNS`, the same table :func:`ship_bags.bag_to_series.load_series`
+reads out of a bag.
+"""
+
+import argparse
+import json
+import sys
+import time
+from typing import Any, Callable, NamedTuple
+
+import numpy as np
+
+from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_step
+from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
+from ship_mission.suite_config import (load_config, OFF_PATH_REASON, SuiteConfig,
+                                       time_limit_reason)
+from ship_mission.time_series import COLUMNS, TimeSeries
+from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
+from vf_guidance.guidance import (guidance, GuidanceOutput, GuidanceParams, GuidanceState,
+                                  initial_guidance_state)
+from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
+from waypoint_manager.path import make_path, PathReference, PathState
+
+
+#: A path's query: (north [m], east [m], state) -> (reference, new state); floats or arrays.
+PathQuery = Callable[[Any, Any, PathState], tuple[PathReference, PathState]]
+
+
+class ControlState(NamedTuple):
+    """The controllers' states between two control steps (floats, or arrays over runs)."""
+
+    path: PathState
+    guidance: GuidanceState
+    autopilot: AutopilotState
+    governor: GovernorState
+
+
+def guide_step(x: Any, y: Any, u: Any, v: Any, dt: Any, pstate: PathState,
+               gstate: GuidanceState, query: PathQuery, gparams: GuidanceParams
+               ) -> tuple[PathReference, GuidanceOutput, PathState, GuidanceState]:
+    """
+    Run the waypoint manager and the guidance on one measurement (one /odom).
+
+    The path is queried at the ship's position (theta*, x_p, y_p, gamma_p: eqs. 5-7) and the
+    guidance law evaluated on it (y_e eq. 6, psi_d eqs. 13, 43 or another law). Floats with
+    ``path.query``, arrays with ``path.query_batch``.
+
+    :param x: ship north [m]
+    :param y: ship east [m]
+    :param u: surge speed over ground [m/s]
+    :param v: sway speed over ground [m/s], positive to starboard
+    :param dt: time since the guidance's previous measurement [s], 0 on the first
+    :returns: (path reference, guidance output, new path state, new guidance state)
+    """
+    ref, pstate = query(x, y, pstate)
+    g, gstate = guidance(x, y, u, v, ref.x_p, ref.y_p, ref.gamma_p, gstate, gparams, dt)
+    return ref, g, pstate, gstate
+
+
+def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlState,
+                 plant: EssoOsaka, query: PathQuery, gparams: GuidanceParams,
+                 aparams: AutopilotParams
+                 ) -> tuple[tuple, Any, ShipState, ControlState]:
+    """
+    One control step of the suite at time t [s]: what the four nodes do for one /odom.
+
+    The plant state is measured (velocity over ground), the path is queried and the guidance
+    gives psi_d (:func:`guide_step`), the autopilot filters it and computes the rudder (eqs.
+    21-24), and the governor and the plant advance to t + dt
+    (:func:`ship_sim.esso_osaka.advance`). One ship (floats, ``query`` = ``path.query``) or
+    many (arrays, ``path.query_batch``) with the same code.
+
+    :param dt_k: time since the previous step [s], 0 on the first
+    :param dt: control period [s] (the governor's and the plant's step)
+    :returns: (the row of :data:`COLUMNS` at t, mission complete, the plant state at t + dt,
+        the new controller states)
+    """
+    u, v = plant.over_ground(x)
+    ref, g, pstate, lstate = guide_step(x.x, x.y, u, v, dt_k, cs.path, cs.guidance, query,
+                                        gparams)
+    out, astate = autopilot_step(cs.autopilot, x.psi, x.r, g.psi_d, dt_k, aparams)
+    x_next, gstate, n = advance(plant, x, cs.governor, out.delta_c, dt)
+    row = (t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d, g.psi_d,
+           g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s, out.saturated)
+    return row, ref.complete, x_next, ControlState(pstate, lstate, astate, gstate)
+
+
+def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: int = 0,
+             t_prev: float | None = None, check: CheckState | None = None
+             ) -> tuple[list[tuple], bool, str, CheckState | None]:
+    """
+    Step one ship's closed loop from control step k until it ends.
+
+    :param x: plant state at step k
+    :param cs: controller states after step k - 1
+    :param limit: time limit [s]
+    :param t_prev: time of step k - 1 [s] (None at k = 0)
+    :param check: the waypoint manager's checks (current observer, feasibility, heading
+        loops) to run on each step, as the node does; None to leave them out (the vectorised
+        loop has no batched checks, so its single-ship tail leaves them out too)
+    :returns: the rows of :data:`COLUMNS` from step k on, whether the mission completed, why
+        it ended otherwise (a leg end passed off the path, an infeasible leg - with checks -
+        or the time limit), and the checks' state
+    """
+    plant = EssoOsaka(cfg.ship, cfg.ship.u0)
+    query = make_path(cfg.waypoints).query
+    period_ns = seconds_to_ns(cfg.mission.control_period)
+    dt = period_ns * 1e-9
+    gammas = leg_directions(cfg.waypoints.waypoints())
+    rows: list[tuple] = []
+    while True:
+        t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
+        dt_k = 0.0 if t_prev is None else t - t_prev
+        t_prev = t
+        row, complete, x_next, cs = control_step(t, dt_k, dt, x, cs, plant, query,
+                                                 cfg.guidance, cfg.autopilot)
+        rows.append(row)
+        verdict = ''
+        if check is not None:
+            report, check = mission_check(check, t, cs.path.leg, row[4], row[5], x.psi,
+                                          x.u_r, gammas, cfg.observer, cfg.checks)
+            verdict = 'infeasible %s' % report.message if report.verdict == INFEASIBLE else ''
+        if complete:
+            return rows, True, '', check
+        if cs.path.failure:     # the reason text, or True from a batch state (fleet's tail)
+            failure = cs.path.failure
+            return rows, False, (failure if isinstance(failure, str) else OFF_PATH_REASON), check
+        if verdict:
+            return rows, False, verdict, check
+        if t >= limit:
+            return rows, False, time_limit_reason(limit), check
+        x = x_next
+        k += 1
+
+
+def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
+    """Run a scenario to completion (or the time limit) in-process; return its time series."""
+    limit = cfg.mission.time_limit if time_limit is None else time_limit
+    cs = ControlState(PathState(), initial_guidance_state(), AutopilotState(), GovernorState())
+    rows, complete, reason, cstate = run_loop(cfg, initial_state(cfg.ship), cs, limit,
+                                              check=CheckState())
+    arr = np.array(rows, dtype=float)
+    data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}
+    assert cstate is not None
+    return TimeSeries(data, complete, float(arr[-1, 0]),
+                      {'scenario': cfg.name, 'title': cfg.mission.title,
+                       'guidance_law': cfg.guidance.guidance_law,
+                       'heading_loops': cstate.loops.loops,
+                       'current_estimate_ned': (cstate.observer.v_n, cstate.observer.v_e)},
+                      reason)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Command line: run scenarios in-process and print their metrics."""
+    from ship_mission.metrics import compute_metrics, format_metrics, jsonable
+    ap = argparse.ArgumentParser(prog='batch_run', description=__doc__.splitlines()[1])
+    ap.add_argument('scenarios', nargs='+', help='scenario names or YAML paths')
+    ap.add_argument('--json', help='write the metrics of all scenarios to this file')
+    args = ap.parse_args(argv)
+    from ship_common.params import ParameterError
+    from ship_common.scenario import ScenarioError
+    try:
+        cfgs = [load_config(name) for name in args.scenarios]
+    except (ScenarioError, ParameterError) as exc:
+        print('batch_run: %s' % str(exc).splitlines()[0], file=sys.stderr)
+        return 2
+    results = {}
+    ok = True
+    for cfg in cfgs:
+        t0 = time.perf_counter()
+        ts = run_batch(cfg)
+        wall = time.perf_counter() - t0
+        m = compute_metrics(ts)
+        m['wall_time_s'] = wall
+        results[cfg.name] = m
+        print('== %s: %s' % (cfg.name, cfg.mission.title))
+        print(format_metrics(m))
+        if ts.reason:
+            print('  FAILED: %s' % ts.reason)
+        print('  in-process run: %.2f s wall for %.1f s simulated (%.0fx real time)'
+              % (wall, ts.end_time, ts.end_time / wall))
+        ok = ok and ts.complete
+    if args.json:
+        with open(args.json, 'w', encoding='utf-8') as f:
+            json.dump(jsonable(results), f, indent=2, sort_keys=True)
+    return 0 if ok else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,170 @@
+"""
+The suite's configuration, assembled from one scenario file (pure: no rclpy).
+
+Node names and the core parameter classes they take. Both the in-process runner and the
+nodes read a scenario through these, so the two cannot drift apart. :data:`SECTION_CLASSES`
+says which parameter classes each section of a scenario configures: a key that none of them
+has is refused (a typo would otherwise run the default), and values are normalised to their
+parameter's type (``delta: 6`` -> 6.0) so that the nodes, whose parameters rclpy types
+strictly, get exactly what was checked here (:func:`write_params_file`).
+"""
+
+import dataclasses
+import functools
+import importlib
+import os
+from dataclasses import dataclass
+from typing import Any
+
+from heading_autopilot.smc import AutopilotParams
+from ship_common.params import coerce, from_mapping, param, validate_fields
+from ship_common.registry import NODES
+from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
+                                  SHARED_KEY, write_scenario)
+from ship_sim.esso_osaka import ShipParams
+from vf_guidance.guidance import GuidanceParams
+from waypoint_manager.current_observer import ObserverParams
+from waypoint_manager.mission_check import CheckParams
+from waypoint_manager.path import PathParams
+
+NODE_SHIP = 'ship_sim'
+NODE_WAYPOINTS = 'waypoint_manager'
+NODE_GUIDANCE = 'vf_guidance'
+NODE_AUTOPILOT = 'heading_autopilot'
+NODE_MISSION = 'mission'
+SUITE_NODES = tuple(n.name for n in NODES)   # start order (ship_common.registry)
+
+#: The parameter classes each scenario section configures ('module:Class'), i.e. every
+#: ParamBinding of that node (test/test_scenarios.py checks this against the running nodes).
+#: The node settings live in the node modules, which import rclpy: they are imported on first
+#: use only (:func:`section_classes`).
+SECTION_CLASSES = {
+    NODE_MISSION: ('ship_mission.suite_config:MissionParams',),
+    NODE_SHIP: ('ship_sim.esso_osaka:ShipParams', 'ship_sim.node:SimNodeSettings'),
+    NODE_WAYPOINTS: ('waypoint_manager.path:PathParams',
+                     'waypoint_manager.node:WaypointNodeSettings',
+                     'waypoint_manager.current_observer:ObserverParams',
+                     'waypoint_manager.mission_check:CheckParams'),
+    NODE_GUIDANCE: ('vf_guidance.guidance:GuidanceParams',
+                    'vf_guidance.node:GuidanceNodeSettings'),
+    NODE_AUTOPILOT: ('heading_autopilot.smc:AutopilotParams',
+                     'heading_autopilot.node:AutopilotNodeSettings'),
+}
+#: Parameters rclpy declares on every node itself; allowed in any node's section and in /**.
+ROS_BUILTIN = ('use_sim_time',)
+
+
+#: Why a run ended at a leg end passed off the path, when the waypoint is not known (a batch).
+OFF_PATH_REASON = 'passed a waypoint off the path'
+
+
+def time_limit_reason(limit: float) -> str:
+    """Why a mission ended at its sim-time limit [s] (run_mission, run_batch, the fleet)."""
+    return 'sim-time limit %g s reached before completion' % limit
+
+
+@dataclass(frozen=True)
+class MissionParams:
+    """Mission-level settings (the ``mission`` section and the sim's control period)."""
+
+    title: str = param('', 'Human-readable title of the scenario')
+    time_limit: float = param(1500.0, 'Sim time after which the mission is aborted', 's', 0.0,
+                              1e6, low_open=True)
+    control_period: float = param(0.1, 'Control period (the sim publishes at this rate)', 's',
+                                  0.0, 10.0, low_open=True)
+
+    def __post_init__(self) -> None:
+        """Validate every field (finite, in range)."""
+        validate_fields(self)
+
+
+@dataclass(frozen=True)
+class SuiteConfig:
+    """Everything one mission needs, validated."""
+
+    name: str
+    path: str
+    mission: MissionParams
+    ship: ShipParams
+    waypoints: PathParams
+    guidance: GuidanceParams
+    autopilot: AutopilotParams
+    raw: dict[str, dict[str, Any]]
+    observer: ObserverParams = ObserverParams()   #: the waypoint manager's current observer
+    checks: CheckParams = CheckParams()           #: and its feasibility check
+
+
+@functools.cache
+def section_classes(section: str) -> tuple[type, ...]:
+    """Return the parameter classes of a scenario section (see :data:`SECTION_CLASSES`)."""
+    out = []
+    for ref in SECTION_CLASSES[section]:
+        module, name = ref.split(':')
+        out.append(getattr(importlib.import_module(module), name))
+    return tuple(out)
+
+
+def section_defaults(section: str) -> dict[str, Any]:
+    """Return {parameter: default} of everything a section configures."""
+    out: dict[str, Any] = {}
+    for cls in section_classes(section):
+        out.update({f.name: f.default for f in dataclasses.fields(cls)})
+    return out
+
+
+def known_parameters() -> dict[str, set[str]]:
+    """Return {section: names it may hold} for :func:`ship_common.scenario.check_keys`."""
+    known = {s: set(section_defaults(s)) for s in SECTION_CLASSES}
+    for s in SUITE_NODES:
+        known[s] |= set(ROS_BUILTIN)
+    return known
+
+
+def normalise(raw: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Each value in the type of its parameter's default (ints for floats become floats)."""
+    defaults = {s: section_defaults(s) for s in SECTION_CLASSES}
+    shared: dict[str, Any] = {}
+    for d in defaults.values():
+        shared = {**d, **shared}
+    out = {}
+    for section, values in raw.items():
+        d = shared if section == SHARED_KEY else defaults.get(section, {})
+        out[section] = {k: coerce(v, d[k]) if k in d else v for k, v in values.items()}
+    return out
+
+
+def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None = None
+                ) -> SuiteConfig:
+    """
+    Load and validate a scenario; ``overrides`` maps node name to parameter values.
+
+    Raises ScenarioError for an unreadable file or an unknown section or key, ParameterError
+    for a refused value (both name the offender).
+    """
+    path = resolve_scenario(name_or_path)
+    raw = load_scenario(path)
+    for node, values in (overrides or {}).items():
+        raw.setdefault(node, {}).update(values)
+    check_keys(raw, known_parameters(), path)
+    raw = normalise(raw)
+    ship_vals = node_parameters(raw, NODE_SHIP)
+    mission_vals = dict(node_parameters(raw, NODE_MISSION))
+    if 'control_period' in ship_vals:
+        mission_vals['control_period'] = ship_vals['control_period']
+    name = os.path.splitext(os.path.basename(path))[0]
+    return SuiteConfig(
+        name=name, path=path,
+        mission=from_mapping(MissionParams, mission_vals),
+        ship=from_mapping(ShipParams, ship_vals),
+        waypoints=from_mapping(PathParams, node_parameters(raw, NODE_WAYPOINTS)),
+        guidance=from_mapping(GuidanceParams, node_parameters(raw, NODE_GUIDANCE)),
+        autopilot=from_mapping(AutopilotParams, node_parameters(raw, NODE_AUTOPILOT)),
+        raw=raw,
+        observer=from_mapping(ObserverParams, node_parameters(raw, NODE_WAYPOINTS)),
+        checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)))
+
+
+def write_params_file(cfg: SuiteConfig, path: str) -> str:
+    """Write the checked, normalised scenario as the nodes' ``--params-file``; return ``path``."""
+    write_scenario(cfg.raw, path)
+    return path

@@ -1,0 +1,87 @@
+"""
+Helpers for in-process node tests: an isolated rclpy context and a probe node.
+
+Each :class:`RosHarness` has its own Context on a ROS_DOMAIN_ID it claims for the test
+(:mod:`ship_common.domains`, 102-232), so tests run in parallel (colcon, several test runs,
+bring-ups) do not hear each other. Discovery stays on
+this machine when ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST is set (scripts/with_env.sh sets it;
+a harness sets it too if it is missing, when it is made, not at import).
+"""
+
+import os
+import time
+from typing import Any, Callable
+
+import rclpy
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+
+from ship_common.domains import claim_domain_id, release_domain_id
+from ship_common.node_support import make_executor
+
+
+class RosHarness:
+    """A context, an executor, a probe node, and the node under test."""
+
+    def __init__(self, node_factory: Callable[..., Node] | None = None,
+                 parameter_overrides: list | None = None) -> None:
+        # Discovery stays on this machine even when the caller did not say so.
+        os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+        self.context = rclpy.Context()
+        # A domain of its own, claimed (above the 10-101 bring-ups take), for this test only.
+        self.domain_id = claim_domain_id(102, 232)
+        rclpy.init(args=[], context=self.context, domain_id=self.domain_id,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.executor = make_executor(self.context)   # the nodes' own (LeanExecutor)
+        self.probe = Node('test_probe', context=self.context)
+        self.executor.add_node(self.probe)
+        self.node = None
+        if node_factory is not None:
+            self.node = node_factory(context=self.context,
+                                     parameter_overrides=parameter_overrides or [])
+            self.executor.add_node(self.node)
+        self.received: dict[str, list] = {}
+
+    def listen(self, msg_type: Any, topic: str, qos: Any = 10) -> list:
+        """Subscribe the probe to ``topic``; return the list the messages go to."""
+        box = self.received.setdefault(topic, [])
+        self.probe.create_subscription(msg_type, topic, box.append, qos)
+        return box
+
+    def publisher(self, msg_type: Any, topic: str, qos: Any = 10) -> Any:
+        """Create a probe publisher."""
+        return self.probe.create_publisher(msg_type, topic, qos)
+
+    def spin_until(self, cond: Callable[[], bool], timeout: float = 5.0) -> bool:
+        """Spin until ``cond()`` is true or the timeout [s] passes; return cond()."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if cond():
+                return True
+            self.executor.spin_once(timeout_sec=0.02)
+        return cond()
+
+    def spin_for(self, seconds: float) -> None:
+        """Spin for a while."""
+        self.spin_until(lambda: False, seconds)
+
+    def wait_matched(self, pub: Any, count: int = 1, timeout: float = 5.0) -> bool:
+        """Wait until a probe publisher has ``count`` subscribers."""
+        return self.spin_until(lambda: pub.get_subscription_count() >= count, timeout)
+
+    def close(self) -> None:
+        """Destroy everything."""
+        self.executor.shutdown()
+        if self.node is not None:
+            self.node.destroy_node()
+        self.probe.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        release_domain_id(self.domain_id)
+
+    def __enter__(self) -> 'RosHarness':
+        """Enter the context manager."""
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        """Close on exit."""
+        self.close()
