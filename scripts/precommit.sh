@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 .venv/bin/python -m flake8 src test tools/ros2
-.venv/bin/python -m pydocstyle --ignore=D100,D101,D102,D103,D104,D105,D106,D107,D203,D212,D404 src test
+.venv/bin/python -m pydocstyle --config=.flake8 src test

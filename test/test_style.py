@@ -6,8 +6,8 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TARGETS = ['src', 'test', 'tools/ros2']
-# ament_pep257's default ignore list: summary on the second line (D213) is enforced.
-PEP257_IGNORE = 'D100,D101,D102,D103,D104,D105,D106,D107,D203,D212,D404'
+# The pep257 settings (ament_pep257's ignore list) live in .flake8's [pydocstyle] section.
+CONFIG = os.path.join(ROOT, '.flake8')
 
 
 def test_flake8() -> None:
@@ -17,6 +17,6 @@ def test_flake8() -> None:
 
 
 def test_pep257() -> None:
-    proc = subprocess.run([sys.executable, '-m', 'pydocstyle', '--ignore=' + PEP257_IGNORE,
+    proc = subprocess.run([sys.executable, '-m', 'pydocstyle', '--config=' + CONFIG,
                            'src', 'test'], cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, 'pep257 found problems:\n' + proc.stdout + proc.stderr

@@ -20,9 +20,9 @@ psi_d, r_d = psi_d_dot and a_d = psi_d_ddot come from a third-order reference fi
 with a wrapped input error and |r_d| <= ref_max_rate, so that a step in the guidance's
 heading at a waypoint switch does not kick the rudder. The acceleration feed-forward T a_d / K
 makes the kick scale with w^3: on the paper's straight legs w = 0.5 rad/s keeps the command's
-largest change after a switch at 8 deg per 0.1 s step (w = 1: 38 deg, to saturation), for a
-cross-track RMS of 0.72 m instead of 0.39 m. A spline has no heading steps, so the curved
-scenario uses w = 1 (README, Reference filter).
+change after a switch well short of the rudder limit (w = 1 drives it to saturation), at the
+price of a larger cross-track error. A spline has no heading steps, so the curved scenario
+uses w = 1 (README, Reference filter).
 
 One ship or many: the functions take floats or numpy arrays (one element per run) through the
 op namespace of :mod:`ship_common.xp`; branches on the state are written with ``where``.
@@ -33,13 +33,13 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from ship_common.integrate import rk4_step
-from ship_common.limits import RUDDER_STOP_RAD
+from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
-#: well below this; the core refuses a longer step instead of spinning for hours (one /odom
-#: stamped 2e9 s ahead once asked for ~2e9 substeps).
+#: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
+#: ahead, e.g. a corrupt /odom, would ask for that many substeps).
 MAX_FILTER_SUBSTEPS = 10_000
 
 
@@ -130,7 +130,7 @@ def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
 
     def f(y: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
         psi, r, a = y
-        r = xp.clip(r, -rmax, rmax)
+        r = saturate(r, rmax)
         return r, a, w3 * xp.wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
 
     n = max(int(math.ceil(dt * w / 0.5)), 1)
@@ -156,7 +156,7 @@ def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
     r_r = r - s
     r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
-    delta_c = xp.clip(delta_u, -p.delta_max, p.delta_max)
+    delta_c = saturate(delta_u, p.delta_max)
     return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
 
 
@@ -184,5 +184,5 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
         # likewise the other way round.
         windup = ((out.delta_u > p.delta_max) & (dz < 0.0)) | (
             (out.delta_u < -p.delta_max) & (dz > 0.0))
-        z = xp.where(windup, z, xp.clip(z + dz, -p.integral_limit, p.integral_limit))
+        z = xp.where(windup, z, saturate(z + dz, p.integral_limit))
     return out, replace(state, z=z, ref=ref)

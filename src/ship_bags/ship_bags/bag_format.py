@@ -1,5 +1,5 @@
 """
-The names the suite's bag writer, reader and tools share (DESIGN.md, Bags).
+The names the suite's bag writer, reader and tools share (docs/bags.md).
 
 :class:`BagError` is what every bag tool raises for a bag it cannot write or read (one line
 for the user); :data:`SCENARIO_RECORD` names the MCAP metadata record that stores the

@@ -1,5 +1,5 @@
 """
-Read any rosbag2 bag through the ``rosbags`` library (DESIGN.md, Bags).
+Read any rosbag2 bag through the ``rosbags`` library (docs/bags.md).
 
 Bags of any rosbag2 writer open: folders with ``metadata.yaml`` and MCAP or sqlite3 storage,
 or a bare ``.mcap`` / ``.db3`` file. Messages are deserialized with a ``rosbags`` typestore

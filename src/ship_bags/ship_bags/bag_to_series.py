@@ -32,8 +32,8 @@ from heading_autopilot.smc import autopilot_step, AutopilotState
 from ship_bags.bag_format import BagError
 from ship_bags.bag_reader import BagContents, closed_cleanly, read_bag
 from ship_common.angles import wrap_to_pi
-from ship_common.frames import pose_ned_from_enu, PoseENU
-from ship_common.limits import RUDDER_STOP_RAD, SATURATION_TOLERANCE_RAD
+from ship_common.frames import current_body, pose_ned_from_enu, PoseENU
+from ship_common.limits import is_saturated, RUDDER_STOP_RAD
 from ship_common.registry import float_columns
 from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
                                          odometry_to_measurement, path_reference_to_ned)
@@ -249,7 +249,7 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
         data['leg'], data['theta'], data['progress'] = (np.array(legs, float),
                                                         np.array(thetas), np.array(progress))
         vc, bc = cfg.ship.current_speed, math.radians(cfg.ship.current_direction_deg)
-        data['u_r'] = data['u'] - vc * np.cos(bc - data['psi'])
+        data['u_r'] = data['u'] - current_body(vc, bc, data['psi'])[0]
         delta_max = cfg.autopilot.delta_max
     else:
         if complete:
@@ -268,8 +268,7 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
         _recompute_y_e(bag, data, stamps, path_core, missing, sources)
     if complete is None:
         missing['complete'] = '/mission_complete or ' + NEEDS_SCENARIO
-    data['saturated'] = (np.abs(data['delta_c'])
-                         >= delta_max - SATURATION_TOLERANCE_RAD).astype(float)
+    data['saturated'] = is_saturated(data['delta_c'], delta_max).astype(float)
     meta = {'scenario': bag.scenario.get('scenario_name') or (cfg.name if cfg else '')
             or os.path.basename(path.rstrip('/')),
             'title': bag.scenario.get('title', ''), 'bag': path,

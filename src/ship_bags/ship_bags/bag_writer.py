@@ -1,5 +1,5 @@
 """
-The one bag writer of the suite: rosbag2 layout, MCAP storage (DESIGN.md, Bags).
+The one bag writer of the suite: rosbag2 layout, MCAP storage (docs/bags.md).
 
 A bag is a folder with ``metadata.yaml`` (rosbag2_bagfile_information, version 9) and
 ``<name>_0.mcap``: profile ``ros2``, schemas in ``ros2msg`` encoding (the .msg text, then each

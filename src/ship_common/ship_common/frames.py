@@ -13,14 +13,17 @@ Rudder
     Only the hydrodynamic model of ``ship_sim`` uses the SNAME sign, through
     :func:`rudder_to_sname`.
 
-All functions are pure and work on floats; message conversion lives in
+All functions are pure and work on floats; the planar rotations (:func:`body_to_ned`,
+:func:`current_body`) and the axis swap (:func:`enu_from_ned`) also work elementwise on numpy
+arrays, through the op namespace of :mod:`ship_common.xp`. Message conversion lives in
 :mod:`ship_common.ros_conversions`, which calls these.
 """
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from ship_common.angles import wrap_to_pi
+from ship_common.xp import ops, Ops
 
 
 class PoseNED(NamedTuple):
@@ -55,6 +58,41 @@ class TwistFLU(NamedTuple):
     wz: float
 
 
+def enu_from_ned(north: Any, east: Any) -> tuple[Any, Any]:
+    """Swap a horizontal NED vector (north, east) to ENU (x east, y north)."""
+    return east, north
+
+
+def ned_from_enu(x: Any, y: Any) -> tuple[Any, Any]:
+    """Swap a horizontal ENU vector (x east, y north) to NED (north, east)."""
+    return y, x
+
+
+def body_to_ned(u: Any, v: Any, psi: Any, xp: Ops | None = None) -> tuple[Any, Any]:
+    """
+    Rotate a body vector (u forward, v to starboard) to NED (north, east) at heading psi.
+
+    R(psi) [u, v] = (u cos psi - v sin psi, u sin psi + v cos psi) (Fossen 2011, eq. 2.101).
+    Floats or numpy arrays; ``xp``: the op namespace to use (default: that of psi).
+    """
+    xp = xp or ops(psi)
+    c, s = xp.cos(psi), xp.sin(psi)
+    return u * c - v * s, u * s + v * c
+
+
+def current_body(speed: Any, direction: Any, psi: Any) -> tuple[Any, Any]:
+    """
+    Return a current in body axes (u_c, v_c) [m/s] at heading psi [rad].
+
+    :param speed: current speed V_c [m/s]
+    :param direction: direction the current flows toward, beta_c, clockwise from North [rad]
+    :param psi: heading, clockwise from North [rad] (a float or a numpy array)
+    :returns: (V_c cos(beta_c - psi), V_c sin(beta_c - psi)), surge and sway (to starboard)
+    """
+    xp = ops(psi)
+    return speed * xp.cos(direction - psi), speed * xp.sin(direction - psi)
+
+
 def yaw_enu_from_psi_ned(psi: float) -> float:
     """Convert heading psi (NED, cw from North) [rad] to ENU yaw (ccw from East) [rad]."""
     return wrap_to_pi(0.5 * math.pi - psi)
@@ -67,12 +105,12 @@ def psi_ned_from_yaw_enu(yaw: float) -> float:
 
 def pose_enu_from_ned(pose: PoseNED) -> PoseENU:
     """Convert a NED pose to the ENU ``map`` frame."""
-    return PoseENU(pose.y, pose.x, yaw_enu_from_psi_ned(pose.psi))
+    return PoseENU(*enu_from_ned(pose.x, pose.y), yaw_enu_from_psi_ned(pose.psi))
 
 
 def pose_ned_from_enu(pose: PoseENU) -> PoseNED:
     """Convert an ENU ``map`` pose to NED."""
-    return PoseNED(pose.y, pose.x, psi_ned_from_yaw_enu(pose.yaw))
+    return PoseNED(*ned_from_enu(pose.x, pose.y), psi_ned_from_yaw_enu(pose.yaw))
 
 
 def twist_flu_from_frd(tw: TwistFRD) -> TwistFLU:

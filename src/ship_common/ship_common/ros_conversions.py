@@ -4,9 +4,10 @@ Message conversions between the topics (REP 103) and the cores (NED), through ``
 The only module that reads or fills the fields of the suite's messages; every node uses it.
 
 Reading refuses what no core can use, with a reason (:class:`MessageRefused`): a zero or
-non-finite quaternion (it has no rotation; it used to read as yaw 0), a non-finite field, or a
-position farther than :data:`MAX_POSITION_M` from the origin of ``map`` (1e308 made the
-cross-track error inf). A non-unit quaternion is normalised and reported (``q_norm``).
+non-finite quaternion (it has no rotation, so no heading; reading it as yaw 0 would invent
+one), a non-finite field, or a position farther than :data:`MAX_POSITION_M` from the origin
+of ``map`` (a huge one overflows the cross-track error). A non-unit quaternion is normalised
+and reported (``q_norm``).
 
 Filling casts every float64 field with ``float()``: rclpy 7.1.6 from the wheels sends an int
 assigned to a float64 field as 5e-324, without a word (the local object still shows the int).
@@ -19,11 +20,11 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import Float64
 
-from ship_common.frames import (MIN_QUATERNION_NORM, PoseENU, PoseNED, psi_ned_from_yaw_enu,
-                                quaternion_from_yaw, quaternion_norm, TwistFLU,
-                                twist_flu_from_frd, TwistFRD, twist_frd_from_flu,
-                                pose_enu_from_ned, pose_ned_from_enu, yaw_enu_from_psi_ned,
-                                yaw_from_quaternion)
+from ship_common.frames import (enu_from_ned, MIN_QUATERNION_NORM, ned_from_enu, PoseENU,
+                                PoseNED, psi_ned_from_yaw_enu, quaternion_from_yaw,
+                                quaternion_norm, TwistFLU, twist_flu_from_frd, TwistFRD,
+                                twist_frd_from_flu, pose_enu_from_ned, pose_ned_from_enu,
+                                yaw_enu_from_psi_ned, yaw_from_quaternion)
 from ship_common.timeutil import split_ns, to_ns, to_seconds
 
 #: Largest accepted |x|, |y| of a position in ``map`` [m]: the range of the waypoints
@@ -242,12 +243,8 @@ def heading_from_topic(yaw: float) -> float:
 
 def path_to_points_ned(msg: Any) -> list[tuple[float, float]]:
     """Positions of a nav_msgs/Path's poses (``map``, ENU) as (north, east) [m]."""
-    out = []
-    for ps in msg.poses:
-        ned = pose_ned_from_enu(PoseENU(float(ps.pose.position.x), float(ps.pose.position.y),
-                                        0.0))
-        out.append((ned.x, ned.y))
-    return out
+    return [ned_from_enu(float(ps.pose.position.x), float(ps.pose.position.y))
+            for ps in msg.poses]
 
 
 def fill_vector_ned(msg: Any, stamp_ns: int, north: float, east: float,
@@ -255,5 +252,6 @@ def fill_vector_ned(msg: Any, stamp_ns: int, north: float, east: float,
     """Fill a geometry_msgs/Vector3Stamped with a horizontal NED vector, as ENU; return it."""
     msg.header.stamp.sec, msg.header.stamp.nanosec = split_ns(stamp_ns)
     msg.header.frame_id = frame_id
-    msg.vector.x, msg.vector.y, msg.vector.z = float(east), float(north), 0.0
+    x, y = enu_from_ned(float(north), float(east))
+    msg.vector.x, msg.vector.y, msg.vector.z = x, y, 0.0
     return msg

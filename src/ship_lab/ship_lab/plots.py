@@ -16,6 +16,7 @@ import matplotlib
 import numpy as np
 
 from ship_bags.bag_to_series import BagSeries
+from ship_common.angles import wrap_to_pi
 from ship_mission.suite_config import SuiteConfig
 from ship_mission.time_series import TimeSeries
 from waypoint_manager.path import make_path
@@ -109,7 +110,7 @@ def _fig5(series: Sequence[Plotted], out_dir: str,
 
 def _course(d: dict) -> np.ndarray:
     a = d['psi'] + d['beta']
-    return np.degrees(np.arctan2(np.sin(a), np.cos(a)))
+    return np.degrees(wrap_to_pi(a))
 
 
 #: One panel: (y label, [(values of a series' data, line style, label template)]); '%s' in a

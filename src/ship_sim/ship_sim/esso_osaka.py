@@ -1,7 +1,7 @@
 """
 3-DOF (surge, sway, yaw) Esso Osaka model, Abkowitz (1980), Froude-scaled (default 1:100).
 
-The equations, coefficients and the two variants are those of ``shared/esso_osaka_model.md``.
+The equations, coefficients and the two variants are those of ``docs/plant.md``.
 The state is the velocity relative to the water and the pose in NED::
 
     x = (u_r [m/s], v_r [m/s], r [rad/s], x_n [m], y_e [m], psi [rad], delta [rad])
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 from ship_common.angles import wrap_to_pi
-from ship_common.frames import rudder_to_sname
+from ship_common.frames import body_to_ned, current_body, rudder_to_sname
 from ship_common.integrate import rk4_step
-from ship_common.limits import RUDDER_STOP_RAD
+from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops, Ops, SCALAR
 
@@ -50,7 +50,7 @@ class ShipState(NamedTuple):
 class ShipParams:
     """Parameters of the simulated ship; defaults are the paper's scenario at 1:100."""
 
-    model_variant: str = param('literal', 'Model variant (esso_osaka_model.md): literal is the '
+    model_variant: str = param('literal', 'Model variant (docs/plant.md): literal is the '
                                'course-stable source model, consistent is course-unstable',
                                choices=('literal', 'consistent'))
     scale: float = param(100.0, 'Froude scale ratio of the model (full scale / model)', '1',
@@ -91,7 +91,7 @@ class ShipParams:
         validate_fields(self)
 
 
-# Prime coefficients (esso_osaka_model.md, Abkowitz 1980).
+# Prime coefficients (docs/plant.md, Abkowitz 1980).
 M_P = 0.0181
 M_XUDOT = 0.0188     # m' - X'_udot
 M_YVDOT = 0.0352     # m' - Y'_vdot
@@ -196,8 +196,7 @@ class EssoOsaka:
 
     def current_body(self, psi: float) -> tuple[float, float]:
         """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
-        xp = ops(psi)
-        return (self.Vc * xp.cos(self.beta_c - psi), self.Vc * xp.sin(self.beta_c - psi))
+        return current_body(self.Vc, self.beta_c, psi)
 
     # --- dynamics -----------------------------------------------------------------------------
     def forces(self, u: float, v: float, r: float, delta: float, n: float,
@@ -264,17 +263,15 @@ class EssoOsaka:
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
         i11, i12, i21, i22 = self.inv
         p = self.p
-        lim = p.rudder_limit
-        target = xp.clip(delta_c, -lim, lim)
-        ddelta = xp.clip((target - delta) / p.rudder_time_constant, -p.rudder_rate_limit,
-                         p.rudder_rate_limit)
-        cpsi, spsi = xp.cos(psi), xp.sin(psi)
+        target = saturate(delta_c, p.rudder_limit)
+        ddelta = saturate((target - delta) / p.rudder_time_constant, p.rudder_rate_limit)
+        vn, ve = body_to_ned(u, v, psi, xp)
         cn, ce = self.current_ned
         return (X / self.m11,
                 i11 * Y + i12 * N,
                 i21 * Y + i22 * N,
-                u * cpsi - v * spsi + cn,
-                u * spsi + v * cpsi + ce,
+                vn + cn,
+                ve + ce,
                 r,
                 ddelta)
 
@@ -292,9 +289,8 @@ class EssoOsaka:
             return stack(d) if stack else d
         for _ in range(steps):
             s = rk4_step(f, s, h)
-        lim = self.p.rudder_limit
         return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
-                         xp.clip(s[6], -lim, lim))
+                         saturate(s[6], self.p.rudder_limit))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""

@@ -111,7 +111,7 @@ def test_identified_nomoto_model_of_the_literal_variant():
     fit = identify_nomoto(P)
     assert 0.15 < fit.K < 0.25
     assert 6.0 < fit.T < 12.0
-    # The straight-course rudder bias of esso_osaka_model.md, about 0.8 deg.
+    # The straight-course rudder bias of docs/plant.md, about 0.8 deg.
     assert 0.5 < math.degrees(-fit.b0 / fit.K) < 1.2
 
 

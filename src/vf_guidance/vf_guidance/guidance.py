@@ -21,7 +21,7 @@ Every law is one pure function with the same signature (:data:`LawFunction`)::
 
 Each argument may be a Python float or a numpy array of shape (N,): the laws are written once
 with the elementwise operations of :func:`ship_common.xp.ops` (numpy's ufuncs for arrays,
-``math`` for floats, which is 10 times faster on one value) and arithmetic masks instead of a
+``math`` for floats, which is faster on one value) and arithmetic masks instead of a
 Python ``if`` on values, so one code path serves the suite's single ship and a vectorised
 batch of ships.
 :data:`LAWS` maps ``guidance_law`` names to the functions; :func:`guidance` evaluates eq. (6),
@@ -87,6 +87,15 @@ ThetaFunction = Callable[[float], float]
 """theta(y_e): cross-track error [m] to the exponent [-] (the paper's theta(t, y_e))."""
 
 
+def vector_field_theta(y_e: Value, theta_0: float, theta_gain: float) -> Value:
+    """
+    Exponent of the vector field, theta(t, y_e) = theta_0 + theta_gain |y_e| [-] (eqs. 13, 43).
+
+    The paper's is 1 + 0.4 |y_e|. Floats or numpy arrays of y_e [m].
+    """
+    return theta_0 + theta_gain * abs(y_e)
+
+
 @dataclass(frozen=True)
 class GuidanceParams:
     """Parameters of the guidance core; defaults are the paper's (section 6)."""
@@ -138,7 +147,7 @@ class GuidanceParams:
         th0, k = self.theta_0, self.theta_gain
 
         def theta(y_e: float) -> float:
-            return th0 + k * abs(y_e)
+            return vector_field_theta(y_e, th0, k)
         return theta
 
 
@@ -243,7 +252,7 @@ def law_vector_field(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceS
     theta(t, y_e) = theta_0 + theta_gain |y_e| (the paper: 1 + 0.4 |y_e|); beta = beta_c.
     """
     del dt
-    th = params.theta_0 + params.theta_gain * abs(y_e)
+    th = vector_field_theta(y_e, params.theta_0, params.theta_gain)
     return LawResult(gamma_p - vector_field_angle(y_e, params.delta, th), beta_c, th, state)
 
 
@@ -389,4 +398,4 @@ __all__ = ['CRAB_SOURCES', 'GuidanceOutput', 'GuidanceParams', 'GuidanceState', 
            'LAW_NAMES', 'LawFunction', 'LawResult', 'check_theta', 'crab_angle',
            'crab_from_source', 'cross_track_error', 'guidance', 'initial_guidance_state',
            'law_alos', 'law_ilos', 'law_los', 'law_nelson', 'law_vector_field',
-           'vector_field_angle']
+           'vector_field_angle', 'vector_field_theta']

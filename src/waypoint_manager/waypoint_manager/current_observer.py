@@ -20,6 +20,7 @@ t its error from a constant current V_c is |V_c| exp(-t / tau): 5 tau brings it 
 import math
 from dataclasses import dataclass
 
+from ship_common.frames import body_to_ned
 from ship_common.params import param, validate_fields
 
 
@@ -62,10 +63,9 @@ class ObserverState:
         return math.atan2(self.v_e, self.v_n)
 
 
-def velocity_over_ground_ned(u: float, v: float, psi: float) -> tuple[float, float]:
-    """Rotate a body velocity over ground (u surge, v sway to starboard) to NED [m/s]."""
-    c, s = math.cos(psi), math.sin(psi)
-    return u * c - v * s, u * s + v * c
+#: Rotate a body velocity over ground (u surge, v sway to starboard) to NED [m/s]: the one
+#: rotation of :func:`ship_common.frames.body_to_ned`.
+velocity_over_ground_ned = body_to_ned
 
 
 def observe_current(state: ObserverState, t: float, u: float, v: float, psi: float,
@@ -82,7 +82,7 @@ def observe_current(state: ObserverState, t: float, u: float, v: float, psi: flo
     :returns: the new state (the input is unchanged)
     """
     uw = p.assumed_speed_through_water if u_water is None else u_water
-    vn, ve = velocity_over_ground_ned(u, v, psi)
+    vn, ve = body_to_ned(u, v, psi)
     rn, re = vn - uw * math.cos(psi), ve - uw * math.sin(psi)
     if state.t is None:
         # No prior knowledge of the current: it starts at zero; the speed is measured directly.

@@ -333,6 +333,25 @@ def pchip_slopes(h: npt.NDArray[np.float64],
     return m
 
 
+def hermite_basis(t: Any) -> tuple[tuple[Any, ...], tuple[Any, ...], tuple[Any, ...]]:
+    """
+    Cubic Hermite basis polynomials at t in [0, 1] and their first and second t-derivatives.
+
+    On a segment of length h from p0 to p1, with tangents m0, m1 = dp/dtheta at its ends and
+    theta = theta_j + h t, the point and its derivatives in theta are::
+
+        p   = h00 p0 + h10 h m0 + h01 p1 + h11 h m1
+        p'  = g00 (p0 - p1) / h + g10 m0 + g11 m1
+        p'' = k00 (p0 - p1) / h^2 + k10 m0 / h + k11 m1 / h
+
+    :returns: ((h00, h10, h01, h11), (g00, g10, g11), (k00, k10, k11)), floats or arrays like t
+    """
+    t2, t3 = t * t, t * t * t
+    return ((2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2),
+            (6 * t2 - 6 * t, 3 * t2 - 4 * t + 1, 3 * t2 - 2 * t),
+            (12 * t - 6, 6 * t - 4, 6 * t - 2))
+
+
 class HermitePath:
     """
     C1 cubic Hermite spline through the waypoints (CHSI), theta in [0, length] [m].
@@ -375,29 +394,37 @@ class HermitePath:
         end_t = self.derivative(self.length)
         self.end_unit = end_t / math.hypot(*end_t)
 
-    def _segment(self, theta: npt.ArrayLike) -> tuple[npt.NDArray[np.int64], npt.NDArray]:
-        th = np.clip(np.asarray(theta, dtype=float), 0.0, self.length)
-        j = np.clip(np.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
-        t = (th - self.knots[j]) / self.h[j]
-        return j, t
+    def _locate(self, theta: Any) -> tuple[Any, Any, Any]:
+        """
+        Locate theta [m] on the spline: (segment j, local parameter t in [0, 1], its length h).
+
+        theta is clipped to [0, length]. A float gives plain numbers (bisect on lists: the hot
+        path of :meth:`project`); a numpy array gives arrays, elementwise (searchsorted).
+        """
+        if isinstance(theta, np.ndarray):
+            th = np.clip(theta, 0.0, self.length)
+            j = np.clip(np.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
+            h = self.h[j]
+            return j, (th - self.knots[j]) / h, h
+        th = min(max(theta, 0.0), self.length)
+        j = min(max(bisect.bisect_right(self._knots_list, th) - 1, 0), self.n_seg - 1)
+        h = self._h_list[j]
+        return j, (th - self._knots_list[j]) / h, h
 
     def point(self, theta: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Return (x_p, y_p)(theta) [m], shape (..., 2)."""
-        j, t = self._segment(theta)
-        t = t[..., None]
-        hj = self.h[j][..., None]
-        t2, t3 = t * t, t * t * t
-        return ((2 * t3 - 3 * t2 + 1) * self.wps[j] + (t3 - 2 * t2 + t) * hj * self.m[j]
-                + (-2 * t3 + 3 * t2) * self.wps[j + 1] + (t3 - t2) * hj * self.m[j + 1])
+        j, t, h = self._locate(np.asarray(theta, dtype=float))
+        (h00, h10, h01, h11), _, _ = hermite_basis(t[..., None])
+        hj = h[..., None]
+        return (h00 * self.wps[j] + h10 * hj * self.m[j] + h01 * self.wps[j + 1]
+                + h11 * hj * self.m[j + 1])
 
     def derivative(self, theta: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Return (x_p', y_p')(theta), the tangent of eqs. (1)-(2), shape (..., 2)."""
-        j, t = self._segment(theta)
-        t = t[..., None]
-        hj = self.h[j][..., None]
-        t2 = t * t
-        return ((6 * t2 - 6 * t) * (self.wps[j] - self.wps[j + 1]) / hj
-                + (3 * t2 - 4 * t + 1) * self.m[j] + (3 * t2 - 2 * t) * self.m[j + 1])
+        j, t, h = self._locate(np.asarray(theta, dtype=float))
+        _, (g00, g10, g11), _ = hermite_basis(t[..., None])
+        return (g00 * (self.wps[j] - self.wps[j + 1]) / h[..., None] + g10 * self.m[j]
+                + g11 * self.m[j + 1])
 
     def gamma(self, theta: float) -> float:
         """Path-tangential angle gamma_p(theta), eq. (2) [rad]."""
@@ -406,42 +433,33 @@ class HermitePath:
 
     def segment_of(self, theta: float) -> int:
         """Index of the spline segment that holds theta (0-based)."""
-        th = min(max(theta, 0.0), self.length)
-        return min(max(bisect.bisect_right(self._knots_list, th) - 1, 0), self.n_seg - 1)
+        return self._locate(theta)[0]
 
     def eval_scalar(self, theta: float) -> tuple[float, float, float, float, float, float]:
         """Return (x, y, x', y', x'', y'') at theta, in plain floats (hot path of project)."""
-        th = min(max(theta, 0.0), self.length)
-        j = self.segment_of(th)
-        h = self._h_list[j]
-        t = (th - self._knots_list[j]) / h
+        j, t, h = self._locate(theta)
         (x0, y0), (x1, y1) = self._wps_list[j], self._wps_list[j + 1]
         (mx0, my0), (mx1, my1) = self._m_list[j], self._m_list[j + 1]
         return self._basis(t, h, x0, y0, x1, y1, mx0, my0, mx1, my1)
 
     def eval_array(self, theta: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
         """:meth:`eval_scalar` elementwise: one theta per ship, each on its own segment."""
-        th = np.clip(theta, 0.0, self.length)
-        j = self.segments_of(th)
-        h = self.h[j]
-        t = (th - self.knots[j]) / h
+        j, t, h = self._locate(np.asarray(theta, dtype=float))
         w0, w1, m0, m1 = self.wps[j], self.wps[j + 1], self.m[j], self.m[j + 1]
         return self._basis(t, h, w0[:, 0], w0[:, 1], w1[:, 0], w1[:, 1], m0[:, 0], m0[:, 1],
                            m1[:, 0], m1[:, 1])
 
     def segments_of(self, theta: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
         """:meth:`segment_of` elementwise."""
-        th = np.clip(theta, 0.0, self.length)
-        return np.clip(np.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
+        return self._locate(np.asarray(theta, dtype=float))[0]
 
     @staticmethod
     def _basis(t: Any, h: Any, x0: Any, y0: Any, x1: Any, y1: Any, mx0: Any, my0: Any,
                mx1: Any, my1: Any) -> tuple[Any, ...]:
         """Cubic Hermite point, first and second derivative at t in [0, 1] of a segment."""
-        t2, t3 = t * t, t * t * t
-        h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2
-        d00, d10, d11 = (6 * t2 - 6 * t) / h, 3 * t2 - 4 * t + 1, 3 * t2 - 2 * t
-        e00, e10, e11 = (12 * t - 6) / (h * h), (6 * t - 4) / h, (6 * t - 2) / h
+        (h00, h10, h01, h11), (g00, d10, d11), (k00, k10, k11) = hermite_basis(t)
+        d00 = g00 / h
+        e00, e10, e11 = k00 / (h * h), k10 / h, k11 / h
         return (h00 * x0 + h10 * h * mx0 + h01 * x1 + h11 * h * mx1,
                 h00 * y0 + h10 * h * my0 + h01 * y1 + h11 * h * my1,
                 d00 * (x0 - x1) + d10 * mx0 + d11 * mx1,
@@ -629,10 +647,10 @@ def sample_step_within(length: float, n_waypoints: int, step: float, max_points:
 
     Both paths' ``sample(step)`` give at most ``length / step + n_waypoints + 2`` points (one
     per ``step`` of arc length, plus the waypoints and both ends), so ``step`` is returned as
-    it is when that fits, and otherwise the smallest step that fits: a 1e7 m leg at 0.5 m, or
-    0.0001 m on the paper's path, made a 291 MB /path message and 2 GB of memory. When even
-    the waypoints alone exceed ``max_points``, the coarsest step (the whole length) is
-    returned.
+    it is when that fits, and otherwise the smallest step that fits: a long path or a fine
+    step would otherwise make the /path message, and the memory to build it, grow without
+    bound. When even the waypoints alone exceed ``max_points``, the coarsest step (the whole
+    length) is returned.
 
     :param length: arc length of the path [m]
     :param step: the requested spacing [m], > 0
@@ -658,4 +676,5 @@ def make_path(params: PathParams) -> Path:
 
 __all__ = ['PAPER_WAYPOINTS', 'HermitePath', 'Path', 'PathParams', 'PathReference', 'PathState',
            'StraightPath', 'batch_path_state', 'check_waypoints', 'leg_end_masks', 'leg_end_rule',
-           'make_path', 'passed_off_reason', 'pchip_slopes', 'sample_step_within']
+           'hermite_basis', 'make_path', 'passed_off_reason', 'pchip_slopes',
+           'sample_step_within']
