@@ -9,7 +9,7 @@
 mission:
   ros__parameters:
     title: 'Paper section 6: straight legs, current 0.4 m/s along the path'
-    # Current: the paper says U_c = 0.4 m/s, beta_c = 180 deg. Flowing TOWARD 180 deg (south) it would cancel the ship's own 0.41 m/s; the paper's figures show the ship making good progress north, so we read 180 deg as the direction the current comes FROM: it flows toward 0 deg (north, along the path). See README, Ocean current.
+    # Current: the paper says U_c = 0.4 m/s, beta_c = 180 deg. Flowing TOWARD 180 deg (south) it would cancel the ship's own 0.41 m/s; the paper's figures show the ship making good progress north, so we read 180 deg as the direction the current comes FROM: it flows toward 0 deg (north, along the path). See docs/scenarios.md, Ocean current.
     time_limit: 1500.0          # [s] sim time after which the mission is aborted
 
 ship_sim:

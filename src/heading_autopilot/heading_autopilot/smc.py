@@ -22,7 +22,7 @@ heading at a waypoint switch does not kick the rudder. The acceleration feed-for
 makes the kick scale with w^3: on the paper's straight legs w = 0.5 rad/s keeps the command's
 change after a switch well short of the rudder limit (w = 1 drives it to saturation), at the
 price of a larger cross-track error. A spline has no heading steps, so the curved scenario
-uses w = 1 (README, Reference filter).
+uses w = 1 (docs/plant.md, Reference filter).
 
 One ship or many: the functions take floats or numpy arrays (one element per run) through the
 op namespace of :mod:`ship_common.xp`; branches on the state are written with ``where``.

@@ -72,7 +72,7 @@ def test_a_node_listens_on_127_0_0_1_only(tmp_path):
     assert well_known and all(a == '127.0.0.1' for a, _ in well_known), socks
     # Every listening port (below the ephemeral range) is on the loopback. What is left on
     # other addresses are the send sockets of the rmw's own UDPv4 transport, on ephemeral
-    # ports (README, "DDS on the loopback").
+    # ports (docs/bringup.md, "DDS on the loopback").
     with open('/proc/sys/net/ipv4/ip_local_port_range') as f:
         ephemeral = int(f.read().split()[0])
     assert all(a == '127.0.0.1' for a, p in socks if p < ephemeral), socks

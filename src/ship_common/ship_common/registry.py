@@ -4,7 +4,7 @@ The suite's names in one place: its topics and its nodes (pure: no rclpy, no mes
 Every tool that needs a list of topics (the bag recorder, the bag reader, the benchmarks, the
 system tests) or of nodes (the bring-up, the benchmarks) takes it from here, so that a topic or a
 node added to the suite is added once. Meanings, units and frames are those of
-``docs/design.md`` and the README's topic table.
+``docs/design.md`` and the topic table of ``docs/frames_and_topics.md`` (generated from it).
 """
 
 from dataclasses import dataclass

@@ -9,7 +9,7 @@ cluster (``--scheduler tcp://host:port``). Each run gives one row: its inputs, i
 (:func:`classify`) and its KPIs (:func:`ship_mission.metrics.compute_metrics`), written as
 ``runs.parquet``, with a failure map and KPI distributions per law (PNG).
 
-Outcomes, precisely (README, Campaigns):
+Outcomes, precisely (docs/campaigns.md):
 
 * ``completed_on_path``: the last waypoint was reached and the heading never turned through
   more than 360 deg on one leg (:func:`waypoint_manager.mission_check.heading_loops` is 0);

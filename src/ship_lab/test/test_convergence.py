@@ -43,8 +43,8 @@ def test_rates_of_the_theorem_by_hand():
 
 
 def test_vector_field_from_5_m():
-    # Measured (README): the ship first moves 0.09 % away (the turn's sway), so eq. (37)
-    # and the k = 1 bound fail; with k = 2 the largest rate is 0.0432 1/s.
+    # Measured (docs/paper_claims.md): the ship first moves 0.09 % away (the turn's sway), so
+    # eq. (37) and the k = 1 bound fail; with k = 2 the largest rate is 0.0432 1/s.
     c = fit_case('vector_field', run_case('vector_field', 5.0))
     assert c.e0 == pytest.approx(5.0)
     assert 1.0 < c.max_ratio < 1.002

@@ -10,7 +10,7 @@ listed in ``m['missing']`` (name -> why), the one list :func:`mark_missing` adds
 of missing inputs to and :func:`format_metrics` prints. An entry of a per-leg dict that cannot
 be computed is listed as ``name.leg``.
 
-Definitions (README, Metrics):
+Definitions (docs/metrics.md):
 
 * first approach: ends at the first sample with |y_e| <= ``approach_band`` [m];
 * settling after a switch: time from a leg change until |y_e| stays within ``settle_band`` [m]

@@ -36,7 +36,7 @@ def test_what_a_scenario_leaves_out_is_the_code_default(tmp_path):
               if f.name != 'waypoints_ned'}
     assert others == {f.name: f.default for f in dataclasses.fields(PathParams)
                       if f.name != 'waypoints_ned'}
-    # The defaults that matter most, by value (README, paper section 6).
+    # The defaults that matter most, by value (docs/scenarios.md, paper section 6).
     assert cfg.mission.time_limit == 1500.0 and cfg.mission.control_period == 0.1
     assert cfg.guidance.delta == 6.5 and cfg.waypoints.acceptance_radius == 6.5
     assert cfg.ship.current_speed == 0.0
