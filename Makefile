@@ -1,6 +1,6 @@
 # The suite's entry points (docs/development.md). Each target does the set-up it needs.
 SHELL := /bin/bash
-.PHONY: build demo test bench lint clean
+.PHONY: build demo test bench lint docs clean
 
 build:
 	scripts/setup.sh
@@ -16,6 +16,9 @@ bench: build
 
 lint: build
 	scripts/with_env.sh python -m pytest -q test/test_style.py
+
+docs: build
+	scripts/with_env.sh python -m ship_lab.doc_tables --write
 
 clean:
 	rm -rf build install log out

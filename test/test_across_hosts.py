@@ -33,7 +33,7 @@ from ship_mission.closed_loop import run_batch
 from ship_mission.suite_config import load_config
 
 HOST_A = ('ship_sim', 'heading_autopilot')
-HOST_B = ('waypoint_manager', 'vf_guidance', 'recorder')
+HOST_B = ('waypoint_manager', 'vf_guidance', 'bag_recorder')
 TIMEOUT_S = 180.0     # wall seconds for the whole mission
 
 
@@ -144,8 +144,8 @@ def test_a_mission_across_two_hosts_matches_the_in_process_runner(two_hosts):
     # recorder (B); and the recorder's /recorder_ready.
     sim_params = {'lockstep_min_subscribers': '4', 'wait_for_recorder': 'true'}
     commands = {name: node_command(name, cfg.path, sim_params)
-                for name in HOST_A + HOST_B if name != 'recorder'}
-    commands['recorder'] = recorder_command(bag, cfg.path)
+                for name in HOST_A + HOST_B if name != 'bag_recorder'}
+    commands['bag_recorder'] = recorder_command(bag, cfg.path)
     children = []
     t0 = time.monotonic()
     before = two_hosts.veth_bytes(0)

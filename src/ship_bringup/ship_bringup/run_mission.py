@@ -274,7 +274,7 @@ def main(argv: list[str] | None = None) -> int:
         params_file = write_params_file(cfg, os.path.join(log_dir, 'params.yaml'))
         commands = [(node, node_command(node, params_file, sim_params)) for node in SUITE_NODES]
         if bag:
-            commands.insert(0, ('recorder', recorder_command(bag, cfg.path)))
+            commands.insert(0, ('bag_recorder', recorder_command(bag, cfg.path)))
     except (UsageError, FileNotFoundError, OSError) as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         return 2

@@ -119,7 +119,7 @@ NODES: tuple[NodeSpec, ...] = (
 
 #: Shutdown order: the producer of time first, the recorder last (it flushes the bag).
 STOP_ORDER: tuple[str, ...] = ('ship_sim', 'heading_autopilot', 'vf_guidance',
-                               'waypoint_manager', 'recorder')
+                               'waypoint_manager', 'bag_recorder')
 
 
 def node(name: str) -> NodeSpec:
