@@ -28,6 +28,7 @@ from ship_mission.suite_config import (load_config, OFF_PATH_REASON, SuiteConfig
                                        time_limit_reason)
 from ship_mission.time_series import COLUMNS, TimeSeries
 from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
+from ship_sim.plants import make_plant
 from vf_guidance.guidance import (guidance, GuidanceOutput, GuidanceParams, GuidanceState,
                                   initial_guidance_state)
 from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
@@ -114,7 +115,7 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
         it ended otherwise (a leg end passed off the path, an infeasible leg - with checks -
         or the time limit), and the checks' state
     """
-    plant = EssoOsaka(cfg.ship, cfg.ship.u0)
+    plant = make_plant(cfg.ship, cfg.ship.u0)
     query = make_path(cfg.waypoints).query
     period_ns = seconds_to_ns(cfg.mission.control_period)
     dt = period_ns * 1e-9

@@ -29,7 +29,8 @@ from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_mission.closed_loop import control_step, ControlState, run_loop
 from ship_mission.suite_config import OFF_PATH_REASON, SuiteConfig, time_limit_reason
 from ship_mission.time_series import COLUMNS, TimeSeries
-from ship_sim.esso_osaka import EssoOsaka, GovernorState, ShipState
+from ship_sim.esso_osaka import GovernorState, ShipState
+from ship_sim.plants import make_plant
 from vf_guidance.guidance import initial_guidance_state
 from waypoint_manager.path import batch_path_state, make_path
 
@@ -144,7 +145,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     idx = np.arange(n)      # run number of each element of the active arrays
     k = 0
     t_prev = None
-    plant = EssoOsaka(base.ship, u0, current=(vc, beta_c))
+    plant = make_plant(base.ship, u0, current=(vc, beta_c))
     gparams = _per_run(base.guidance, {'delta': delta})
     while True:
         if len(idx) <= scalar_tail:
@@ -176,7 +177,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
                 break
             x_next, cs = _take((x_next, cs), keep)
             idx, vc, beta_c, delta = idx[keep], vc[keep], beta_c[keep], delta[keep]
-            plant = EssoOsaka(base.ship, u0, current=(vc, beta_c))
+            plant = make_plant(base.ship, u0, current=(vc, beta_c))
             gparams = _per_run(base.guidance, {'delta': delta})
         x = x_next
         k += 1

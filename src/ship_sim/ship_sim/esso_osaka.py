@@ -51,8 +51,9 @@ class ShipParams:
     """Parameters of the simulated ship; defaults are the paper's scenario at 1:100."""
 
     model_variant: str = param('literal', 'Model variant (esso_osaka_model.md): literal is the '
-                               'course-stable source model, consistent is course-unstable',
-                               choices=('literal', 'consistent'))
+                               'course-stable source model, consistent is course-unstable, mmg '
+                               'is the MMG model of the 3.0 m Esso Osaka (ship_sim.mmg)',
+                               choices=('literal', 'consistent', 'mmg'))
     scale: float = param(100.0, 'Froude scale ratio of the model (full scale / model)', '1',
                          1.0, 1000.0)
     current_speed: float = param(0.0, 'Ocean current speed V_c', 'm/s', 0.0, 10.0)

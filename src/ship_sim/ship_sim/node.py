@@ -56,8 +56,8 @@ from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscrip
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import fill_clock, fill_odometry, float64_msg
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
-from ship_sim.esso_osaka import (advance, EssoOsaka, GovernorState, initial_state,
-                                 ShipParams)
+from ship_sim.esso_osaka import advance, GovernorState, initial_state, ShipParams
+from ship_sim.plants import make_plant
 from ship_sim.start_gate import (gate_step, GateInputs, GateSettings, GateState, RUNNING,
                                  WAITING, waiting_for)
 
@@ -104,7 +104,7 @@ class SimNodeSettings:
 
 
 class ShipSimNode(Node):
-    """Thin node around :class:`ship_sim.esso_osaka.EssoOsaka`."""
+    """Thin node around the plant of :func:`ship_sim.plants.make_plant`."""
 
     def __init__(self, **kwargs: Any) -> None:
         """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
@@ -115,7 +115,7 @@ class ShipSimNode(Node):
         self.settings = ParamBinding(self, SimNodeSettings)
         self.params = ParamBinding(self, ShipParams, on_change=self._new_params)
         p = self.params.value
-        self.plant = EssoOsaka(p, p.u0)
+        self.plant = make_plant(p, p.u0)
         self.x = initial_state(p)
         self.gov = GovernorState()
         self.k = 0
@@ -151,7 +151,7 @@ class ShipSimNode(Node):
         self.diag.set(OK, 'waiting for the graph', mode=s.mode)
 
     def _new_params(self, p: ShipParams) -> None:
-        self.plant = EssoOsaka(p, self.params.value.u0)
+        self.plant = make_plant(p, self.params.value.u0)
         self.get_logger().info('plant parameters changed (current %.3f m/s toward %.1f deg)'
                                % (p.current_speed, p.current_direction_deg))
 

@@ -99,7 +99,7 @@ def test_nan_command_is_taken_as_amidships(h):
 
 
 @pytest.mark.parametrize('name, value, match', [
-    ('model_variant', 'other', 'model_variant: must be one of literal, consistent'),
+    ('model_variant', 'other', 'model_variant: must be one of literal, consistent, mmg'),
     ('current_speed', float('inf'), 'Parameter current_speed out of range'),
     ('mode', 'fast', 'mode'),
 ])

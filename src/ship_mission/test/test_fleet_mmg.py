@@ -1,0 +1,30 @@
+"""The vectorised closed loop equals the scalar in-process runner on the MMG plant."""
+
+import numpy as np
+import pytest
+
+from ship_mission.closed_loop import run_batch
+from ship_mission.fleet import run_fleet
+from ship_mission.suite_config import load_config
+from ship_mission.time_series import COLUMNS
+
+LIMIT = 150.0  # [s] short missions keep the test fast
+
+RUNS = ({}, {'psi0_deg': 90.0, 'current_speed': 0.2, 'current_direction_deg': 60.0},
+        {'x0': 350.0, 'y0': 25.0, 'psi0_deg': 80.0})
+
+
+@pytest.mark.parametrize('name, tail', [('paper_straight', 0), ('paper_straight', 2),
+                                        ('paper_curved', 0), ('paper_curved', 1)])
+def test_fleet_equals_run_batch_on_the_mmg_plant(name, tail):
+    cfgs = [load_config(name, {'ship_sim': {**r, 'model_variant': 'mmg'}}) for r in RUNS]
+    for cfg, got in zip(cfgs, run_fleet(cfgs, time_limit=LIMIT, scalar_tail=tail)):
+        want = run_batch(cfg, time_limit=LIMIT)
+        assert (len(got), got.complete, got.end_time) == (len(want), want.complete,
+                                                          want.end_time)
+        for c in COLUMNS:
+            # On the spline, theta* is a Newton root that stops when a step is below 1e-10:
+            # arrays and floats that differ in the last bits (1e-14 in the plant's states)
+            # may stop one iteration apart, 1e-9 away, on an odd step (the next step agrees).
+            atol = 1e-8 if (c == 'theta' and name == 'paper_curved') else 1e-9
+            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=atol, err_msg=c)

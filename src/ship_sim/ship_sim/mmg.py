@@ -1,0 +1,247 @@
+"""
+MMG model of the 3.0 m Esso Osaka (``model_variant: mmg``), Froude-scaled to the plant's length.
+
+The equations are the MMG standard form of Yasukawa and Yoshimura (2015, J. Mar. Sci. Technol.
+20: 37-52), with the hull's nonlinear sway force and yaw moment as the cross-flow drag of
+Yoshimura's low-speed model, which is the form of the coefficients that Miyauchi et al.
+(2022, J. Mar. Sci. Technol. 27: 1065-1083) identified for this 3.0 m model from its
+free-running tests (the numbers below are theirs, as published; this code is ours). Origin
+at midship, x forward, y to starboard, r clockwise; delta positive turns to starboard (the
+suite's sign)::
+
+    (m + m_x) u_dot - (m + m_y) v r - x_G m r^2 = X_H + X_P + X_R                  (Y&Y 4)
+    (m + m_y) v_dot + x_G m r_dot + (m + m_x) u r = Y_H + Y_R
+    (I_zG + x_G^2 m + J_z) r_dot + x_G m v_dot + x_G m u r = N_H + N_R
+
+    X_H = rho/2 L d [(X'_0F + (X'_0A - X'_0F) |beta| / pi) u U + X'_vr v r L]
+    Y_H = rho/2 L d [Y'_v v |u| + Y'_r r L u - C_D int |v + C_rY r L x'| (v + C_rY r L x') dx']
+    N_H = rho/2 L^2 d [N'_v v u + N'_r r L |u| - C_D int |v + C_rN r L x'| (..) x' dx']
+                                             (x' over -1/2..1/2, integrated in closed form)
+    X_P = (1 - t_P) rho n^2 D^4 K_T(J_P),  K_T = k0 + k1 J + k2 J^2            (Y&Y 9-10)
+    J_P = u (1 - w_P) / (n D),  1 - w_P = 1 - w_P0 + tau |beta_P| + C'_P beta_P^2,
+    beta_P = v' + x'_P r'  (v' = v / U, r' = r L / U)                   (Miyauchi's wake)
+    X_R = -(1 - t_R) F_N sin delta,  Y_R = -(1 + a_H) F_N cos delta,
+    N_R = -(x_R + a_H x_H) F_N cos delta                                        (Y&Y 13)
+    F_N = rho/2 A_R U_R^2 f_alpha sin alpha_R,  f_alpha = 6.13 Lambda / (2.25 + Lambda)
+    u_R = eps sqrt(eta (u_P + kappa (sqrt(u_P^2 + 8 K_T n^2 D^2 / pi) - u_P))^2
+                   + (1 - eta) u_P^2),  u_P = u (1 - w_P),  kappa = k_x / eps,
+                   eta = D / H_R                                            (Y&Y 26, 27)
+    v_R = -gamma_R (v + l_R r),  gamma_R = gamma_P if v + x_R r >= 0 else gamma_N
+    alpha_R = delta - atan2(v_R, u_R)                                         (Y&Y 24)
+
+Left out (docs/plant_validation.md): the propeller's second to fourth quadrants (astern speed
+or shaft speed) and its side force, Lindenburg's rudder tangential force, the wind force and
+roll. The whole model is dimensionless, so the density cancels; the plant length L = 325 m /
+``scale`` sets every dimension by Froude similarity from the 3.0 m model.
+
+The state, the rudder servo, the current, RK4 ``step`` and the governor are those of
+:mod:`ship_sim.esso_osaka` (this class is an :class:`~ship_sim.esso_osaka.EssoOsaka`
+with other forces and masses): one ship (floats) or a fleet (numpy arrays, one element per
+run) through :mod:`ship_common.xp`.
+"""
+
+import math
+from typing import Any
+
+from ship_common.frames import rudder_from_sname
+from ship_common.xp import ops, Ops
+from ship_sim.esso_osaka import EssoOsaka, RHO, ShipParams, U_EPS
+
+#: Length between perpendiculars of the model the coefficients belong to [m].
+L_MODEL = 3.0
+
+# Principal particulars of the 3.0 m model (Miyauchi et al. 2022, Table 1), lengths in L.
+B_L = 0.48925 / L_MODEL
+D_L = 0.20114 / L_MODEL          # draft d
+MASS = 0.27078                   # m' = m / (rho/2 L^2 d)
+XG = 0.03119                     # x_G / L
+DP_L = 0.084 / L_MODEL           # propeller diameter D
+AR_L2 = 0.01063 / L_MODEL ** 2   # rudder area A_R
+LAMBDA_R = 1.539                 # rudder aspect ratio
+XR = -0.5                        # x_R / L, rudder position
+
+# Identified coefficients (Miyauchi et al. 2022, Table 3), primes on rho/2 L^2 d (masses),
+# rho/2 L^4 d (inertia), rho/2 L d U^2 (forces) and rho/2 L^2 d U^2 (moments).
+MX = 0.0467                      # m'_x
+MY = 0.2579                      # m'_y
+IJ = 0.0286                      # (I_zG + J_z)'
+X_0F = -0.02139
+X_0A = -0.03189
+X_VR = -0.0081
+Y_V = -0.3728
+Y_R = 0.116
+N_V = -0.1458
+N_R = -0.04849
+C_D = 0.9665                     # cross-flow drag coefficient
+C_RY = 2.217
+C_RN = 0.8097
+KT = (0.3278, -0.3323, -0.156)   # K_T(J) = k0 + k1 J + k2 J^2
+T_P = 0.22                       # thrust deduction t_P
+W_P0 = 0.614                     # wake fraction in straight motion
+TAU_P = 0.871
+C_P = -0.359
+XP = -0.517                      # x'_P, propeller position in the wake model
+T_R = 0.19
+A_H = 0.393
+XH = -0.45                       # x'_H
+LR = -1.08                       # l'_R
+KX = 0.288                       # k_x, slipstream factor
+EPS_R = 1.42                     # epsilon, (1 - w_R) / (1 - w_P)
+GAMMA_N = 0.4406
+GAMMA_P = 0.3506
+F_ALPHA = 6.13 * LAMBDA_R / (2.25 + LAMBDA_R)
+
+
+def cross_flow_y(a: Any, b: Any, xp: Ops) -> Any:
+    """
+    Return int_{-1/2}^{1/2} |a + b x| (a + b x) dx in closed form (sway cross-flow integral).
+
+    Without a sign change over the hull (|a| >= |b|/2) it is sign(a) (a^2 + b^2/12); with one,
+    [s^2 |s| / 3b] between s0 = a - b/2 and s1 = a + b/2 (b is then not zero).
+    """
+    s0, s1 = a - 0.5 * b, a + 0.5 * b
+    same = xp.abs(a) >= 0.5 * xp.abs(b)
+    b_safe = xp.where(same, 1.0, b)
+    return xp.where(same, xp.copysign(1.0, a) * (a * a + b * b / 12.0),
+                    (s1 * s1 * xp.abs(s1) - s0 * s0 * xp.abs(s0)) / (3.0 * b_safe))
+
+
+def cross_flow_n(a: Any, b: Any, xp: Ops) -> Any:
+    """
+    Return int_{-1/2}^{1/2} |a + b x| (a + b x) x dx in closed form (yaw cross-flow integral).
+
+    Without a sign change: |a| b / 6; with one, [s^3 |s| / 4 - a s^2 |s| / 3] / b^2 between
+    s0 = a - b/2 and s1 = a + b/2.
+    """
+    s0, s1 = a - 0.5 * b, a + 0.5 * b
+    same = xp.abs(a) >= 0.5 * xp.abs(b)
+    b_safe = xp.where(same, 1.0, b)
+
+    def g(s: Any) -> Any:
+        return s * s * xp.abs(s) * (0.25 * s - a / 3.0)
+    return xp.where(same, xp.abs(a) * b / 6.0, (g(s1) - g(s0)) / (b_safe * b_safe))
+
+
+class MmgEssoOsaka(EssoOsaka):
+    """The MMG plant: masses and forces of the 3.0 m model scaled to L; the rest inherited."""
+
+    def __init__(self, p: ShipParams, u_equilibrium: float,
+                 current: tuple[Any, Any] | None = None) -> None:
+        """
+        Derive the dimensional constants at L = 325 m / ``scale``.
+
+        :param u_equilibrium: unused (kept for the plants' common signature)
+        :param current: (V_c [m/s], beta_c [rad]) in place of the parameters' current, floats or
+            arrays with one element per run
+        """
+        del u_equilibrium
+        self.p = p
+        self.literal = False
+        self.L = L = 325.0 / p.scale
+        self.B = B_L * L
+        self.T = self.d = D_L * L
+        self.D = DP_L * L
+        self.A_P = math.pi * (self.D / 2.0) ** 2
+        self.A_R = AR_L2 * L * L
+        self.H_R = math.sqrt(self.A_R * LAMBDA_R)
+        self.eta = self.D / self.H_R
+        self.xg = XG * L
+        self.x_R = XR * L
+        self.l_R = LR * L
+        self.x_H = XH * L
+        rho = RHO
+        self.rho = rho
+        q_m = 0.5 * rho * L * L * self.d           # rho/2 L^2 d
+        self.q_f = 0.5 * rho * L * self.d          # force scale on a speed squared
+        self.q_n = self.q_f * L                    # moment scale on a speed squared
+        m = MASS * q_m
+        self.m, self.mx, self.my = m, MX * q_m, MY * q_m
+        self.m11 = m + self.mx
+        a = m + self.my
+        b = c = self.xg * m
+        d = IJ * q_m * L * L + self.xg ** 2 * m
+        det = a * d - b * c
+        self.inv = (d / det, -b / det, -c / det, a / det)
+        if current is None:
+            current = (p.current_speed, math.radians(p.current_direction_deg))
+        self.Vc, self.beta_c = current
+        xp = ops(self.beta_c)
+        self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
+        self.c0 = 0.0
+
+    # --- auxiliaries --------------------------------------------------------------------------
+    def thrust_n2d2(self, u_p: Any, n: Any) -> Any:
+        """
+        K_T n^2 D^2 [m^2/s^2] at propeller inflow u_p [m/s] and shaft speed n [rev/s].
+
+        K_T(J) n^2 D^2 with J = u_p / (n D) expanded (k0 n^2 D^2 + k1 n D u_p + k2 u_p^2), so
+        that n = 0 needs no division.
+        """
+        nd = n * self.D
+        return KT[0] * nd * nd + KT[1] * nd * u_p + KT[2] * u_p * u_p
+
+    def shaft_speed_for(self, u: float) -> float:
+        """
+        Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion.
+
+        X_H + X_P = 0 at v = r = delta = 0: rho/2 L d X'_0F u^2 + (1 - t_P) rho D^2
+        (k0 n^2 D^2 + k1 n D u_P + k2 u_P^2) = 0 with u_P = (1 - w_P0) u, solved for n > 0.
+        """
+        D = self.D
+        u_p = (1.0 - W_P0) * u
+        a = KT[0] * D * D
+        b = KT[1] * D * u_p
+        c = KT[2] * u_p * u_p + 0.5 * self.L * self.d * X_0F * u * u / ((1.0 - T_P) * D * D)
+        return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+
+    # --- dynamics -----------------------------------------------------------------------------
+    def forces(self, u: Any, v: Any, r: Any, delta: Any, n: Any,
+               xp: Ops | None = None) -> tuple[Any, Any, Any]:
+        """
+        Return X, Y [N] and N [N m] with the inertial terms of (Y&Y 4) on the right-hand side.
+
+        ``delta`` is in SNAME's sign (the caller's convention, :meth:`EssoOsaka.rhs`); the
+        model's own sign is the suite's. X includes (m + m_y) v r + x_G m r^2, Y and N the
+        -(m + m_x) u r and -x_G m u r terms, so that the inherited ``rhs`` divides by m + m_x
+        and the sway-yaw mass matrix only.
+        """
+        xp = xp or ops(u)
+        delta = rudder_from_sname(delta)
+        L = self.L
+        U = xp.maximum(xp.sqrt(u * u + v * v), U_EPS)
+        rL = r * L
+        # Hull (Yoshimura's low-speed form).
+        beta = xp.abs(xp.atan2(v, u))
+        x0 = X_0F + (X_0A - X_0F) * beta / math.pi
+        XH = self.q_f * (x0 * u * U + X_VR * v * rL)
+        YH = self.q_f * (Y_V * v * xp.abs(u) + Y_R * rL * u
+                         - C_D * cross_flow_y(v, C_RY * rL, xp))
+        NH = self.q_n * (N_V * v * u + N_R * rL * xp.abs(u)
+                         - C_D * cross_flow_n(v, C_RN * rL, xp))
+        # Propeller: wake in manoeuvring motion, thrust with the thrust deduction.
+        beta_p = (v + XP * rL) / U
+        one_w = xp.clip(1.0 - W_P0 + TAU_P * xp.abs(beta_p) + C_P * beta_p * beta_p,
+                        1e-6, 1.0)
+        u_p = u * one_w
+        ktn2d2 = self.thrust_n2d2(u_p, n)
+        D2 = self.D * self.D
+        XP_ = (1.0 - T_P) * self.rho * D2 * ktn2d2
+        # Rudder: inflow with the propeller slipstream, flow straightening, normal force.
+        kappa = KX / EPS_R
+        slip = xp.sqrt(xp.maximum(u_p * u_p + (8.0 / math.pi) * ktn2d2, 0.0))
+        jet = u_p + kappa * xp.maximum(slip - u_p, 0.0)
+        u_R = EPS_R * xp.sqrt(self.eta * jet * jet + (1.0 - self.eta) * u_p * u_p)
+        gamma = xp.where(v + self.x_R * r >= 0.0, GAMMA_P, GAMMA_N)
+        v_R = -gamma * (v + self.l_R * r)
+        alpha = delta - xp.atan2(v_R, u_R)
+        FN = 0.5 * self.rho * self.A_R * (u_R * u_R + v_R * v_R) * F_ALPHA * xp.sin(alpha)
+        sd, cd = xp.sin(delta), xp.cos(delta)
+        XR_ = -(1.0 - T_R) * FN * sd
+        YR_ = -(1.0 + A_H) * FN * cd
+        NR_ = -(self.x_R + A_H * self.x_H) * FN * cd
+        mxg = self.xg * self.m
+        ur = u * r
+        X = XH + XP_ + XR_ + (self.m + self.my) * v * r + mxg * r * r
+        Y = YH + YR_ - self.m11 * ur
+        N = NH + NR_ - mxg * ur
+        return X, Y, N
