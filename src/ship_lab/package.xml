@@ -15,6 +15,7 @@
   <exec_depend>ship_bringup</exec_depend>
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_mission</exec_depend>
+  <exec_depend>ship_sim</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>vf_guidance</exec_depend>
   <exec_depend>waypoint_manager</exec_depend>
