@@ -2,12 +2,13 @@
 Every guidance law on every scenario, in-process: a KPI table and overlaid figures.
 
 ``ros2 run ship_lab compare_laws [--scenarios ...] [--laws ...] [--set NODE.KEY=VALUE ...]
-[--out DIR]`` runs :func:`ship_mission.closed_loop.run_batch` for each (scenario, law) with the law
-as an override of the scenario (``vf_guidance.guidance_law``; ``--set`` adds overrides for
-every run, e.g. ``ship_sim.model_variant=consistent``), prints the KPI table as Markdown and
-writes ``kpi.md``, ``kpi.csv``, ``kpi.json`` and, per scenario, ``<scenario>_trajectory.png``
-and ``<scenario>_cte_rudder.png`` (the laws overlaid) into DIR (default
-``out/compare-<time>``).
+[--variant literal|consistent|mmg] [--out DIR]`` runs :func:`ship_mission.closed_loop.run_batch`
+for each (scenario, law) with the law as an override of the scenario
+(``vf_guidance.guidance_law``; ``--set`` adds overrides for every run, e.g.
+``ship_sim.model_variant=consistent``, which ``--variant consistent`` is short for), prints the
+KPI table as Markdown and writes ``kpi.md``, ``kpi.csv``, ``kpi.json`` and, per scenario,
+``<scenario>_trajectory.png`` and ``<scenario>_cte_rudder.png`` (the laws overlaid) into DIR
+(default ``out/compare-<time>``).
 
 KPIs (:mod:`ship_mission.metrics`): outcome (completed or time limit), time to complete,
 approach time (first |y_e| <= 1 m), cross-track RMS and max after the approach, heading loops
@@ -30,14 +31,18 @@ from typing import Any
 
 import yaml
 
-from ship_common.params import ParameterError
+from ship_common.params import ParameterError, spec_of
 from ship_common.scenario import ScenarioError
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import compute_metrics
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                        NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
 from ship_mission.time_series import TimeSeries
+from ship_sim.esso_osaka import ShipParams
 from vf_guidance.guidance import LAW_NAMES
+
+#: The plant variants ``--variant`` accepts.
+PLANT_VARIANTS = spec_of(ShipParams, 'model_variant').choices
 
 #: Scenarios compared by default.
 DEFAULT_SCENARIOS = ('paper_straight', 'paper_curved', 'no_current', 'cross_current',
@@ -173,8 +178,13 @@ def main(argv: list[str] | None = None) -> int:
                     help='guidance laws (default: all)')
     ap.add_argument('--set', dest='overrides', action='append', default=[],
                     metavar='NODE.KEY=VALUE', help='override a parameter in every run')
+    ap.add_argument('--variant', choices=PLANT_VARIANTS, default=None,
+                    help='plant model variant of every run (ship_sim.model_variant; default: '
+                    "each scenario's)")
     ap.add_argument('--out', default=None, help='output folder (default: out/compare-<time>)')
     args = ap.parse_args(argv)
+    if args.variant:
+        args.overrides.append('%s.model_variant=%s' % (NODE_SHIP, args.variant))
     try:
         overrides = parse_set(args.overrides)
         for s in args.scenarios:

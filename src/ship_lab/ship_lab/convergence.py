@@ -38,12 +38,13 @@ from typing import Any
 
 import numpy as np
 
-from ship_common.params import ParameterError
+from ship_common.params import ParameterError, spec_of
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import jsonable
 from ship_mission.suite_config import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
                                        NODE_WAYPOINTS)
 from ship_mission.time_series import TimeSeries
+from ship_sim.esso_osaka import ShipParams
 from vf_guidance.guidance import (check_theta, GuidanceParams, initial_guidance_state,
                                   LAW_NAMES, LAWS)
 
@@ -66,12 +67,20 @@ class Case:
     lam: dict[int, float | None]   #: k -> largest lambda [1/s]
 
 
-def run_case(law: str, e0: float, base: str = 'no_current') -> TimeSeries:
-    """Run ``law`` from ``e0`` m to starboard of a straight northbound line, no current."""
+def run_case(law: str, e0: float, base: str = 'no_current', variant: str | None = None
+             ) -> TimeSeries:
+    """
+    Run ``law`` from ``e0`` m to starboard of a straight northbound line, no current.
+
+    :param variant: plant model variant (None: the base scenario's)
+    """
+    ship: dict[str, Any] = {'x0': 0.0, 'y0': float(e0), 'psi0_deg': 0.0, 'current_speed': 0.0}
+    if variant:
+        ship['model_variant'] = variant
     cfg = load_config(base, {
         NODE_WAYPOINTS: {'waypoints_ned': [0.0, 0.0, LINE_LENGTH, 0.0],
                          'path_type': 'straight'},
-        NODE_SHIP: {'x0': 0.0, 'y0': float(e0), 'psi0_deg': 0.0, 'current_speed': 0.0},
+        NODE_SHIP: ship,
         NODE_MISSION: {'time_limit': 600.0 + 8.0 * e0},
         NODE_GUIDANCE: {'guidance_law': law}})
     return run_batch(cfg)
@@ -157,8 +166,8 @@ def _fmt(v: Any, f: str = '%.4f') -> str:
     return 'none' if v is None else f % v
 
 
-def analyse(laws: list[str], errors: list[float]) -> tuple[list[dict], list[dict], list[str],
-                                                           dict[str, list[Case]]]:
+def analyse(laws: list[str], errors: list[float], variant: str | None = None
+            ) -> tuple[list[dict], list[dict], list[str], dict[str, list[Case]]]:
     """Run and fit every case; return (case rows, ball rows, property lines, cases by law)."""
     base = load_config('no_current')
     params, u = base.guidance, base.ship.desired_speed
@@ -168,7 +177,7 @@ def analyse(laws: list[str], errors: list[float]) -> tuple[list[dict], list[dict
         props.append('%s: %s' % (law, property_check(law, params, max(errors))))
         cases[law] = []
         for e0 in errors:
-            c = fit_case(law, run_case(law, e0))
+            c = fit_case(law, run_case(law, e0, variant=variant))
             cases[law].append(c)
             row = {'law': law, 'y_e0_m': e0, 'window_end_s': c.t_w,
                    'max_ratio': c.max_ratio, 'lambda_k1': c.lam.get(1),
@@ -251,6 +260,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--laws', nargs='+', default=list(LAW_NAMES), choices=LAW_NAMES)
     ap.add_argument('--errors', nargs='+', type=float, default=list(ERRORS),
                     help='initial cross-track errors [m] (default: %(default)s)')
+    ap.add_argument('--variant', choices=spec_of(ShipParams, 'model_variant').choices,
+                    default=None, help="plant model variant (default: the scenario's)")
     ap.add_argument('--out', default=None, help='output folder (default: out/convergence-<time>)')
     args = ap.parse_args(argv)
     if not all(math.isfinite(e) and e > 0.0 for e in args.errors):
@@ -258,7 +269,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     errors = sorted(args.errors)
     out = args.out or os.path.join('out', 'convergence-%s' % time.strftime('%Y%m%d-%H%M%S'))
-    case_rows, ball_rows, props, cases = analyse(args.laws, errors)
+    case_rows, ball_rows, props, cases = analyse(args.laws, errors, args.variant)
     text = tables(case_rows, ball_rows, props)
     print(text)
     unfit = [r for r in case_rows if r['window_end_s'] is None]

@@ -13,7 +13,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipParams
+from ship_sim.esso_osaka import advance, GovernorState, initial_state, ShipParams
+from ship_sim.plants import make_plant
 
 
 class NomotoFit(NamedTuple):
@@ -29,7 +30,7 @@ def zigzag(params: ShipParams, amplitude_deg: float = 10.0, duration: float = 40
            dt: float = 0.1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Run a zig-zag: rudder +-A, switched when the heading passes +-A from the start."""
     p = replace(params, current_speed=0.0, psi0_deg=0.0, u0=params.desired_speed)
-    plant = EssoOsaka(p, p.u0)
+    plant = make_plant(p, p.u0)
     x = initial_state(p)
     gov = GovernorState()
     amp = math.radians(amplitude_deg)
@@ -64,7 +65,7 @@ def identify_nomoto(params: ShipParams, amplitude_deg: float = 10.0,
 
 
 if __name__ == '__main__':
-    for variant in ('literal', 'consistent'):
+    for variant in ('literal', 'consistent', 'mmg'):
         fit = identify_nomoto(ShipParams(model_variant=variant))
         print('%s: K = %.4f 1/s, T = %.2f s, b0 = %.2e rad/s (rudder bias %.2f deg), rms %.2e'
               % (variant, fit.K, fit.T, fit.b0, math.degrees(-fit.b0 / fit.K), fit.rms))
