@@ -189,8 +189,17 @@ def _read_rosbags(target: str, out: BagContents, topics: Topics) -> None:
             wanted = topics(set(out.topics)) if callable(topics) else topics
             conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
             if conns:
-                out.messages = [(c.topic, t, bytes(raw))
-                                for c, t, raw in reader.messages(connections=conns)]
+                try:
+                    out.messages = [(c.topic, t, bytes(raw))
+                                    for c, t, raw in reader.messages(connections=conns)]
+                except (AnyReaderError, OSError, ValueError, KeyError):
+                    raise
+                except Exception as exc:  # noqa: B902 - the decompressor's own error class
+                    # A chunk whose bytes were damaged fails in its decompressor (zstd's
+                    # ZstdError, lz4's RuntimeError), whose classes rosbags does not wrap.
+                    raise BagError('%s: a chunk cannot be read, the file is corrupt (%s: %s)'
+                                   % (target, type(exc).__name__,
+                                      ' '.join(str(exc).split()))) from None
             out.typestore = reader.typestore
     except (AnyReaderError, OSError, ValueError, KeyError) as exc:
         raise BagError('%s: rosbags cannot read it: %s' % (target, exc)) from None

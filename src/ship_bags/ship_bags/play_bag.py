@@ -4,7 +4,8 @@ Republish a bag's topics on their recorded schedule.
 ``ros2 run ship_bags play_bag BAG [--rate R] [--topics T ...] [--no-clock]``
 
 Publishes every recorded message (serialized bytes, no re-encoding) at its log time divided by
-``--rate``. ``--rate 0`` plays as fast as possible and waits for slow subscribers (keep-all,
+``--rate``, 0 or in [MIN_RATE, MAX_RATE] (a slower rate would ask for sleeps beyond what the
+platform's clock can represent). ``--rate 0`` plays as fast as possible and waits for slow subscribers (keep-all,
 reliable). Durability is as recorded (latched topics transient-local), so any ROS tool or node
 can consume a recording. A recorded /clock is played like any topic; a bag without one gets a
 /clock from the log times, unless ``--no-clock``. DDS stays local (LOCALHOST discovery) unless
@@ -12,7 +13,6 @@ the environment says otherwise.
 """
 
 import argparse
-import math
 import os
 import sys
 import time
@@ -20,6 +20,10 @@ import time
 from ship_bags.bag_format import BagError
 from ship_bags.bag_reader import read_bag
 from ship_bags.cdr import message_class
+
+#: Slowest and fastest accepted ``--rate`` (sim seconds per wall second) other than 0.
+MIN_RATE = 1e-3
+MAX_RATE = 1e6
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -34,8 +38,9 @@ def main(argv: list[str] | None = None) -> int:
                     help='wall seconds at most to wait for a subscriber on every topic '
                     'before playing')
     args = ap.parse_args(argv)
-    if not (math.isfinite(args.rate) and args.rate >= 0.0):
-        print('play_bag: --rate must be a finite number >= 0', file=sys.stderr)
+    if not (args.rate == 0.0 or MIN_RATE <= args.rate <= MAX_RATE):
+        print('play_bag: --rate must be 0 (as fast as possible) or in [%g, %g], got %r'
+              % (MIN_RATE, MAX_RATE, args.rate), file=sys.stderr)
         return 2
     try:
         bag = read_bag(args.bag, set(args.topics) if args.topics else None)

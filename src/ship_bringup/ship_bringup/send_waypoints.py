@@ -52,6 +52,9 @@ def waypoints_from_file(path: str) -> list[tuple[float, float]]:
     try:
         with open(path, encoding='utf-8') as f:
             doc = yaml.safe_load(f)
+    except UnicodeDecodeError as exc:
+        raise InputError('cannot read %s: not UTF-8 text (byte 0x%02x at offset %d)'
+                         % (path, exc.object[exc.start], exc.start)) from None
     except (OSError, yaml.YAMLError) as exc:
         raise InputError('cannot read %s: %s' % (path, ' '.join(str(exc).split()))) from exc
     if isinstance(doc, dict) and 'waypoint_manager' in doc:

@@ -425,6 +425,10 @@ def main(argv: list[str] | None = None) -> int:
         if not runs:
             raise SpecError('the spec gives no runs')
         plan_chunks(base, runs, opts['time_limit'], opts['chunk_size'])
+    except UnicodeDecodeError as exc:
+        print('campaign: cannot read %s: not UTF-8 text (byte 0x%02x at offset %d)'
+              % (args.spec, exc.object[exc.start], exc.start), file=sys.stderr)
+        return 2
     except (OSError, yaml.YAMLError) as exc:
         print('campaign: cannot read %s: %s' % (args.spec, str(exc).splitlines()[0]),
               file=sys.stderr)

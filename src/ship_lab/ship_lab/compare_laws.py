@@ -87,7 +87,12 @@ def parse_set(items: list[str]) -> dict[str, dict[str, Any]]:
                                  % ', '.join(known))
         if node == NODE_GUIDANCE and key == 'guidance_law':
             raise ParameterError(lhs, 'use --laws to choose the laws')
-        out.setdefault(node, {})[key] = yaml.safe_load(value)
+        try:
+            parsed = yaml.safe_load(value)
+        except yaml.YAMLError as exc:
+            why = getattr(exc, 'problem', None) or str(exc).splitlines()[0]
+            raise ParameterError(lhs, 'value %r is not YAML (%s)' % (value, why)) from None
+        out.setdefault(node, {})[key] = parsed
     return out
 
 

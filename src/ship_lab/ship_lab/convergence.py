@@ -39,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from ship_common.params import ParameterError
+from ship_common.scenario import ScenarioError
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import jsonable
 from ship_mission.suite_config import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
@@ -66,15 +67,24 @@ class Case:
     lam: dict[int, float | None]   #: k -> largest lambda [1/s]
 
 
-def run_case(law: str, e0: float, base: str = 'no_current') -> TimeSeries:
-    """Run ``law`` from ``e0`` m to starboard of a straight northbound line, no current."""
-    cfg = load_config(base, {
+def case_config(law: str, e0: float, base: str = 'no_current') -> Any:
+    """
+    Return the configuration of one case; ParameterError when ``e0`` [m] cannot be run.
+
+    The time limit grows with e0 (600 s + 8 s/m), so a very large e0 is refused by the
+    mission's own range of ``time_limit``.
+    """
+    return load_config(base, {
         NODE_WAYPOINTS: {'waypoints_ned': [0.0, 0.0, LINE_LENGTH, 0.0],
                          'path_type': 'straight'},
         NODE_SHIP: {'x0': 0.0, 'y0': float(e0), 'psi0_deg': 0.0, 'current_speed': 0.0},
         NODE_MISSION: {'time_limit': 600.0 + 8.0 * e0},
         NODE_GUIDANCE: {'guidance_law': law}})
-    return run_batch(cfg)
+
+
+def run_case(law: str, e0: float, base: str = 'no_current') -> TimeSeries:
+    """Run ``law`` from ``e0`` m to starboard of a straight northbound line, no current."""
+    return run_batch(case_config(law, e0, base))
 
 
 def largest_rate(t: np.ndarray, e: np.ndarray, e0: float, k: float) -> float | None:
@@ -257,6 +267,13 @@ def main(argv: list[str] | None = None) -> int:
         print('convergence: --errors must be finite and > 0', file=sys.stderr)
         return 2
     errors = sorted(args.errors)
+    try:
+        for law in args.laws:
+            for e0 in errors:
+                case_config(law, e0)
+    except (ParameterError, ScenarioError) as exc:
+        print('convergence: --errors %g cannot be run: %s' % (e0, exc), file=sys.stderr)
+        return 2
     out = args.out or os.path.join('out', 'convergence-%s' % time.strftime('%Y%m%d-%H%M%S'))
     case_rows, ball_rows, props, cases = analyse(args.laws, errors)
     text = tables(case_rows, ball_rows, props)

@@ -1,0 +1,66 @@
+"""Bad input to the lab tools: one line on stderr and exit 2, never a traceback."""
+
+import glob
+import os
+import sys
+
+import pytest
+
+from ship_bags import play_bag
+from ship_lab import analyze_bag, campaign, compare_laws, convergence
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_bag_series import _write  # noqa: E402
+
+
+def _one_line(capsys, prog):
+    err = capsys.readouterr().err.strip()
+    assert 'Traceback' not in err
+    assert len(err.splitlines()) == 1, err
+    assert err.startswith(prog + ': '), err
+    return err
+
+
+def test_analyze_bag_corrupt_chunk_is_one_line(tmp_path, capsys):
+    """Bytes flipped inside a compressed chunk (zstd) are refused with the reason, exit 2."""
+    folder = str(tmp_path / 'bag')
+    _write(folder, 600)
+    mcap = glob.glob(os.path.join(folder, '*.mcap'))[0]
+    data = bytearray(open(mcap, 'rb').read())
+    for i in range(len(data) // 3, len(data) // 3 + 64):
+        data[i] ^= 0xff
+    with open(mcap, 'wb') as f:
+        f.write(data)
+    assert analyze_bag.main([folder]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert 'Traceback' not in '\n'.join(err)
+    assert err[-1].startswith('analyze_bag: ') and 'corrupt' in err[-1], err
+
+
+@pytest.mark.parametrize('rate', ['1e-300', '1e-4', '-1', 'nan', 'inf', '1e300'])
+def test_play_bag_rate_out_of_range_is_one_line(tmp_path, capsys, rate):
+    """A rate outside {0} and [MIN_RATE, MAX_RATE] is refused before any sleep."""
+    folder = str(tmp_path / 'bag')
+    _write(folder, 5)
+    assert play_bag.main([folder, '--rate', rate]) == 2
+    assert '--rate' in _one_line(capsys, 'play_bag')
+
+
+def test_compare_laws_set_value_not_yaml_is_one_line(capsys):
+    """--set 'vf_guidance.delta=[1' (unterminated YAML) names the key and the YAML problem."""
+    assert compare_laws.main(['--set', 'vf_guidance.delta=[1']) == 2
+    assert 'vf_guidance.delta' in _one_line(capsys, 'compare_laws')
+
+
+def test_convergence_error_beyond_the_time_limit_range_is_one_line(capsys):
+    """--errors 2e5 needs a time limit beyond the mission's range: refused before any run."""
+    assert convergence.main(['--errors', '2e5']) == 2
+    assert 'time_limit' in _one_line(capsys, 'convergence')
+
+
+def test_campaign_non_utf8_spec_is_one_line(tmp_path, capsys):
+    """A spec file that is not UTF-8 names the byte and its offset."""
+    spec = tmp_path / 'bad.yaml'
+    spec.write_bytes(b'scenario: short_two_legs\n# \xff\xfe\n')
+    assert campaign.main([str(spec)]) == 2
+    assert 'not UTF-8' in _one_line(capsys, 'campaign')
