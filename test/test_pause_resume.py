@@ -9,6 +9,7 @@ from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 
 from heading_autopilot.node import AutopilotNode
+from ship_common.angles import wrap_to_pi
 from ship_common.node_support import LATCHED
 from ship_common.ros_conversions import fill_odometry, fill_path_reference
 from ship_testing.node_harness import RosHarness
@@ -82,3 +83,61 @@ def test_pause_stops_the_heading_reference_and_the_rudder_goes_amidships_at_once
         assert h.spin_until(lambda: len(rudder) > n_rudder + k - 6)
     assert len(heading) == n_heading + 2
     assert rudder[-1].data != 0.0 and h.autopilot.safe_reason == ''
+
+
+@pytest.mark.parametrize('law', ['ilos', 'alos'])
+def test_no_heading_jump_after_a_600_s_pause(law, gap_rule=True):
+    """
+    A 600 s pause in sim time: the law's state is frozen over it (the gap rule).
+
+    30 normal states 0.1 s apart, then 1500 states 0.4 s apart while paused (each answered
+    with amidships), then resumed: the first heading after the pause differs from the last before
+    it by no more than the largest change of a normal step (before the rule, ILOS integrated
+    600 s in one Euler step).
+    """
+    overrides = [Parameter('guidance_law', value=law)]
+    if not gap_rule:      # (for the docs: the jump without the rule)
+        overrides.append(Parameter('max_integration_step', value=3600.0))
+    h = RosHarness(GuidanceNode, SIM + overrides)
+    h.autopilot = AutopilotNode(context=h.context, parameter_overrides=SIM)
+    h.executor.add_node(h.autopilot)
+    try:
+        odom = h.publisher(Odometry, '/odom')
+        ref = h.publisher(PoseStamped, '/path_reference')
+        heading = h.listen(Float64, '/heading_ref')
+        rudder = h.listen(Float64, '/rudder_cmd')
+        paused = h.listen(Bool, '/guidance_paused', LATCHED)
+        assert h.wait_matched(odom, 2) and h.wait_matched(ref)
+        for k in range(30):
+            step(h, odom, ref, k)
+            assert h.spin_until(lambda: len(heading) > k and len(rudder) > k, 30.0)
+        normal = max(abs(wrap_to_pi(b.data - a.data))
+                     for a, b in zip(heading[10:], heading[11:]))
+        last = heading[-1].data
+        assert call(h, '/vf_guidance/pause').success
+        assert h.spin_until(lambda: paused and paused[-1].data, 30.0)
+        t0 = 29 * 100_000_000
+        for k in range(1, 1501):
+            n = len(rudder)
+            odom.publish(fill_odometry(Odometry(), t0 + k * 400_000_000, 1.2, 5.0, 0.0,
+                                       0.4, 0.0, 0.0))
+            assert h.spin_until(lambda: len(rudder) > n, 30.0)
+        n_heading = len(heading)
+        assert n_heading == 30
+        assert call(h, '/vf_guidance/resume').success
+        assert h.spin_until(lambda: not paused[-1].data, 30.0)
+        t1 = t0 + 600 * 1_000_000_000
+        for k in range(1, 4):
+            stamp = t1 + k * 100_000_000
+            odom.publish(fill_odometry(Odometry(), stamp, 1.2, 5.0, 0.0, 0.4, 0.0, 0.0))
+            ref.publish(fill_path_reference(PoseStamped(), stamp, 1.2, 0.0, 0.0))
+            assert h.spin_until(lambda: len(heading) > n_heading + k - 1, 30.0)
+        jump = abs(wrap_to_pi(heading[n_heading].data - last))
+        print('%s: largest normal heading step %.3g rad, after the 600 s pause %.3g rad'
+              % (law, normal, jump))
+        assert normal > 0.0
+        assert jump <= normal or not gap_rule
+        return normal, jump
+    finally:
+        h.autopilot.destroy_node()
+        h.close()

@@ -24,6 +24,14 @@ largest change after a switch at 8 deg per 0.1 s step (w = 1: 38 deg, to saturat
 cross-track RMS of 0.72 m instead of 0.39 m. A spline has no heading steps, so the curved
 scenario uses w = 1 (README, Reference filter).
 
+Gap rule (no jump after a gap): the filter and z integrate over the step dt only when dt <=
+``max_integration_step``. A longer step (a pause of the guidance, an outage) is a gap: both
+are frozen over it (the step integrates over 0 s) and integrate normally from the next step,
+so that the command after a gap is the law's answer to the state it finds, not 600 s of
+integral at once (z += 600 psi~ would reach its clamp in one step). The node never hands the
+core such a step (a step beyond its ``max_step`` restarts the controller, see
+heading_autopilot.node); the in-process runners and any other caller get the same rule here.
+
 One ship or many: the functions take floats or numpy arrays (one element per run) through the
 op namespace of :mod:`ship_common.xp`; branches on the state are written with ``where``.
 """
@@ -70,6 +78,10 @@ class AutopilotParams:
                             low_open=True)
     ref_max_rate: float = param(0.15, 'Limit of the reference heading rate r_d', 'rad/s', 0.0,
                                 10.0, low_open=True)
+    max_integration_step: float = param(
+        1.0, 'Longest step the reference filter and the integral z integrate over; a longer '
+        'one (a pause, an outage) is a gap over which they are frozen', 's', 0.0, 3600.0,
+        low_open=True)
 
     def __post_init__(self) -> None:
         """Validate every field (finite, in range)."""
@@ -169,10 +181,15 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
     :param psi: measured heading [rad]
     :param r: measured yaw rate [rad/s]
     :param psi_ref: desired heading from the guidance, eq. (43) [rad]
-    :param dt: time since the previous step [s]; 0 on the first step
+    :param dt: time since the previous step [s]; 0 on the first step; longer than
+        ``p.max_integration_step``, a gap: the filter and z are frozen over it (gap rule)
     :returns: the output and the new state
-    :raises ValueError: dt is not finite or too long for the filter (see MAX_FILTER_SUBSTEPS)
+    :raises ValueError: dt is not finite
     """
+    if not math.isfinite(dt):
+        raise ValueError('reference filter: dt = %r s is not finite' % (dt,))
+    if dt > p.max_integration_step:
+        dt = 0.0
     xp = ops(psi)
     ref = state.ref if state.ref is not None else ReferenceState(xp.wrap_to_pi(psi), r, 0.0)
     ref = reference_filter_step(ref, psi_ref, dt, p)

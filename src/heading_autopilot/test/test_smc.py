@@ -128,10 +128,16 @@ def test_an_absurd_step_is_refused_not_substepped(dt):
     ref = ReferenceState(0.1, 0.0, 0.0)
     with pytest.raises(ValueError, match='reference filter: dt'):
         reference_filter_step(ref, 1.0, dt, P)
-    with pytest.raises(ValueError, match='reference filter: dt'):
-        autopilot_step(AutopilotState(ref=ref), 0.1, 0.0, 1.0, dt, P)
+    if math.isfinite(dt):
+        # autopilot_step: a gap (longer than max_integration_step), frozen (the gap rule)
+        _, st = autopilot_step(AutopilotState(ref=ref), 0.1, 0.0, 1.0, dt, P)
+        assert st.ref == ref
+    else:
+        with pytest.raises(ValueError, match='reference filter: dt'):
+            autopilot_step(AutopilotState(ref=ref), 0.1, 0.0, 1.0, dt, P)
 
 
 def test_the_longest_accepted_step_is_still_computed():
-    out, st = autopilot_step(AutopilotState(), 0.0, 0.0, 0.5, 9999.0, P)
+    p = AutopilotParams(max_integration_step=3600.0)
+    out, st = autopilot_step(AutopilotState(), 0.0, 0.0, 0.5, 3600.0, p)
     assert math.isfinite(out.delta_c) and st.ref.psi == pytest.approx(0.5, abs=1e-6)

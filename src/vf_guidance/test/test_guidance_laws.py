@@ -61,7 +61,7 @@ def test_laws_with_crab_source_subtract_the_measured_crab_angle():
 
 
 def test_filtered_crab_angle_is_a_first_order_low_pass():
-    p = _law('los', crab_source='filtered', crab_filter_tau=10.0)
+    p = _law('los', crab_source='filtered', crab_filter_tau=10.0, max_integration_step=10.0)
     out, st = _first(p, 0.0, v=0.1)
     assert out.beta == pytest.approx(math.atan2(0.1, 0.4))   # started at the first sample
     # After dt = tau with v = 0: v_f = 0.1 e^-1 = 0.036788, beta = atan2(v_f, 0.4) = 0.091712

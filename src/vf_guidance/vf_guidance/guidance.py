@@ -60,6 +60,14 @@ leg switch (a jump of gamma_p by more than ``leg_switch_angle`` between two eval
 unless ``reset_on_leg_switch`` is false. States integrate with the step's own y_e (explicit
 in the state, ``s_k = s_{k-1} + dt f(y_e_k, s_{k-1})``), then the law uses s_k.
 
+Gap rule (no jump after a gap): the states integrate over the step ``dt`` only when
+0 <= dt <= ``max_integration_step``. A longer step is a gap (a pause, an odometry outage, a
+stale period): :func:`integration_step` makes it 0, so that y_int, beta_hat and the crab-angle
+low-pass are *frozen* over the gap (not restarted: the current they estimate did not change
+while the guidance was silent) and integrate normally again from the next step. A forward
+Euler step over the whole gap would move y_int by dt / (normal step) normal steps at once
+(ILOS after a 20 s pause: -3.56 -> -0.78 where a normal step moves it 0.014).
+
 Crab-angle source (``crab_source``): ``measured``, beta = atan2(v, u) of the velocity over
 ground (eq. 43, the paper); ``filtered``, the same of a first-order low-pass of (u, v) with
 time constant ``crab_filter_tau`` (started at the first measurement); ``none``, beta = 0.
@@ -128,6 +136,10 @@ class GuidanceParams:
     leg_switch_angle: float = param(0.05, 'A jump of gamma_p larger than this between two '
                                     'evaluations is a leg switch', 'rad', 0.0, math.pi,
                                     low_open=True)
+    max_integration_step: float = param(
+        1.0, 'ilos, alos, filtered crab source: longest step the states integrate over; a '
+        'longer one (a pause, an outage, a stale period) is a gap over which they are frozen',
+        's', 0.0, 3600.0, low_open=True)
 
     def __post_init__(self) -> None:
         """Validate every field (finite, in range)."""
@@ -188,6 +200,18 @@ def check_theta(theta: ThetaFunction, y_max: float = 100.0) -> float:
              for y, th in zip(grid, vals)]
         c_r = min(c_r, min(g))
     return c_r
+
+
+def integration_step(dt: Value, max_step: float) -> Value:
+    """
+    Return the step [s] the law's states integrate over: dt, or 0 across a gap (gap rule).
+
+    dt when 0 <= dt <= max_step, else 0 (a longer step, a negative one or NaN): the states are
+    frozen over a gap and integrate normally from the next step (module docstring).
+    """
+    xp = ops(dt)
+    ok = (dt >= 0.0) & (dt <= max_step)
+    return xp.where(ok, dt, 0.0 * ok)
 
 
 def cross_track_error(x: Value, y: Value, x_p: Value, y_p: Value, gamma_p: Value) -> Value:
@@ -369,8 +393,10 @@ def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gam
     :param y_p: path-tangential origin east [m]
     :param gamma_p: path-tangential angle [rad]
     :param state: the state returned by the previous call (or :func:`initial_guidance_state`)
-    :param dt: time since the previous call [s], 0 on the first
+    :param dt: time since the previous call [s], 0 on the first; the states integrate over
+        :func:`integration_step` of it (frozen across a gap longer than max_integration_step)
     """
+    dt = integration_step(dt, params.max_integration_step)
     y_e = cross_track_error(x, y, x_p, y_p, gamma_p)
     y_int, beta_hat = state.y_int, state.beta_hat
     if params.reset_on_leg_switch:
@@ -388,5 +414,5 @@ def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gam
 __all__ = ['CRAB_SOURCES', 'GuidanceOutput', 'GuidanceParams', 'GuidanceState', 'LAWS',
            'LAW_NAMES', 'LawFunction', 'LawResult', 'check_theta', 'crab_angle',
            'crab_from_source', 'cross_track_error', 'guidance', 'initial_guidance_state',
-           'law_alos', 'law_ilos', 'law_los', 'law_nelson', 'law_vector_field',
-           'vector_field_angle']
+           'integration_step', 'law_alos', 'law_ilos', 'law_los', 'law_nelson',
+           'law_vector_field', 'vector_field_angle']
