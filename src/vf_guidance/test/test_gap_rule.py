@@ -17,8 +17,8 @@ from vf_guidance.guidance import (guidance, GuidanceParams, initial_guidance_sta
                                   integration_step, LAW_NAMES)
 
 STATE_FIELDS = ('y_int', 'beta_hat', 'u_f', 'v_f')
-CASES = [(law, 'measured') for law in LAW_NAMES] + [('vector_field', 'filtered'),
-                                                   ('los', 'filtered'), ('nelson', 'filtered')]
+CASES = ([(law, 'measured') for law in LAW_NAMES]
+         + [(law, 'filtered') for law in ('vector_field', 'los', 'nelson')])
 
 
 def _evaluate(params, state, dt, y=3.0, u=0.4, v=0.05):
