@@ -7,9 +7,9 @@ Publishes every recorded message (serialized bytes, no re-encoding) at its log t
 ``--rate``, 0 or in [MIN_RATE, MAX_RATE] (a slower rate would ask for sleeps beyond what the
 platform's clock can represent). ``--rate 0`` plays as fast as possible and waits for slow
 subscribers (keep-all, reliable). Durability is as recorded (latched topics transient-local),
-so any ROS tool or node can consume a recording. A recorded /clock is played like any topic; a bag without one gets a
-/clock from the log times, unless ``--no-clock``. DDS stays local (LOCALHOST discovery) unless
-the environment says otherwise.
+so any ROS tool or node can consume a recording. A recorded /clock is played like any topic;
+a bag without one gets a /clock from the log times, unless ``--no-clock``. DDS stays local
+(LOCALHOST discovery) unless the environment says otherwise.
 """
 
 import argparse
