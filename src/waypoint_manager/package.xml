@@ -7,6 +7,7 @@
   <maintainer email="maintainers@vf-path-following.invalid">vf-path-following maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
@@ -14,7 +15,6 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
-  <test_depend>diagnostic_msgs</test_depend>
   <test_depend>ship_testing</test_depend>
   <test_depend>python3-pytest</test_depend>
 

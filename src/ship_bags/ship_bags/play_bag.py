@@ -20,12 +20,14 @@ import time
 from ship_bags.bag_format import BagError
 from ship_bags.bag_reader import read_bag
 from ship_bags.cdr import message_class
+from ship_common.interrupts import interruptible
 
 #: Slowest and fastest accepted ``--rate`` (sim seconds per wall second) other than 0.
 MIN_RATE = 1e-3
 MAX_RATE = 1e6
 
 
+@interruptible('play_bag')
 def main(argv: list[str] | None = None) -> int:
     """Command line of play_bag."""
     ap = argparse.ArgumentParser(prog='play_bag', description=__doc__.splitlines()[1])

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 from ship_bringup import processes
 from ship_common import domains
+from ship_common.interrupts import interruptible, note
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
@@ -180,6 +181,7 @@ def output_dir_problem(folder: str) -> str | None:
 
 
 def _raise_interrupt(signum: int, frame: object) -> None:
+    note(signum)     # whatever this raises inside rclpy's conversion counts as the signal
     raise Interrupted(signal.Signals(signum).name)
 
 
@@ -256,6 +258,7 @@ def preflight(args: argparse.Namespace) -> tuple:
     return cfg, domain, log_dir, bag
 
 
+@interruptible('run_mission')
 def main(argv: list[str] | None = None) -> int:
     """Bring a mission up, watch it, and bring it down."""
     try:

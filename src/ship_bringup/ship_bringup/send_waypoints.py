@@ -11,12 +11,24 @@ Waypoints are given as numbers on the command line, in pairs, or in a YAML file:
   (a flat list or a list of pairs), or a scenario file (its waypoint_manager's
   ``waypoints_ned``).
 
-The list is checked as the waypoint manager checks it (at least two, finite, consecutive
-points distinct, open path), published once on ``/waypoints`` (nav_msgs/Path in ``map``,
-reliable, transient local) when a subscriber is there, and the tool exits 0 once the
-subscriber has acknowledged it. Bad input: one line on stderr, exit 2; no subscriber within
-``--timeout`` or no acknowledgement: exit 1. Whether the waypoint manager accepted the path it
-says on /diagnostics (``waypoints_refused``) and by republishing /path.
+The tool reports the waypoint manager's verdict, not its own guess:
+
+1. the list's form is checked at once (pairs of finite numbers, at least two, consecutive
+   points distinct, open path);
+2. once the manager is there (a subscriber on ``/waypoints``), its parameters are read through
+   its parameter service (``acceptance_radius``, ``path_type``, ``tangents_ned``,
+   ``max_waypoints``, ...) and the list is checked with the manager's own rules and values
+   (:func:`waypoint_manager.path.waypoints_verdict`: one Spec, the same checks it runs, its
+   circle of acceptance R and ranges);
+3. the list is published once on ``/waypoints`` (nav_msgs/Path in ``map``, reliable,
+   transient local), stamped with a time that names it, and the tool waits for the manager's
+   verdict on ``/waypoints_verdict`` for that stamp.
+
+Exit status: 0 only when the manager accepted the waypoints (``accepted by the waypoint
+manager: ...`` on stdout); 2 for input refused before sending (one line on stderr: the
+reason, by the manager's rules); 3 when the manager refused them (its reason); 1 when no
+manager answered within ``--timeout`` (no subscriber, no parameter service, no verdict);
+130 on SIGINT and 143 on SIGTERM (one line, no traceback).
 """
 
 import argparse
@@ -28,8 +40,15 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ship_common.params import ParameterError
-from waypoint_manager.path import check_waypoints
+from ship_common.interrupts import interruptible
+from ship_common.params import from_mapping, ParameterError
+from waypoint_manager import diag_keys as K
+from waypoint_manager.path import (check_waypoints, MAX_WAYPOINTS_LIMIT, PathParams,
+                                   waypoints_verdict)
+
+#: The waypoint manager's parameters its verdict depends on (besides the waypoints).
+MANAGER_PARAMETERS = ('path_type', 'acceptance_radius', 'tangents_ned',
+                      'completion_cross_track_bound', 'search_window', 'max_waypoints')
 
 
 class InputError(ValueError):
@@ -78,8 +97,11 @@ def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], 
     ap.add_argument('--file', help='YAML file with waypoints_ned / waypoints_enu, or a '
                     'scenario file')
     ap.add_argument('--frame-id', default='map', help='frame of the Path (default: map)')
+    ap.add_argument('--manager', default='/waypoint_manager',
+                    help='fully qualified name of the waypoint manager node (default: '
+                    '%(default)s), whose parameters the list is checked with')
     ap.add_argument('--timeout', type=float, default=10.0,
-                    help='wall seconds to wait for a subscriber and the acknowledgement')
+                    help='wall seconds to wait for the manager and its verdict')
     args = ap.parse_args(argv)
     if args.file and args.values:
         raise InputError('give waypoints on the command line or with --file, not both')
@@ -97,6 +119,52 @@ def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], 
     return pts, args
 
 
+def current_r(values: dict[str, Any]) -> float:
+    """The manager's circle of acceptance R [m] (its default if it did not say)."""
+    return float(values.get('acceptance_radius', PathParams.acceptance_radius))
+
+
+def check_with_manager(pts: list[tuple[float, float]], values: dict[str, Any]) -> None:
+    """
+    Check (north, east) waypoints with the manager's rules and parameter ``values``.
+
+    :raises InputError: the reason the manager would give
+    """
+    fields = {k: v for k, v in values.items() if k != 'max_waypoints'}
+    limit = int(values.get('max_waypoints', MAX_WAYPOINTS_LIMIT))
+    try:
+        current = from_mapping(PathParams, fields)
+        waypoints_verdict(current, [c for p in pts for c in p], limit)
+    except ParameterError as exc:
+        raise InputError('refused by the rules of the waypoint manager (acceptance_radius = '
+                         '%g m, max_waypoints = %d): %s'
+                         % (current_r(values), limit, exc)) from None
+
+
+def _manager_values(node: Any, manager: str, end: float) -> dict[str, Any] | None:
+    """
+    Read MANAGER_PARAMETERS from the manager's parameter service; None if it is not there.
+
+    One request per name: rclpy answers a request with no values at all when one of its
+    names is declared without a value (``tangents_ned`` when the tangents are automatic); such
+    a parameter is left out (its default applies, as on the manager).
+    """
+    import rclpy
+    from rcl_interfaces.srv import GetParameters
+    from rclpy.parameter import parameter_value_to_python
+    client = node.create_client(GetParameters, '%s/get_parameters' % manager.rstrip('/'))
+    if not client.wait_for_service(timeout_sec=max(end - time.monotonic(), 0.1)):
+        return None
+    futs = {n: client.call_async(GetParameters.Request(names=[n])) for n in MANAGER_PARAMETERS}
+    while not all(f.done() for f in futs.values()):
+        if time.monotonic() > end:
+            return None
+        rclpy.spin_once(node, timeout_sec=0.05)
+    return {n: parameter_value_to_python(f.result().values[0]) for n, f in futs.items()
+            if f.result() is not None and len(f.result().values) == 1}
+
+
+@interruptible('send_waypoints')
 def main(argv: list[str] | None = None) -> int:
     """Send the waypoints; see the module docstring for the exit codes."""
     try:
@@ -105,12 +173,16 @@ def main(argv: list[str] | None = None) -> int:
         print('send_waypoints: %s' % exc, file=sys.stderr)
         return 2
     import rclpy
+    from diagnostic_msgs.msg import DiagnosticStatus
     from nav_msgs.msg import Path
     from ship_common.node_support import LATCHED
     from ship_common.ros_conversions import fill_path
     rclpy.init(args=[])
     node = rclpy.create_node('send_waypoints')
     try:
+        verdicts: list[Any] = []
+        node.create_subscription(DiagnosticStatus, '/waypoints_verdict', verdicts.append,
+                                 LATCHED)
         pub = node.create_publisher(Path, '/waypoints', LATCHED)
         end = time.monotonic() + args.timeout
         while pub.get_subscription_count() < 1:
@@ -120,13 +192,35 @@ def main(argv: list[str] | None = None) -> int:
                       file=sys.stderr)
                 return 1
             rclpy.spin_once(node, timeout_sec=0.05)
-        pub.publish(fill_path(Path(), pts, args.frame_id, node.get_clock().now().nanoseconds))
-        if not pub.wait_for_all_acked(rclpy.duration.Duration(
-                seconds=max(end - time.monotonic(), 1.0))):
-            print('send_waypoints: /waypoints was not acknowledged', file=sys.stderr)
+        values = _manager_values(node, args.manager, end)
+        if values is None:
+            print('send_waypoints: %s answered no parameter request within %.0f s'
+                  % (args.manager, args.timeout), file=sys.stderr)
             return 1
-        print('send_waypoints: sent %d waypoints (%d legs) on /waypoints in %s'
-              % (len(pts), len(pts) - 1, args.frame_id))
+        try:
+            check_with_manager(pts, values)
+        except InputError as exc:
+            print('send_waypoints: %s' % exc, file=sys.stderr)
+            return 2
+        stamp_ns = node.get_clock().now().nanoseconds
+        pub.publish(fill_path(Path(), pts, args.frame_id, stamp_ns))
+        mine = str(stamp_ns)
+        while True:
+            answer = [v for v in verdicts
+                      if any(kv.key == K.VERDICT_STAMP and kv.value == mine for kv in v.values)]
+            if answer:
+                break
+            if time.monotonic() > end:
+                print('send_waypoints: no verdict from the waypoint manager on '
+                      '/waypoints_verdict within %.0f s' % args.timeout, file=sys.stderr)
+                return 1
+            rclpy.spin_once(node, timeout_sec=0.05)
+        verdict = answer[-1]
+        if verdict.level != DiagnosticStatus.OK:
+            print('send_waypoints: the waypoint manager %s' % verdict.message, file=sys.stderr)
+            return 3
+        print('send_waypoints: accepted by the waypoint manager: %d waypoints (%d legs) on '
+              '/waypoints in %s' % (len(pts), len(pts) - 1, args.frame_id))
         return 0
     finally:
         node.destroy_node()

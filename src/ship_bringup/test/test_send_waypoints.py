@@ -1,13 +1,15 @@
-"""send_waypoints: its input rules, and delivery to a waypoint manager (in-process + a CLI)."""
+"""send_waypoints: its input rules, delivery to a waypoint manager and its verdict (exit codes)."""
 
 import os
 import re
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
 from nav_msgs.msg import Path
+from rclpy.parameter import Parameter
 
 from ship_bringup.send_waypoints import InputError, main, parse_waypoints
 from ship_common.node_support import LATCHED
@@ -56,7 +58,8 @@ def test_delivered_to_the_waypoint_manager_and_exit_0():
             h.spin_for(0.1)
         out, err = proc.communicate(timeout=5.0)
         assert proc.returncode == 0, err
-        assert 'sent 3 waypoints (2 legs) on /waypoints in map' in out
+        assert ('accepted by the waypoint manager: 3 waypoints (2 legs) on /waypoints in map'
+                in out)
         assert h.spin_until(lambda: h.node.params.value.waypoints_ned
                             == (10.0, 5.0, 40.0, 5.0, 70.0, 5.0))
         assert h.spin_until(lambda: paths and len(paths[-1].poses) == 121)   # 60 m at 0.5
@@ -73,3 +76,67 @@ def test_no_subscriber_is_exit_1(capsys):
         else:
             os.environ['ROS_DOMAIN_ID'] = env_domain
     assert 'no subscriber on /waypoints within' in capsys.readouterr().err
+
+
+def _run_beside(h, argv, capsys):
+    """Run send_waypoints.main(argv) here while the harness spins in a thread; (rc, out, err)."""
+    stop = threading.Event()
+
+    def spin():
+        while not stop.is_set():
+            h.executor.spin_once(timeout_sec=0.02)
+    spinner = threading.Thread(target=spin)
+    spinner.start()
+    old = os.environ.get('ROS_DOMAIN_ID')
+    os.environ['ROS_DOMAIN_ID'] = str(h.context.get_domain_id())
+    try:
+        t0 = time.monotonic()
+        rc = main(argv)
+        took = time.monotonic() - t0
+    finally:
+        stop.set()
+        spinner.join()
+        if old is None:
+            del os.environ['ROS_DOMAIN_ID']
+        else:
+            os.environ['ROS_DOMAIN_ID'] = old
+    out, err = capsys.readouterr()
+    print('send_waypoints %s: exit %d in %.2f s: %s'
+          % (' '.join(argv), rc, took, (out + err).strip()))
+    return rc, out, err
+
+
+def test_a_leg_shorter_than_the_managers_r_is_refused_with_its_r(capsys):
+    """send_waypoints 5 10 5 13: a 3 m leg, R = 6.5 m on the manager: exit 2, not 'sent'."""
+    with RosHarness(WaypointManagerNode) as h:
+        rc, out, err = _run_beside(h, ['--timeout', '60', '5', '10', '5', '13'], capsys)
+    assert rc == 2 and not out
+    why = 'leg 1 (waypoint 1 to 2) is 3 m long, shorter than the circle of acceptance R = 6.5'
+    assert why in err and err.count('\n') == 1
+
+
+def test_the_same_leg_is_accepted_by_a_manager_with_a_smaller_r(capsys):
+    """The manager's own R (2 m), read from its parameters: the 3 m leg is accepted, exit 0."""
+    with RosHarness(WaypointManagerNode, [Parameter('acceptance_radius', value=2.0)]) as h:
+        rc, out, err = _run_beside(h, ['--timeout', '60', '5', '10', '5', '13'], capsys)
+        assert rc == 0, err
+        assert 'accepted by the waypoint manager: 2 waypoints (1 legs)' in out
+        assert h.node.params.value.waypoints_ned == (10.0, 5.0, 13.0, 5.0)
+
+
+def test_refused_by_the_manager_is_exit_3_with_its_reason(capsys):
+    """A frame the manager does not take: it refuses on /waypoints_verdict; exit 3, its reason."""
+    with RosHarness(WaypointManagerNode) as h:
+        before = h.node.params.value.waypoints_ned
+        rc, out, err = _run_beside(h, ['--timeout', '60', '--frame-id', 'odom', '0', '0', '0',
+                                       '50'], capsys)
+        assert h.node.params.value.waypoints_ned == before
+    assert rc == 3 and not out
+    assert "refused: frame_id is 'odom', expected 'map'" in err
+
+
+def test_more_waypoints_than_max_waypoints_is_refused_before_sending(capsys):
+    with RosHarness(WaypointManagerNode, [Parameter('max_waypoints', value=7)]) as h:
+        argv = ['--timeout', '60'] + [str(v) for k in range(8) for v in (0, 10 * k)]
+        rc, out, err = _run_beside(h, argv, capsys)
+    assert rc == 2 and 'at most 7 waypoints (max_waypoints), got 8' in err

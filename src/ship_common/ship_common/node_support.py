@@ -15,7 +15,6 @@ alone refuses ``delta: 6`` for a double parameter).
 
 import dataclasses
 import os
-import signal
 import sys
 import weakref
 from typing import Any, Callable, Generic, TypeVar
@@ -32,6 +31,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from ship_common import interrupts
 from ship_common.executor import LeanExecutor
 from ship_common.params import check_value, coerce, ParameterError, Spec
 
@@ -188,6 +188,13 @@ def _fmt(v: Any) -> str:
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
+#: QoS of the suite's services (``~/pause``, ``~/resume``): rclpy's default keeps the last 10
+#: requests, so a burst of 100 got 10 answers and 90 callers waited forever. Each request is
+#: answered in well under a millisecond; 1000 kept requests answer every request of a burst
+#: of up to 1000 (a client should use the same depth for its responses).
+SERVICE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+
 #: History depth of the per-step publishers. The bag recorder is not part of the lockstep
 #: loop: under CPU load it may fall behind, and a reliable keep-last writer drops what a slow
 #: reader has not acknowledged once its history is full (docs/benchmarks.md has the losses a
@@ -261,10 +268,23 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
     Start a node, spin it until SIGINT or shutdown, and clean up (ros2/demos style).
 
     A parameter refused at start-up ends the node with exit code 2 and the reason on stderr.
+    SIGINT or SIGTERM at any moment (start-up, spin, clean-up) ends it with exit code 0 and no
+    traceback, whatever exception the signal raised where it landed
+    (:mod:`ship_common.interrupts`; rclpy's message conversion turns it into a RuntimeError).
     """
-    # A process started from a non-interactive shell's background job inherits SIGINT ignored;
-    # restore Python's handler so that Ctrl-C / SIGINT always stops the node cleanly.
-    signal.signal(signal.SIGINT, signal.default_int_handler)
+    # Before rclpy.init, whose C handler calls this one; it also restores a SIGINT inherited
+    # as ignored (a non-interactive shell's background job), so that SIGINT always stops us.
+    interrupts.install()
+    try:
+        return _run_node(factory, args)
+    except BaseException:  # noqa: B902 - after a signal, any exception is the signal's doing
+        if interrupts.signal_seen() is None:
+            raise
+        rclpy.try_shutdown()
+        return 0
+
+
+def _run_node(factory: Callable[[], Node], args: list[str] | None) -> int:
     rclpy.init(args=args)
     node = None
     try:

@@ -15,12 +15,17 @@ node reads once at start-up: its ROS parameter is declared read-only, so a run-t
 refused instead of being accepted and ignored.
 """
 
+import array
 import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, Sequence, TypeVar
 
 T = TypeVar('T')
+
+#: What a list parameter may arrive as: rclpy hands a double array from the parameter service
+#: (or a params file) over as ``array('d', ...)``.
+SEQUENCES = (list, tuple, array.array)
 
 
 class ParameterError(ValueError):
@@ -45,6 +50,7 @@ class Spec:
     choices: tuple[str, ...] | None = None
     min_length: int = 0
     read_only: bool = False
+    max_length: int = 0     #: most values of a list parameter (0: no bound)
 
     def text(self) -> str:
         """Human-readable description with unit and range, for ParameterDescriptor."""
@@ -67,14 +73,15 @@ class Spec:
 def param(default: Any, description: str, unit: str = '', low: float | None = None,
           high: float | None = None, *, low_open: bool = False, high_open: bool = False,
           choices: Sequence[str] | None = None, min_length: int = 0,
-          read_only: bool = False) -> Any:
+          read_only: bool = False, max_length: int = 0) -> Any:
     """
     Make a dataclass field carrying a :class:`Spec`.
 
     :param read_only: the node applies the value only at start-up (declared read-only)
+    :param max_length: a list parameter takes at most this many values (0: no bound)
     """
     spec = Spec(description, unit, low, high, low_open, high_open,
-                tuple(choices) if choices else None, min_length, read_only)
+                tuple(choices) if choices else None, min_length, read_only, max_length)
     if isinstance(default, (list, tuple)):
         default = tuple(default)
     return dataclasses.field(default=default, metadata={'spec': spec})
@@ -103,7 +110,7 @@ def coerce(value: Any, default: Any) -> Any:
     if (isinstance(default, int) and isinstance(value, float) and math.isfinite(value)
             and value.is_integer()):
         return int(value)
-    if isinstance(default, tuple) and isinstance(value, (list, tuple)):
+    if isinstance(default, tuple) and isinstance(value, SEQUENCES):
         return tuple(float(v) if isinstance(v, int) and not isinstance(v, bool) else v
                      for v in value)
     return value
@@ -154,8 +161,11 @@ def check_value(name: str, value: Any, default: Any, spec: Spec) -> None:
             raise ParameterError(name, 'must be one of %s, got %r'
                                  % (', '.join(spec.choices), value))
     elif isinstance(default, tuple):
-        if not isinstance(value, (list, tuple)):
+        if not isinstance(value, SEQUENCES):
             raise ParameterError(name, 'must be a list of numbers, got %r' % (value,))
+        if spec.max_length and len(value) > spec.max_length:
+            raise ParameterError(name, 'takes at most %d values, got %d'
+                                 % (spec.max_length, len(value)))
         if len(value) < spec.min_length:
             raise ParameterError(name, 'needs at least %d values, got %d'
                                  % (spec.min_length, len(value)))

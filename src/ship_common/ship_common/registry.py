@@ -53,6 +53,9 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/waypoints', 'nav_msgs/msg/Path', '',
               'new waypoints in map (ENU) at run time (a user or send_waypoints)',
               recorded=False),
+    TopicSpec('/waypoints_verdict', 'diagnostic_msgs/msg/DiagnosticStatus', 'waypoint_manager',
+              'verdict on the last /waypoints: OK accepted or ERROR refused with the reason; '
+              'stamp_ns names the message it answers', latched=True, recorded=False),
     TopicSpec('/heading_ref', 'std_msgs/msg/Float64', 'vf_guidance',
               'desired heading psi_d of eq. (43), ENU yaw [rad]', per_step=True, column='psi_d'),
     TopicSpec('/guidance_paused', 'std_msgs/msg/Bool', 'vf_guidance',

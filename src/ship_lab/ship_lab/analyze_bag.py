@@ -24,6 +24,7 @@ import sys
 from ship_bags.bag_format import BagError
 from ship_bags.bag_reader import closed_cleanly
 from ship_bags.bag_to_series import load_series, replay_guidance
+from ship_common.interrupts import interruptible
 from ship_common.limits import RUDDER_STOP_RAD
 from ship_common.params import ParameterError
 from ship_common.scenario import ScenarioError
@@ -31,6 +32,7 @@ from ship_mission.metrics import (compute_metrics, format_metrics, jsonable as _
                                   mark_missing)
 
 
+@interruptible('analyze_bag')
 def main(argv: list[str] | None = None) -> int:
     """Command line: metrics, JSON, plots and replay of mission bags."""
     ap = argparse.ArgumentParser(prog='analyze_bag', description=__doc__.splitlines()[1])

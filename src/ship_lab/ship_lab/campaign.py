@@ -32,6 +32,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS
@@ -407,6 +408,7 @@ def summary(rows: list[dict[str, Any]]) -> str:
     return '\n'.join(lines)
 
 
+@interruptible('campaign')
 def main(argv: list[str] | None = None) -> int:
     """Command line: campaign SPEC.yaml [--scheduler ADDRESS] [--out DIR]."""
     import yaml

@@ -30,6 +30,7 @@ from typing import Any
 
 import yaml
 
+from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import ScenarioError
 from ship_mission.closed_loop import run_batch
@@ -169,6 +170,7 @@ def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
     return paths
 
 
+@interruptible('compare_laws')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``compare_laws``."""
     ap = argparse.ArgumentParser(prog='compare_laws', description=__doc__.splitlines()[1])

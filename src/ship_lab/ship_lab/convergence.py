@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import ScenarioError
 from ship_mission.closed_loop import run_batch
@@ -255,6 +256,7 @@ def draw(cases: dict[str, list[Case]], out_dir: str) -> list[str]:
     return paths
 
 
+@interruptible('convergence')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``convergence``."""
     ap = argparse.ArgumentParser(prog='convergence', description=__doc__.splitlines()[1])

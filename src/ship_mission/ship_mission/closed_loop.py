@@ -23,6 +23,7 @@ from typing import Any, Callable, NamedTuple
 import numpy as np
 
 from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_step
+from ship_common.interrupts import interruptible
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_mission.suite_config import (load_config, OFF_PATH_REASON, SuiteConfig,
                                        time_limit_reason)
@@ -162,6 +163,7 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
                       reason)
 
 
+@interruptible('batch_run')
 def main(argv: list[str] | None = None) -> int:
     """Command line: run scenarios in-process and print their metrics."""
     from ship_mission.metrics import compute_metrics, format_metrics, jsonable

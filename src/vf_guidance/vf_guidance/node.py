@@ -26,12 +26,17 @@ so; output resumes when good input returns.
 The law (``guidance_law``) and its parameters are ROS parameters (see
 :class:`vf_guidance.guidance.GuidanceParams`). The law's state (ILOS integral, ALOS estimate,
 crab-angle filter) lives here between evaluations; a run-time change of ``guidance_law`` or
-``crab_source`` restarts it from zero and says so on /diagnostics.
+``crab_source`` restarts it from zero and says so on /diagnostics. Across a gap (a pause, a
+stale period, an odometry outage: a step since the last evaluation longer than
+``max_integration_step``) the state is frozen, not integrated over the gap (the gap rule of
+:mod:`vf_guidance.guidance`).
 
 Services (std_srvs/Trigger) ``~/pause`` and ``~/resume`` (``/vf_guidance/pause``,
 ``/vf_guidance/resume``): paused, no heading reference is published, the latched
 ``/guidance_paused`` (std_msgs/Bool) is true, and the autopilot holds the rudder amidships at
-once (it listens to /guidance_paused, so it need not wait for its input timeout).
+once (it listens to /guidance_paused, so it need not wait for its input timeout). The services
+keep 1000 requests (``ship_common.node_support.SERVICE_QOS``), so each request of a burst is
+answered.
 """
 
 import math
@@ -47,7 +52,7 @@ from std_srvs.srv import Trigger
 
 from ship_common.inputs import DataClock, is_stale, StampPairer
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED,
-                                      OK, ParamBinding, run_node, STEADY, WARN)
+                                      OK, ParamBinding, run_node, SERVICE_QOS, STEADY, WARN)
 from ship_common.params import param, validate_fields
 from ship_common.ros_conversions import (float64_msg, heading_to_topic, Measurement,
                                          MessageRefused, odometry_to_measurement,
@@ -107,8 +112,10 @@ class GuidanceNode(Node):
         self.paused = False
         self.pub_paused = self.create_publisher(Bool, '/guidance_paused', LATCHED)
         self.pub_paused.publish(Bool(data=False))
-        self.create_service(Trigger, '~/pause', lambda req, res: self._set_paused(True, res))
-        self.create_service(Trigger, '~/resume', lambda req, res: self._set_paused(False, res))
+        self.create_service(Trigger, '~/pause', lambda req, res: self._set_paused(True, res),
+                            qos_profile=SERVICE_QOS)
+        self.create_service(Trigger, '~/resume', lambda req, res: self._set_paused(False, res),
+                            qos_profile=SERVICE_QOS)
 
     def _set_paused(self, paused: bool, res: Trigger.Response) -> Trigger.Response:
         """Pause or resume the heading reference; answer the Trigger service."""

@@ -16,3 +16,8 @@ FEASIBILITY_DETAIL = 'feasibility_detail'  #: one line with the numbers of the w
 HEADING_LOOPS = 'heading_loops'      #: full 360 deg turns on one leg, whole mission
 LEG_HEADING_LOOPS = 'leg_heading_loops'  #: the same on the active leg
 WAYPOINTS_REFUSED = 'waypoints_refused'  #: '-' or why the last /waypoints was refused
+
+#: /waypoints_verdict (DiagnosticStatus): its name and keys; send_waypoints reads them.
+VERDICT_NAME = 'waypoint_manager: waypoints'
+VERDICT_STAMP = 'stamp_ns'             #: header stamp [ns] of the /waypoints it answers, or '-'
+VERDICT_WAYPOINTS = 'waypoints'        #: number of poses in that message

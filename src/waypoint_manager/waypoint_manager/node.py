@@ -8,10 +8,14 @@ Subscribes
     time), the observer assumes ``assumed_speed_through_water``.
     ``/waypoints`` (nav_msgs/Path in ``map``, ENU; reliable, volatile: matches volatile and
     transient-local publishers): new waypoints at run time. Validated like ``waypoints_ned``
-    (it is set through that parameter): at least two poses, finite, consecutive points
-    distinct and at least R apart, open path. Accepted, the path is replaced, /path
-    republished and the mission restarts at leg 1; refused, the old path stays and
-    /diagnostics says why (``waypoints_refused``).
+    (it is set through that parameter): at most ``max_waypoints`` poses, at least two,
+    finite, consecutive points distinct and at least R apart, open path. The pose count and
+    the frame are read from the serialized message before it is deserialized
+    (:mod:`ship_common.cdr_peek`), so that an oversized message is refused in microseconds
+    instead of the 11 s rclpy needs to convert 100,000 poses. Accepted, the path is replaced,
+    /path republished and the mission restarts at leg 1; refused, the old path stays and
+    /diagnostics says why (``waypoints_refused``). Either way the verdict is published on
+    ``/waypoints_verdict``.
 Publishes
     ``/path`` (nav_msgs/Path, transient local): the planned path in ``map``, sampled every
     ``path_sample_step`` m, for late joiners and displays; at most ``path_max_points`` points
@@ -25,6 +29,10 @@ Publishes
     why it failed, e.g. 'passed waypoint 4 at 212 m off the path' (see waypoint_manager.path).
     ``/current_estimate`` (geometry_msgs/Vector3Stamped): the current observer's estimate of
     the ocean current in ``map`` (ENU) [m/s], stamp = the odometry it used.
+    ``/waypoints_verdict`` (diagnostic_msgs/DiagnosticStatus, transient local): the verdict on
+    the last /waypoints message: level OK (accepted) or ERROR (refused), message ``accepted:
+    ...`` or ``refused: <reason>``, values ``stamp_ns`` (the header stamp of the message it
+    answers) and ``waypoints``. send_waypoints waits for it.
     ``/diagnostics``: active leg, progress, theta*, switching rule, dropped messages, the
     feasibility of the remaining legs (ERROR when one is infeasible, WARN when slow), heading
     loops (WARN), the failure reason (ERROR). Keys: waypoint_manager.diag_keys.
@@ -38,13 +46,16 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped, Vector3Stamped
 from nav_msgs.msg import Odometry, Path as PathMsg
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from std_msgs.msg import Bool, Float64, String
 
+from ship_common.cdr_peek import header_and_sequence_length, NotCdr
 from ship_common.inputs import DataClock, is_stale
 from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
                                       LATCHED, OK, ParamBinding, run_node, WARN)
@@ -56,7 +67,8 @@ from waypoint_manager import diag_keys as K
 from waypoint_manager.current_observer import ObserverParams
 from waypoint_manager.mission_check import (CheckParams, CheckState, INFEASIBLE,
                                             leg_directions, LoopState, mission_check, SLOW)
-from waypoint_manager.path import make_path, PathParams, PathState, sample_step_within
+from waypoint_manager.path import (check_waypoint_count, make_path, MAX_WAYPOINTS_LIMIT,
+                                   PathParams, PathState, sample_step_within)
 
 #: /waypoints: reliable and volatile, so both volatile and transient-local publishers match.
 WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
@@ -69,8 +81,12 @@ class WaypointNodeSettings:
 
     path_sample_step: float = param(0.5, 'Spacing of the points published on /path', 'm',
                                     0.0, 100.0, low_open=True)
-    path_max_points: int = param(20000, 'Most points on /path (about 1 MB); a finer '
-                                 'path_sample_step is coarsened to fit', '1', 100, 1_000_000)
+    path_max_points: int = param(20000, 'Most points on /path (1.4 MB; about 1 s to build and '
+                                 'serialize on a busy 2-core machine); a finer '
+                                 'path_sample_step is coarsened to fit', '1', 100, 20000)
+    max_waypoints: int = param(1000, 'Most waypoints taken from /waypoints or waypoints_ned; a '
+                               'longer /waypoints is refused before it is deserialized', '1',
+                               2, MAX_WAYPOINTS_LIMIT)
     frame_id: str = param('map', 'World frame of /path and /path_reference (ENU)')
     speed_through_water_timeout: float = param(
         1.0, 'A /speed_through_water older than this (sim time) is not used: the observer '
@@ -89,7 +105,10 @@ class WaypointManagerNode(Node):
         super().__init__('waypoint_manager', **kwargs)
         self.settings = ParamBinding(self, WaypointNodeSettings,
                                      on_change=lambda _s: self._publish_path())
-        self.params = ParamBinding(self, PathParams, on_change=self._new_path)
+        self.params = ParamBinding(
+            self, PathParams, on_change=self._new_path,
+            check=lambda p: check_waypoint_count(len(p.waypoints_ned),
+                                                 self.settings.value.max_waypoints))
         self.observer = ParamBinding(self, ObserverParams)
         self.checks = ParamBinding(self, CheckParams)
         self.path = make_path(self.params.value)
@@ -108,10 +127,12 @@ class WaypointManagerNode(Node):
         self.pub_done = self.create_publisher(Bool, '/mission_complete', LATCHED)
         self.pub_failed = self.create_publisher(String, '/mission_failed', LATCHED)
         self.pub_current = fast_publisher(self, Vector3Stamped, '/current_estimate')
+        self.pub_verdict = self.create_publisher(DiagnosticStatus, '/waypoints_verdict', LATCHED)
         self.diag = Diagnostics(self, K.STATUS_NAME)
         fast_subscription(self, Odometry, '/odom', self.on_odom)
         fast_subscription(self, Float64, '/speed_through_water', self.on_speed)
-        self.create_subscription(PathMsg, '/waypoints', self.on_waypoints, WAYPOINTS_QOS)
+        self.create_subscription(PathMsg, '/waypoints', self.on_waypoints_raw, WAYPOINTS_QOS,
+                                 raw=True)
         self._publish_path()
         self.pub_done.publish(Bool(data=False))
         self.pub_failed.publish(String(data=''))
@@ -156,22 +177,46 @@ class WaypointManagerNode(Node):
         if math.isfinite(msg.data):
             self.u_water = (float(msg.data), self._now())
 
+    def on_waypoints_raw(self, data: bytes) -> None:
+        """Refuse an oversized or foreign /waypoints from its bytes; else deserialize it."""
+        try:
+            head = header_and_sequence_length(data)
+        except NotCdr as exc:
+            self._refuse('not a nav_msgs/Path (%s)' % exc, None, 0)
+            return
+        refusal = self._refusal(head.frame_id, head.count)
+        if refusal:
+            self._refuse(refusal, head.stamp_ns, head.count)
+            return
+        self.on_waypoints(deserialize_message(data, PathMsg))
+
+    def _refusal(self, frame_id: str, count: int) -> str:
+        frame = self.settings.value.frame_id
+        if frame_id != frame:
+            return 'frame_id is %r, expected %r' % (frame_id, frame)
+        if count < 2:
+            return 'needs at least two poses, got %d' % count
+        limit = self.settings.value.max_waypoints
+        if count > limit:
+            return '%d poses, more than max_waypoints = %d' % (count, limit)
+        return ''
+
     def on_waypoints(self, msg: PathMsg) -> None:
         """Validate new waypoints (through the ``waypoints_ned`` parameter) and apply them."""
-        frame = self.settings.value.frame_id
-        if msg.header.frame_id != frame:
-            self._refuse('frame_id is %r, expected %r' % (msg.header.frame_id, frame))
+        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        refusal = self._refusal(msg.header.frame_id, len(msg.poses))
+        if refusal:
+            self._refuse(refusal, stamp_ns, len(msg.poses))
             return
         pts = path_to_points_ned(msg)
         flat = [c for p in pts for c in p]
-        if len(pts) < 2:
-            self._refuse('needs at least two poses, got %d' % len(pts))
-            return
         res = self.set_parameters([Parameter('waypoints_ned', value=flat)])[0]
         if not res.successful:
-            self._refuse(res.reason)
+            self._refuse(res.reason, stamp_ns, len(pts))
             return
         self.refused = '-'
+        self._verdict(OK, 'accepted: %d waypoints, %d legs; restarting at leg 1'
+                      % (len(pts), len(pts) - 1), stamp_ns, len(pts))
         self.get_logger().info('new waypoints from /waypoints: %d legs' % (len(pts) - 1))
         self.diag.set(OK, 'new waypoints from /waypoints: %d legs, restarting at leg 1'
                       % (len(pts) - 1), **{K.WAYPOINTS_REFUSED: '-', K.LEGS: len(pts) - 1,
@@ -179,8 +224,17 @@ class WaypointManagerNode(Node):
                                            K.MISSION_COMPLETE: 'false'})
         self.diag.publish()
 
-    def _refuse(self, reason: str) -> None:
+    def _verdict(self, level: bytes, message: str, stamp_ns: int | None, count: int) -> None:
+        st = DiagnosticStatus(level=level, name=K.VERDICT_NAME, message=message,
+                              hardware_id=self.get_fully_qualified_name())
+        st.values = [KeyValue(key=K.VERDICT_STAMP, value='-' if stamp_ns is None
+                              else str(stamp_ns)),
+                     KeyValue(key=K.VERDICT_WAYPOINTS, value=str(count))]
+        self.pub_verdict.publish(st)
+
+    def _refuse(self, reason: str, stamp_ns: int | None, count: int) -> None:
         self.refused = ' '.join(reason.split())
+        self._verdict(ERROR, 'refused: %s' % self.refused, stamp_ns, count)
         self.get_logger().warn('refused /waypoints (old path kept): %s' % self.refused)
         self.diag.set(WARN, 'refused /waypoints, old path kept: %s' % self.refused,
                       **{K.WAYPOINTS_REFUSED: self.refused})

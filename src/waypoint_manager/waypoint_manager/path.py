@@ -25,7 +25,7 @@ array element per ship (each ship on its own leg); ``switched`` is not reported 
 
 import bisect
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Protocol, Sequence
 
 import numpy as np
@@ -40,6 +40,11 @@ PAPER_WAYPOINTS: tuple[tuple[float, float], ...] = (
     (440.0, 18.0))
 
 
+#: Hard top of the waypoint manager's ``max_waypoints`` (and of any waypoint list): beyond
+#: it a list costs the manager more than a control period to check and to draw on /path.
+MAX_WAYPOINTS_LIMIT = 10_000
+
+
 def _flat(points: Sequence[tuple[float, float]]) -> tuple[float, ...]:
     return tuple(float(c) for p in points for c in p)
 
@@ -50,7 +55,7 @@ class PathParams:
 
     waypoints_ned: tuple[float, ...] = param(
         _flat(PAPER_WAYPOINTS), 'Waypoints as a flat list of (north, east) pairs in NED', 'm',
-        -1e7, 1e7, min_length=4)
+        -1e7, 1e7, min_length=4, max_length=2 * MAX_WAYPOINTS_LIMIT)
     path_type: str = param('straight', 'Path between the waypoints: straight legs or a cubic '
                            'Hermite spline', choices=('straight', 'hermite'))
     acceptance_radius: float = param(
@@ -112,6 +117,36 @@ def check_waypoints(wps: npt.NDArray[np.float64], radius: float) -> None:
                                  % (i + 1, i + 1, i + 2, length, radius))
     if np.array_equal(wps[0], wps[-1]):
         raise ParameterError(name, 'the path must be open: first and last waypoint are equal')
+
+
+def check_waypoint_count(n_values: int, max_waypoints: int) -> None:
+    """
+    Refuse a list of more than ``max_waypoints`` waypoints (``n_values`` flat values).
+
+    The waypoint manager runs it on ``/waypoints`` before it converts the message (a message
+    of 100,000 poses froze it 6-8 s) and on ``waypoints_ned``; send_waypoints runs it with the
+    running manager's ``max_waypoints``.
+    """
+    if n_values > 2 * max_waypoints:
+        raise ParameterError('waypoints_ned', 'at most %d waypoints (max_waypoints), got %d'
+                             % (max_waypoints, (n_values + 1) // 2))
+
+
+def waypoints_verdict(current: PathParams, waypoints_ned: Sequence[float],
+                      max_waypoints: int) -> PathParams:
+    """
+    Apply the waypoint manager's rules to new waypoints; return the new params or refuse.
+
+    The rules the manager runs when ``waypoints_ned`` is set (from /waypoints or the parameter
+    service): at most ``max_waypoints``, every range of :class:`PathParams` and
+    :func:`check_waypoints` with the manager's own circle of acceptance R, and its other
+    parameters (e.g. user tangents must still give one per waypoint).
+
+    :param current: the manager's parameters (R, path type, tangents, ...)
+    :raises ParameterError: the reason the manager gives for refusing them
+    """
+    check_waypoint_count(len(waypoints_ned), max_waypoints)
+    return replace(current, waypoints_ned=tuple(float(c) for c in waypoints_ned))
 
 
 @dataclass(frozen=True)
