@@ -1,5 +1,7 @@
 """In-process: the guidance's ~/pause and ~/resume services, and the autopilot's answer."""
 
+import time
+
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
@@ -10,7 +12,7 @@ from std_srvs.srv import Trigger
 
 from heading_autopilot.node import AutopilotNode
 from ship_common.angles import wrap_to_pi
-from ship_common.node_support import LATCHED
+from ship_common.node_support import LATCHED, SERVICE_QOS
 from ship_common.ros_conversions import fill_odometry, fill_path_reference
 from ship_testing.node_harness import RosHarness
 from vf_guidance.node import GuidanceNode
@@ -141,3 +143,16 @@ def test_no_heading_jump_after_a_600_s_pause(law, gap_rule=True):
     finally:
         h.autopilot.destroy_node()
         h.close()
+
+
+@pytest.mark.parametrize('service', ['/vf_guidance/pause', '/vf_guidance/resume'])
+def test_a_burst_of_100_requests_gets_100_answers(h, service):
+    """100 requests sent at once, before the node spins: every one is answered (not 10)."""
+    client = h.probe.create_client(Trigger, service, qos_profile=SERVICE_QOS)
+    assert client.wait_for_service(timeout_sec=30.0)
+    t0 = time.monotonic()
+    futs = [client.call_async(Trigger.Request()) for _ in range(100)]
+    assert h.spin_until(lambda: all(f.done() for f in futs), 60.0), \
+        '%d of 100 answered' % sum(f.done() for f in futs)
+    print('%s: 100 requests answered in %.3f s' % (service, time.monotonic() - t0))
+    assert all(f.result().success for f in futs)
