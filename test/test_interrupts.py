@@ -69,7 +69,7 @@ def test_a_signal_under_load_ends_the_node_with_0_and_no_traceback(module, sig):
                 proc.wait()
         reader.join(timeout=DEADLINE)
         err = ''.join(lines)
-        print('%s: %s after %.2f s and %d states: exit %d' % (module, signal.Signals(sig).name,
-                                                             delay, k, rc))
+        print('%s: %s after %.2f s and %d states: exit %d'
+              % (module, signal.Signals(sig).name, delay, k, rc))
         assert rc == 0, err
         assert 'Traceback' not in err, err
