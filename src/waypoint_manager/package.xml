@@ -15,6 +15,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
+  <test_depend>rcl_interfaces</test_depend>
   <test_depend>ship_testing</test_depend>
   <test_depend>python3-pytest</test_depend>
 

@@ -120,7 +120,7 @@ def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], 
 
 
 def current_r(values: dict[str, Any]) -> float:
-    """The manager's circle of acceptance R [m] (its default if it did not say)."""
+    """Return the manager's circle of acceptance R [m] (its default if it did not say)."""
     return float(values.get('acceptance_radius', PathParams.acceptance_radius))
 
 

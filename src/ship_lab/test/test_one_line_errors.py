@@ -2,15 +2,30 @@
 
 import glob
 import os
-import sys
 
 import pytest
+from nav_msgs.msg import Odometry
+from rclpy.serialization import serialize_message
+from std_msgs.msg import Float64
 
 from ship_bags import play_bag
+from ship_bags.bag_writer import BagWriter, qos_dict
+from ship_common.ros_conversions import fill_odometry
 from ship_lab import analyze_bag, campaign, compare_laws, convergence
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_bag_series import _write  # noqa: E402
+
+def _write(folder, steps):
+    """Write ``steps`` states at 10 Hz (odometry and a rudder command), zstd chunks."""
+    w = BagWriter(folder, {}, {'scenario_name': 'synthetic'})
+    q = [qos_dict('reliable', 'volatile', 10)]
+    w.add_topic('/odom', 'nav_msgs/msg/Odometry', q)
+    w.add_topic('/rudder_cmd', 'std_msgs/msg/Float64', q)
+    for k in range(steps):
+        ns = k * 100_000_000
+        w.write('/odom', ns, serialize_message(fill_odometry(Odometry(), ns, 0.1 * k, 2.0, 0.0,
+                                                             1.0, 0.0, 0.0)))
+        w.write('/rudder_cmd', ns, serialize_message(Float64(data=0.1)))
+    w.close()
 
 
 def _one_line(capsys, prog):
