@@ -73,3 +73,39 @@ def test_a_signal_under_load_ends_the_node_with_0_and_no_traceback(module, sig):
               % (module, signal.Signals(sig).name, delay, k, rc))
         assert rc == 0, err
         assert 'Traceback' not in err, err
+
+
+def _ignore_sigint():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)   # as a non-interactive shell's background job
+
+
+@pytest.mark.parametrize('package', ['ship_bringup', 'ship_lab', 'ship_bags', 'ship_mission',
+                                     'vf_guidance', 'waypoint_manager', 'heading_autopilot',
+                                     'ship_sim'])
+def test_an_inherited_ignored_sigint_gets_its_default_back_on_import(package):
+    out = subprocess.run([sys.executable, '-c', 'import signal, %s; print(signal.getsignal('
+                          'signal.SIGINT) == signal.SIG_DFL)' % package],
+                         preexec_fn=_ignore_sigint, capture_output=True, text=True,
+                         timeout=DEADLINE)
+    assert out.stdout.strip() == 'True', out.stderr
+
+
+def test_a_node_started_with_sigint_ignored_still_stops_on_sigint():
+    with RosHarness() as h:
+        odom = h.publisher(Odometry, '/odom')
+        env = dict(os.environ, ROS_DOMAIN_ID=str(h.domain_id),
+                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+        proc = subprocess.Popen([sys.executable, '-m', 'heading_autopilot.node'], env=env,
+                                preexec_fn=_ignore_sigint, text=True,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        try:
+            assert h.spin_until(lambda: odom.get_subscription_count() >= 1
+                                or proc.poll() is not None, DEADLINE)
+            proc.send_signal(signal.SIGINT)
+            rc = proc.wait(timeout=DEADLINE)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        err = proc.stderr.read()
+        assert rc == 0 and 'Traceback' not in err, err

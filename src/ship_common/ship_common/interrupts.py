@@ -44,6 +44,21 @@ def _on_signal(signum: int, frame: Any) -> None:
         raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
+def restore_ignored_sigint() -> None:
+    """
+    Give an inherited ignored SIGINT its default action back (until :func:`install`).
+
+    Called from the ``__init__`` of every package with a tool or a node, the first code of
+    ours a program runs: a background job of a non-interactive shell starts with SIGINT
+    ignored, and Python keeps it ignored, so a SIGINT during the imports (up to 2 s on a busy
+    machine) was lost. With the default action it ends the program at once, killed by SIGINT
+    (shell status 130), nothing having started. A SIGINT that is not ignored is left alone
+    (Python's handler; a test runner's).
+    """
+    if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def install() -> dict[int, Any]:
     """
     Handle SIGINT and SIGTERM (first raises, later ones are remembered); see the module.
