@@ -87,18 +87,18 @@ def test_pause_stops_the_heading_reference_and_the_rudder_goes_amidships_at_once
     assert rudder[-1].data != 0.0 and h.autopilot.safe_reason == ''
 
 
-@pytest.mark.parametrize('law', ['ilos', 'alos'])
-def test_no_heading_jump_after_a_600_s_pause(law, gap_rule=True):
+def pause_jump(law, gap_rule=True):
     """
-    A 600 s pause in sim time: the law's state is frozen over it (the gap rule).
+    Return (largest normal heading step, heading change across a 600 s pause) [rad].
 
-    30 normal states 0.1 s apart, then 1500 states 0.4 s apart while paused (each answered
-    with amidships), then resumed: the first heading after the pause differs from the last before
-    it by no more than the largest change of a normal step (before the rule, ILOS integrated
-    600 s in one Euler step).
+    The ship 5 m to starboard: 30 normal states 0.1 s apart, then 1500 states 0.4 s apart
+    while paused (each answered with amidships), then resumed; the change is from the last
+    heading before the pause to the first after it. ``gap_rule=False`` sets
+    max_integration_step to 3600 s: the law integrates the whole gap in one Euler step, as
+    before the rule.
     """
     overrides = [Parameter('guidance_law', value=law)]
-    if not gap_rule:      # (for the docs: the jump without the rule)
+    if not gap_rule:
         overrides.append(Parameter('max_integration_step', value=3600.0))
     h = RosHarness(GuidanceNode, SIM + overrides)
     h.autopilot = AutopilotNode(context=h.context, parameter_overrides=SIM)
@@ -135,14 +135,20 @@ def test_no_heading_jump_after_a_600_s_pause(law, gap_rule=True):
             ref.publish(fill_path_reference(PoseStamped(), stamp, 1.2, 0.0, 0.0))
             assert h.spin_until(lambda: len(heading) > n_heading + k - 1, 30.0)
         jump = abs(wrap_to_pi(heading[n_heading].data - last))
-        print('%s: largest normal heading step %.3g rad, after the 600 s pause %.3g rad'
-              % (law, normal, jump))
-        assert normal > 0.0
-        assert jump <= normal or not gap_rule
         return normal, jump
     finally:
         h.autopilot.destroy_node()
         h.close()
+
+
+@pytest.mark.parametrize('law', ['ilos', 'alos'])
+def test_no_heading_jump_after_a_600_s_pause(law):
+    """A 600 s pause in sim time: the law's state is frozen over it (the gap rule)."""
+    normal, jump = pause_jump(law)
+    print('%s: largest normal heading step %.3g rad, after the 600 s pause %.3g rad'
+          % (law, normal, jump))
+    assert normal > 0.0
+    assert jump <= normal
 
 
 @pytest.mark.parametrize('service', ['/vf_guidance/pause', '/vf_guidance/resume'])
