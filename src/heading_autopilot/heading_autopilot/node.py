@@ -21,7 +21,9 @@ While ``/guidance_paused`` (std_msgs/Bool, transient local, from vf_guidance) is
 the same at once: rudder amidships for each odometry, 'safe output: guidance paused'.
 Likewise for an odometry stamp that goes backwards or jumps more than ``max_step`` ahead
 (:mod:`ship_common.stamp_guard`): the reference filter integrates over the step, so a bad
-stamp would ask it for an absurd number of substeps.
+stamp would ask it for an absurd number of substeps. A pause or an outage therefore restarts
+the controller from the measured heading; the core's own gap rule (``max_integration_step``,
+:mod:`heading_autopilot.smc`) freezes filter and integral over any longer step it is given.
 """
 
 import math

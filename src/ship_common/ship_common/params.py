@@ -65,6 +65,8 @@ class Spec:
             out += ', range %s%s, %s%s' % (opening, lo, hi, closing)
         if self.choices:
             out += ', one of: ' + ', '.join(self.choices)
+        if self.max_length:
+            out += ', at most %d values' % self.max_length
         if self.read_only:
             out += '; read-only: applied at start-up only'
         return out
