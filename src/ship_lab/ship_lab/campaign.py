@@ -32,6 +32,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS
@@ -407,6 +408,7 @@ def summary(rows: list[dict[str, Any]]) -> str:
     return '\n'.join(lines)
 
 
+@interruptible('campaign')
 def main(argv: list[str] | None = None) -> int:
     """Command line: campaign SPEC.yaml [--scheduler ADDRESS] [--out DIR]."""
     import yaml
@@ -425,6 +427,10 @@ def main(argv: list[str] | None = None) -> int:
         if not runs:
             raise SpecError('the spec gives no runs')
         plan_chunks(base, runs, opts['time_limit'], opts['chunk_size'])
+    except UnicodeDecodeError as exc:
+        print('campaign: cannot read %s: not UTF-8 text (byte 0x%02x at offset %d)'
+              % (args.spec, exc.object[exc.start], exc.start), file=sys.stderr)
+        return 2
     except (OSError, yaml.YAMLError) as exc:
         print('campaign: cannot read %s: %s' % (args.spec, str(exc).splitlines()[0]),
               file=sys.stderr)

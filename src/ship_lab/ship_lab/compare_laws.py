@@ -31,6 +31,7 @@ from typing import Any
 
 import yaml
 
+from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError, spec_of
 from ship_common.scenario import ScenarioError
 from ship_mission.closed_loop import run_batch
@@ -92,7 +93,12 @@ def parse_set(items: list[str]) -> dict[str, dict[str, Any]]:
                                  % ', '.join(known))
         if node == NODE_GUIDANCE and key == 'guidance_law':
             raise ParameterError(lhs, 'use --laws to choose the laws')
-        out.setdefault(node, {})[key] = yaml.safe_load(value)
+        try:
+            parsed = yaml.safe_load(value)
+        except yaml.YAMLError as exc:
+            why = getattr(exc, 'problem', None) or str(exc).splitlines()[0]
+            raise ParameterError(lhs, 'value %r is not YAML (%s)' % (value, why)) from None
+        out.setdefault(node, {})[key] = parsed
     return out
 
 
@@ -169,6 +175,7 @@ def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
     return paths
 
 
+@interruptible('compare_laws')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``compare_laws``."""
     ap = argparse.ArgumentParser(prog='compare_laws', description=__doc__.splitlines()[1])
