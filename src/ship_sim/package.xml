@@ -13,6 +13,7 @@
   <exec_depend>ship_common</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
 
   <test_depend>diagnostic_msgs</test_depend>
   <test_depend>ship_testing</test_depend>

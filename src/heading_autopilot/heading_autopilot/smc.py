@@ -32,6 +32,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any
 
+from heading_autopilot.wave_filter import notch_step, NotchState
 from ship_common.integrate import rk4_step
 from ship_common.limits import RUDDER_STOP_RAD
 from ship_common.params import param, validate_fields
@@ -70,6 +71,19 @@ class AutopilotParams:
                             low_open=True)
     ref_max_rate: float = param(0.15, 'Limit of the reference heading rate r_d', 'rad/s', 0.0,
                                 10.0, low_open=True)
+    wave_filter: str = param('none', 'Filter of the measured heading and yaw rate against '
+                             'first-order waves (heading_autopilot.wave_filter)',
+                             choices=('none', 'notch', 'notch_lowpass'))
+    wave_filter_period: float = param(0.8, 'Wave filter: period of the notch, 2 pi / w_0 (the '
+                                      "sea's peak encounter period)", 's', 0.0, 1000.0,
+                                      low_open=True)
+    wave_filter_depth: float = param(0.1, 'Wave filter: zeta_n of eq. (11.221), 0 is an '
+                                     'infinitely deep notch', '1', 0.0, 10.0)
+    wave_filter_width: float = param(1.0, 'Wave filter: zeta_d of eq. (11.221), the width of '
+                                     'the notch', '1', 0.0, 10.0, low_open=True)
+    wave_filter_cutoff: float = param(2.0, 'Wave filter notch_lowpass: corner of the '
+                                      'first-order low-pass', 'rad/s', 0.0, 1000.0,
+                                      low_open=True)
 
     def __post_init__(self) -> None:
         """Validate every field (finite, in range)."""
@@ -87,10 +101,11 @@ class ReferenceState:
 
 @dataclass(frozen=True)
 class AutopilotState:
-    """Controller state: the heading-error integral z [rad s] and the reference filter."""
+    """Controller state: the heading-error integral z [rad s], reference and wave filters."""
 
     z: Any = 0.0
     ref: ReferenceState | None = None
+    wave: NotchState | None = None   #: the wave filter's (``wave_filter: notch``)
 
 
 @dataclass(frozen=True)
@@ -166,14 +181,20 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
     One autopilot step: filter the guidance heading, evaluate the SMC law, integrate.
 
     :param state: controller state; a fresh state starts the filter at the measured heading
-    :param psi: measured heading [rad]
-    :param r: measured yaw rate [rad/s]
+    :param psi: measured heading [rad] (through the wave filter when ``wave_filter`` is on)
+    :param r: measured yaw rate [rad/s] (likewise)
     :param psi_ref: desired heading from the guidance, eq. (43) [rad]
     :param dt: time since the previous step [s]; 0 on the first step
     :returns: the output and the new state
     :raises ValueError: dt is not finite or too long for the filter (see MAX_FILTER_SUBSTEPS)
     """
     xp = ops(psi)
+    wave = state.wave
+    if p.wave_filter != 'none':
+        psi, r, wave = notch_step(wave, psi, r, dt, 2.0 * math.pi / p.wave_filter_period,
+                                  p.wave_filter_depth, p.wave_filter_width,
+                                  p.wave_filter_cutoff if p.wave_filter == 'notch_lowpass'
+                                  else 0.0)
     ref = state.ref if state.ref is not None else ReferenceState(xp.wrap_to_pi(psi), r, 0.0)
     ref = reference_filter_step(ref, psi_ref, dt, p)
     out = smc_law(psi, r, ref, state.z, p)
@@ -185,4 +206,4 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
         windup = ((out.delta_u > p.delta_max) & (dz < 0.0)) | (
             (out.delta_u < -p.delta_max) & (dz > 0.0))
         z = xp.where(windup, z, xp.clip(z + dz, -p.integral_limit, p.integral_limit))
-    return out, replace(state, z=z, ref=ref)
+    return out, replace(state, z=z, ref=ref, wave=wave)

@@ -20,6 +20,7 @@ the mission; the bag stays readable up to its last complete chunk.
 """
 
 import argparse
+import dataclasses
 import json
 import os
 import subprocess
@@ -89,6 +90,11 @@ def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
                        'waypoints_ned': repr([float(v) for v in cfg.waypoints.waypoints_ned]),
                        'guidance_law': cfg.guidance.guidance_law})
         custom.update({'title': cfg.mission.title, 'guidance_law': cfg.guidance.guidance_law})
+        # The sensors and the sea the sim ran with, and the seed of their random numbers.
+        record.update({'seed': repr(cfg.sensors.seed),
+                       'sensors': json.dumps(dataclasses.asdict(cfg.sensors), sort_keys=True),
+                       'waves': json.dumps(dataclasses.asdict(cfg.waves), sort_keys=True)})
+        custom['seed'] = repr(cfg.sensors.seed)
     return record, custom
 
 

@@ -176,9 +176,52 @@ def _recompute_y_e(bag: BagContents, data: dict, stamps: np.ndarray, path_core: 
 
 
 def _topics_to_read(have: set[str]) -> set[str]:
-    """Return the topics the series needs; /path_reference only to recompute y_e."""
-    need = {'/odom', '/path', '/mission_complete', *FLOAT_TOPICS}
-    return need if '/cross_track_error' in have else need | {'/path_reference'}
+    """Return the topics the series needs; /path_reference to recompute y_e or y_e_true."""
+    need = {'/odom', '/path', '/mission_complete', '/ground_truth', *FLOAT_TOPICS}
+    if '/cross_track_error' in have and '/ground_truth' not in have:
+        return need
+    return need | {'/path_reference'}
+
+
+MEASURED = (('x_m', 'x'), ('y_m', 'y'), ('psi_m', 'psi'), ('u_m', 'u'), ('v_m', 'v'),
+            ('r_m', 'r'))
+
+
+def _ground_truth(bag: BagContents, data: dict, stamps: np.ndarray, missing: dict[str, str],
+                  sources: dict[str, str]) -> None:
+    """
+    Put the true motion of /ground_truth in x, y, psi, u, v, r and y_e_true (eq. 6).
+
+    The measured columns (x_m ...) keep /odom. Without /ground_truth (a bag of exact sensors,
+    or an older one) the truth is /odom itself. y_e_true is eq. (6) on the true position with
+    the /path_reference of the same stamp, where recorded.
+    """
+    if '/ground_truth' not in bag.topics or not bag.count('/ground_truth'):
+        data['y_e_true'] = data['y_e'].copy()
+        sources['y_e_true'] = 'y_e (no /ground_truth: /odom is the truth)'
+        return
+    index = {int(v): i for i, v in enumerate(stamps)}
+    true = {c: np.full(len(stamps), np.nan) for _, c in MEASURED}
+    for _, msg in bag.decode('/ground_truth'):
+        m = odometry_to_measurement(msg)
+        i = index.get(m.stamp_ns)
+        if i is not None:
+            for c, v in zip(('x', 'y', 'psi', 'u', 'v', 'r'), m[2:8]):
+                true[c][i] = v
+    data.update(true)
+    for c in true:
+        sources[c] = '/ground_truth'
+    data['y_e_true'] = np.full(len(stamps), np.nan)
+    if '/path_reference' in bag.topics and bag.count('/path_reference'):
+        for _, msg in bag.decode('/path_reference'):
+            ref = path_reference_to_ned(msg)
+            i = index.get(ref.stamp_ns)
+            if i is not None:
+                data['y_e_true'][i] = cross_track_error(float(data['x'][i]), float(data['y'][i]),
+                                                        ref.x_p, ref.y_p, ref.gamma_p)
+        sources['y_e_true'] = 'recomputed from /ground_truth and /path_reference (eq. 6)'
+    else:
+        missing['y_e_true'] = '/path_reference (with /ground_truth)'
 
 
 def load_series(path: str, scenario: str | None = None) -> BagSeries:
@@ -195,6 +238,8 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
     data = {c: np.full(n, np.nan) for c in COLUMNS}
     for key, idx in (('t', 1), ('x', 2), ('y', 3), ('psi', 4), ('u', 5), ('v', 6), ('r', 7)):
         data[key] = np.array([m[idx] for m in meas], dtype=float)
+    for measured, key in MEASURED:
+        data[measured] = data[key].copy()     # /odom: what the sensors delivered
     missing: dict[str, str] = {}
     sources = {'t': '/odom header stamps'}
     for topic, col in FLOAT_TOPICS.items():
@@ -266,6 +311,7 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
             sources['path'] = '/path'
     if 'y_e' in missing:
         _recompute_y_e(bag, data, stamps, path_core, missing, sources)
+    _ground_truth(bag, data, stamps, missing, sources)
     if complete is None:
         missing['complete'] = '/mission_complete or ' + NEEDS_SCENARIO
     data['saturated'] = (np.abs(data['delta_c'])
@@ -301,7 +347,9 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
     if lacking:
         raise BagError('cannot replay: the bag has no %s to compare with'
                        % ' and no '.join(lacking))
-    d = bs.series.data
+    d = dict(bs.series.data)
+    for measured, key in MEASURED:     # the cores read /odom, not the truth
+        d[key] = d[measured]
     path_core = make_path(cfg.waypoints)
     pst = PathState()
     ast = AutopilotState()

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 STATE = '/odom'
 CLOCK = '/clock'
 #: Topics whose header stamp is the stamp of the state they answer.
-STAMPED = ('/path_reference',)
+STAMPED = ('/path_reference', '/ground_truth')
 
 
 @dataclass

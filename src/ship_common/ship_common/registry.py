@@ -32,6 +32,9 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/odom', 'nav_msgs/msg/Odometry', 'ship_sim',
               'pose in map (ENU), twist in base_link (FLU), velocity over ground; stamp = sim '
               'time of the state', per_step=True),
+    TopicSpec('/ground_truth', 'nav_msgs/msg/Odometry', 'ship_sim',
+              'the true motion /odom measures (with the waves), as /odom; equal to /odom when '
+              'the sensors are exact; for the recorder and the metrics only', per_step=True),
     TopicSpec('/rudder_angle', 'std_msgs/msg/Float64', 'ship_sim',
               'actual rudder angle after the servo [rad], positive turns to starboard',
               per_step=True, column='delta'),

@@ -158,6 +158,24 @@ def fill_odometry(msg: Odometry, stamp_ns: int, x: float, y: float, psi: float, 
     return msg
 
 
+def fill_odometry_covariance(msg: Odometry, position: float, heading: float, velocity: float,
+                             yaw_rate: float) -> Odometry:
+    """
+    Fill the diagonals of an Odometry's pose and twist covariances; return it.
+
+    Row-major 6 x 6 (x, y, z, rotation about x, y, z): the pose's x and y (ENU east, north)
+    get ``position`` [m^2], its yaw ``heading`` [rad^2]; the twist's vx and vy (FLU)
+    ``velocity`` [(m/s)^2], its yaw rate ``yaw_rate`` [(rad/s)^2]. The plane's other degrees of
+    freedom are exact in the 3-DOF model (0).
+    """
+    pc, tc = msg.pose.covariance, msg.twist.covariance
+    pc[0] = pc[7] = float(position)
+    pc[35] = float(heading)
+    tc[0] = tc[7] = float(velocity)
+    tc[35] = float(yaw_rate)
+    return msg
+
+
 class PathPose(NamedTuple):
     """A path reference in NED: origin (x_p, y_p) [m] and gamma_p [rad]."""
 

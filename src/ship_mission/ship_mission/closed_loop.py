@@ -9,6 +9,10 @@ integrated to t_{k+1}. The waypoint manager's checks run on the same measurement
 observer fed with the plant's u_r as the log would, feasibility of the remaining legs, heading
 loops): the run ends, as ``run_mission`` does, when the mission completes, fails (a leg end
 passed off the path) or a leg is judged infeasible, with the reason in ``TimeSeries.reason``.
+With sensors or waves on (``ship_sim`` keys of :mod:`ship_sim.sensors` and
+:mod:`ship_sim.waves`), each state is measured by :func:`ship_sim.sensors.observe` with the
+draws of the scenario's ``seed``, as the sim node does before it publishes /odom: the
+controllers and the checks see the measurement, the series keeps the truth beside it.
 The result is a table of time series (:class:`TimeSeries`) with the
 columns of :data:`COLUMNS`, the same table :func:`ship_bags.bag_to_series.load_series`
 reads out of a bag.
@@ -28,11 +32,15 @@ from ship_mission.suite_config import (load_config, OFF_PATH_REASON, SuiteConfig
                                        time_limit_reason)
 from ship_mission.time_series import COLUMNS, TimeSeries
 from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
-from vf_guidance.guidance import (guidance, GuidanceOutput, GuidanceParams, GuidanceState,
-                                  initial_guidance_state)
+from ship_sim.sensors import draw, make_rng, Measured, Motion, observe, SeaModel, SeaState
+from vf_guidance.guidance import (cross_track_error, guidance, GuidanceOutput,
+                                  GuidanceParams, GuidanceState, initial_guidance_state)
 from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
 from waypoint_manager.path import make_path, PathReference, PathState
 
+
+#: Columns of the measured surge, sway and heading in a row (what the checks read).
+U_M, V_M, PSI_M = (COLUMNS.index(c) for c in ('u_m', 'v_m', 'psi_m'))
 
 #: A path's query: (north [m], east [m], state) -> (reference, new state); floats or arrays.
 PathQuery = Callable[[Any, Any, PathState], tuple[PathReference, PathState]]
@@ -71,7 +79,7 @@ def guide_step(x: Any, y: Any, u: Any, v: Any, dt: Any, pstate: PathState,
 
 def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlState,
                  plant: EssoOsaka, query: PathQuery, gparams: GuidanceParams,
-                 aparams: AutopilotParams
+                 aparams: AutopilotParams, obs: Measured | None = None
                  ) -> tuple[tuple, Any, ShipState, ControlState]:
     """
     One control step of the suite at time t [s]: what the four nodes do for one /odom.
@@ -84,21 +92,60 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
 
     :param dt_k: time since the previous step [s], 0 on the first
     :param dt: control period [s] (the governor's and the plant's step)
+    :param obs: what the sensors deliver at t and the true motion
+        (:func:`ship_sim.sensors.observe` on this state; one ship), None for exact sensors
     :returns: (the row of :data:`COLUMNS` at t, mission complete, the plant state at t + dt,
         the new controller states)
     """
-    u, v = plant.over_ground(x)
-    ref, g, pstate, lstate = guide_step(x.x, x.y, u, v, dt_k, cs.path, cs.guidance, query,
-                                        gparams)
-    out, astate = autopilot_step(cs.autopilot, x.psi, x.r, g.psi_d, dt_k, aparams)
+    if obs is None:
+        u, v = plant.over_ground(x)
+        true = meas = Motion(x.x, x.y, x.psi, u, v, x.r)
+    else:
+        true, meas = obs.truth, obs.meas
+    ref, g, pstate, lstate = guide_step(meas.x, meas.y, meas.u, meas.v, dt_k, cs.path,
+                                        cs.guidance, query, gparams)
+    out, astate = autopilot_step(cs.autopilot, meas.psi, meas.r, g.psi_d, dt_k, aparams)
     x_next, gstate, n = advance(plant, x, cs.governor, out.delta_c, dt)
-    row = (t, x.x, x.y, x.psi, u, v, x.r, out.delta_c, x.delta, g.y_e, g.chi_d, g.psi_d,
-           g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s, out.saturated)
+    y_e_true = (g.y_e if obs is None
+                else cross_track_error(true.x, true.y, ref.x_p, ref.y_p, ref.gamma_p))
+    row = (t, true.x, true.y, true.psi, true.u, true.v, true.r, out.delta_c, x.delta, g.y_e,
+           g.chi_d, g.psi_d, g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s,
+           out.saturated, meas.x, meas.y, meas.psi, meas.u, meas.v, meas.r, y_e_true)
     return row, ref.complete, x_next, ControlState(pstate, lstate, astate, gstate)
 
 
+class SeaRun:
+    """
+    A run's sensors and waves: the model, its state and its seeded generator.
+
+    One sample per control step (:meth:`observe`), in the order the sim node takes them, so
+    that the same seed gives the same draws in both.
+    """
+
+    def __init__(self, model: SeaModel, seed: int) -> None:
+        """Start before the first sample, with the generator of ``seed``."""
+        self.model = model
+        self.rng = make_rng(seed)
+        self.state: SeaState | None = None
+
+    def observe(self, x: ShipState, plant: EssoOsaka) -> Measured:
+        """Measure the plant state x (the next sample)."""
+        u, v = plant.over_ground(x)
+        normals, uniforms = draw(self.rng)
+        obs, self.state = observe(self.model, self.state, x.x, x.y, x.psi, u, v, x.r,
+                                  normals, uniforms)
+        return obs
+
+
+def sea_run(cfg: SuiteConfig) -> SeaRun | None:
+    """Return the :class:`SeaRun` of a scenario, None when its sensors are exact and sea calm."""
+    model = SeaModel(cfg.sensors, cfg.waves, seconds_to_ns(cfg.mission.control_period) * 1e-9)
+    return SeaRun(model, cfg.sensors.seed) if model.active else None
+
+
 def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: int = 0,
-             t_prev: float | None = None, check: CheckState | None = None
+             t_prev: float | None = None, check: CheckState | None = None,
+             sea: SeaRun | None = None
              ) -> tuple[list[tuple], bool, str, CheckState | None]:
     """
     Step one ship's closed loop from control step k until it ends.
@@ -110,6 +157,8 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
     :param check: the waypoint manager's checks (current observer, feasibility, heading
         loops) to run on each step, as the node does; None to leave them out (the vectorised
         loop has no batched checks, so its single-ship tail leaves them out too)
+    :param sea: the sensors and waves of the run (:class:`SeaRun`, from step k on), None when
+        the sensors are exact and the sea calm
     :returns: the rows of :data:`COLUMNS` from step k on, whether the mission completed, why
         it ended otherwise (a leg end passed off the path, an infeasible leg - with checks -
         or the time limit), and the checks' state
@@ -124,13 +173,15 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t
+        obs = sea.observe(x, plant) if sea is not None else None
         row, complete, x_next, cs = control_step(t, dt_k, dt, x, cs, plant, query,
-                                                 cfg.guidance, cfg.autopilot)
+                                                 cfg.guidance, cfg.autopilot, obs)
         rows.append(row)
         verdict = ''
         if check is not None:
-            report, check = mission_check(check, t, cs.path.leg, row[4], row[5], x.psi,
-                                          x.u_r, gammas, cfg.observer, cfg.checks)
+            # What the waypoint manager reads: /odom (measured) and the log (u_r).
+            report, check = mission_check(check, t, cs.path.leg, row[U_M], row[V_M],
+                                          row[PSI_M], x.u_r, gammas, cfg.observer, cfg.checks)
             verdict = 'infeasible %s' % report.message if report.verdict == INFEASIBLE else ''
         if complete:
             return rows, True, '', check
@@ -150,13 +201,14 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     limit = cfg.mission.time_limit if time_limit is None else time_limit
     cs = ControlState(PathState(), initial_guidance_state(), AutopilotState(), GovernorState())
     rows, complete, reason, cstate = run_loop(cfg, initial_state(cfg.ship), cs, limit,
-                                              check=CheckState())
+                                              check=CheckState(), sea=sea_run(cfg))
     arr = np.array(rows, dtype=float)
     data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}
     assert cstate is not None
     return TimeSeries(data, complete, float(arr[-1, 0]),
                       {'scenario': cfg.name, 'title': cfg.mission.title,
                        'guidance_law': cfg.guidance.guidance_law,
+                       'seed': cfg.sensors.seed,
                        'heading_loops': cstate.loops.loops,
                        'current_estimate_ned': (cstate.observer.v_n, cstate.observer.v_e)},
                       reason)

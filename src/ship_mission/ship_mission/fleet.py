@@ -107,7 +107,8 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     :param columns: the columns to record (a subset of :data:`ship_mission.time_series.COLUMNS`)
     :param time_limit: in place of the configurations' own (shared) time limit [s]
     :param scalar_tail: with this many runs or fewer left, go on one run at a time
-    :raises ValueError: for configurations that differ elsewhere, or an unknown column
+    :raises ValueError: for configurations that differ elsewhere, an unknown column, or
+        sensors or waves on (run_batch models them)
     """
     if not cfgs:
         return []
@@ -117,6 +118,10 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
         if batch_key(c) != key:
             raise ValueError('run_fleet: %s differs from %s beyond the per-run fields %s'
                              % (c.name, base.name, PER_RUN))
+    sea = [c.name for c in cfgs if c.sensors.active or c.waves.active]
+    if sea:
+        raise ValueError('run_fleet: %s has sensors or waves on, which the fleet does not '
+                         'model; use run_batch' % sea[0])
     bad = [c for c in columns if c not in COLUMNS]
     if bad:
         raise ValueError('run_fleet: unknown columns %s' % bad)

@@ -16,6 +16,8 @@ Definitions (README, Metrics):
 * settling after a switch: time from a leg change until |y_e| stays within ``settle_band`` [m]
   until the next change (missing if it never does);
 * rudder rate: the mean |d delta / dt| over consecutive finite samples with dt > 0;
+* rudder reversals per minute: changes of the rudder's direction of motion by more than
+  0.1 deg from its last extreme (:func:`rudder_reversals`), per minute of the run;
 * saturation share: share of the finite samples with |delta| >= delta_max - 1e-9 rad
   (``ship_common.limits.SATURATION_TOLERANCE_RAD``);
 * heading error: wrap(psi - psi_d), psi_d the guidance's heading (eq. 43);
@@ -97,6 +99,8 @@ def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
     complete = bool(getattr(ts, 'complete', data.get('complete', False)))
     t = np.asarray(data['t'], dtype=float)
     y_e = np.asarray(data['y_e'], dtype=float)
+    if 'y_e_true' in data and np.isfinite(np.asarray(data['y_e_true'], dtype=float)).any():
+        y_e = np.asarray(data['y_e_true'], dtype=float)   # the true track, not the measured
     leg = np.asarray(data['leg'], dtype=float)
     n = len(t)
     m = _Metrics(complete=complete, samples=int(n))
@@ -170,6 +174,10 @@ def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
         m.put('rudder_rate_mean_abs_deg_s',
               math.degrees(float(np.mean(np.abs(f)))) if len(f) else None,
               'no two consecutive finite rudder samples with dt > 0 (of %d)' % n)
+    f = _finite(delta)
+    m.put('rudder_reversals_per_min',
+          60.0 * rudder_reversals(f) / float(t[-1] - t[0]) if n > 1 and t[-1] > t[0]
+          and len(f) > 1 else None, needs_samples(2, len(f)))
     sat_src = _finite(np.asarray(data.get('delta_c', delta), dtype=float))
     m.put('rudder_saturated_share',
           float(np.mean(np.abs(sat_src) >= delta_max - SATURATION_TOLERANCE_RAD))
@@ -189,6 +197,34 @@ def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
         m.put('surge_through_water_std_m_s', float(np.std(f)) if len(f) > 1 else None,
               needs_samples(2, len(f)))
     return dict(m)
+
+
+#: A rudder reversal counts once the rudder has come back this far from its last extreme
+#: [rad] (0.1 deg: below it, a change of direction is noise, not steering-gear wear).
+REVERSAL_BAND_RAD = math.radians(0.1)
+
+
+def rudder_reversals(delta: np.ndarray, band: float = REVERSAL_BAND_RAD) -> int:
+    """
+    Count the reversals of the rudder's direction of motion, with hysteresis ``band`` [rad].
+
+    The rudder's last extreme is followed; a reversal is counted when the rudder has moved
+    more than ``band`` back from it (the extreme then restarts there). A ramp with steps
+    smaller than ``band`` back and forth counts nothing.
+    """
+    count = 0
+    direction = 0             # +1 rising, -1 falling, 0 not yet moved by more than band
+    ext = float(delta[0]) if len(delta) else 0.0
+    for d in (float(v) for v in delta[1:]):
+        if direction == 0:
+            if abs(d - ext) > band:
+                direction, ext = (1 if d > ext else -1), d
+        elif direction * (d - ext) > 0.0:
+            ext = d                                     # further the same way
+        elif direction * (ext - d) > band:
+            count += 1
+            direction, ext = -direction, d
+    return count
 
 
 def jsonable(v: Any) -> Any:
@@ -211,7 +247,7 @@ METRIC_INPUTS = {
     'settling_after_switch_s': ('y_e', 'leg'), 'heading_error_rms_deg': ('psi_d',),
     'heading_loops': ('leg',), 'heading_loops_per_leg': ('leg',),
     'rudder_mean_abs_deg': ('delta',), 'rudder_rate_mean_abs_deg_s': ('delta',),
-    'rudder_saturated_share': ('delta_c',),
+    'rudder_saturated_share': ('delta_c',), 'rudder_reversals_per_min': ('delta',),
     'surge_through_water_mean_m_s': ('u_r',), 'surge_through_water_std_m_s': ('u_r',),
 }
 
@@ -222,8 +258,9 @@ SCALAR_METRICS = (
     'complete', 'samples', 'duration_s', 'time_to_complete_s', 'cte_rms_m', 'cte_max_m',
     'approach_time_s', 'cte_rms_after_approach_m', 'cte_max_after_approach_m', 'heading_loops',
     'heading_error_rms_deg', 'rudder_mean_abs_deg', 'rudder_rate_mean_abs_deg_s',
-    'rudder_saturated_share', 'speed_over_ground_mean_m_s', 'crab_angle_mean_abs_deg',
-    'crab_angle_max_abs_deg', 'surge_through_water_mean_m_s', 'surge_through_water_std_m_s',
+    'rudder_reversals_per_min', 'rudder_saturated_share', 'speed_over_ground_mean_m_s',
+    'crab_angle_mean_abs_deg', 'crab_angle_max_abs_deg', 'surge_through_water_mean_m_s',
+    'surge_through_water_std_m_s',
 )
 
 

@@ -22,6 +22,8 @@ from ship_common.registry import NODES
 from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
                                   SHARED_KEY, write_scenario)
 from ship_sim.esso_osaka import ShipParams
+from ship_sim.sensors import SensorParams
+from ship_sim.waves import WaveParams
 from vf_guidance.guidance import GuidanceParams
 from waypoint_manager.current_observer import ObserverParams
 from waypoint_manager.mission_check import CheckParams
@@ -40,7 +42,8 @@ SUITE_NODES = tuple(n.name for n in NODES)   # start order (ship_common.registry
 #: use only (:func:`section_classes`).
 SECTION_CLASSES = {
     NODE_MISSION: ('ship_mission.suite_config:MissionParams',),
-    NODE_SHIP: ('ship_sim.esso_osaka:ShipParams', 'ship_sim.node:SimNodeSettings'),
+    NODE_SHIP: ('ship_sim.esso_osaka:ShipParams', 'ship_sim.node:SimNodeSettings',
+                'ship_sim.sensors:SensorParams', 'ship_sim.waves:WaveParams'),
     NODE_WAYPOINTS: ('waypoint_manager.path:PathParams',
                      'waypoint_manager.node:WaypointNodeSettings',
                      'waypoint_manager.current_observer:ObserverParams',
@@ -92,6 +95,8 @@ class SuiteConfig:
     raw: dict[str, dict[str, Any]]
     observer: ObserverParams = ObserverParams()   #: the waypoint manager's current observer
     checks: CheckParams = CheckParams()           #: and its feasibility check
+    sensors: SensorParams = SensorParams()        #: the sim's sensors (ship_sim.sensors)
+    waves: WaveParams = WaveParams()              #: the sim's sea state (ship_sim.waves)
 
 
 @functools.cache
@@ -161,7 +166,9 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
         autopilot=from_mapping(AutopilotParams, node_parameters(raw, NODE_AUTOPILOT)),
         raw=raw,
         observer=from_mapping(ObserverParams, node_parameters(raw, NODE_WAYPOINTS)),
-        checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)))
+        checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)),
+        sensors=from_mapping(SensorParams, ship_vals),
+        waves=from_mapping(WaveParams, ship_vals))
 
 
 def write_params_file(cfg: SuiteConfig, path: str) -> str:

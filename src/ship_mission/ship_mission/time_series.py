@@ -9,8 +9,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 #: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
+#: x, y, psi, u, v, r are the true motion (with the waves' share, ship_sim.sensors); the *_m
+#: columns are what the sensors delivered (/odom), y_e is the guidance's cross-track error of
+#: the measured position (/cross_track_error) and y_e_true eq. (6) on the true position with
+#: the same path reference (the metrics judge it). Without sensors or waves both are equal.
 COLUMNS = ('t', 'x', 'y', 'psi', 'u', 'v', 'r', 'delta_c', 'delta', 'y_e', 'chi_d', 'psi_d',
-           'beta', 'leg', 'theta', 'progress', 'u_r', 'n', 's', 'saturated')
+           'beta', 'leg', 'theta', 'progress', 'u_r', 'n', 's', 'saturated',
+           'x_m', 'y_m', 'psi_m', 'u_m', 'v_m', 'r_m', 'y_e_true')
 
 
 @dataclass

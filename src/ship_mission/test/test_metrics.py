@@ -135,6 +135,7 @@ def test_one_sample_has_no_rudder_rate_and_no_spread():
     # t = 0, y_e = 0.4 m, rudder 0.2 rad, command 0.7 rad (beyond 35 deg = 0.611 rad).
     m = compute_metrics(_series(1, y_e=[0.4], delta=[0.2], delta_c=[0.7], u_r=[0.4]))
     assert m['missing'] == {'rudder_rate_mean_abs_deg_s': 'needs at least 2 samples (have 1)',
+                            'rudder_reversals_per_min': 'needs at least 2 samples (have 1)',
                             'surge_through_water_std_m_s': 'needs at least 2 samples (have 1)'}
     assert m['samples'] == 1 and m['duration_s'] == 0.0 and m['time_to_complete_s'] == 0.0
     assert m['cte_rms_m'] == pytest.approx(0.4) and m['approach_time_s'] == 0.0

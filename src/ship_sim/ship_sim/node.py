@@ -9,7 +9,12 @@ Publishes
     diagnostics stamps) within that period; every node that wakes for /clock costs CPU per
     message, which in lockstep bounds the suite's speed.
     ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), twist in ``base_link`` (FLU),
-    velocity over ground; header.stamp = sim time of the state.
+    velocity over ground, as the sensors deliver it (:mod:`ship_sim.sensors`: exact by
+    default; noise, delay and GNSS dropouts with their keys), with the wave-induced motion
+    (:mod:`ship_sim.waves`, off by default); pose and twist covariances (x, y, yaw; vx, vy,
+    yaw rate) from the sensor model, zero when exact; header.stamp = sim time of the state.
+    ``/ground_truth`` (nav_msgs/Odometry): the true motion /odom measures (the same as /odom
+    when the sensors are exact), for the recorder and the metrics; no controller reads it.
     ``/rudder_angle`` (std_msgs/Float64): actual rudder angle after the servo [rad], positive
     turns the ship to starboard.
     ``/shaft_speed`` (std_msgs/Float64): propeller shaft speed set by the governor [rev/s].
@@ -53,13 +58,16 @@ from std_msgs.msg import Bool, Float64, String
 
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
                                       ParamBinding, run_node, STEADY, WARN)
-from ship_common.params import param, validate_fields
-from ship_common.ros_conversions import fill_clock, fill_odometry, float64_msg
+from ship_common.params import param, ParameterError, validate_fields
+from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_odometry_covariance,
+                                         float64_msg)
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (advance, EssoOsaka, GovernorState, initial_state,
                                  ShipParams)
+from ship_sim.sensors import draw, make_rng, Measured, observe, SeaModel, SensorParams
 from ship_sim.start_gate import (gate_step, GateInputs, GateSettings, GateState, RUNNING,
                                  WAITING, waiting_for)
+from ship_sim.waves import WaveParams
 
 #: Wall seconds between two log lines of a sim whose start gate is still waiting.
 GATE_LOG_PERIOD = 5.0
@@ -120,6 +128,17 @@ class ShipSimNode(Node):
         self.gov = GovernorState()
         self.k = 0
         self.period_ns = seconds_to_ns(self.settings.value.control_period)
+        self.sensors = ParamBinding(self, SensorParams)
+        self.waves = ParamBinding(self, WaveParams)
+        try:
+            self.sea = SeaModel(self.sensors.value, self.waves.value, self.period_ns * 1e-9)
+        except ValueError as exc:
+            raise ParameterError('sensor_delay', str(exc)) from None
+        self.rng = make_rng(self.sensors.value.seed)
+        self.sea_state = None
+        self.obs: Measured | None = None
+        self.gnss_lost = 0
+        self._measure()
         self.cmd = 0.0
         self.got_command = False
         self.bad_commands = 0
@@ -131,6 +150,7 @@ class ShipSimNode(Node):
         self.wall_start = 0.0
         self.pub_clock = fast_publisher(self, ClockMsg, '/clock')
         self.pub_odom = fast_publisher(self, Odometry, '/odom')
+        self.pub_truth = fast_publisher(self, Odometry, '/ground_truth')
         self.pub_rudder = fast_publisher(self, Float64, '/rudder_angle')
         self.pub_shaft = fast_publisher(self, Float64, '/shaft_speed')
         self.pub_log = fast_publisher(self, Float64, '/speed_through_water')
@@ -160,24 +180,42 @@ class ShipSimNode(Node):
         """Sim time of the current state [ns]."""
         return self.k * self.period_ns
 
+    def _measure(self) -> None:
+        """Take the sensors' sample of the state at t_k (once per state: the draws)."""
+        if not self.sea.active:
+            return
+        u, v = self.plant.over_ground(self.x)
+        normals, uniforms = draw(self.rng)
+        self.obs, self.sea_state = observe(self.sea, self.sea_state, self.x.x, self.x.y,
+                                           self.x.psi, u, v, self.x.r, normals, uniforms)
+        self.gnss_lost += int(self.obs.gnss_lost)
+
     def publish_state(self) -> None:
         """
         Publish /odom, /clock, /rudder_angle and /speed_through_water of the state at t_k.
 
         /odom goes first: it starts the control chain, whose computations use its stamp, not
-        the node clocks (which may lag /clock by a step).
+        the node clocks (which may lag /clock by a step). /ground_truth goes last.
         """
-        u, v = self.plant.over_ground(self.x)
         s = self.settings.value
-        self.pub_odom.publish(fill_odometry(Odometry(), self.t_ns, self.x.x, self.x.y,
-                                            self.x.psi, u, v, self.x.r, s.frame_id,
-                                            s.child_frame_id))
+        if self.obs is None:
+            u, v = self.plant.over_ground(self.x)
+            m = true = (self.x.x, self.x.y, self.x.psi, u, v, self.x.r)
+            cov = None
+        else:
+            m, true, cov = self.obs.meas, self.obs.truth, self.obs.cov
+        odom = fill_odometry(Odometry(), self.t_ns, *m, s.frame_id, s.child_frame_id)
+        if cov is not None:
+            fill_odometry_covariance(odom, *cov)
+        self.pub_odom.publish(odom)
         period_ns = seconds_to_ns(s.clock_publish_period)
         if self.clock_sent_ns is None or self.t_ns - self.clock_sent_ns >= period_ns:
             self.publish_clock()
         self.pub_rudder.publish(float64_msg(self.x.delta))
         # The log last: it is off the control chain's path (the observer takes the latest).
         self.pub_log.publish(float64_msg(self.x.u_r))
+        self.pub_truth.publish(fill_odometry(Odometry(), self.t_ns, *true, s.frame_id,
+                                             s.child_frame_id))
         self.sent_at = time.monotonic()
         t = to_seconds(*split_ns(self.t_ns))      # as the nodes and run_batch read it
         if s.time_limit > 0.0 and t >= s.time_limit:
@@ -195,12 +233,14 @@ class ShipSimNode(Node):
         self.x, self.gov, n = advance(self.plant, self.x, self.gov, self.cmd, dt)
         self.pub_shaft.publish(float64_msg(n))
         self.k += 1
+        self._measure()
         t = to_seconds(*split_ns(self.t_ns))
         wall = time.monotonic() - self.wall_start
         self.diag.set(OK if not self.timeouts else WARN, 'running',
                       sim_time_s=t, steps=self.k, lockstep_timeouts=self.timeouts,
                       real_time_factor=t / wall if wall > 0 else 0.0, rudder_cmd_rad=self.cmd,
-                      bad_commands=self.bad_commands)
+                      bad_commands=self.bad_commands, seed=self.sensors.value.seed,
+                      gnss_samples_lost=self.gnss_lost)
 
     def on_recorder_ready(self, msg: Bool) -> None:
         """Note that the bag recorder has matched every per-step topic."""
