@@ -35,8 +35,8 @@ import numpy as np
 from ship_common.params import ParameterError
 from ship_common.scenario import resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS
-from ship_mission.suite_config import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
-                                       NODE_WAYPOINTS, SuiteConfig)
+from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
+                                       NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
 from waypoint_manager.mission_check import heading_loops
 
 #: Axes a spec may vary: name -> (scenario section, parameter, kind).
@@ -50,6 +50,19 @@ AXES: dict[str, tuple[str, str, type]] = {
     'model_variant': (NODE_SHIP, 'model_variant', str),
     'path_type': (NODE_WAYPOINTS, 'path_type', str),
     'guidance_law': (NODE_GUIDANCE, 'guidance_law', str),
+    # Sensors, sea state and the autopilot's wave filter (ship_sim.sensors, ship_sim.waves):
+    # runs with any of them on go through run_batch one by one (the fleet does not model them).
+    'seed': (NODE_SHIP, 'seed', int),
+    'sensor_noise': (NODE_SHIP, 'sensor_noise', bool),
+    'sensor_delay': (NODE_SHIP, 'sensor_delay', float),
+    'gnss_loss_probability': (NODE_SHIP, 'gnss_loss_probability', float),
+    'gnss_outage_rate': (NODE_SHIP, 'gnss_outage_rate', float),
+    'wave_yaw_rms_deg': (NODE_SHIP, 'wave_yaw_rms_deg', float),
+    'wave_sway_rms': (NODE_SHIP, 'wave_sway_rms', float),
+    'wave_peak_period': (NODE_SHIP, 'wave_peak_period', float),
+    'drift_speed': (NODE_SHIP, 'drift_speed', float),
+    'drift_direction_deg': (NODE_SHIP, 'drift_direction_deg', float),
+    'wave_filter': (NODE_AUTOPILOT, 'wave_filter', str),
 }
 SPEC_KEYS = ('base', 'sampling', 'samples', 'seed', 'time_limit', 'chunk_size', 'axes')
 OUTCOMES = ('completed_on_path', 'completed_with_loops', 'circling', 'no_progress',
@@ -87,7 +100,11 @@ def _axis_values(name: str, value: Any, sampling: str) -> Any:
             raise SpecError('axes.%s: %r is not a finite number' % (name, v))
         if kind is str and not isinstance(v, str):
             raise SpecError('axes.%s: %r is not a name' % (name, v))
-    return [float(v) if kind is float else v for v in values]
+        if kind is int and not (_is_number(v) and float(v).is_integer()):
+            raise SpecError('axes.%s: %r is not a whole number' % (name, v))
+        if kind is bool and not isinstance(v, bool):
+            raise SpecError('axes.%s: %r is not true or false' % (name, v))
+    return [float(v) if kind is float else int(v) if kind is int else v for v in values]
 
 
 def _is_number(v: Any) -> bool:
@@ -172,12 +189,17 @@ def config_for(base: str, run: dict[str, Any], time_limit: float | None = None) 
     return load_config(base, overrides)
 
 
+def _section_params(cfg: SuiteConfig, section: str, key: str) -> Any:
+    """Return the parameter object of ``cfg`` that holds ``section.key`` (None if none)."""
+    candidates = {NODE_SHIP: (cfg.ship, cfg.sensors, cfg.waves), NODE_WAYPOINTS: (cfg.waypoints,),
+                  NODE_GUIDANCE: (cfg.guidance,), NODE_AUTOPILOT: (cfg.autopilot,)}[section]
+    return next((p for p in candidates if hasattr(p, key)), None)
+
+
 def _check_axis_is_a_parameter(cfg: SuiteConfig, names: Sequence[str]) -> None:
-    sections = {NODE_SHIP: cfg.ship, NODE_WAYPOINTS: cfg.waypoints,
-                NODE_GUIDANCE: cfg.guidance}
     for name in names:
         section, key, _ = AXES[name]
-        if not hasattr(sections[section], key):
+        if _section_params(cfg, section, key) is None:
             raise SpecError('axes.%s: this build has no parameter %s.%s' % (name, section, key))
 
 
@@ -209,9 +231,8 @@ def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
 def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[str, Any]:
     row: dict[str, Any] = {'run': run_id}
     for name, (section, key, _) in AXES.items():
-        params = {NODE_SHIP: cfg.ship, NODE_WAYPOINTS: cfg.waypoints,
-                  NODE_GUIDANCE: cfg.guidance}[section]
-        if hasattr(params, key):
+        params = _section_params(cfg, section, key)
+        if params is not None:
             row[name] = getattr(params, key)
     row['guidance_law'] = cfg.guidance.guidance_law
     row['outcome'] = classify(ts, cfg.ship.desired_speed)
@@ -231,10 +252,14 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[st
 def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
               time_limit: float | None) -> tuple[list[dict[str, Any]], float]:
     """One Dask task: run these runs as one batch; return their rows and the CPU time [s]."""
+    from ship_mission.closed_loop import run_batch
     from ship_mission.fleet import run_fleet
     cpu0 = time.process_time()
     cfgs = [config_for(base, run, time_limit) for _, run in runs]
-    series = run_fleet(cfgs, RECORD)
+    if any(c.sensors.active or c.waves.active for c in cfgs):
+        series = [run_batch(c) for c in cfgs]     # sensors and waves: one by one
+    else:
+        series = run_fleet(cfgs, RECORD)
     rows = [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
     return rows, time.process_time() - cpu0
 

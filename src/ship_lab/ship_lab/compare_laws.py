@@ -32,12 +32,17 @@ import yaml
 
 from ship_common.params import ParameterError
 from ship_common.scenario import ScenarioError
+from ship_lab.seed_stats import Interval, interval, LEVEL, pairwise
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import compute_metrics
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                        NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
 from ship_mission.time_series import TimeSeries
+from ship_sim.sensors import MAX_SEED
 from vf_guidance.guidance import LAW_NAMES
+
+#: Most seeds of one comparison (--seeds).
+MAX_SEEDS = 1000
 
 #: Scenarios compared by default.
 DEFAULT_SCENARIOS = ('paper_straight', 'paper_curved', 'no_current', 'cross_current',
@@ -51,6 +56,7 @@ KPIS = (
     ('cte_max_after_approach_m', 'y_e max after approach [m]', '%.2f'),
     ('heading_loops', 'heading loops', '%d'),
     ('rudder_rate_mean_abs_deg_s', 'mean abs rudder rate [deg/s]', '%.2f'),
+    ('rudder_reversals_per_min', 'rudder reversals [1/min]', '%.1f'),
     ('rudder_saturated_share', 'rudder saturated [%]', '%.1f'),
 )
 
@@ -74,32 +80,40 @@ def parse_set(items: list[str]) -> dict[str, dict[str, Any]]:
     classes, see :class:`ship_mission.suite_config.SuiteConfig`); raises ParameterError otherwise.
     """
     probe = load_config(DEFAULT_SCENARIOS[0])
-    known = {NODE_MISSION: probe.mission, NODE_SHIP: probe.ship, NODE_WAYPOINTS: probe.waypoints,
-             NODE_GUIDANCE: probe.guidance, NODE_AUTOPILOT: probe.autopilot}
+    known = {node: {f.name for p in params for f in fields(p)} for node, params in (
+        (NODE_MISSION, (probe.mission,)),
+        (NODE_SHIP, (probe.ship, probe.sensors, probe.waves)),
+        (NODE_WAYPOINTS, (probe.waypoints,)), (NODE_GUIDANCE, (probe.guidance,)),
+        (NODE_AUTOPILOT, (probe.autopilot,)))}
     out: dict[str, dict[str, Any]] = {}
     for item in items:
         lhs, sep, value = item.partition('=')
         node, dot, key = lhs.partition('.')
         if not sep or not dot:
             raise ParameterError(item, 'expected NODE.KEY=VALUE')
-        if node not in known or key not in {f.name for f in fields(known[node])}:
+        if node not in known or key not in known[node]:
             raise ParameterError(lhs, 'not a parameter the in-process runner reads (nodes: %s)'
                                  % ', '.join(known))
         if node == NODE_GUIDANCE and key == 'guidance_law':
             raise ParameterError(lhs, 'use --laws to choose the laws')
+        if node == NODE_SHIP and key == 'seed':
+            raise ParameterError(lhs, 'use --seeds N (and --first-seed) to choose the seeds')
         out.setdefault(node, {})[key] = yaml.safe_load(value)
     return out
 
 
-def run_one(scenario: str, law: str, overrides: dict[str, dict[str, Any]]) -> Run:
-    """Run one law on one scenario in-process and compute its KPIs."""
+def run_one(scenario: str, law: str, overrides: dict[str, dict[str, Any]],
+            seed: int | None = None) -> Run:
+    """Run one law on one scenario in-process (with ``seed``: that seed) and its KPIs."""
     ov = {k: dict(v) for k, v in overrides.items()}
     ov.setdefault(NODE_GUIDANCE, {})['guidance_law'] = law
+    if seed is not None:
+        ov.setdefault(NODE_SHIP, {})['seed'] = seed
     cfg = load_config(scenario, ov)
     ts = run_batch(cfg)
     ts.meta['label'] = law
     m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max)
-    kpis = {'scenario': cfg.name, 'law': law,
+    kpis = {'scenario': cfg.name, 'law': law, 'seed': cfg.sensors.seed,
             'outcome': 'completed' if ts.complete else 'time limit (%.0f s)' % ts.end_time}
     why = m.get('missing', {})
     for key, _, _ in KPIS:
@@ -134,8 +148,8 @@ def missing_notes(runs: list[Run]) -> str:
                      for r in runs for key, why in r.kpis['missing'].items())
 
 
-def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
-    """Write kpi.md, kpi.csv, kpi.json and the figures; return the paths written."""
+def write_outputs(runs: list[Run], out_dir: str, figures: bool = True) -> list[str]:
+    """Write kpi.md, kpi.csv, kpi.json and (``figures``) the figures; return the paths."""
     from ship_lab.plots import draw_comparison
     os.makedirs(out_dir, exist_ok=True)
     paths = []
@@ -144,7 +158,7 @@ def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
         notes = missing_notes(runs)
         f.write(markdown_table(runs) + '\n' + ('\n' + notes + '\n' if notes else ''))
     paths.append(p)
-    cols = ['scenario', 'law', 'outcome'] + [key for key, _, _ in KPIS]
+    cols = ['scenario', 'law', 'seed', 'outcome'] + [key for key, _, _ in KPIS]
     p = os.path.join(out_dir, 'kpi.csv')
     with open(p, 'w', encoding='utf-8', newline='') as f:
         w = csv.DictWriter(f, fieldnames=cols)
@@ -157,11 +171,87 @@ def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
         json.dump([r.kpis for r in runs], f, indent=2)
     paths.append(p)
     by_scenario: dict[str, list[Run]] = {}
-    for r in runs:
+    for r in runs if figures else []:
         by_scenario.setdefault(r.scenario, []).append(r)
     for name, group in by_scenario.items():
         paths += draw_comparison(group, out_dir, name, group[0].config.mission.title or name)
     return paths
+
+
+#: KPIs summarised over seeds (``--seeds``): accuracy beside rudder activity.
+SEED_KPIS = ('cte_rms_after_approach_m', 'cte_max_after_approach_m', 'time_to_complete_s',
+             'rudder_rate_mean_abs_deg_s', 'rudder_reversals_per_min',
+             'rudder_saturated_share')
+
+
+def _iv_cell(iv: Interval, fmt: str) -> str:
+    if iv.mean is None:
+        return 'n/a'
+    if iv.lo is None:
+        return (fmt % iv.mean) + ' (n=1)'
+    return '%s [%s, %s]' % (fmt % iv.mean, fmt % iv.lo, fmt % iv.hi) + (
+        '' if iv.n == SEEDS_N[0] else ' (n=%d)' % iv.n)
+
+
+#: The number of seeds of the current summary (cells say n only where it is smaller).
+SEEDS_N = [0]
+
+
+def seed_summary(runs: list[Run], seeds_of: dict[str, list[int]]) -> tuple[str, dict]:
+    """
+    Summarise runs over seeds: per scenario and law, each KPI's mean and 95 % interval.
+
+    :returns: (Markdown: one table per scenario, then the significant differences between
+        laws per KPI; a JSON-ready dict with every interval and paired test)
+    """
+    titles = {key: (title, fmt) for key, title, fmt in KPIS}
+    lines: list[str] = []
+    out: dict = {'level': LEVEL, 'scenarios': {}}
+    by_scenario: dict[str, dict[str, dict[int, Run]]] = {}
+    for r in runs:
+        by_scenario.setdefault(r.scenario, {}).setdefault(r.law, {})[r.kpis['seed']] = r
+    for scenario, laws in by_scenario.items():
+        seeds = next(v for k, v in seeds_of.items() if load_config(k).name == scenario)
+        SEEDS_N[0] = len(seeds)
+        head = ['law', 'completed'] + [titles[k][0] for k in SEED_KPIS]
+        lines += ['', '### %s: mean [95 %% interval] over %d seeds (%d..%d)'
+                  % (scenario, len(seeds), seeds[0], seeds[-1]), '',
+                  '| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
+        js: dict = {'seeds': seeds, 'laws': {}, 'differences': {}}
+        values: dict[str, dict[str, list]] = {k: {} for k in SEED_KPIS}
+        for law, per_seed in laws.items():
+            done = sum(1 for sd in seeds if sd in per_seed
+                       and per_seed[sd].kpis['outcome'] == 'completed')
+            cells = [law, '%d/%d' % (done, len(seeds))]
+            js['laws'][law] = {'completed': done}
+            for k in SEED_KPIS:
+                vals = [per_seed[sd].kpis.get(k) if sd in per_seed else None for sd in seeds]
+                values[k][law] = vals
+                iv = interval(vals)
+                cells.append(_iv_cell(iv, titles[k][1]))
+                js['laws'][law][k] = vars(iv)
+            lines.append('| ' + ' | '.join(cells) + ' |')
+        lines += ['', 'Significant differences (paired over the seeds, Holm-corrected, '
+                  'p < %.2f):' % (1.0 - LEVEL)]
+        found = False
+        for k in SEED_KPIS:
+            tests = pairwise(values[k])
+            js['differences'][k] = [dict(vars(t), diff=vars(t.diff),
+                                         significant=t.significant) for t in tests]
+            for t in tests:
+                if not t.significant:
+                    continue
+                found = True
+                fmt = titles[k][1]
+                how = ('the same on every seed' if t.deterministic
+                       else '[%s, %s], p = %.2g' % (fmt % t.diff.lo, fmt % t.diff.hi,
+                                                    t.p_holm))
+                lines.append('- %s: %s - %s = %s (%s)'
+                             % (titles[k][0], t.a, t.b, fmt % t.diff.mean, how))
+        if not found:
+            lines.append('- none')
+        out['scenarios'][scenario] = js
+    return '\n'.join(lines).lstrip('\n'), out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -174,7 +264,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--set', dest='overrides', action='append', default=[],
                     metavar='NODE.KEY=VALUE', help='override a parameter in every run')
     ap.add_argument('--out', default=None, help='output folder (default: out/compare-<time>)')
+    ap.add_argument('--seeds', type=int, default=0, metavar='N',
+                    help="run every law on every scenario with N seeds (the scenario's "
+                    "seed and the next N - 1, or from --first-seed) and report each KPI's "
+                    'mean with a 95 %% interval and the significant differences between laws')
+    ap.add_argument('--first-seed', type=int, default=None, metavar='S',
+                    help="with --seeds: the first seed (default: each scenario's own)")
     args = ap.parse_args(argv)
+    if args.seeds < 0 or args.seeds > MAX_SEEDS:
+        print('compare_laws: --seeds must be between 1 and %d, got %d' % (MAX_SEEDS, args.seeds),
+              file=sys.stderr)
+        return 2
+    if args.first_seed is not None and not 0 <= args.first_seed <= MAX_SEED - MAX_SEEDS:
+        print('compare_laws: --first-seed must be between 0 and %d' % (MAX_SEED - MAX_SEEDS),
+              file=sys.stderr)
+        return 2
     try:
         overrides = parse_set(args.overrides)
         for s in args.scenarios:
@@ -185,30 +289,53 @@ def main(argv: list[str] | None = None) -> int:
     out = args.out or os.path.join('out', 'compare-%s' % time.strftime('%Y%m%d-%H%M%S'))
     runs: list[Run] = []
     failed = []
+    seeds_of: dict[str, list[int | None]] = {}
+    for s in args.scenarios:
+        first = (args.first_seed if args.first_seed is not None
+                 else load_config(s, overrides).sensors.seed)
+        seeds_of[s] = list(range(first, first + args.seeds)) if args.seeds else [None]
+    t_all = time.perf_counter()
     for s in args.scenarios:
         for law in args.laws:
-            t0 = time.perf_counter()
-            try:
-                runs.append(run_one(s, law, overrides))
-            except (ArithmeticError, ValueError) as exc:
-                failed.append('%s / %s: %s' % (s, law, exc))
-                print('compare_laws: %s / %s could not be computed: %s' % (s, law, exc),
+            for seed in seeds_of[s]:
+                t0 = time.perf_counter()
+                what = '%s / %s%s' % (s, law, '' if seed is None else ' / seed %d' % seed)
+                try:
+                    runs.append(run_one(s, law, overrides, seed))
+                except (ArithmeticError, ValueError) as exc:
+                    failed.append('%s: %s' % (what, exc))
+                    print('compare_laws: %s could not be computed: %s' % (what, exc),
+                          file=sys.stderr)
+                    continue
+                wall = time.perf_counter() - t0
+                print('  %s: %s in %.1f s' % (what, runs[-1].kpis['outcome'], wall),
                       file=sys.stderr)
-                continue
-            wall = time.perf_counter() - t0
-            print('  %s / %s: %s in %.1f s' % (s, law, runs[-1].kpis['outcome'], wall),
-                  file=sys.stderr)
     if not runs:
         print('compare_laws: no run could be computed', file=sys.stderr)
         return 1
     if overrides:
         print('Overrides in every run: %s' % ', '.join(args.overrides))
-    print(markdown_table(runs))
-    notes = missing_notes(runs)
-    if notes:
-        print('\n' + notes)
+    if args.seeds:
+        text, summary = seed_summary(runs, seeds_of)
+        print(text)
+        print('\n%d runs in %.0f s wall' % (len(runs), time.perf_counter() - t_all))
+        try:
+            os.makedirs(out, exist_ok=True)
+            for name, body in (('seeds.md', text + '\n'),
+                               ('seeds.json', json.dumps(summary, indent=2))):
+                with open(os.path.join(out, name), 'w', encoding='utf-8') as f:
+                    f.write(body)
+                print('written: %s' % os.path.join(out, name))
+        except OSError as exc:
+            print('compare_laws: cannot write output: %s' % exc, file=sys.stderr)
+            return 1
+    else:
+        print(markdown_table(runs))
+        notes = missing_notes(runs)
+        if notes:
+            print('\n' + notes)
     try:
-        for p in write_outputs(runs, out):
+        for p in write_outputs(runs, out, figures=not args.seeds):
             print('written: %s' % p)
     except OSError as exc:
         print('compare_laws: cannot write output: %s' % exc, file=sys.stderr)

@@ -17,12 +17,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from heading_autopilot.smc import AutopilotParams
-from ship_common.params import coerce, from_mapping, param, validate_fields
+from ship_common.params import coerce, from_mapping, param, ParameterError, validate_fields
 from ship_common.registry import NODES
 from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
                                   SHARED_KEY, write_scenario)
+from ship_common.timeutil import seconds_to_ns
 from ship_sim.esso_osaka import ShipParams
-from ship_sim.sensors import SensorParams
+from ship_sim.sensors import SeaModel, SensorParams
 from ship_sim.waves import WaveParams
 from vf_guidance.guidance import GuidanceParams
 from waypoint_manager.current_observer import ObserverParams
@@ -157,7 +158,7 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
     if 'control_period' in ship_vals:
         mission_vals['control_period'] = ship_vals['control_period']
     name = os.path.splitext(os.path.basename(path))[0]
-    return SuiteConfig(
+    cfg = SuiteConfig(
         name=name, path=path,
         mission=from_mapping(MissionParams, mission_vals),
         ship=from_mapping(ShipParams, ship_vals),
@@ -169,6 +170,11 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
         checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)),
         sensors=from_mapping(SensorParams, ship_vals),
         waves=from_mapping(WaveParams, ship_vals))
+    try:    # the bounds that need the control period (the sim node checks the same)
+        SeaModel(cfg.sensors, cfg.waves, seconds_to_ns(cfg.mission.control_period) * 1e-9)
+    except ValueError as exc:
+        raise ParameterError('sensor_delay', str(exc)) from None
+    return cfg
 
 
 def write_params_file(cfg: SuiteConfig, path: str) -> str:
