@@ -26,7 +26,7 @@ import os
 import sys
 import time
 from dataclasses import dataclass, fields
-from typing import Any
+from typing import Any, Iterator
 
 import yaml
 
@@ -67,7 +67,7 @@ class Run:
 
     scenario: str
     law: str
-    series: TimeSeries
+    series: TimeSeries | None    #: None when only the KPIs were kept (``--seeds``)
     config: SuiteConfig
     kpis: dict[str, Any]
 
@@ -124,6 +124,31 @@ def run_one(scenario: str, law: str, overrides: dict[str, dict[str, Any]],
     kpis['missing'] = {key: why.get(key, 'not a finite number')
                        for key, _, _ in KPIS if kpis[key] is None}
     return Run(cfg.name, law, ts, cfg, kpis)
+
+
+def _job(job: tuple[str, str, int | None], overrides: dict[str, dict[str, Any]],
+         keep_series: bool) -> tuple[Run | None, str, float]:
+    """Run one (scenario, law, seed); return (run or None, why not, wall time [s])."""
+    t0 = time.perf_counter()
+    try:
+        run = run_one(*job[:2], overrides, job[2])
+    except (ArithmeticError, ValueError) as exc:
+        return None, str(exc), time.perf_counter() - t0
+    if not keep_series:       # --seeds draws no figures; the KPIs are what travels back
+        run.series = None
+    return run, '', time.perf_counter() - t0
+
+
+def _run_all(jobs: list[tuple[str, str, int | None]], overrides: dict[str, dict[str, Any]],
+             workers: int, keep_series: bool) -> Iterator[tuple[Run | None, str, float]]:
+    """Run the jobs in order, in ``workers`` processes (1: in this one); yield their results."""
+    if workers <= 1 or len(jobs) < 2:
+        for job in jobs:
+            yield _job(job, overrides, keep_series)
+        return
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        yield from pool.map(_job, jobs, [overrides] * len(jobs), [keep_series] * len(jobs))
 
 
 def _cell(v: Any, fmt: str) -> str:
@@ -268,11 +293,17 @@ def main(argv: list[str] | None = None) -> int:
                     help="run every law on every scenario with N seeds (the scenario's "
                     "seed and the next N - 1, or from --first-seed) and report each KPI's "
                     'mean with a 95 %% interval and the significant differences between laws')
+    ap.add_argument('--jobs', type=int, default=1, metavar='J',
+                    help='run J processes at once (default 1; the results do not depend on it)')
     ap.add_argument('--first-seed', type=int, default=None, metavar='S',
                     help="with --seeds: the first seed (default: each scenario's own)")
     args = ap.parse_args(argv)
     if args.seeds < 0 or args.seeds > MAX_SEEDS:
         print('compare_laws: --seeds must be between 1 and %d, got %d' % (MAX_SEEDS, args.seeds),
+              file=sys.stderr)
+        return 2
+    if not 1 <= args.jobs <= 64:
+        print('compare_laws: --jobs must be between 1 and 64, got %d' % args.jobs,
               file=sys.stderr)
         return 2
     if args.first_seed is not None and not 0 <= args.first_seed <= MAX_SEED - MAX_SEEDS:
@@ -295,21 +326,17 @@ def main(argv: list[str] | None = None) -> int:
                  else load_config(s, overrides).sensors.seed)
         seeds_of[s] = list(range(first, first + args.seeds)) if args.seeds else [None]
     t_all = time.perf_counter()
-    for s in args.scenarios:
-        for law in args.laws:
-            for seed in seeds_of[s]:
-                t0 = time.perf_counter()
-                what = '%s / %s%s' % (s, law, '' if seed is None else ' / seed %d' % seed)
-                try:
-                    runs.append(run_one(s, law, overrides, seed))
-                except (ArithmeticError, ValueError) as exc:
-                    failed.append('%s: %s' % (what, exc))
-                    print('compare_laws: %s could not be computed: %s' % (what, exc),
-                          file=sys.stderr)
-                    continue
-                wall = time.perf_counter() - t0
-                print('  %s: %s in %.1f s' % (what, runs[-1].kpis['outcome'], wall),
-                      file=sys.stderr)
+    jobs = [(s, law, seed) for s in args.scenarios for law in args.laws for seed in seeds_of[s]]
+    for (s, law, seed), (run, error, wall) in zip(jobs, _run_all(jobs, overrides, args.jobs,
+                                                                 keep_series=not args.seeds)):
+        what = '%s / %s%s' % (s, law, '' if seed is None else ' / seed %d' % seed)
+        if run is None:
+            failed.append('%s: %s' % (what, error))
+            print('compare_laws: %s could not be computed: %s' % (what, error),
+                  file=sys.stderr)
+            continue
+        runs.append(run)
+        print('  %s: %s in %.1f s' % (what, run.kpis['outcome'], wall), file=sys.stderr)
     if not runs:
         print('compare_laws: no run could be computed', file=sys.stderr)
         return 1

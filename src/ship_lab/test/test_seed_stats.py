@@ -55,3 +55,14 @@ def test_compare_laws_with_seeds_prints_intervals_and_refuses_bad_seeds(tmp_path
     assert sorted({r['seed'] for r in rows}) == [19, 20, 21]
     assert main(['--set', 'ship_sim.seed=3', '--out', out]) == 2
     assert main(['--seeds', '-1', '--out', out]) == 2
+
+
+def test_the_summary_does_not_depend_on_the_number_of_processes(tmp_path):
+    out = {}
+    for jobs in (1, 2):
+        d = str(tmp_path / str(jobs))
+        assert main(['--scenarios', 'paper_straight_sea', '--laws', 'vector_field', 'nelson',
+                     '--seeds', '2', '--jobs', str(jobs), '--set', 'mission.time_limit=20',
+                     '--out', d]) == 0
+        out[jobs] = json.load(open(tmp_path / str(jobs) / 'seeds.json'))
+    assert out[1] == out[2]
