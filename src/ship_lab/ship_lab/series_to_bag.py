@@ -35,6 +35,9 @@ def series_messages(ts: TimeSeries, cfg: SuiteConfig, path_sample_step: float = 
     Yield (step index, topic, message) for the whole run; index -1 before the first step.
 
     Columns are NED (:data:`ship_mission.time_series.COLUMNS`); the messages ENU as on the topics.
+    /odom carries what the sensors delivered (the ``*_m`` columns, where the series has them),
+    as the sim publishes it; the true motion of a run with sensors or waves is not written
+    (no /ground_truth), so a bag made from such a run has no truth to give back.
     """
     from geometry_msgs.msg import PoseStamped
     from nav_msgs.msg import Odometry, Path
@@ -51,7 +54,11 @@ def series_messages(ts: TimeSeries, cfg: SuiteConfig, path_sample_step: float = 
         msg.poses.append(fill_path_reference(PoseStamped(), 0, float(n), float(e), ref.gamma_p))
     yield -1, '/path', msg
     yield -1, '/mission_complete', Bool(data=False)
-    d = ts.data
+    d = dict(ts.data)
+    for measured, key in (('x_m', 'x'), ('y_m', 'y'), ('psi_m', 'psi'), ('u_m', 'u'),
+                          ('v_m', 'v'), ('r_m', 'r')):
+        if measured in d:
+            d[key] = d[measured]
     st = PathState()
     done = False
     for i in range(len(ts)):

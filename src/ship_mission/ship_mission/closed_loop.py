@@ -32,7 +32,7 @@ from ship_mission.suite_config import (load_config, OFF_PATH_REASON, SuiteConfig
                                        time_limit_reason)
 from ship_mission.time_series import COLUMNS, TimeSeries
 from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
-from ship_sim.sensors import draw, make_rng, Measured, Motion, observe, SeaModel, SeaState
+from ship_sim.sensors import Measured, Motion, SeaModel, SeaSampler
 from vf_guidance.guidance import (cross_track_error, guidance, GuidanceOutput,
                                   GuidanceParams, GuidanceState, initial_guidance_state)
 from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
@@ -114,38 +114,15 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     return row, ref.complete, x_next, ControlState(pstate, lstate, astate, gstate)
 
 
-class SeaRun:
-    """
-    A run's sensors and waves: the model, its state and its seeded generator.
-
-    One sample per control step (:meth:`observe`), in the order the sim node takes them, so
-    that the same seed gives the same draws in both.
-    """
-
-    def __init__(self, model: SeaModel, seed: int) -> None:
-        """Start before the first sample, with the generator of ``seed``."""
-        self.model = model
-        self.rng = make_rng(seed)
-        self.state: SeaState | None = None
-
-    def observe(self, x: ShipState, plant: EssoOsaka) -> Measured:
-        """Measure the plant state x (the next sample)."""
-        u, v = plant.over_ground(x)
-        normals, uniforms = draw(self.rng)
-        obs, self.state = observe(self.model, self.state, x.x, x.y, x.psi, u, v, x.r,
-                                  normals, uniforms)
-        return obs
-
-
-def sea_run(cfg: SuiteConfig) -> SeaRun | None:
-    """Return the :class:`SeaRun` of a scenario, None when its sensors are exact and sea calm."""
+def sea_run(cfg: SuiteConfig) -> SeaSampler | None:
+    """Return a scenario's sensors and sea, None when its sensors are exact and sea calm."""
     model = SeaModel(cfg.sensors, cfg.waves, seconds_to_ns(cfg.mission.control_period) * 1e-9)
-    return SeaRun(model, cfg.sensors.seed) if model.active else None
+    return SeaSampler(model, cfg.sensors.seed) if model.active else None
 
 
 def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: int = 0,
              t_prev: float | None = None, check: CheckState | None = None,
-             sea: SeaRun | None = None
+             sea: SeaSampler | None = None
              ) -> tuple[list[tuple], bool, str, CheckState | None]:
     """
     Step one ship's closed loop from control step k until it ends.
@@ -157,8 +134,8 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
     :param check: the waypoint manager's checks (current observer, feasibility, heading
         loops) to run on each step, as the node does; None to leave them out (the vectorised
         loop has no batched checks, so its single-ship tail leaves them out too)
-    :param sea: the sensors and waves of the run (:class:`SeaRun`, from step k on), None when
-        the sensors are exact and the sea calm
+    :param sea: the sensors and waves of the run (:class:`ship_sim.sensors.SeaSampler`, from
+        step k on), None when the sensors are exact and the sea calm
     :returns: the rows of :data:`COLUMNS` from step k on, whether the mission completed, why
         it ended otherwise (a leg end passed off the path, an infeasible leg - with checks -
         or the time limit), and the checks' state
@@ -173,7 +150,7 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t
-        obs = sea.observe(x, plant) if sea is not None else None
+        obs = sea.sample(x.x, x.y, x.psi, *plant.over_ground(x), x.r) if sea else None
         row, complete, x_next, cs = control_step(t, dt_k, dt, x, cs, plant, query,
                                                  cfg.guidance, cfg.autopilot, obs)
         rows.append(row)

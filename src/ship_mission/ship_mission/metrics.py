@@ -1,14 +1,15 @@
 """
 Path-following metrics of one mission's time series (pure; numpy only).
 
-Input: a mapping of column name to array with at least ``t, y_e, psi, psi_d, delta, leg``;
-optional ``u, v, u_r, beta, delta_c, chi_d``. Output: a flat dict of numbers (JSON-ready).
-Missing samples (NaN, e.g. a topic that ended one step early in a bag) are left out of each
-metric. A metric that cannot be computed (too few samples, no finite sample, a mission that
-did not complete, settling that never happened) is never given a number: it is left out and
-listed in ``m['missing']`` (name -> why), the one list :func:`mark_missing` adds the metrics
-of missing inputs to and :func:`format_metrics` prints. An entry of a per-leg dict that cannot
-be computed is listed as ``name.leg``.
+Input: a mapping of column name to array with at least ``t, y_e, psi, psi_d, delta, leg``; optional
+``u, v, u_r, beta, delta_c, chi_d``, and ``y_e_true``: where it is given, the cross-track metrics
+are those of the true track (y_e is then the measured one). Output: a flat dict of numbers
+(JSON-ready). Missing samples (NaN, e.g. a topic that ended one step early in a bag) are left out
+of each metric. A metric that cannot be computed (too few samples, no finite sample, a mission that
+did not complete, settling that never happened) is never given a number: it is left out and listed
+in ``m['missing']`` (name -> why), the one list :func:`mark_missing` adds the metrics of missing
+inputs to and :func:`format_metrics` prints. An entry of a per-leg dict that cannot be computed is
+listed as ``name.leg``.
 
 Definitions (README, Metrics):
 
@@ -99,8 +100,8 @@ def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
     complete = bool(getattr(ts, 'complete', data.get('complete', False)))
     t = np.asarray(data['t'], dtype=float)
     y_e = np.asarray(data['y_e'], dtype=float)
-    if 'y_e_true' in data and np.isfinite(np.asarray(data['y_e_true'], dtype=float)).any():
-        y_e = np.asarray(data['y_e_true'], dtype=float)   # the true track, not the measured
+    if 'y_e_true' in data:      # the true track, not the measured one (ship_sim.sensors)
+        y_e = np.asarray(data['y_e_true'], dtype=float)
     leg = np.asarray(data['leg'], dtype=float)
     n = len(t)
     m = _Metrics(complete=complete, samples=int(n))

@@ -64,7 +64,7 @@ from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_odometr
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (advance, EssoOsaka, GovernorState, initial_state,
                                  ShipParams)
-from ship_sim.sensors import draw, make_rng, Measured, observe, SeaModel, SensorParams
+from ship_sim.sensors import Measured, SeaModel, SeaSampler, SensorParams
 from ship_sim.start_gate import (gate_step, GateInputs, GateSettings, GateState, RUNNING,
                                  WAITING, waiting_for)
 from ship_sim.waves import WaveParams
@@ -134,10 +134,8 @@ class ShipSimNode(Node):
             self.sea = SeaModel(self.sensors.value, self.waves.value, self.period_ns * 1e-9)
         except ValueError as exc:
             raise ParameterError('sensor_delay', str(exc)) from None
-        self.rng = make_rng(self.sensors.value.seed)
-        self.sea_state = None
+        self.sea_sampler = SeaSampler(self.sea, self.sensors.value.seed)
         self.obs: Measured | None = None
-        self.gnss_lost = 0
         self._measure()
         self.cmd = 0.0
         self.got_command = False
@@ -184,11 +182,8 @@ class ShipSimNode(Node):
         """Take the sensors' sample of the state at t_k (once per state: the draws)."""
         if not self.sea.active:
             return
-        u, v = self.plant.over_ground(self.x)
-        normals, uniforms = draw(self.rng)
-        self.obs, self.sea_state = observe(self.sea, self.sea_state, self.x.x, self.x.y,
-                                           self.x.psi, u, v, self.x.r, normals, uniforms)
-        self.gnss_lost += int(self.obs.gnss_lost)
+        x = self.x
+        self.obs = self.sea_sampler.sample(x.x, x.y, x.psi, *self.plant.over_ground(x), x.r)
 
     def publish_state(self) -> None:
         """
@@ -240,7 +235,7 @@ class ShipSimNode(Node):
                       sim_time_s=t, steps=self.k, lockstep_timeouts=self.timeouts,
                       real_time_factor=t / wall if wall > 0 else 0.0, rudder_cmd_rad=self.cmd,
                       bad_commands=self.bad_commands, seed=self.sensors.value.seed,
-                      gnss_samples_lost=self.gnss_lost)
+                      gnss_samples_lost=self.sea_sampler.gnss_lost)
 
     def on_recorder_ready(self, msg: Bool) -> None:
         """Note that the bag recorder has matched every per-step topic."""

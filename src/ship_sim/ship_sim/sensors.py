@@ -275,3 +275,28 @@ def observe(model: SeaModel, state: SeaState | None, x: float, y: float, psi: fl
         var = var._replace(position=var.position + (age * math.hypot(u_m, v_m)) ** 2)
     return (Measured(truth, meas, var, lost),
             SeaState(wstate, bias, queue, fix, age, outage))
+
+
+class SeaSampler:
+    """
+    A run's sensors and sea: the model, its state and its seeded generator, one sample a step.
+
+    The sim node and the in-process runner both measure each state through :meth:`sample`,
+    once per control step in step order, so that the same seed gives the same draws.
+    """
+
+    def __init__(self, model: SeaModel, seed: int) -> None:
+        """Start before the first sample, with the generator of ``seed``."""
+        self.model = model
+        self.rng = make_rng(seed)
+        self.state: SeaState | None = None
+        self.gnss_lost = 0      #: GNSS samples lost so far
+
+    def sample(self, x: float, y: float, psi: float, u: float, v: float, r: float
+               ) -> Measured:
+        """Measure the plant's pose (NED) and velocity over ground (body) at the next step."""
+        normals, uniforms = draw(self.rng)
+        obs, self.state = observe(self.model, self.state, x, y, psi, u, v, r, normals,
+                                  uniforms)
+        self.gnss_lost += int(obs.gnss_lost)
+        return obs

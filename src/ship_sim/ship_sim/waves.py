@@ -120,6 +120,12 @@ def _sqrt_psd(q: np.ndarray) -> np.ndarray:
     return vecs * np.sqrt(np.maximum(vals, 0.0))
 
 
+def _floats(arrays: tuple[np.ndarray, ...]) -> tuple:
+    """The arrays of :func:`second_order_wave` as tuples of floats."""
+    return tuple(tuple(tuple(float(v) for v in row) for row in a) if a.ndim == 2
+                 else tuple(float(v) for v in a) for a in arrays)
+
+
 class WaveModel:
     """The discretised wave and drift models of one :class:`WaveParams` at period dt [s]."""
 
@@ -128,8 +134,9 @@ class WaveModel:
         self.p = p
         self.dt = dt
         w0 = 2.0 * math.pi / p.wave_peak_period
-        self.yaw = second_order_wave(math.radians(p.wave_yaw_rms_deg), w0, p.wave_damping, dt)
-        self.sway = second_order_wave(p.wave_sway_rms, w0, p.wave_damping, dt)
+        self.yaw = _floats(second_order_wave(math.radians(p.wave_yaw_rms_deg), w0,
+                                             p.wave_damping, dt))
+        self.sway = _floats(second_order_wave(p.wave_sway_rms, w0, p.wave_damping, dt))
         self.drift_a = math.exp(-dt / p.drift_time_constant)
         self.drift_b = p.drift_speed_std * math.sqrt(1.0 - self.drift_a ** 2)
         beta = math.radians(p.drift_direction_deg)
@@ -139,8 +146,8 @@ class WaveModel:
 class WaveState(NamedTuple):
     """Wave and drift state after a step."""
 
-    yaw: np.ndarray                 #: (x1, x2 = psi_w [rad], xi) of the yaw system
-    sway: np.ndarray                #: (x1, x2 = y_w [m], xi) of the sway system
+    yaw: tuple[float, float, float]     #: (x1, x2 = psi_w [rad], xi) of the yaw system
+    sway: tuple[float, float, float]    #: (x1, x2 = y_w [m], xi) of the sway system
     drift_v: tuple[float, float]    #: drift fluctuation (north, east) [m/s]
     drift_offset: tuple[float, float]   #: displacement by the drift so far (north, east) [m]
     drift_held: tuple[float, float]     #: drift velocity held over the last period [m/s]
@@ -159,10 +166,17 @@ class WaveMotion(NamedTuple):
     drift_ve: float   #: drift velocity now, east [m/s]
 
 
-def _gen(sys: tuple[np.ndarray, ...], x: np.ndarray | None, n: np.ndarray) -> np.ndarray:
+def _mv(m: tuple[tuple[float, ...], ...], v: tuple[float, ...]) -> tuple[float, ...]:
+    """Matrix times vector on floats (3 x 3: numpy's per-call cost would dominate)."""
+    return tuple(sum(a * b for a, b in zip(row, v)) for row in m)
+
+
+def _gen(sys: tuple, x: tuple[float, ...] | None, n: tuple[float, ...]) -> tuple[float, ...]:
     """One step of a discretised wave system (x None: a stationary start)."""
     phi, lq, lp, _ = sys
-    return lp @ n if x is None else phi @ x + lq @ n
+    if x is None:
+        return _mv(lp, n)
+    return tuple(a + b for a, b in zip(_mv(phi, x), _mv(lq, n)))
 
 
 def wave_step(model: WaveModel, state: WaveState | None, draws: np.ndarray
@@ -174,20 +188,21 @@ def wave_step(model: WaveModel, state: WaveState | None, draws: np.ndarray
     :param draws: :data:`WAVE_DRAWS` standard normal draws
     :returns: the wave-induced motion at this sample and the new state
     """
-    d = np.asarray(draws[:WAVE_DRAWS], dtype=float)
+    d = [float(v) for v in draws[:WAVE_DRAWS]]
     dt = model.dt
-    yaw = _gen(model.yaw, state.yaw if state else None, d[0:3])
-    sway = _gen(model.sway, state.sway if state else None, d[3:6])
+    yaw = _gen(model.yaw, state.yaw if state else None, tuple(d[0:3]))
+    sway = _gen(model.sway, state.sway if state else None, tuple(d[3:6]))
     mn, me = model.drift_mean
     if state is None:
-        fv = (model.p.drift_speed_std * float(d[6]), model.p.drift_speed_std * float(d[7]))
+        fv = (model.p.drift_speed_std * d[6], model.p.drift_speed_std * d[7])
         offset = (0.0, 0.0)
     else:
-        fv = (model.drift_a * state.drift_v[0] + model.drift_b * float(d[6]),
-              model.drift_a * state.drift_v[1] + model.drift_b * float(d[7]))
+        fv = (model.drift_a * state.drift_v[0] + model.drift_b * d[6],
+              model.drift_a * state.drift_v[1] + model.drift_b * d[7])
         held = state.drift_held
         offset = (state.drift_offset[0] + held[0] * dt, state.drift_offset[1] + held[1] * dt)
     vel = (mn + fv[0], me + fv[1])
-    motion = WaveMotion(float(yaw[1]), float(model.yaw[3] @ yaw), float(sway[1]),
-                        float(model.sway[3] @ sway), offset[0], offset[1], vel[0], vel[1])
+    rate = _mv((model.yaw[3],), yaw)[0], _mv((model.sway[3],), sway)[0]   # x2_dot = c x
+    motion = WaveMotion(yaw[1], rate[0], sway[1], rate[1], offset[0], offset[1], vel[0],
+                        vel[1])
     return motion, WaveState(yaw, sway, fv, offset, vel)
