@@ -15,6 +15,7 @@
   <exec_depend>ship_bringup</exec_depend>
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_mission</exec_depend>
+  <exec_depend>ship_sim</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>vf_guidance</exec_depend>
   <exec_depend>waypoint_manager</exec_depend>
@@ -23,6 +24,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-psutil</exec_depend>
   <exec_depend>python3-pyarrow</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>ship_testing</test_depend>

@@ -121,7 +121,7 @@ def _sqrt_psd(q: np.ndarray) -> np.ndarray:
 
 
 def _floats(arrays: tuple[np.ndarray, ...]) -> tuple:
-    """The arrays of :func:`second_order_wave` as tuples of floats."""
+    """Return the arrays of :func:`second_order_wave` as tuples of floats."""
     return tuple(tuple(tuple(float(v) for v in row) for row in a) if a.ndim == 2
                  else tuple(float(v) for v in a) for a in arrays)
 

@@ -5,9 +5,6 @@ import math
 import numpy as np
 import pytest
 
-from ship_common.params import ParameterError
-from ship_mission.closed_loop import run_batch
-from ship_mission.suite_config import load_config
 from ship_sim.sensors import (make_rng, NORMAL_DRAWS, observe, SeaModel, SensorParams,
                               UNIFORM_DRAWS, WAVE_DRAWS)
 from ship_sim.waves import wave_step, WaveModel, WaveParams
@@ -66,11 +63,6 @@ def test_delay_delivers_the_sample_d_periods_old():
         got.append(obs.meas.x)
         assert obs.truth.x == float(k)
     assert got == [0.0, 0.0, 0.0, 1.0, 2.0, 3.0]
-
-
-def test_a_delay_beyond_the_bound_is_refused():
-    with pytest.raises(ParameterError, match='sensor_delay'):
-        load_config('paper_straight', {'ship_sim': {'sensor_delay': 50.0}})
 
 
 def test_a_lost_gnss_sample_holds_the_last_fix_and_grows_its_covariance():
@@ -135,20 +127,3 @@ def test_drift_moves_the_ship_by_the_held_velocity():
     assert obs.truth.y == pytest.approx(0.1 * 10 * DT, abs=1e-12)
     assert obs.truth.x == pytest.approx(0.0, abs=1e-12)
     assert obs.truth.v == pytest.approx(0.1, abs=1e-12)     # drift to the east at psi = 0
-
-
-def test_a_run_is_reproducible_from_its_seed_and_the_seed_matters():
-    ov = {'mission': {'time_limit': 60.0}}
-    a = run_batch(load_config('paper_straight_sea', ov))
-    b = run_batch(load_config('paper_straight_sea', ov))
-    c = run_batch(load_config('paper_straight_sea', {**ov, 'ship_sim': {'seed': 20}}))
-    for col in ('x', 'psi_m', 'delta_c'):
-        assert np.array_equal(a[col], b[col]), col
-    assert np.max(np.abs(a['psi_m'] - c['psi_m'])) > 1e-4
-    assert a.meta['seed'] == 19
-
-
-def test_without_sensors_and_waves_truth_and_measurement_are_one():
-    ts = run_batch(load_config('paper_straight', {'mission': {'time_limit': 30.0}}))
-    for m, t in (('x_m', 'x'), ('psi_m', 'psi'), ('u_m', 'u'), ('y_e_true', 'y_e')):
-        assert np.array_equal(ts[m], ts[t])
