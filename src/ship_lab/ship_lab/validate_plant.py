@@ -1,14 +1,16 @@
 """
 The plant against free-running model tests: turning circles and zig-zags, measured vs simulated.
 
-``validate_plant FILE... [--variant literal|consistent|mmg ...] [--json OUT] [--out DIR]``
-reads free-running test records in the FRT-DS-ESSO CSV layout (columns ``t [s]``,
-``x_position_mid [m]``, ``u_velo [m/s]``, ``y_position_mid [m]``, ``vm_velo [m/s]``,
-``psi_hat [rad]``, ``r_angvelo [rad/s]``, ``n_prop [rps]``, ``delta_rudder [rad]``; more
-columns are ignored), Froude-scales each record from the model's length (``--model-length``,
-3.0 m) to the plant's (325 m / ``scale``), finds the manoeuvre in the rudder signal and drives
+``validate_plant FILE... [--variant literal|consistent|mmg ...] [--wind measured|none]
+[--json OUT] [--out DIR]`` reads free-running test records in the FRT-DS-ESSO CSV layout
+(columns ``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``, ``y_position_mid [m]``,
+``vm_velo [m/s]``, ``psi_hat [rad]``, ``r_angvelo [rad/s]``, ``n_prop [rps]``,
+``delta_rudder [rad]``, and for ``--wind measured``, the default, ``wind_velo_true [m/s]``
+and ``wind_dir_true [rad]``, the direction the true wind comes from; more columns are
+ignored), Froude-scales each record from the model's length (``--model-length``, 3.0 m) to
+the plant's (325 m / ``scale``), finds the manoeuvre in the rudder signal and drives
 each plant variant open loop from the measured state at the execute instant with the measured
-rudder angle (as the servo's command) and shaft speed. Per test it reports:
+rudder angle (as the servo's command), shaft speed and true wind. Per test it reports:
 
 - turns: advance and tactical diameter [L] (heading change 90 and 180 deg), the steady turning
   rate [deg/s] (mean over 180-720 deg of heading change; the record must reach 270 deg) and the
@@ -44,6 +46,9 @@ from ship_sim.plants import make_plant
 CSV_COLUMNS = {'t [s]': 't', 'x_position_mid [m]': 'x', 'y_position_mid [m]': 'y',
                'u_velo [m/s]': 'u', 'vm_velo [m/s]': 'v', 'psi_hat [rad]': 'psi',
                'r_angvelo [rad/s]': 'r', 'n_prop [rps]': 'n', 'delta_rudder [rad]': 'delta'}
+#: The true wind's columns (read when present; ``--wind measured`` needs them).
+WIND_COLUMNS = {'wind_velo_true [m/s]': 'wind_speed', 'wind_dir_true [rad]': 'wind_from'}
+WIND_CHOICES = ('measured', 'none')
 VARIANTS = ('literal', 'consistent', 'mmg')
 MODEL_LENGTH = 3.0          # [m] the FRT-DS-ESSO model
 MAX_ROWS = 1_000_000
@@ -75,6 +80,9 @@ class Record(NamedTuple):
     r: np.ndarray
     n: np.ndarray
     delta: np.ndarray
+    #: true wind speed [m/s] and the direction it comes from [rad] (None: not in the file)
+    wind_speed: np.ndarray | None = None
+    wind_from: np.ndarray | None = None
 
 
 class Manoeuvre(NamedTuple):
@@ -100,6 +108,9 @@ def read_record(path: str) -> Record:
             if missing:
                 raise RecordError('%s: no column %s' % (path, ', '.join(missing)))
             idx = [header.index(c) for c in CSV_COLUMNS]
+            has_wind = all(c in header for c in WIND_COLUMNS)
+            if has_wind:
+                idx += [header.index(c) for c in WIND_COLUMNS]
             rows: list[list[float]] = []
             for line_no, row in enumerate(reader, start=2):
                 if not any(cell.strip() for cell in row):
@@ -126,11 +137,19 @@ def read_record(path: str) -> Record:
     return Record(name, *(a[:, i] for i in range(a.shape[1])))
 
 
+def need_wind(rec: Record) -> None:
+    """Raise :class:`RecordError` if the record has no true-wind columns."""
+    if rec.wind_speed is None or rec.wind_from is None:
+        raise RecordError('%s: no column %s (or run with --wind none)'
+                          % (rec.name, ', '.join(WIND_COLUMNS)))
+
+
 def froude_scale(rec: Record, k: float) -> Record:
     """Froude-scale a record by the length ratio k (lengths k, times and speeds sqrt(k))."""
     s = math.sqrt(k)
     return rec._replace(t=rec.t * s, x=rec.x * k, y=rec.y * k, u=rec.u * s, v=rec.v * s,
-                        r=rec.r / s, n=rec.n / s)
+                        r=rec.r / s, n=rec.n / s,
+                        wind_speed=None if rec.wind_speed is None else rec.wind_speed * s)
 
 
 def _ramp_start(delta: np.ndarray, i: int, toward: float) -> int:
@@ -313,15 +332,16 @@ def measured_run(rec: Record, m: Manoeuvre) -> Run:
                rec.delta[s])
 
 
-def simulate(p: ShipParams, rec: Record, m: Manoeuvre, zigzag_check: float | None = None
-             ) -> tuple[Run, tuple[int, ...]]:
+def simulate(p: ShipParams, rec: Record, m: Manoeuvre, zigzag_check: float | None = None,
+             wind: bool = False) -> tuple[Run, tuple[int, ...]]:
     """
     Drive the plant of ``p`` from the measured state at execute over the manoeuvre's samples.
 
     Open loop with the measured rudder as the command and the measured shaft speed, each held
     over a sample interval; or, with ``zigzag_check`` [rad], a heading-triggered zig-zag of the
     measured held angles (each side's) from the sample after execute on (the command reverses
-    when the heading change from execute passes +-check).
+    when the heading change from execute passes +-check). With ``wind`` the measured true wind
+    drives the plant's wind force (:mod:`ship_sim.wind`), held over each sample too.
 
     :returns: the run and the samples (from execute) at which the zig-zag's command reversed
     """
@@ -344,6 +364,8 @@ def simulate(p: ShipParams, rec: Record, m: Manoeuvre, zigzag_check: float | Non
                 side = -side
                 switches.append(k - i0)
             cmd = m.sides[0] if side > 0 else m.sides[1]
+        if wind:
+            plant.set_wind(float(rec.wind_speed[k]), float(rec.wind_from[k]))
         x = plant.step(x, cmd, float(rec.n[k]), float(rec.t[k + 1] - rec.t[k]))
         for c, val in zip(cols, (rec.t[k + 1], x.x, x.y, x.psi, x.u_r, x.v_r, x.r, x.delta)):
             c.append(float(val))
@@ -351,11 +373,11 @@ def simulate(p: ShipParams, rec: Record, m: Manoeuvre, zigzag_check: float | Non
 
 
 def compare(rec: Record, m: Manoeuvre, variant: str, length: float,
-            base: ShipParams) -> tuple[dict[str, Any], Run, Run]:
+            base: ShipParams, wind: bool = False) -> tuple[dict[str, Any], Run, Run]:
     """Return the result object of one test and variant, the measured and the plant's run."""
     meas = measured_run(rec, m)
     p = replace(base, model_variant=variant)
-    sim, _ = simulate(p, rec, m)
+    sim, _ = simulate(p, rec, m, wind=wind)
     sign = 1.0 if m.amplitude > 0 else -1.0
     missing: dict[str, dict[str, str]] = {'measured': {}, 'plant': {}}
     if m.kind == 'turn':
@@ -369,7 +391,7 @@ def compare(rec: Record, m: Manoeuvre, variant: str, length: float,
             pv = dict.fromkeys(ZIGZAG_KEYS)
             pw = {k: 'no measured check heading' for k in ZIGZAG_KEYS}
         else:
-            zz, switches = simulate(p, rec, m, zigzag_check=psi_c)
+            zz, switches = simulate(p, rec, m, zigzag_check=psi_c, wind=wind)
             pv, pw, _ = zigzag_metrics(zz.t, zz.psi, switches, sign)
     missing['measured'].update(mw)
     missing['plant'].update(pw)
@@ -472,9 +494,14 @@ def draw(name: str, meas: Run, sims: dict[str, Run], length: float, out_dir: str
 
 
 def validate(paths: list[str], variants: list[str], model_length: float = MODEL_LENGTH,
-             base: ShipParams | None = None, out_dir: str | None = None
+             base: ShipParams | None = None, out_dir: str | None = None, wind: str = 'none'
              ) -> list[dict[str, Any]]:
-    """Read, scale and compare every record; raise RecordError on the first bad one."""
+    """
+    Read, scale and compare every record; raise RecordError on the first bad one.
+
+    :param wind: ``measured`` drives the plants with each record's true wind, ``none`` without
+        a wind force
+    """
     base = base or ShipParams()
     length = 325.0 / base.scale
     k = length / model_length
@@ -482,12 +509,16 @@ def validate(paths: list[str], variants: list[str], model_length: float = MODEL_
     for path in paths:
         rec = froude_scale(read_record(path), k)
         recs.append((rec, find_manoeuvre(rec)))
+        if wind == 'measured':
+            need_wind(rec)
     results = []
     for rec, m in recs:
         sims = {}
         meas = None
         for variant in variants:
-            res, meas, sims[variant] = compare(rec, m, variant, length, base)
+            res, meas, sims[variant] = compare(rec, m, variant, length, base,
+                                               wind=wind == 'measured')
+            res['wind'] = wind
             results.append(res)
         if out_dir is not None and meas is not None:
             draw(rec.name, meas, sims, length, out_dir)
@@ -502,6 +533,11 @@ def main(argv: list[str] | None = None) -> int:
                     help='plant variants (default: all)')
     ap.add_argument('--model-length', type=float, default=MODEL_LENGTH,
                     help='length of the tested model [m] (default: %(default)s)')
+    ap.add_argument('--wind', choices=WIND_CHOICES, default='measured',
+                    help='measured: the true wind of each record drives the wind force of the '
+                    'plant (Blendermann tanker coefficients, ship_sim.wind), as the MMG '
+                    'coefficients were identified with the wind; none: no wind force '
+                    '(default: %(default)s)')
     ap.add_argument('--json', help='write the per-test results to this file')
     ap.add_argument('--out', help='folder for the figures and validation.md')
     args = ap.parse_args(argv)
@@ -517,7 +553,7 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     try:
         results = validate(args.files, list(dict.fromkeys(args.variant)), args.model_length,
-                           out_dir=args.out)
+                           out_dir=args.out, wind=args.wind)
     except RecordError as exc:
         print('validate_plant: %s' % exc, file=sys.stderr)
         return 2

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from ship_lab.validate_plant import (CSV_COLUMNS, find_manoeuvre, froude_scale, main,
+from ship_lab.validate_plant import (CSV_COLUMNS, WIND_COLUMNS, find_manoeuvre, froude_scale, main,
                                      read_record, RecordError, turn_metrics, validate,
                                      zigzag_metrics)
 from ship_sim.esso_osaka import ShipParams, ShipState
@@ -25,12 +25,14 @@ def write_csv(path, rows, header=HEADER, tail=''):
     return str(path)
 
 
-def own_record(path, variant, zigzag=None, hold_s=120.0, dt=0.1, before=0.1):
+def own_record(path, variant, zigzag=None, hold_s=120.0, dt=0.1, before=0.1, wind=None):
     """
     Simulate the plant with a held command (logged as the record's rudder) and write it.
 
     Straight for ``before`` s at 0.41 m/s, then 35 deg to starboard for hold_s (a turn), or a
     heading-triggered zigzag of +-20 deg with the check heading ``zigzag`` [deg]; then 5 s at 0.
+    With ``wind`` (a function of t giving the true wind's speed and the direction it comes
+    from) the plant feels that wind and the record gets the two wind columns.
     The record starts at 0.41 m/s, the speed at which validate_plant takes the literal plant's
     rudder inflow c0 (its speed at execute), so that the replay is the same computation.
     """
@@ -53,9 +55,16 @@ def own_record(path, variant, zigzag=None, hold_s=120.0, dt=0.1, before=0.1):
                 check = side * (x.psi - 0.3)
                 side = -side
             cmd = side * math.radians(20.0)
-        rows.append((t, x.x, x.y, x.u_r, x.v_r, x.psi, x.r, n, cmd, 1.0))
+        if wind is None:
+            rows.append((t, x.x, x.y, x.u_r, x.v_r, x.psi, x.r, n, cmd, 1.0))
+        else:
+            speed, frm = wind(t)
+            plant.set_wind(speed, frm)
+            rows.append((t, x.x, x.y, x.u_r, x.v_r, x.psi, x.r, n, cmd, speed, frm))
         x = plant.step(x, cmd, n, (k + 1) * dt - t)    # the steps between the stamps
-    return write_csv(path, rows)
+    if wind is None:
+        return write_csv(path, rows)
+    return write_csv(path, rows, header=list(CSV_COLUMNS) + list(WIND_COLUMNS))
 
 
 def test_the_own_plant_s_turn_replays_exactly(tmp_path):
@@ -84,6 +93,27 @@ def test_the_own_plant_s_zigzag_replays_exactly_with_its_check_heading(tmp_path)
     # The other plant, on the same record, differs (and says by how much).
     [lit] = validate([path], ['literal'], model_length=L)
     assert lit['plant']['r_rms_deg_s'] > 0.5
+
+
+def test_the_own_plant_s_turn_in_a_gusty_wind_replays_exactly_with_the_measured_wind(
+        tmp_path, capsys):
+    def gust(t):
+        return 0.3 + 0.4 * math.sin(0.05 * t), 1.0 + 0.01 * t
+    path = own_record(tmp_path / 'turn_wind.csv', 'mmg', wind=gust)
+    [res] = validate([path], ['mmg'], model_length=L, wind='measured')
+    assert res['wind'] == 'measured' and res['missing'] == {}
+    for key in ('advance_L', 'tactical_diameter_L', 'steady_turn_rate_deg_s', 'speed_ratio'):
+        assert res['plant'][key] == pytest.approx(res['measured'][key], abs=1e-9), key
+    assert res['plant']['r_rms_deg_s'] == pytest.approx(0.0, abs=1e-9)
+    assert res['plant']['position_error_60_m'] == pytest.approx(0.0, abs=1e-9)
+    # Without the wind the same plant misses the record.
+    [calm] = validate([path], ['mmg'], model_length=L, wind='none')
+    assert calm['plant']['position_error_60_m'] > 0.05
+    # --wind measured (the default) needs both wind columns: one line, exit 2.
+    assert main([own_record(tmp_path / 'no_dir.csv', 'mmg', hold_s=20.0),
+                 '--model-length', '3.25']) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'wind_dir_true [rad]' in err and '--wind none' in err
 
 
 def test_turn_metrics_of_a_hand_made_circle():
@@ -168,8 +198,8 @@ def test_json_and_exit_1_when_a_value_cannot_be_computed(tmp_path, capsys):
     # 20 s of rudder: the literal plant turns about 100 deg, short of a steady window.
     path = own_record(tmp_path / 'short.csv', 'literal', hold_s=20.0)
     out = tmp_path / 'o.json'
-    assert main([path, '--variant', 'literal', 'mmg', '--model-length', '3.25',
-                 '--json', str(out), '--out', str(tmp_path / 'figs')]) == 1
+    assert main([path, '--variant', 'literal', 'mmg', '--model-length', '3.25', '--wind',
+                 'none', '--json', str(out), '--out', str(tmp_path / 'figs')]) == 1
     text = capsys.readouterr().out
     assert 'short, measured, steady_turn_rate_deg_s: n/a' in text
     data = json.loads(out.read_text())

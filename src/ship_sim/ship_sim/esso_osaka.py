@@ -30,6 +30,7 @@ from ship_common.integrate import rk4_step
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops, Ops, SCALAR
+from ship_sim.wind import wind_force, wind_velocity_ned
 
 KNOT = 0.5144  # [m/s]
 
@@ -60,6 +61,10 @@ class ShipParams:
     current_direction_deg: float = param(
         0.0, 'Direction the current flows toward, beta_c, clockwise from North', 'deg',
         -360.0, 360.0)
+    wind_speed: float = param(0.0, 'True wind speed V_w at the plant scale (0: no wind force; '
+                              'ship_sim.wind)', 'm/s', 0.0, 30.0)
+    wind_direction_deg: float = param(
+        0.0, 'Direction the wind comes from, clockwise from North', 'deg', -360.0, 360.0)
     rudder_limit: float = param(RUDDER_STOP_RAD, 'Rudder angle limit', 'rad', 0.0, 1.5,
                                 low_open=True)
     rudder_rate_limit: float = param(math.radians(23.3), 'Rudder rate limit (2.33 deg/s full '
@@ -162,6 +167,7 @@ class EssoOsaka:
         #: the current's velocity in NED (north, east) [m/s]
         xp = ops(self.beta_c)
         self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
+        self.set_wind(p.wind_speed, math.radians(p.wind_direction_deg), on=p.wind_speed > 0.0)
         self._k = self._constants()
         #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
@@ -194,6 +200,15 @@ class EssoOsaka:
         b = T_UN * L ** 3 * u
         c = (T_UU * L * L - C_R * self.S) * u * u
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+
+    def set_wind(self, speed: Any, from_rad: Any, on: bool = True) -> None:
+        """
+        Set the true wind (speed [m/s], direction it comes from [rad]) held from now on.
+
+        ``on=False`` removes the wind force altogether (the default without ``wind_speed``);
+        with it on, a calm (speed 0) still leaves the air drag of the ship's own motion.
+        """
+        self.wind_ned = wind_velocity_ned(speed, from_rad) if on else None
 
     def current_body(self, psi: float) -> tuple[float, float]:
         """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
@@ -268,6 +283,10 @@ class EssoOsaka:
         ddelta = saturate((target - delta) / p.rudder_time_constant, p.rudder_rate_limit)
         vn, ve = body_to_ned(u, v, psi, xp)
         cn, ce = self.current_ned
+        if self.wind_ned is not None:
+            uc, vc = self.current_body(psi)
+            xw, yw, nw = wind_force(u + uc, v + vc, psi, self.wind_ned, self.L, xp)
+            X, Y, N = X + xw, Y + yw, N + nw
         return (X / self.m11,
                 i11 * Y + i12 * N,
                 i21 * Y + i22 * N,

@@ -30,9 +30,10 @@ suite's sign)::
     alpha_R = delta - atan2(v_R, u_R)                                         (Y&Y 24)
 
 Left out (docs/plant_validation.md): the propeller's second to fourth quadrants (astern speed
-or shaft speed) and its side force, Lindenburg's rudder tangential force, the wind force and
-roll. The whole model is dimensionless, so the density cancels; the plant length L = 325 m /
-``scale`` sets every dimension by Froude similarity from the 3.0 m model.
+or shaft speed) and its side force, Lindenburg's rudder tangential force and roll. The wind
+force is :mod:`ship_sim.wind`'s, added by the inherited ``rhs`` when it is on. The whole
+model is dimensionless, so the density cancels; the plant length L = 325 m / ``scale``
+sets every dimension by Froude similarity from the 3.0 m model.
 
 The state, the rudder servo, the current, RK4 ``step`` and the governor are those of
 :mod:`ship_sim.esso_osaka` (this class is an :class:`~ship_sim.esso_osaka.EssoOsaka`
@@ -167,6 +168,7 @@ class MmgEssoOsaka(EssoOsaka):
         self.Vc, self.beta_c = current
         xp = ops(self.beta_c)
         self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
+        self.set_wind(p.wind_speed, math.radians(p.wind_direction_deg), on=p.wind_speed > 0.0)
         self.c0 = 0.0
 
     # --- auxiliaries --------------------------------------------------------------------------
