@@ -2,15 +2,16 @@
 The plant against free-running model tests: turning circles and zig-zags, measured vs simulated.
 
 ``validate_plant FILE... [--variant literal|consistent|mmg ...] [--wind measured|none]
-[--json OUT] [--out DIR]`` reads free-running test records in the FRT-DS-ESSO CSV layout
-(columns ``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``, ``y_position_mid [m]``,
-``vm_velo [m/s]``, ``psi_hat [rad]``, ``r_angvelo [rad/s]``, ``n_prop [rps]``,
-``delta_rudder [rad]``, and for ``--wind measured``, the default, ``wind_velo_true [m/s]``
-and ``wind_dir_true [rad]``, the direction the true wind comes from; more columns are
-ignored), Froude-scales each record from the model's length (``--model-length``, 3.0 m) to
-the plant's (325 m / ``scale``), finds the manoeuvre in the rudder signal and drives
-each plant variant open loop from the measured state at the execute instant with the measured
-rudder angle (as the servo's command), shaft speed and true wind. Per test it reports:
+[--thrust-factor F] [--json OUT] [--out DIR]`` reads free-running test records in the
+FRT-DS-ESSO CSV layout (columns ``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``,
+``y_position_mid [m]``, ``vm_velo [m/s]``, ``psi_hat [rad]``, ``r_angvelo [rad/s]``,
+``n_prop [rps]``, ``delta_rudder [rad]``, and for ``--wind measured``, the default,
+``wind_velo_true [m/s]`` and ``wind_dir_true [rad]``, the direction the true wind comes
+from; more columns are ignored), Froude-scales each record from the model's length
+(``--model-length``, 3.0 m) to the plant's (325 m / ``scale``), finds the manoeuvre in the
+rudder signal and drives each plant variant open loop from the measured state at the execute
+instant with the measured rudder angle (as the servo's command), shaft speed and true wind.
+Per test it reports:
 
 - turns: advance and tactical diameter [L] (heading change 90 and 180 deg), the steady turning
   rate [deg/s] (mean over 180-720 deg of heading change; the record must reach 270 deg) and the
@@ -538,6 +539,9 @@ def main(argv: list[str] | None = None) -> int:
                     'plant (Blendermann tanker coefficients, ship_sim.wind), as the MMG '
                     'coefficients were identified with the wind; none: no wind force '
                     '(default: %(default)s)')
+    ap.add_argument('--thrust-factor', type=float, default=1.0,
+                    help='thrust_factor of the Abkowitz variants (default: %(default)s, the '
+                    'source table; 0.39 balances the straight runs)')
     ap.add_argument('--json', help='write the per-test results to this file')
     ap.add_argument('--out', help='folder for the figures and validation.md')
     args = ap.parse_args(argv)
@@ -550,10 +554,15 @@ def main(argv: list[str] | None = None) -> int:
         except OSError as exc:
             print('validate_plant: cannot create %s: %s' % (args.out, exc), file=sys.stderr)
             return 2
+    try:
+        base = ShipParams(thrust_factor=args.thrust_factor)
+    except ValueError as exc:
+        print('validate_plant: --thrust-factor: %s' % exc, file=sys.stderr)
+        return 2
     t0 = time.perf_counter()
     try:
         results = validate(args.files, list(dict.fromkeys(args.variant)), args.model_length,
-                           out_dir=args.out, wind=args.wind)
+                           base=base, out_dir=args.out, wind=args.wind)
     except RecordError as exc:
         print('validate_plant: %s' % exc, file=sys.stderr)
         return 2

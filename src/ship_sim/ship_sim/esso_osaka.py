@@ -75,6 +75,10 @@ class ShipParams:
                                     low_open=True)
     thrust_nn: float = param(0.0309e-5, "Propeller coefficient T'_nn", '1', 0.0, 1.0,
                              low_open=True)
+    thrust_factor: float = param(
+        1.0, 'Factor on the propeller thrust and slipstream loading of the Abkowitz variants '
+        '(1: the source table; 0.39 balances the FRT-DS-ESSO straight runs, '
+        'docs/plant_validation.md; no effect on mmg)', '1', 0.01, 10.0)
     # The initial state is used once, at start-up: read-only on the node.
     x0: float = param(0.0, 'Initial position north', 'm', -1e7, 1e7, read_only=True)
     y0: float = param(0.0, 'Initial position east', 'm', -1e7, 1e7, read_only=True)
@@ -179,7 +183,7 @@ class EssoOsaka:
         root = (xp or ops(u)).sqrt
         return -(1 - w) * u + root((1 - w) ** 2 * u * u
                                    + (8.0 / math.pi) * self.p.thrust_coefficient
-                                   * (n * self.D) ** 2)
+                                   * self.p.thrust_factor * (n * self.D) ** 2)
 
     def rudder_inflow(self, u: float, n: float, xp: Ops | None = None) -> tuple[float, float]:
         """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
@@ -196,8 +200,8 @@ class EssoOsaka:
     def shaft_speed_for(self, u: float) -> float:
         """Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion."""
         L = self.L
-        a = self.p.thrust_nn * L ** 4
-        b = T_UN * L ** 3 * u
+        a = self.p.thrust_factor * self.p.thrust_nn * L ** 4
+        b = self.p.thrust_factor * T_UN * L ** 3 * u
         c = (T_UU * L * L - C_R * self.S) * u * u
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
 
@@ -260,9 +264,10 @@ class EssoOsaka:
         """Products of prime coefficients, rho' and powers of L used by :meth:`forces`."""
         L, rp = self.L, self.rp
         L2, L3, L4, L5 = L ** 2, L ** 3, L ** 4, L ** 5
+        f = self.p.thrust_factor
         return {
-            'uu': rp * (T_UU * L2 - C_R * self.S), 'un': rp * T_UN * L3,
-            'nn': rp * self.p.thrust_nn * L4, 'vv': X_VV * rp * L2, 'ee': X_EE * rp * L2,
+            'uu': rp * (T_UU * L2 - C_R * self.S), 'un': rp * T_UN * L3 * f,
+            'nn': rp * self.p.thrust_nn * L4 * f, 'vv': X_VV * rp * L2, 'ee': X_EE * rp * L2,
             'rr': (X_RR + M_P * self.xg) * rp * L4, 'vr': X_VR_M * rp * L3,
             'vvrr': X_VVRR * rp * L4,
             'y0': Y_0 * rp * L2, 'yv': Y_V * rp * L2, 'yd2': Y_D * rp * L2, 'yd3': Y_D * rp * L3,

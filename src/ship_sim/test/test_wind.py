@@ -66,3 +66,19 @@ def test_off_by_default_and_a_beam_wind_drifts_the_ship_to_leeward(variant):
     assert b.v_r < a.v_r - 1e-4          # pushed to port
     windy.set_wind(0.0, 0.0, on=False)
     assert windy.step(x0, 0.0, n, 0.1) == calm.step(x0, 0.0, n, 0.1)
+
+
+@pytest.mark.parametrize('variant', ['literal', 'consistent'])
+def test_thrust_factor_balances_at_its_shaft_speed_and_one_is_the_source_table(variant):
+    base = ShipParams(model_variant=variant)
+    ref = make_plant(base, 0.41)
+    same = make_plant(ShipParams(model_variant=variant, thrust_factor=1.0), 0.41)
+    assert same.shaft_speed_for(0.41) == ref.shaft_speed_for(0.41) and same.c0 == ref.c0
+    low = make_plant(ShipParams(model_variant=variant, thrust_factor=0.39), 0.41)
+    n = low.shaft_speed_for(0.41)
+    assert n > 1.4 * ref.shaft_speed_for(0.41)
+    X, _, _ = low.forces(0.41, 0.0, 0.0, 0.0, n)
+    assert abs(X) < 1e-9
+    # Thrust and slipstream loading scale together: the same thrust gives the same inflow.
+    assert low.induced_velocity(0.41, n) == pytest.approx(
+        ref.induced_velocity(0.41, n * math.sqrt(0.39)), rel=1e-12)
