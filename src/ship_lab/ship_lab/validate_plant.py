@@ -373,6 +373,25 @@ def simulate(p: ShipParams, rec: Record, m: Manoeuvre, zigzag_check: float | Non
     return Run(*(np.array(c) for c in cols)), tuple(switches)
 
 
+def same_window(meas: Run, sim: Run, sign: float) -> dict[str, float | None]:
+    """
+    The plant's mean turning rate [deg/s] and speed ratio over the measured steady window.
+
+    The window is the time span in which the measured heading change is 180-720 deg (as in
+    :func:`turn_metrics`, which needs 270 deg); a plant that turns slower than the model, and
+    so has no steady window of its own, is compared over the same time (None without a
+    measured window).
+    """
+    keys = ('rate_in_measured_window_deg_s', 'speed_ratio_in_measured_window')
+    h = sign * (np.unwrap(meas.psi) - meas.psi[0])
+    speed = np.hypot(sim.u, sim.v)
+    if float(h.max()) < 1.5 * math.pi or speed[0] <= 0.0:
+        return dict.fromkeys(keys)
+    w = (h >= math.pi) & (h <= 4.0 * math.pi)
+    return {keys[0]: float(np.degrees(sign * np.mean(sim.r[w]))),
+            keys[1]: float(np.mean(speed[w]) / speed[0])}
+
+
 def compare(rec: Record, m: Manoeuvre, variant: str, length: float,
             base: ShipParams, wind: bool = False) -> tuple[dict[str, Any], Run, Run]:
     """Return the result object of one test and variant, the measured and the plant's run."""
@@ -385,6 +404,7 @@ def compare(rec: Record, m: Manoeuvre, variant: str, length: float,
         mv, mw = turn_metrics(meas.t, meas.x, meas.y, meas.psi, meas.u, meas.v, meas.r, sign,
                               length)
         pv, pw = turn_metrics(sim.t, sim.x, sim.y, sim.psi, sim.u, sim.v, sim.r, sign, length)
+        pv.update(same_window(meas, sim, sign))
     else:
         rev = tuple(i - m.start for i in m.reversals)
         mv, mw, psi_c = zigzag_metrics(meas.t, meas.psi, rev, sign)

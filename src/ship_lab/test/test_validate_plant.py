@@ -75,6 +75,11 @@ def test_the_own_plant_s_turn_replays_exactly(tmp_path):
     for key in ('advance_L', 'tactical_diameter_L', 'steady_turn_rate_deg_s', 'speed_ratio'):
         assert res['plant'][key] == pytest.approx(res['measured'][key], abs=1e-9), key
     assert res['plant']['r_rms_deg_s'] == pytest.approx(0.0, abs=1e-9)
+    # Over the measured steady window: the same as the plant's own window on its own record.
+    assert res['plant']['rate_in_measured_window_deg_s'] == pytest.approx(
+        res['measured']['steady_turn_rate_deg_s'], abs=1e-9)
+    assert res['plant']['speed_ratio_in_measured_window'] == pytest.approx(
+        res['measured']['speed_ratio'], abs=1e-9)
     assert res['plant']['position_error_30_m'] == pytest.approx(0.0, abs=1e-9)
     assert res['plant']['position_error_60_m'] == pytest.approx(0.0, abs=1e-9)
     # The literal plant keeps most of its speed in a 35-deg turn (issue 18's finding).
