@@ -5,13 +5,13 @@ The plant against free-running model tests: turning circles and zig-zags, measur
 [--thrust-factor F] [--json OUT] [--out DIR]`` reads free-running test records in the
 FRT-DS-ESSO CSV layout (columns ``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``,
 ``y_position_mid [m]``, ``vm_velo [m/s]``, ``psi_hat [rad]``, ``r_angvelo [rad/s]``,
-``n_prop [rps]``, ``delta_rudder [rad]``, and for ``--wind measured``, the default,
+``n_prop [rps]``, ``delta_rudder [rad]``, and for ``--wind measured`` (default none)
 ``wind_velo_true [m/s]`` and ``wind_dir_true [rad]``, the direction the true wind comes
 from; more columns are ignored), Froude-scales each record from the model's length
 (``--model-length``, 3.0 m) to the plant's (325 m / ``scale``), finds the manoeuvre in the
 rudder signal and drives each plant variant open loop from the measured state at the execute
-instant with the measured rudder angle (as the servo's command), shaft speed and true wind.
-Per test it reports:
+instant with the measured rudder angle (as the servo's command), shaft speed and, with
+``--wind measured``, true wind. Per test it reports:
 
 - turns: advance and tactical diameter [L] (heading change 90 and 180 deg), the steady turning
   rate [deg/s] (mean over 180-720 deg of heading change; the record must reach 270 deg) and the
@@ -554,11 +554,11 @@ def main(argv: list[str] | None = None) -> int:
                     help='plant variants (default: all)')
     ap.add_argument('--model-length', type=float, default=MODEL_LENGTH,
                     help='length of the tested model [m] (default: %(default)s)')
-    ap.add_argument('--wind', choices=WIND_CHOICES, default='measured',
-                    help='measured: the true wind of each record drives the wind force of the '
-                    'plant (Blendermann tanker coefficients, ship_sim.wind), as the MMG '
-                    'coefficients were identified with the wind; none: no wind force '
-                    '(default: %(default)s)')
+    ap.add_argument('--wind', choices=WIND_CHOICES, default='none',
+                    help='none: no wind force (default: the wind coefficients are a generic '
+                    'loaded tanker, and with them the MMG plant fits the zig-zags worse, '
+                    'docs/plant_validation.md); measured: the true wind of each record drives '
+                    'the wind force of the plant (ship_sim.wind)')
     ap.add_argument('--thrust-factor', type=float, default=1.0,
                     help='thrust_factor of the Abkowitz variants (default: %(default)s, the '
                     'source table; 0.39 balances the straight runs)')

@@ -114,9 +114,9 @@ def test_the_own_plant_s_turn_in_a_gusty_wind_replays_exactly_with_the_measured_
     # Without the wind the same plant misses the record.
     [calm] = validate([path], ['mmg'], model_length=L, wind='none')
     assert calm['plant']['position_error_60_m'] > 0.05
-    # --wind measured (the default) needs both wind columns: one line, exit 2.
+    # --wind measured needs both wind columns: one line, exit 2.
     assert main([own_record(tmp_path / 'no_dir.csv', 'mmg', hold_s=20.0),
-                 '--model-length', '3.25']) == 2
+                 '--model-length', '3.25', '--wind', 'measured']) == 2
     err = capsys.readouterr().err
     assert err.count('\n') == 1 and 'wind_dir_true [rad]' in err and '--wind none' in err
 
