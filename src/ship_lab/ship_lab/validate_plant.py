@@ -375,7 +375,7 @@ def simulate(p: ShipParams, rec: Record, m: Manoeuvre, zigzag_check: float | Non
 
 def same_window(meas: Run, sim: Run, sign: float) -> dict[str, float | None]:
     """
-    The plant's mean turning rate [deg/s] and speed ratio over the measured steady window.
+    Return the plant's mean turning rate [deg/s] and speed ratio over the measured steady window.
 
     The window is the time span in which the measured heading change is 180-720 deg (as in
     :func:`turn_metrics`, which needs 270 deg); a plant that turns slower than the model, and
