@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from ship_sim.esso_osaka import initial_state, ShipParams
+from ship_sim.esso_osaka import initial_state, ShipParams, ShipState
 from ship_sim.plants import make_plant
 from ship_sim.wind import (A_F_L2, A_L_L2, CD_T, DELTA_W, RHO_AIR, wind_force,
                            wind_velocity_ned)
@@ -82,3 +82,21 @@ def test_thrust_factor_balances_at_its_shaft_speed_and_one_is_the_source_table(v
     # Thrust and slipstream loading scale together: the same thrust gives the same inflow.
     assert low.induced_velocity(0.41, n) == pytest.approx(
         ref.induced_velocity(0.41, n * math.sqrt(0.39)), rel=1e-12)
+
+
+@pytest.mark.parametrize('variant', ['literal', 'mmg'])
+def test_a_fleet_in_the_wind_steps_like_each_ship_alone(variant):
+    p = ShipParams(model_variant=variant, wind_speed=2.0, wind_direction_deg=-40.0,
+                   current_speed=0.1, current_direction_deg=30.0)
+    plant = make_plant(p, 0.41)
+    xs = [ShipState(0.41, 0.01, 0.002, 0.0, 0.0, 0.3, 0.1),
+          ShipState(0.30, -0.02, -0.004, 5.0, -3.0, -2.0, -0.2)]
+    fleet = ShipState(*(np.array(c) for c in zip(*xs)))
+    n = np.array([9.0, 7.0])
+    cmd = np.array([0.3, -0.1])
+    for _ in range(20):
+        fleet = plant.step(fleet, cmd, n, 0.1)
+        xs = [plant.step(x, float(c), float(k), 0.1) for x, c, k in zip(xs, cmd, n)]
+    for i, x in enumerate(xs):
+        for a, b in zip(fleet, x):
+            assert a[i] == pytest.approx(b, rel=1e-9, abs=1e-12)
