@@ -30,6 +30,7 @@ from ship_common.integrate import rk4_step
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops, Ops, SCALAR
+from ship_sim.wind import wind_force, wind_velocity_ned
 
 KNOT = 0.5144  # [m/s]
 
@@ -60,6 +61,10 @@ class ShipParams:
     current_direction_deg: float = param(
         0.0, 'Direction the current flows toward, beta_c, clockwise from North', 'deg',
         -360.0, 360.0)
+    wind_speed: float = param(0.0, 'True wind speed V_w at the plant scale (0: no wind force; '
+                              'ship_sim.wind)', 'm/s', 0.0, 30.0)
+    wind_direction_deg: float = param(
+        0.0, 'Direction the wind comes from, clockwise from North', 'deg', -360.0, 360.0)
     rudder_limit: float = param(RUDDER_STOP_RAD, 'Rudder angle limit', 'rad', 0.0, 1.5,
                                 low_open=True)
     rudder_rate_limit: float = param(math.radians(23.3), 'Rudder rate limit (2.33 deg/s full '
@@ -70,6 +75,10 @@ class ShipParams:
                                     low_open=True)
     thrust_nn: float = param(0.0309e-5, "Propeller coefficient T'_nn", '1', 0.0, 1.0,
                              low_open=True)
+    thrust_factor: float = param(
+        1.0, 'Factor on the propeller thrust and slipstream loading of the Abkowitz variants '
+        '(1: the source table; 0.39 balances the FRT-DS-ESSO straight runs, '
+        'docs/plant_validation.md; no effect on mmg)', '1', 0.01, 10.0)
     # The initial state is used once, at start-up: read-only on the node.
     x0: float = param(0.0, 'Initial position north', 'm', -1e7, 1e7, read_only=True)
     y0: float = param(0.0, 'Initial position east', 'm', -1e7, 1e7, read_only=True)
@@ -162,6 +171,7 @@ class EssoOsaka:
         #: the current's velocity in NED (north, east) [m/s]
         xp = ops(self.beta_c)
         self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
+        self.set_wind(p.wind_speed, math.radians(p.wind_direction_deg), on=p.wind_speed > 0.0)
         self._k = self._constants()
         #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
@@ -173,7 +183,7 @@ class EssoOsaka:
         root = (xp or ops(u)).sqrt
         return -(1 - w) * u + root((1 - w) ** 2 * u * u
                                    + (8.0 / math.pi) * self.p.thrust_coefficient
-                                   * (n * self.D) ** 2)
+                                   * self.p.thrust_factor * (n * self.D) ** 2)
 
     def rudder_inflow(self, u: float, n: float, xp: Ops | None = None) -> tuple[float, float]:
         """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
@@ -190,10 +200,19 @@ class EssoOsaka:
     def shaft_speed_for(self, u: float) -> float:
         """Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion."""
         L = self.L
-        a = self.p.thrust_nn * L ** 4
-        b = T_UN * L ** 3 * u
+        a = self.p.thrust_factor * self.p.thrust_nn * L ** 4
+        b = self.p.thrust_factor * T_UN * L ** 3 * u
         c = (T_UU * L * L - C_R * self.S) * u * u
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+
+    def set_wind(self, speed: Any, from_rad: Any, on: bool = True) -> None:
+        """
+        Set the true wind (speed [m/s], direction it comes from [rad]) held from now on.
+
+        ``on=False`` removes the wind force altogether (the default without ``wind_speed``);
+        with it on, a calm (speed 0) still leaves the air drag of the ship's own motion.
+        """
+        self.wind_ned = wind_velocity_ned(speed, from_rad) if on else None
 
     def current_body(self, psi: float) -> tuple[float, float]:
         """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
@@ -245,9 +264,10 @@ class EssoOsaka:
         """Products of prime coefficients, rho' and powers of L used by :meth:`forces`."""
         L, rp = self.L, self.rp
         L2, L3, L4, L5 = L ** 2, L ** 3, L ** 4, L ** 5
+        f = self.p.thrust_factor
         return {
-            'uu': rp * (T_UU * L2 - C_R * self.S), 'un': rp * T_UN * L3,
-            'nn': rp * self.p.thrust_nn * L4, 'vv': X_VV * rp * L2, 'ee': X_EE * rp * L2,
+            'uu': rp * (T_UU * L2 - C_R * self.S), 'un': rp * T_UN * L3 * f,
+            'nn': rp * self.p.thrust_nn * L4 * f, 'vv': X_VV * rp * L2, 'ee': X_EE * rp * L2,
             'rr': (X_RR + M_P * self.xg) * rp * L4, 'vr': X_VR_M * rp * L3,
             'vvrr': X_VVRR * rp * L4,
             'y0': Y_0 * rp * L2, 'yv': Y_V * rp * L2, 'yd2': Y_D * rp * L2, 'yd3': Y_D * rp * L3,
@@ -268,6 +288,10 @@ class EssoOsaka:
         ddelta = saturate((target - delta) / p.rudder_time_constant, p.rudder_rate_limit)
         vn, ve = body_to_ned(u, v, psi, xp)
         cn, ce = self.current_ned
+        if self.wind_ned is not None:
+            uc, vc = self.current_body(psi)
+            xw, yw, nw = wind_force(u + uc, v + vc, psi, self.wind_ned, self.L, xp)
+            X, Y, N = X + xw, Y + yw, N + nw
         return (X / self.m11,
                 i11 * Y + i12 * N,
                 i21 * Y + i22 * N,
