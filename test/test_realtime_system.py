@@ -65,10 +65,11 @@ def test_run_mission_stops_an_infeasible_mission_promptly_with_the_reason():
     proc, wall = run_mission('--scenario', 'paper_literal_current', '--no-bag')
     assert proc.returncode == 1, (proc.stdout, proc.stderr)
     line = [s for s in proc.stderr.splitlines() if 'mission failed' in s][-1]
-    assert 'infeasible leg 1 (4 deg): along-track speed over ground 0.01' in line
+    # The worst remaining leg: the one nearest upstream (leg 6, -1.4 deg).
+    assert 'infeasible leg 6 (359 deg): along-track speed over ground 0.01' in line
     assert '< minimum progress 0.050 m/s (estimated current 0.40 m/s toward 180 deg' in line
     t_sim = float(line.split('t = ')[1].split(' s')[0])
-    # The verdict comes at the settle time (50 s); the sim runs on until run_mission has read
-    # it and stopped the nodes (measured 50.1 s, 61.8 s sim on a loaded machine).
-    assert 50.0 <= t_sim < 80.0
+    # The verdict comes at the settle time (50 s) plus the confirmation (20 s); the sim runs
+    # on until run_mission has read it and stopped the nodes.
+    assert 70.0 <= t_sim < 100.0
     assert wall < 60.0

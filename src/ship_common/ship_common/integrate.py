@@ -1,9 +1,9 @@
 """
 The one fixed-step RK4 of the suite (plant and reference filter).
 
-States are tuples of components, each a float or a numpy array (one element per run), or one
-numpy array holding the whole state (a row per component): the same step integrates one ship
-or a batch of ships.
+States are sequences (tuples or lists) of components, each a float or a numpy array (one
+element per run), or one numpy array holding the whole state (a row per component): the same
+step integrates one ship or a batch of ships. A sequence comes back as a list.
 """
 
 from typing import Any, Callable
@@ -28,9 +28,11 @@ def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
         k3 = f(y + 0.5 * h * k2)
         k4 = f(y + h * k3)
         return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    # Lists, not tuple(generator): a list comprehension is the cheaper loop in CPython.
+    hh, h6 = 0.5 * h, h / 6.0
     k1 = f(y)
-    k2 = f(tuple(a + 0.5 * h * b for a, b in zip(y, k1)))
-    k3 = f(tuple(a + 0.5 * h * b for a, b in zip(y, k2)))
-    k4 = f(tuple(a + h * b for a, b in zip(y, k3)))
-    return tuple(a + h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
-                 for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4))
+    k2 = f([a + hh * b for a, b in zip(y, k1)])
+    k3 = f([a + hh * b for a, b in zip(y, k2)])
+    k4 = f([a + h * b for a, b in zip(y, k3)])
+    return [a + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+            for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4)]

@@ -22,7 +22,8 @@ def _where(cond: bool, a: Any, b: Any) -> Any:
 
 
 def _clip(a: float, lo: float, hi: float) -> float:
-    return min(max(a, lo), hi)
+    # min(max(a, lo), hi) with comparisons (two builtin calls cost more); NaN stays NaN.
+    return lo if a < lo else (hi if a > hi else a)
 
 
 def _clip_array(a: Any, lo: Any, hi: Any) -> Any:

@@ -8,7 +8,8 @@ computes the rudder (eqs. 21-24), the governor sets the shaft speed, and the pla
 integrated to t_{k+1}. The waypoint manager's checks run on the same measurements (current
 observer fed with the plant's u_r as the log would, feasibility of the remaining legs, heading
 loops): the run ends, as ``run_mission`` does, when the mission completes, fails (a leg end
-passed off the path) or a leg is judged infeasible, with the reason in ``TimeSeries.reason``.
+passed off the path) or a leg is judged infeasible, with the reason in ``TimeSeries.reason``
+and its kind (:data:`ship_mission.time_series.REASON_KINDS`) in ``TimeSeries.reason_kind``.
 The result is a table of time series (:class:`TimeSeries`) with the
 columns of :data:`COLUMNS`, the same table :func:`ship_bags.bag_to_series.load_series`
 reads out of a bag.
@@ -16,6 +17,7 @@ reads out of a bag.
 
 import argparse
 import json
+import math
 import sys
 import time
 from typing import Any, Callable, NamedTuple
@@ -26,11 +28,13 @@ from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_ste
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_mission.suite_config import (load_config, OFF_PATH_REASON, SuiteConfig,
                                        time_limit_reason)
-from ship_mission.time_series import COLUMNS, TimeSeries
+from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,
+                                      TIME_LIMIT, TimeSeries)
 from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
 from vf_guidance.guidance import (guidance, GuidanceOutput, GuidanceParams, GuidanceState,
                                   initial_guidance_state)
-from waypoint_manager.mission_check import CheckState, INFEASIBLE, leg_directions, mission_check
+from waypoint_manager import mission_check as checks
+from waypoint_manager.mission_check import CheckState, leg_directions, mission_check
 from waypoint_manager.path import make_path, PathReference, PathState
 
 
@@ -97,22 +101,31 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     return row, ref.complete, x_next, ControlState(pstate, lstate, astate, gstate)
 
 
+def diverged_reason(t: float) -> str:
+    """Why a run ended when its plant state became NaN or infinite at t [s]."""
+    return 'the plant state became NaN or infinite at %.1f s' % t
+
+
 def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: int = 0,
              t_prev: float | None = None, check: CheckState | None = None
-             ) -> tuple[list[tuple], bool, str, CheckState | None]:
+             ) -> tuple[list[tuple], str, str, CheckState | None]:
     """
     Step one ship's closed loop from control step k until it ends.
+
+    The end, in this order at each step: the mission completed; a leg end passed off the path;
+    a leg judged infeasible (with checks); the plant state not finite after the step; the
+    time limit.
 
     :param x: plant state at step k
     :param cs: controller states after step k - 1
     :param limit: time limit [s]
     :param t_prev: time of step k - 1 [s] (None at k = 0)
     :param check: the waypoint manager's checks (current observer, feasibility, heading
-        loops) to run on each step, as the node does; None to leave them out (the vectorised
-        loop has no batched checks, so its single-ship tail leaves them out too)
-    :returns: the rows of :data:`COLUMNS` from step k on, whether the mission completed, why
-        it ended otherwise (a leg end passed off the path, an infeasible leg - with checks -
-        or the time limit), and the checks' state
+        loops) to run on each step, as the node does, in the state they had after step k - 1;
+        None to leave them out
+    :returns: the rows of :data:`COLUMNS` from step k on, the kind of the end
+        (:data:`ship_mission.time_series.REASON_KINDS`), the reason ('' when completed) and
+        the checks' state
     """
     plant = EssoOsaka(cfg.ship, cfg.ship.u0)
     query = make_path(cfg.waypoints).query
@@ -120,6 +133,7 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
     dt = period_ns * 1e-9
     gammas = leg_directions(cfg.waypoints.waypoints())
     rows: list[tuple] = []
+    isfinite = math.isfinite
     while True:
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
@@ -127,20 +141,24 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
         row, complete, x_next, cs = control_step(t, dt_k, dt, x, cs, plant, query,
                                                  cfg.guidance, cfg.autopilot)
         rows.append(row)
-        verdict = ''
+        infeasible = False
         if check is not None:
             report, check = mission_check(check, t, cs.path.leg, row[4], row[5], x.psi,
                                           x.u_r, gammas, cfg.observer, cfg.checks)
-            verdict = 'infeasible %s' % report.message if report.verdict == INFEASIBLE else ''
+            infeasible = report.verdict == checks.INFEASIBLE
         if complete:
-            return rows, True, '', check
+            return rows, COMPLETED, '', check
         if cs.path.failure:     # the reason text, or True from a batch state (fleet's tail)
             failure = cs.path.failure
-            return rows, False, (failure if isinstance(failure, str) else OFF_PATH_REASON), check
-        if verdict:
-            return rows, False, verdict, check
+            return (rows, OFF_PATH, (failure if isinstance(failure, str) else OFF_PATH_REASON),
+                    check)
+        if infeasible:
+            return rows, INFEASIBLE, 'infeasible %s' % report.message, check
+        if not isfinite(x_next.u_r + x_next.v_r + x_next.r + x_next.x + x_next.y
+                        + x_next.psi + x_next.delta):
+            return rows, DIVERGED, diverged_reason(t), check
         if t >= limit:
-            return rows, False, time_limit_reason(limit), check
+            return rows, TIME_LIMIT, time_limit_reason(limit), check
         x = x_next
         k += 1
 
@@ -149,17 +167,17 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
     """Run a scenario to completion (or the time limit) in-process; return its time series."""
     limit = cfg.mission.time_limit if time_limit is None else time_limit
     cs = ControlState(PathState(), initial_guidance_state(), AutopilotState(), GovernorState())
-    rows, complete, reason, cstate = run_loop(cfg, initial_state(cfg.ship), cs, limit,
-                                              check=CheckState())
+    rows, kind, reason, cstate = run_loop(cfg, initial_state(cfg.ship), cs, limit,
+                                          check=CheckState())
     arr = np.array(rows, dtype=float)
     data = {c: arr[:, i] for i, c in enumerate(COLUMNS)}
     assert cstate is not None
-    return TimeSeries(data, complete, float(arr[-1, 0]),
+    return TimeSeries(data, kind == COMPLETED, float(arr[-1, 0]),
                       {'scenario': cfg.name, 'title': cfg.mission.title,
                        'guidance_law': cfg.guidance.guidance_law,
                        'heading_loops': cstate.loops.loops,
                        'current_estimate_ned': (cstate.observer.v_n, cstate.observer.v_e)},
-                      reason)
+                      reason, kind)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -5,9 +5,13 @@ Many missions stepped together: the in-process closed loop vectorised over runs 
 pose, current, Delta) as one batch: every state is a numpy array with one element per run, and
 each control step is :func:`ship_mission.closed_loop.control_step`, the step of ``run_batch``, on
 arrays (plant, governor, reference filter, SMC law and guidance laws are array-agnostic, see
-:mod:`ship_common.xp`; both paths have a vectorised ``query_batch``). Runs end at different
-times: a run that completed or reached the time limit is recorded up to that step and dropped
-from the arrays. A step on arrays costs about the same
+:mod:`ship_common.xp`; both paths have a vectorised ``query_batch``). The waypoint manager's
+checks run as in ``run_batch`` (:class:`FleetChecks`: the current observer, the heading-loop
+counter and the confirmed feasibility verdict, with the functions of
+:mod:`waypoint_manager.mission_check` on arrays). Runs end at different times, where and why
+``run_batch`` ends them (completed, off the path, infeasible, diverged, time limit: the same
+``reason`` and ``reason_kind``); an ended run is recorded up to that step and dropped from the
+arrays. A step on arrays costs about the same
 for 2 runs as for 200 (numpy's per-call overhead), so when ``scalar_tail`` runs or fewer are
 left, each goes on alone with floats through :func:`ship_mission.closed_loop.run_loop` (the same
 step): the few long runs at the end of a chunk cost what they cost in run_batch.
@@ -26,12 +30,18 @@ import numpy as np
 from heading_autopilot.smc import AutopilotState
 from ship_common.angles import wrap_to_pi
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
-from ship_mission.closed_loop import control_step, ControlState, run_loop
-from ship_mission.suite_config import OFF_PATH_REASON, SuiteConfig, time_limit_reason
-from ship_mission.time_series import COLUMNS, TimeSeries
+from ship_mission.closed_loop import control_step, ControlState, diverged_reason, run_loop
+from ship_mission.suite_config import SuiteConfig, time_limit_reason
+from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,
+                                      TIME_LIMIT, TimeSeries)
 from ship_sim.esso_osaka import EssoOsaka, GovernorState, ShipState
 from vf_guidance.guidance import initial_guidance_state
-from waypoint_manager.path import batch_path_state, make_path
+from waypoint_manager.current_observer import current_residual, observer_gain, ObserverState
+from waypoint_manager.mission_check import (along_track_speed, CheckState, confirm_infeasible,
+                                            judge_leg, leg_directions, loop_step, LoopState,
+                                            upstream_distance)
+from waypoint_manager.path import (batch_path_state, leg_end_masks, make_path, passed_off_reason,
+                                   Path)
 
 #: Fields that may differ between the runs of one batch, by SuiteConfig section.
 PER_RUN: dict[str, tuple[str, ...]] = {
@@ -92,6 +102,95 @@ def _pick(obj: Any, j: int) -> Any:
     return _map_arrays(obj, lambda a: a[j].item() if a.ndim else a.item())
 
 
+def _off_path_reason(path: Path, leg: int, x: float, y: float) -> str:
+    """The failure sentence of the single-ship query, for a run of the batch that failed on leg."""
+    if hasattr(path, 'unit'):        # straight legs: the end of the leg it failed on
+        (ex, ey), (ux, uy), waypoint = path.wps[leg + 1], path.unit[leg], leg + 2
+    else:                            # the spline: its last waypoint
+        (ex, ey), (ux, uy), waypoint = path.wps[-1], path.end_unit, len(path.wps)
+    off = leg_end_masks(x - float(ex), y - float(ey), float(ux), float(uy), path.radius)[2]
+    return passed_off_reason(waypoint, off)
+
+
+class FleetChecks:
+    """
+    The waypoint manager's checks (:func:`waypoint_manager.mission_check.mission_check`) on arrays.
+
+    One element per active run; the runs share the clock (the fleet's steps), so the observer's
+    first measurement and its gain are shared. :meth:`step` returns the confirmed-infeasible
+    mask; :meth:`reason` the run's sentence, as run_batch words it.
+    """
+
+    def __init__(self, cfg: SuiteConfig, n: int) -> None:
+        self.op, self.cp = cfg.observer, cfg.checks
+        self.gammas = leg_directions(cfg.waypoints.waypoints())
+        self.gam = np.array(self.gammas)[:, None]            # (legs, 1)
+        self.leg_ids = np.arange(len(self.gammas))[:, None]
+        z = np.zeros(n)
+        self.v_n, self.v_e, self.u_w = z, z.copy(), np.full(n, np.nan)
+        self.t_first: float | None = None
+        self.t: float | None = None
+        self.leg_prev, self.psi_prev = np.full(n, -1, dtype=np.int64), np.full(n, np.nan)
+        self.turned, self.loops = z.copy(), np.zeros(n, dtype=np.int64)
+        self.leg_loops = np.zeros(n, dtype=np.int64)
+        self.since = np.full(n, np.nan)
+        self.worst = np.zeros(n, dtype=np.int64)
+
+    def step(self, t: float, leg: np.ndarray, u: np.ndarray, v: np.ndarray, psi: np.ndarray,
+             u_water: np.ndarray) -> np.ndarray:
+        """One check of every run at t [s]; return the runs judged infeasible (confirmed)."""
+        if self.t is None:
+            self.v_n, self.v_e, self.u_w = np.zeros(len(u)), np.zeros(len(u)), u_water.copy()
+            self.t_first = t
+        else:
+            rn, re = current_residual(u, v, psi, u_water)
+            alpha = observer_gain(t - self.t, self.op.current_time_constant)
+            self.v_n = self.v_n + alpha * (rn - self.v_n)
+            self.v_e = self.v_e + alpha * (re - self.v_e)
+            self.u_w = self.u_w + alpha * (u_water - self.u_w)
+        self.t = t
+        self.turned, self.loops, self.leg_loops = loop_step(
+            self.leg_prev, self.psi_prev, self.turned, self.loops, self.leg_loops, leg, psi)
+        self.leg_prev, self.psi_prev = leg, psi
+        assert self.t_first is not None
+        if not self.cp.check_feasibility or t - self.t_first < self.cp.feasibility_settle_time:
+            return np.zeros(len(u), dtype=bool)
+        start = np.clip(leg, 0, len(self.gammas) - 1)
+        dist = np.where(self.leg_ids >= start, upstream_distance(self.gam, self.v_n, self.v_e),
+                        np.inf)
+        self.worst = np.argmin(dist, axis=0)
+        speed = along_track_speed(self.u_w, self.v_n, self.v_e, self.gam[self.worst, 0])[0]
+        self.since, confirmed = confirm_infeasible(
+            self.since, t, ~(speed >= self.cp.min_progress_speed),
+            self.cp.feasibility_confirm_time)
+        return confirmed
+
+    def take(self, keep: np.ndarray) -> None:
+        """Keep the runs ``keep`` (a mask) of every per-run array."""
+        for name in ('v_n', 'v_e', 'u_w', 'leg_prev', 'psi_prev', 'turned', 'loops',
+                     'leg_loops', 'since', 'worst'):
+            setattr(self, name, getattr(self, name)[keep])
+
+    def reason(self, j: int) -> str:
+        """The infeasible verdict of active run j, as run_batch words it."""
+        k = int(self.worst[j])
+        vn, ve = float(self.v_n[j]), float(self.v_e[j])
+        leg = judge_leg(k, self.gammas[k], float(self.u_w[j]), vn, ve, self.cp)
+        obs = ObserverState(vn, ve)
+        text = leg.describe(obs.speed(), obs.direction(), self.cp.min_progress_speed)
+        return 'infeasible %s' % text
+
+    def state(self, j: int) -> CheckState:
+        """The checks' state of active run j, for the scalar loop to go on with."""
+        if self.t is None:
+            return CheckState()
+        obs = ObserverState(float(self.v_n[j]), float(self.v_e[j]), float(self.u_w[j]), self.t,
+                            self.t_first)
+        loops = LoopState(int(self.leg_prev[j]), float(self.psi_prev[j]),
+                          float(self.turned[j]), int(self.loops[j]), int(self.leg_loops[j]))
+        return CheckState(obs, loops, float(self.since[j]))
+
+
 #: Runs left in a batch below which each goes on alone (floats): numpy's overhead per
 #: operation makes a step on a few runs slower than a few scalar steps.
 SCALAR_TAIL = 6
@@ -136,11 +235,13 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
                   wrap_to_pi(np.radians(per['psi0_deg'])), zeros.copy())
     cs = ControlState(batch_path_state(n), initial_guidance_state(n), AutopilotState(),
                       GovernorState())
+    checks = FleetChecks(base, n)
     buf = {c: np.full((max_steps, n), np.nan) for c in columns}
     col = [(c, COLUMNS.index(c)) for c in columns]
     end = np.zeros(n, dtype=np.int64)
-    complete = np.zeros(n, dtype=bool)
-    off_path = np.zeros(n, dtype=bool)
+    kind = [''] * n
+    reason = [''] * n
+    meta: list[dict[str, Any]] = [{} for _ in range(n)]
     idx = np.arange(n)      # run number of each element of the active arrays
     k = 0
     t_prev = None
@@ -149,14 +250,15 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     while True:
         if len(idx) <= scalar_tail:
             for j, i in enumerate(idx):
-                rows, reached, why, _ = run_loop(cfgs[i], _pick(x, j), _pick(cs, j), limit, k,
-                                                 t_prev)
-                off_path[i] = bool(why) and not why.startswith('sim-time limit')
+                rows, kind[i], reason[i], cstate = run_loop(
+                    cfgs[i], _pick(x, j), _pick(cs, j), limit, k, t_prev, checks.state(j))
                 arr = np.array(rows, dtype=float)
                 for c, ci in col:
                     buf[c][k:k + len(rows), i] = arr[:, ci]
                 end[i] = k + len(rows) - 1
-                complete[i] = reached
+                assert cstate is not None
+                meta[i] = {'heading_loops': cstate.loops.loops,
+                           'current_estimate_ned': (cstate.observer.v_n, cstate.observer.v_e)}
             break
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
@@ -165,35 +267,48 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
             t, dt_k, dt, x, cs, plant, path.query_batch, gparams, base.autopilot)
         for c, i in col:
             buf[c][k, idx] = row[i]
+        infeasible = checks.step(t, cs.path.leg, row[4], row[5], x.psi, x.u_r)
+        # The ends in run_loop's order: completed, off the path, infeasible, diverged, limit.
         failed = cs.path.failure & ~reached      # a leg end passed off the path
-        done = reached | failed | (t >= limit)
+        infeasible &= ~reached & ~failed
+        finite = np.isfinite(x_next.u_r + x_next.v_r + x_next.r + x_next.x + x_next.y
+                             + x_next.psi + x_next.delta)
+        diverged = ~finite & ~reached & ~failed & ~infeasible
+        done = reached | failed | infeasible | diverged | (t >= limit)
         if done.any():
-            end[idx[done]] = k
-            complete[idx[done]] = reached[done]
-            off_path[idx[failed]] = True
+            for j in np.flatnonzero(done):
+                i = idx[j]
+                end[i] = k
+                if reached[j]:
+                    kind[i] = COMPLETED
+                elif failed[j]:
+                    kind[i] = OFF_PATH
+                    reason[i] = _off_path_reason(path, int(cs.path.leg[j]), float(x.x[j]),
+                                                 float(x.y[j]))
+                elif infeasible[j]:
+                    kind[i], reason[i] = INFEASIBLE, checks.reason(j)
+                elif diverged[j]:
+                    kind[i], reason[i] = DIVERGED, diverged_reason(t)
+                else:
+                    kind[i], reason[i] = TIME_LIMIT, time_limit_reason(limit)
+                meta[i] = {'heading_loops': int(checks.loops[j]),
+                           'current_estimate_ned': (float(checks.v_n[j]),
+                                                    float(checks.v_e[j]))}
             keep = ~done
             if not keep.any():
                 break
             x_next, cs = _take((x_next, cs), keep)
+            checks.take(keep)
             idx, vc, beta_c, delta = idx[keep], vc[keep], beta_c[keep], delta[keep]
             plant = EssoOsaka(base.ship, u0, current=(vc, beta_c))
             gparams = _per_run(base.guidance, {'delta': delta})
         x = x_next
         k += 1
     period = period_ns * 1e-9
-    return [TimeSeries({c: buf[c][:end[i] + 1, i].copy() for c in columns}, bool(complete[i]),
-                       to_seconds(*split_ns(int(end[i]) * period_ns)),
+    return [TimeSeries({c: buf[c][:end[i] + 1, i].copy() for c in columns},
+                       kind[i] == COMPLETED, to_seconds(*split_ns(int(end[i]) * period_ns)),
                        {'scenario': cfgs[i].name, 'title': cfgs[i].mission.title,
                         'guidance_law': cfgs[i].guidance.guidance_law,
-                        'control_period': period},
-                       _reason(bool(complete[i]), bool(off_path[i]), limit))
+                        'control_period': period, **meta[i]},
+                       reason[i], kind[i])
             for i in range(n)]
-
-
-def _reason(complete: bool, off_path: bool, limit: float) -> str:
-    """Why a run ended, as :func:`ship_mission.closed_loop.run_loop` says it."""
-    if complete:
-        return ''
-    if off_path:
-        return OFF_PATH_REASON
-    return time_limit_reason(limit)

@@ -2,6 +2,8 @@
 A mission's time series: the one table the in-process runner, the fleet and the bag reader make.
 
 Analysis (metrics, plots, comparisons) takes this data type from here, not from the runner.
+Why a mission ended is data: :attr:`TimeSeries.reason_kind` is one of :data:`REASON_KINDS`
+and :attr:`TimeSeries.reason` the sentence for people (with the numbers).
 """
 
 from dataclasses import dataclass, field
@@ -11,6 +13,15 @@ import numpy as np
 #: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
 COLUMNS = ('t', 'x', 'y', 'psi', 'u', 'v', 'r', 'delta_c', 'delta', 'y_e', 'chi_d', 'psi_d',
            'beta', 'leg', 'theta', 'progress', 'u_r', 'n', 's', 'saturated')
+
+COMPLETED = 'completed'     #: the last waypoint was reached
+OFF_PATH = 'off_path'       #: a leg end was passed farther off the path than the bound
+INFEASIBLE = 'infeasible'   #: a leg was judged infeasible in the estimated current
+TIME_LIMIT = 'time_limit'   #: the sim-time limit came first
+DIVERGED = 'diverged'       #: the state became NaN or infinite
+UNKNOWN = 'unknown'         #: not recorded (e.g. a bag without the end of its mission)
+#: Why a mission ended, as data (``TimeSeries.reason_kind``).
+REASON_KINDS = (COMPLETED, OFF_PATH, INFEASIBLE, TIME_LIMIT, DIVERGED, UNKNOWN)
 
 
 @dataclass
@@ -22,6 +33,19 @@ class TimeSeries:
     end_time: float
     meta: dict = field(default_factory=dict)
     reason: str = ''   #: why the mission ended without completing ('' if it completed)
+    #: why it ended, one of :data:`REASON_KINDS` ('' given: completed if complete, else unknown)
+    reason_kind: str = ''
+
+    def __post_init__(self) -> None:
+        """Fill in the kind when only completion is known; refuse an unknown kind."""
+        if not self.reason_kind:
+            self.reason_kind = COMPLETED if self.complete else UNKNOWN
+        if self.reason_kind not in REASON_KINDS:
+            raise ValueError('TimeSeries: reason_kind %r is not one of %s'
+                             % (self.reason_kind, ', '.join(REASON_KINDS)))
+        if (self.reason_kind == COMPLETED) != bool(self.complete):
+            raise ValueError('TimeSeries: reason_kind %r contradicts complete=%s'
+                             % (self.reason_kind, self.complete))
 
     def __getitem__(self, key: str) -> np.ndarray:
         """Return column ``key``."""

@@ -39,12 +39,12 @@ def test_fleet_equals_run_batch(name, variant, tail):
         for c in COLUMNS:
             np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
         ends.add(got.end_time)
-        assert bool(got.reason) == bool(want.reason)
+        assert (got.reason, got.reason_kind) == (want.reason, want.reason_kind)
     assert len(ends) > 1          # the runs did end at different times
     last = fleet[-1]
     assert last.end_time < LIMIT
     assert (last.complete if name == 'paper_curved'
-            else last.reason == 'passed a waypoint off the path')
+            else last.reason_kind == 'off_path')
     assert not all(ts.complete for ts in fleet)
 
 
@@ -66,3 +66,31 @@ def test_fleet_equals_run_batch_on_the_whole_paper_mission():
         assert got.complete and want.complete and got.end_time == want.end_time
         for c in COLUMNS:
             np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
+
+
+@pytest.mark.parametrize('path_type, law, tail', [('straight', 'vector_field', 0),
+                                                  ('hermite', 'los', 0),
+                                                  ('straight', 'los', 2)])
+def test_fleet_runs_the_mission_checks_and_ends_runs_where_run_batch_does(path_type, law, tail):
+    # Infeasible currents (ended by the confirmed verdict, each with its own leg and numbers),
+    # a feasible one, and one that starts off the path; tail 2 hands the checks' state over
+    # to the scalar loop.
+    currents = [(0.4, 180.0), (0.6, 90.0), (0.5, 45.0), (0.2, 30.0), (0.45, 270.0)]
+    cfgs = [load_config('paper_straight', {
+        'ship_sim': {'current_speed': vc, 'current_direction_deg': d},
+        'waypoint_manager': {'path_type': path_type}, 'vf_guidance': {'guidance_law': law}})
+        for vc, d in currents]
+    fleet = run_fleet(cfgs, time_limit=LIMIT, scalar_tail=tail)
+    kinds = []
+    for cfg, got in zip(cfgs, fleet):
+        want = run_batch(cfg, time_limit=LIMIT)
+        assert (len(got), got.complete, got.end_time) == (len(want), want.complete,
+                                                          want.end_time)
+        assert (got.reason, got.reason_kind) == (want.reason, want.reason_kind)
+        for c in COLUMNS:
+            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
+        assert got.meta['heading_loops'] == want.meta['heading_loops']
+        np.testing.assert_allclose(got.meta['current_estimate_ned'],
+                                   want.meta['current_estimate_ned'], rtol=0.0, atol=1e-12)
+        kinds.append(got.reason_kind)
+    assert kinds.count('infeasible') >= 3 and 'time_limit' in kinds

@@ -22,12 +22,15 @@ def batch(name):
 
 def test_paper_literal_current_fails_fast_and_says_why():
     ts = run_batch(load_config('paper_literal_current'))
-    assert not ts.complete
-    # Judged when the estimate has settled (feasibility_settle_time = 50 s): 0.41 - 0.40 m/s.
-    assert ts.end_time == pytest.approx(50.0)
-    assert ts.reason.startswith('infeasible leg 1 (4 deg): along-track speed over ground')
+    assert not ts.complete and ts.reason_kind == 'infeasible'
+    # Judged when the estimate has settled (feasibility_settle_time = 50 s) and the verdict
+    # held for feasibility_confirm_time = 20 s: 0.41 - 0.40 m/s on the leg nearest upstream
+    # (leg 6, -1.4 deg, the current flows toward 180 deg).
+    assert ts.end_time == pytest.approx(70.0)
+    assert ts.reason.startswith('infeasible leg 6 (359 deg): along-track speed over ground')
     speed = float(ts.reason.split('ground ')[1].split(' m/s')[0])
-    assert speed == pytest.approx(0.013, abs=0.002)
+    # 0.41 - 0.40 cos(1.4 deg) = 0.0101 m/s with the true current (the estimate's is close).
+    assert speed == pytest.approx(0.010, abs=0.002)
     assert '< minimum progress 0.050 m/s' in ts.reason
     assert 'current 0.40 m/s toward 180 deg' in ts.reason
 
@@ -35,13 +38,14 @@ def test_paper_literal_current_fails_fast_and_says_why():
 def test_paper_literal_current_without_the_check_runs_to_the_time_limit():
     ts = run_batch(load_config('paper_literal_current', OFF), time_limit=300.0)
     assert not ts.complete and ts.reason.startswith('sim-time limit')
+    assert ts.reason_kind == 'time_limit'
     assert ts['x'][-1] < 40.0       # after 300 s it has not reached waypoint 1 (40 m north)
 
 
 def test_paper_froude_current_completes():
     ts = batch('paper_froude_current')
     m = compute_metrics(ts)
-    assert ts.complete and ts.reason == ''
+    assert ts.complete and ts.reason == '' and ts.reason_kind == 'completed'
     assert m['time_to_complete_s'] == pytest.approx(1209.3, rel=0.1)
     assert m['cte_rms_after_approach_m'] < 1.0
     assert m['heading_loops'] == 0
@@ -49,7 +53,8 @@ def test_paper_froude_current_completes():
 
 def test_strong_current_is_infeasible_across_the_legs():
     ts = run_batch(load_config('strong_current'))
-    assert not ts.complete and ts.end_time == pytest.approx(50.0)
+    assert not ts.complete and ts.end_time == pytest.approx(70.0)
+    assert ts.reason_kind == 'infeasible'
     assert 'cross-current' in ts.reason and 'exceeds the speed through the water' in ts.reason
 
 
@@ -58,6 +63,7 @@ def test_strong_current_without_the_check_fails_by_the_completion_rule():
     m = compute_metrics(ts)
     assert not ts.complete
     assert ts.reason == 'passed waypoint 2 at 89 m off the path'
+    assert ts.reason_kind == 'off_path'
     assert ts.end_time == pytest.approx(244.0, rel=0.1)
     # It circles before it is swept past waypoint 2: counted in the metrics and the core.
     assert m['heading_loops'] == 4 == ts.meta['heading_loops']

@@ -162,28 +162,36 @@ class EssoOsaka:
         xp = ops(self.beta_c)
         self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
         self._k = self._constants()
+        #: the constants :meth:`forces` reads, in its order (locals cost less than dict lookups)
+        self._kv = tuple(self._k[name] for name in (
+            'uu', 'un', 'nn', 'vv', 'ee', 'rr', 'vr', 'vvrr', 'y0', 'yv', 'yd2', 'l3', 'yd3',
+            'yvrr', 'yeee', 'n0', 'nv', 'nd3', 'l4', 'nd4', 'nvrr', 'neee'))
+        w, ratio = p.wake_fraction, self.A_P / self.A_R
+        #: constants of the inflow: 1 - w, (1 - w)^2, (8 / pi) K_T, k, A_P / A_R and
+        #: (1 - A_P / A_R) (1 - w)^2
+        self._inflow = (1 - w, (1 - w) ** 2, (8.0 / math.pi) * p.thrust_coefficient,
+                        p.slipstream_factor, ratio, (1 - ratio) * (1 - w) ** 2)
         #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
 
     # --- auxiliaries --------------------------------------------------------------------------
     def induced_velocity(self, u: float, n: float, xp: Ops | None = None) -> float:
         """Induced axial velocity uA behind the propeller disk [m/s] (``xp``: ops of u)."""
-        w = self.p.wake_fraction
+        w1, w1sq, kt8, _, _, _ = self._inflow
         root = (xp or ops(u)).sqrt
-        return -(1 - w) * u + root((1 - w) ** 2 * u * u
-                                   + (8.0 / math.pi) * self.p.thrust_coefficient
-                                   * (n * self.D) ** 2)
+        # -(1 - w) u + sqrt((1 - w)^2 u^2 + (8 / pi) K_T (n D)^2)
+        return -w1 * u + root(w1sq * u * u + kt8 * (n * self.D) ** 2)
 
     def rudder_inflow(self, u: float, n: float, xp: Ops | None = None) -> tuple[float, float]:
         """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
         xp = xp or ops(u)
-        w, k = self.p.wake_fraction, self.p.slipstream_factor
+        w1, _, _, k, ratio, rest = self._inflow
         uA = self.induced_velocity(u, n, xp)
-        ratio = self.A_P / self.A_R
+        # rest = (1 - A_P / A_R) (1 - w)^2
         if self.literal:
-            c2 = (ratio * ((1 - w) * u + k * uA)) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
+            c2 = (ratio * (w1 * u + k * uA)) ** 2 + rest * u * u
         else:
-            c2 = ratio * ((1 - w) * u + k * uA) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
+            c2 = ratio * (w1 * u + k * uA) ** 2 + rest * u * u
         return xp.sqrt(c2), uA
 
     def shaft_speed_for(self, u: float) -> float:
@@ -203,7 +211,8 @@ class EssoOsaka:
     def forces(self, u: float, v: float, r: float, delta: float, n: float,
                xp: Ops | None = None) -> tuple[float, float, float]:
         """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
-        k = self._k
+        (k_uu, k_un, k_nn, k_vv, k_ee, k_rr, k_vr, k_vvrr, k_y0, k_yv, k_yd2, k_l3, k_yd3,
+         k_yvrr, k_yeee, k_n0, k_nv, k_nd3, k_l4, k_nd4, k_nvrr, k_neee) = self._kv
         xp = xp or ops(u)
         uu, vv = u * u, v * v
         U = xp.maximum(xp.sqrt(uu + vv), U_EPS)
@@ -231,14 +240,14 @@ class EssoOsaka:
         dcv = dc * v
         dcr = dc * r
         vrr_U = v * rr / U
-        X = (k['uu'] * uu + k['un'] * (u * n) + k['nn'] * (n * n) + k['vv'] * vv
-             + k['ee'] * c2e2 + k['rr'] * rr + k['vr'] * vr + k['vvrr'] * (vr * vr) / (U * U))
-        Y = (k['y0'] * ua2 + k['yv'] * Uv + (sy * k['yd2']) * dcv
-             + (Y_R * U - M_P * C) * (k['l3'] * r) - (sy * 0.5 * k['yd3']) * dcr
-             + k['yd2'] * c2d + k['yvrr'] * vrr_U + k['yeee'] * c2e3)
-        N = (k['n0'] * ua2 + k['nv'] * Uv - k['nd3'] * dcv
-             + (N_R * U - M_P * self.xg * C) * (k['l4'] * r) + (0.5 * k['nd4']) * dcr
-             + k['nd3'] * c2d + k['nvrr'] * vrr_U + k['neee'] * c2e3)
+        X = (k_uu * uu + k_un * (u * n) + k_nn * (n * n) + k_vv * vv
+             + k_ee * c2e2 + k_rr * rr + k_vr * vr + k_vvrr * (vr * vr) / (U * U))
+        Y = (k_y0 * ua2 + k_yv * Uv + (sy * k_yd2) * dcv
+             + (Y_R * U - M_P * C) * (k_l3 * r) - (sy * 0.5 * k_yd3) * dcr
+             + k_yd2 * c2d + k_yvrr * vrr_U + k_yeee * c2e3)
+        N = (k_n0 * ua2 + k_nv * Uv - k_nd3 * dcv
+             + (N_R * U - M_P * self.xg * C) * (k_l4 * r) + (0.5 * k_nd4) * dcr
+             + k_nd3 * c2d + k_nvrr * vrr_U + k_neee * c2e3)
         return X, Y, N
 
     def _constants(self) -> dict[str, float]:
@@ -285,11 +294,15 @@ class EssoOsaka:
         xp = ops(x.u_r)
         # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
         s = xp.stack(x)
-        stack = xp.stack if xp is not SCALAR else None
+        rhs = self.rhs
+        if xp is SCALAR:
+            def f(y: Any) -> Any:
+                return rhs(0.0, y, delta_c, n)
+        else:
+            stack = xp.stack
 
-        def f(y: Any) -> Any:
-            d = self.rhs(0.0, y, delta_c, n)
-            return stack(d) if stack else d
+            def f(y: Any) -> Any:
+                return stack(rhs(0.0, y, delta_c, n))
         for _ in range(steps):
             s = rk4_step(f, s, h)
         lim = self.p.rudder_limit

@@ -160,3 +160,78 @@ def test_hermite_path_fails_past_its_end_off_the_path_and_completes_near_it():
     assert ref.complete and ref.switched == 'passed' and not ref.failure
     ref, st_bad = path.query(101.0, -30.0, st)       # 30 m off: fails
     assert ref.failure == 'passed waypoint 3 at 30 m off the path' and not ref.complete
+
+
+def _brute_worst(gammas, start, v_n, v_e):
+    """The leg >= start nearest the upstream direction, by a pass over every leg."""
+    from waypoint_manager.mission_check import upstream_distance
+    d = [(upstream_distance(g, v_n, v_e), k) for k, g in enumerate(gammas) if k >= start]
+    return min(d)[1]
+
+
+def test_worst_leg_by_bisection_equals_a_pass_over_every_leg():
+    rng = np.random.default_rng(7)
+    wps = np.cumsum(rng.uniform(-50.0, 50.0, (400, 2)), axis=0)
+    gammas = leg_directions(wps)
+    for _ in range(300):
+        start = int(rng.integers(0, len(gammas)))
+        vn, ve = rng.uniform(-0.6, 0.6, 2)
+        assert gammas.worst(start, vn, ve) == _brute_worst(gammas, start, vn, ve)
+    # Equal directions: the first of them; the circle's seam (upstream near +-pi).
+    same = leg_directions(np.array([[0.0, 0.0], [10.0, 0.0], [20.0, 0.0], [20.0, 10.0]]))
+    assert same.worst(0, -0.3, 0.0) == 0 and same.worst(1, -0.3, 0.0) == 1
+    assert same.worst(0, 0.0, -0.3) == 2
+    seam = leg_directions(np.array([[0.0, 0.0], [-10.0, 0.1], [-20.0, 0.0], [-10.0, 0.0]]))
+    assert seam.worst(0, 0.3, 0.0) == _brute_worst(seam, 0, 0.3, 0.0)
+
+
+@pytest.mark.parametrize('vc, beta_deg', [(0.2, 30.0), (0.4, 180.0), (0.45, 100.0),
+                                          (0.6, 250.0), (0.0, 0.0)])
+def test_the_leg_nearest_upstream_is_the_slowest_or_an_infeasible_one(vc, beta_deg):
+    # The module docstring's argument, on the paper's legs and a zig-zag of every direction.
+    b = math.radians(beta_deg)
+    vn, ve = vc * math.cos(b), vc * math.sin(b)
+    for wps in (np.array([[40.0, 20.0], [120.0, 25.0], [160.0, 18.0], [200.0, 22.0],
+                          [280.0, 5.0], [360.0, 20.0], [440.0, 18.0]]),
+                np.cumsum([[math.cos(a), math.sin(a)] for a in np.radians(np.arange(0, 720, 7))],
+                          axis=0) * 10.0):
+        gammas = leg_directions(wps)
+        speeds = [along_track_speed(0.41, vn, ve, g)[0] for g in gammas]
+        k = gammas.worst(0, vn, ve)
+        if any(not s >= 0.05 for s in speeds):
+            assert not speeds[k] >= 0.05
+        else:
+            assert speeds[k] == pytest.approx(min(speeds), abs=1e-12)
+
+
+def test_an_infeasible_verdict_is_confirmed_over_a_window_and_a_moment_is_not():
+    cp = CheckParams(feasibility_settle_time=50.0, feasibility_confirm_time=20.0)
+    gammas = leg_directions(np.array([[0.0, 0.0], [100.0, 0.0]]))
+    st = CheckState()
+    verdicts = {}
+    # Current 0.4 m/s toward south against a north leg (0.01 m/s along): heading north.
+    for k in range(1201):
+        t = k * 0.1
+        # 55-58 s: a moment in which the measurement says the current is gone.
+        u = 0.41 if 55.0 <= t < 58.0 else 0.01
+        rep, st = mission_check(st, t, 0, u, 0.0, 0.0, 0.41, gammas, OP, cp)
+        verdicts.setdefault(rep.verdict, t)
+    assert verdicts['settling'] == 0.0
+    assert verdicts['suspect'] == pytest.approx(50.0)
+    # 55-58 s the estimate recovers toward no current: the window restarts after it.
+    assert verdicts['infeasible'] > 58.0 + 20.0 - 1e-9
+    assert rep.verdict == 'infeasible' and 'suspect' not in rep.message
+    assert rep.message.startswith('leg 1 (0 deg): along-track speed over ground')
+
+
+def test_mission_check_on_a_hundred_thousand_legs_judges_the_worst():
+    # Feasibility costs O(log legs) per check (bisection; issue 15): here the answer.
+    rng = np.random.default_rng(3)
+    wps = np.cumsum(rng.uniform(10.0, 20.0, (100_001, 2)) * rng.choice([-1, 1], (100_001, 2)),
+                    axis=0)
+    gammas = leg_directions(wps)
+    cp = CheckParams(feasibility_settle_time=0.0, feasibility_confirm_time=0.0)
+    st = CheckState()
+    for k in range(3):
+        rep, st = mission_check(st, k * 0.1, 5, 0.41, 0.0, 0.3, 0.41, gammas, OP, cp)
+    assert rep.leg.leg == _brute_worst(gammas, 5, st.observer.v_n, st.observer.v_e)

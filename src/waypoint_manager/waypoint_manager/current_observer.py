@@ -19,8 +19,10 @@ t its error from a constant current V_c is |V_c| exp(-t / tau): 5 tau brings it 
 
 import math
 from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 from ship_common.params import param, validate_fields
+from ship_common.xp import ops
 
 
 @dataclass(frozen=True)
@@ -39,9 +41,8 @@ class ObserverParams:
         validate_fields(self)
 
 
-@dataclass(frozen=True)
-class ObserverState:
-    """Current estimate and the filtered speed through the water."""
+class ObserverState(NamedTuple):
+    """Current estimate and the filtered speed through the water (a named tuple: cheap)."""
 
     v_n: float = 0.0                 #: current toward north [m/s]
     v_e: float = 0.0                 #: current toward east [m/s]
@@ -68,6 +69,22 @@ def velocity_over_ground_ned(u: float, v: float, psi: float) -> tuple[float, flo
     return u * c - v * s, u * s + v * c
 
 
+def current_residual(u: Any, v: Any, psi: Any, u_water: Any) -> tuple[Any, Any]:
+    """
+    One measurement of the current, NED [m/s]: v_og - R(psi) [u_r, 0] (eq. 10, module doc).
+
+    Floats or arrays (one element per run).
+    """
+    xp = ops(psi)
+    c, s = xp.cos(psi), xp.sin(psi)
+    return u * c - v * s - u_water * c, u * s + v * c - u_water * s
+
+
+def observer_gain(dt: float, tau: float) -> float:
+    """Exact discretisation of the low-pass: alpha = 1 - exp(-dt / tau) (dt < 0 taken as 0)."""
+    return 1.0 - math.exp(-max(dt, 0.0) / tau)
+
+
 def observe_current(state: ObserverState, t: float, u: float, v: float, psi: float,
                     u_water: float | None, p: ObserverParams) -> ObserverState:
     """
@@ -82,15 +99,15 @@ def observe_current(state: ObserverState, t: float, u: float, v: float, psi: flo
     :returns: the new state (the input is unchanged)
     """
     uw = p.assumed_speed_through_water if u_water is None else u_water
-    vn, ve = velocity_over_ground_ned(u, v, psi)
-    rn, re = vn - uw * math.cos(psi), ve - uw * math.sin(psi)
     if state.t is None:
         # No prior knowledge of the current: it starts at zero; the speed is measured directly.
         return ObserverState(0.0, 0.0, uw, t, t)
-    alpha = 1.0 - math.exp(-max(t - state.t, 0.0) / p.current_time_constant)
+    rn, re = current_residual(u, v, psi, uw)
+    alpha = observer_gain(t - state.t, p.current_time_constant)
     return ObserverState(state.v_n + alpha * (rn - state.v_n),
                          state.v_e + alpha * (re - state.v_e),
                          state.u_w + alpha * (uw - state.u_w), t, state.t_first)
 
 
-__all__ = ['ObserverParams', 'ObserverState', 'observe_current', 'velocity_over_ground_ned']
+__all__ = ['ObserverParams', 'ObserverState', 'current_residual', 'observe_current',
+           'observer_gain', 'velocity_over_ground_ned']

@@ -12,25 +12,46 @@ The leg is infeasible when the root is imaginary (the cross-current is stronger 
 or when V_along is below ``min_progress_speed``; feasible but slow below
 ``slow_progress_speed``. The check runs on the observer's estimate once it has settled
 (``feasibility_settle_time`` after the first measurement) and judges the active leg and every
-leg after it, so an impossible mission is known as soon as the current is.
+leg after it, so an impossible mission is known as soon as the current is. A mission is judged
+infeasible only on evidence that holds up: the verdict must be infeasible at every check for
+``feasibility_confirm_time`` (a moment's estimate, biased by the sway through the water in a
+turn, is not enough; until then the verdict is ``suspect``).
+
+The worst remaining leg, in a cost independent of the number of legs. For U > V_c, V_along
+falls monotonically with |a| on [0, pi]: dV/d|a| = -V_c sin|a| (1 + V_c cos a / root) < 0, as
+root > V_c |cos a| when U > V_c. For U <= V_c, a leg with cos a < 0 has V_along <= 0 (or no
+root), so the leg nearest the upstream direction is infeasible whenever any leg is. Either way
+the leg to judge is the remaining leg whose direction is nearest to beta_c + pi (ties: the
+first), found by bisection in the sorted directions (:class:`LegDirections`), O(log legs) per
+check, instead of a pass over every remaining leg (34.6 ms per /odom with 100,000 legs).
+
+One ship or many: :func:`along_track_speed`, :func:`upstream_distance`,
+:func:`confirm_infeasible` and :func:`loop_step` take floats or numpy arrays (one element per
+run) through :mod:`ship_common.xp`; :func:`mission_check` is the node's and ``run_batch``'s
+step, and the fleet (:mod:`ship_mission.fleet`) calls the same functions on arrays.
 
 Heading loops. The wrapped heading change (ship_common.angles.wrap_to_pi) is summed along each
 leg; every full turn of 360 deg in one direction counts one loop and the sum restarts. A ship
 that circles on a leg is reported; weaving does not add up, as its changes cancel.
 """
 
+import bisect
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
 from ship_common.angles import TWO_PI, wrap_to_pi
 from ship_common.params import ParameterError, param, validate_fields
+from ship_common.xp import ops
 from waypoint_manager.current_observer import (observe_current, ObserverParams,
                                                ObserverState)
 
 OK, SETTLING, SLOW, INFEASIBLE = 'ok', 'settling', 'slow', 'infeasible'
+#: Infeasible by the estimate, not yet for ``feasibility_confirm_time``.
+SUSPECT = 'suspect'
 
 
 @dataclass(frozen=True)
@@ -47,6 +68,9 @@ class CheckParams:
     feasibility_settle_time: float = param(
         50.0, 'Time after the first odometry before legs are judged (let the current '
         'estimate settle: 5 observer time constants)', 's', 0.0, 1e5)
+    feasibility_confirm_time: float = param(
+        20.0, 'A leg is judged infeasible only when every check says so for this long (a '
+        "turn's biased estimate is not enough)", 's', 0.0, 1e5)
 
     def __post_init__(self) -> None:
         """Validate every field; the slow threshold may not be below the minimum."""
@@ -56,9 +80,8 @@ class CheckParams:
                                  % self.min_progress_speed)
 
 
-@dataclass(frozen=True)
-class LegFeasibility:
-    """The velocity triangle of one leg."""
+class LegFeasibility(NamedTuple):
+    """The velocity triangle of one leg (a named tuple: cheap to make)."""
 
     leg: int                #: leg, 0-based
     gamma_p: float          #: leg direction, clockwise from North [rad]
@@ -94,11 +117,37 @@ def along_track_speed(u_water: float, v_n: float, v_e: float, gamma_p: float
     :returns: (V_c cos a + sqrt(U^2 - (V_c sin a)^2), V_c cos a, V_c sin a) [m/s], the first
         NaN when U < |V_c sin a|
     """
-    c, s = math.cos(gamma_p), math.sin(gamma_p)
+    xp = ops(v_n + gamma_p)
+    c, s = xp.cos(gamma_p), xp.sin(gamma_p)
     along = v_n * c + v_e * s
     cross = -v_n * s + v_e * c
     rad = u_water * u_water - cross * cross
-    return (along + math.sqrt(rad) if rad >= 0.0 else float('nan')), along, cross
+    return xp.where(rad >= 0.0, along + xp.sqrt(xp.maximum(rad, 0.0)), math.nan), along, cross
+
+
+def upstream_distance(gamma_p: Any, v_n: Any, v_e: Any) -> Any:
+    """
+    Angle [rad] between a leg's direction and the upstream direction beta_c + pi.
+
+    The leg with the smallest distance is the worst (module docstring). Floats or arrays.
+    """
+    xp = ops(gamma_p + v_n)
+    return xp.abs(wrap_to_pi(gamma_p - (xp.atan2(v_e, v_n) + math.pi)))
+
+
+def confirm_infeasible(since: Any, t: float, infeasible_now: Any, confirm_time: float
+                       ) -> tuple[Any, Any]:
+    """
+    Confirm an infeasible verdict over a window: (new ``since``, confirmed).
+
+    :param since: time the verdict became infeasible and stayed so [s], NaN if it is not
+    :param t: time of this check [s]
+    :param infeasible_now: this check's verdict is infeasible (bool, or a mask over runs)
+    :returns: ``since`` after this check, and whether it has held for ``confirm_time``
+    """
+    xp = ops(since)
+    since = xp.where(infeasible_now, xp.where(xp.isnan(since), t, since), math.nan)
+    return since, infeasible_now & (t - since >= confirm_time)
 
 
 def judge_leg(leg: int, gamma_p: float, u_water: float, v_n: float, v_e: float,
@@ -114,15 +163,47 @@ def judge_leg(leg: int, gamma_p: float, u_water: float, v_n: float, v_e: float,
     return LegFeasibility(leg, gamma_p, speed, along, cross, u_water, verdict)
 
 
-def leg_directions(waypoints: npt.NDArray[np.float64]) -> tuple[float, ...]:
+class LegDirections(tuple):
+    """
+    Directions gamma_p of the legs [rad] (a tuple), with the worst remaining leg by bisection.
+
+    The directions of the legs from ``start`` on are sorted once per ``start`` (the active leg
+    only grows: once per leg), so that :meth:`worst` costs O(log legs).
+    """
+
+    def _suffix(self, start: int) -> tuple[list[float], list[int]]:
+        cached = getattr(self, '_cached', None)
+        if cached is None or cached[0] != start:
+            g = np.asarray(self[start:], dtype=float)
+            order = np.lexsort((np.arange(len(g)), g))
+            cached = (start, [float(v) for v in g[order]], [int(i) + start for i in order])
+            self._cached = cached
+        return cached[1], cached[2]
+
+    def worst(self, start: int, v_n: float, v_e: float) -> int:
+        """Return the leg >= start nearest the upstream direction (:func:`upstream_distance`)."""
+        keys, legs = self._suffix(start)
+        n = len(keys)
+        upstream = math.atan2(v_e, v_n) + math.pi
+        i = bisect.bisect_left(keys, wrap_to_pi(upstream))
+        right = i % n
+        left = bisect.bisect_left(keys, keys[i - 1])   # the first of a run of equal keys
+        # upstream_distance of the two neighbours (the same formula, on floats)
+        d_left, d_right = abs(wrap_to_pi(keys[left] - upstream)), abs(wrap_to_pi(
+            keys[right] - upstream))
+        if d_right < d_left or (d_right == d_left and legs[right] < legs[left]):
+            return legs[right]
+        return legs[left]
+
+
+def leg_directions(waypoints: npt.NDArray[np.float64]) -> LegDirections:
     """Directions gamma_p of the chords between consecutive waypoints (N, E) [rad]."""
     d = np.diff(np.asarray(waypoints, dtype=float), axis=0)
-    return tuple(float(g) for g in np.arctan2(d[:, 1], d[:, 0]))
+    return LegDirections(float(g) for g in np.arctan2(d[:, 1], d[:, 0]))
 
 
-@dataclass(frozen=True)
-class LoopState:
-    """Heading-loop counter: turning summed on the current leg."""
+class LoopState(NamedTuple):
+    """Heading-loop counter: turning summed on the current leg (a named tuple: cheap to make)."""
 
     leg: int = -1                #: leg of the last sample
     psi: float | None = None     #: heading of the last sample [rad]
@@ -131,16 +212,26 @@ class LoopState:
     leg_loops: int = 0           #: loops on the current leg
 
 
+def loop_step(leg_prev: Any, psi_prev: Any, turned: Any, loops: Any, leg_loops: Any,
+              leg: Any, psi: Any) -> tuple[Any, Any, Any]:
+    """
+    Add one heading sample [rad] to the turning on the leg: (turned, loops, leg_loops).
+
+    A new leg restarts the sum; a full 360 deg of turning on one leg is one loop. Floats or
+    arrays (``psi_prev`` is not read where the leg changed).
+    """
+    xp = ops(psi)
+    same = leg == leg_prev
+    turned = xp.where(same, turned + wrap_to_pi(psi - xp.where(same, psi_prev, psi)), 0.0)
+    full = xp.abs(turned) >= TWO_PI
+    turned = xp.where(full, turned - xp.copysign(TWO_PI, turned), turned)
+    return turned, loops + 1 * full, xp.where(same, leg_loops, 0) + 1 * full
+
+
 def count_heading_loops(state: LoopState, leg: int, psi: float) -> LoopState:
     """Add one heading sample [rad]; a full 360 deg of turning on one leg is one loop."""
-    if leg != state.leg:
-        return LoopState(leg, psi, 0.0, state.loops, 0)
-    assert state.psi is not None
-    turned = state.turned + wrap_to_pi(psi - state.psi)
-    loops, leg_loops = state.loops, state.leg_loops
-    if abs(turned) >= TWO_PI:
-        turned -= math.copysign(TWO_PI, turned)
-        loops, leg_loops = loops + 1, leg_loops + 1
+    turned, loops, leg_loops = loop_step(state.leg, state.psi, state.turned, state.loops,
+                                         state.leg_loops, leg, psi)
     return LoopState(leg, psi, turned, loops, leg_loops)
 
 
@@ -160,24 +251,36 @@ def heading_loops(psi: npt.ArrayLike, leg: npt.ArrayLike) -> int:
     return sum(heading_loops_per_leg(psi, leg).values())
 
 
-@dataclass(frozen=True)
-class CheckState:
-    """State of :func:`mission_check`."""
+class CheckState(NamedTuple):
+    """State of :func:`mission_check` (a named tuple: cheap to make)."""
 
-    observer: ObserverState = field(default_factory=ObserverState)
-    loops: LoopState = field(default_factory=LoopState)
+    observer: ObserverState = ObserverState()
+    loops: LoopState = LoopState()
+    #: time since when every check said infeasible [s], NaN if the last did not
+    infeasible_since: float = math.nan
 
 
-@dataclass(frozen=True)
-class CheckReport:
-    """What one step of the checks found."""
+class CheckReport(NamedTuple):
+    """What one step of the checks found (a named tuple: cheap to make)."""
 
     current: ObserverState             #: the current estimate
-    verdict: str                       #: 'settling', 'ok', 'slow', 'infeasible' (or 'off')
+    verdict: str                       #: 'settling', 'ok', 'slow', 'suspect', 'infeasible', 'off'
     leg: LegFeasibility | None         #: the leg the verdict is about (worst remaining)
-    message: str                       #: one line for people, with the numbers
+    note: str                          #: the message when no leg was judged
     loops: int                         #: heading loops in the mission
     leg_loops: int                     #: heading loops on the active leg
+    minimum: float = 0.0               #: min_progress_speed the leg was judged against [m/s]
+    since: float = math.nan            #: start of the infeasible verdicts [s] (NaN: none)
+
+    @property
+    def message(self) -> str:
+        """One line for people, with the numbers (built on demand: /diagnostics, the end)."""
+        if self.leg is None:
+            return self.note
+        text = self.leg.describe(self.current.speed(), self.current.direction(), self.minimum)
+        if self.verdict == SUSPECT:
+            return text + ' (suspect since %.1f s, not yet confirmed)' % self.since
+        return text
 
 
 def mission_check(state: CheckState, t: float, leg: int, u: float, v: float, psi: float,
@@ -186,36 +289,38 @@ def mission_check(state: CheckState, t: float, leg: int, u: float, v: float, psi
     """
     One step: update the current estimate and the loop counter, judge the remaining legs.
 
+    The legs are judged once the estimate has settled; an infeasible verdict is reported as
+    ``suspect`` until it has held for ``feasibility_confirm_time`` (module docstring).
+
     :param t: measurement time [s]; ``leg`` the active leg (0-based)
     :param u: surge over ground [m/s]; ``v`` sway over ground [m/s]; ``psi`` heading [rad]
     :param u_water: measured surge speed through the water [m/s] or None
-    :param gammas: leg directions (:func:`leg_directions`)
+    :param gammas: leg directions (:func:`leg_directions`; a plain tuple is indexed here)
     """
     obs = observe_current(state.observer, t, u, v, psi, u_water, op)
     loops = count_heading_loops(state.loops, leg, psi)
-    new = CheckState(obs, loops)
     if not cp.check_feasibility:
         return CheckReport(obs, 'off', None, 'feasibility check off', loops.loops,
-                           loops.leg_loops), new
+                           loops.leg_loops), CheckState(obs, loops)
     if obs.age() < cp.feasibility_settle_time:
         return CheckReport(obs, SETTLING, None, 'current estimate settling (%.0f of %.0f s)'
                            % (obs.age(), cp.feasibility_settle_time), loops.loops,
-                           loops.leg_loops), new
-    # The worst remaining leg: the first infeasible one, else the slowest (plain floats here,
-    # one LegFeasibility for the answer: this runs at every odometry message).
-    worst_k, worst_speed = -1, math.inf
-    for k in range(min(max(leg, 0), len(gammas) - 1), len(gammas)):
-        speed = along_track_speed(obs.u_w, obs.v_n, obs.v_e, gammas[k])[0]
-        if not speed >= cp.min_progress_speed:
-            worst_k = k
-            break
-        if speed < worst_speed:
-            worst_k, worst_speed = k, speed
+                           loops.leg_loops), CheckState(obs, loops)
+    if not isinstance(gammas, LegDirections):
+        gammas = LegDirections(gammas)
+    worst_k = gammas.worst(min(max(leg, 0), len(gammas) - 1), obs.v_n, obs.v_e)
     worst = judge_leg(worst_k, gammas[worst_k], obs.u_w, obs.v_n, obs.v_e, cp)
-    msg = worst.describe(obs.speed(), obs.direction(), cp.min_progress_speed)
-    return CheckReport(obs, worst.verdict, worst, msg, loops.loops, loops.leg_loops), new
+    since, confirmed = confirm_infeasible(state.infeasible_since, t,
+                                          worst.verdict == INFEASIBLE,
+                                          cp.feasibility_confirm_time)
+    verdict = worst.verdict
+    if verdict == INFEASIBLE and not confirmed:
+        verdict = SUSPECT
+    return (CheckReport(obs, verdict, worst, '', loops.loops, loops.leg_loops,
+                        cp.min_progress_speed, since), CheckState(obs, loops, since))
 
 
-__all__ = ['CheckParams', 'CheckReport', 'CheckState', 'INFEASIBLE', 'LegFeasibility',
-           'LoopState', 'OK', 'SETTLING', 'SLOW', 'along_track_speed', 'count_heading_loops',
-           'heading_loops', 'judge_leg', 'leg_directions', 'mission_check']
+__all__ = ['CheckParams', 'CheckReport', 'CheckState', 'INFEASIBLE', 'LegDirections',
+           'LegFeasibility', 'LoopState', 'OK', 'SETTLING', 'SLOW', 'SUSPECT',
+           'along_track_speed', 'confirm_infeasible', 'count_heading_loops', 'heading_loops',
+           'judge_leg', 'leg_directions', 'loop_step', 'mission_check', 'upstream_distance']
