@@ -1,13 +1,20 @@
 """
 Benchmarks as ``name: value unit`` lines (``make bench``); numbers, not assertions.
 
-batch: the in-process closed loop on ``paper_straight`` (best of three runs).
+batch: the in-process closed loop on ``paper_straight`` (best of three runs), CPU time per
+control step, alternated with the same measurement of the code at commit :data:`PREVIOUS`
+``['batch']`` (c47665b, the release the single ship is compared with), taken from the git
+history into a temporary folder (left out, with a note, where there is no history).
+fleet: :func:`ship_mission.fleet.run_fleet` (mission checks on) on batches of 16 to 4096
+variations of ``paper_straight`` for 60 s of sim time: ship control steps per CPU second per
+batch size, beside the same figure of the code before this laboratory work (250f29d).
 suite: ``paper_straight`` in lockstep through the four node processes over DDS; a probe node
 in this process timestamps each /odom and the /rudder_cmd that answers it (wall clock), and
 reads each node's memory and CPU time before stopping them.
 campaign: a 256-run campaign of ``paper_straight`` variations (initial heading, offset, current
 speed and direction) on a local Dask cluster, one worker per core; the cluster's start-up is
-timed apart from the runs.
+timed apart from the runs; beside it the same campaign of 250f29d. ``campaign_large``: a
+4096-run grid (8 x 8 x 8 x 8) with a 300 s time limit.
 wake: the cost of one rclpy publish of a Float64 (no subscriber) in a tight loop and after the
 process slept 0.1 ms and 1 ms, as each lockstep node does between two messages: on a virtual
 machine whose idle vCPUs halt, the cold call costs many times the hot one, and that, once per
@@ -17,8 +24,12 @@ but /diagnostics) written with the suite's writer, then read and analysed (metri
 """
 
 import argparse
+import glob
+import json
 import os
+import subprocess
 import sys
+import tempfile
 import time
 from typing import Any
 
@@ -38,6 +49,123 @@ def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str,
     assert ts is not None
     return {'batch_real_time_factor': ts.end_time / best,
             'batch_step_us': best / len(ts) * 1e6}
+
+
+#: The commits the figures are compared with: the release before the single ship slowed down,
+#: and the code before this laboratory work (issue 17).
+PREVIOUS = {'batch': 'c47665b', 'fleet': '250f29d', 'campaign': '250f29d'}
+
+#: Measurements run in a subprocess on the tree under test (the same code for both trees).
+_BATCH_CODE = """
+import json, sys, time
+try:                     # the layout before ship_mission (c47665b)
+    from mission_tools.batch import run_batch
+    from mission_tools.mission import load_config
+except ImportError:
+    from ship_mission.closed_loop import run_batch
+    from ship_mission.suite_config import load_config
+cfg = load_config('paper_straight')
+best = 1e9
+for _ in range(int(sys.argv[1])):
+    t0 = time.process_time()
+    ts = run_batch(cfg)
+    best = min(best, time.process_time() - t0)
+print(json.dumps({'step_us': best / len(ts) * 1e6, 'steps': len(ts)}))
+"""
+
+_FLEET_CODE = """
+import json, sys, time
+from ship_mission.fleet import run_fleet
+from ship_mission.suite_config import load_config
+out = {}
+for n in [int(v) for v in sys.argv[1].split(',')]:
+    cfgs = [load_config('paper_straight', {'ship_sim': {
+        'psi0_deg': float(10 * (i % 9)), 'y0': float(i % 7), 'current_speed': 0.05 * (i % 5),
+        'current_direction_deg': float(30 * (i % 4))}}) for i in range(n)]
+    t0 = time.process_time()
+    series = run_fleet(cfgs, columns=('t', 'x', 'y', 'psi'), time_limit=60.0)
+    cpu = time.process_time() - t0
+    out[str(n)] = sum(len(ts) for ts in series) / cpu
+print(json.dumps(out))
+"""
+
+_CAMPAIGN_CODE = """
+import json
+from ship_lab.bench import bench_campaign
+print(json.dumps(bench_campaign()))
+"""
+
+FLEET_SIZES = (16, 64, 256, 1024, 4096)
+
+
+def previous_tree(commit: str) -> str | None:
+    """
+    Check the ``src`` folder of ``commit`` out of the git history into a temporary folder.
+
+    :returns: the folder, or None when there is no git history with that commit here
+    """
+    try:
+        top = subprocess.run(['git', 'rev-parse', '--show-toplevel'], capture_output=True,
+                             text=True, check=True, timeout=30).stdout.strip()
+        tree = tempfile.mkdtemp(prefix='vf-bench-%s-' % commit)
+        archive = subprocess.run(['git', '-C', top, 'archive', commit, 'src', 'config'],
+                                 capture_output=True, check=True, timeout=120).stdout
+        subprocess.run(['tar', '-x', '-C', tree], input=archive, check=True, timeout=120)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return tree
+
+
+def _run_in(tree: str | None, code: str, *args: str, timeout: float = 1800.0) -> dict:
+    """Run a measurement snippet on ``tree``'s sources (None: the installed code)."""
+    env = dict(os.environ)
+    if tree is not None:
+        paths = sorted(glob.glob(os.path.join(tree, 'src', '*', '')))
+        env['PYTHONPATH'] = os.pathsep.join(paths + [env.get('PYTHONPATH', '')])
+        env['VF_SCENARIO_PATH'] = os.path.join(tree, 'config', 'scenarios')
+    proc = subprocess.run([sys.executable, '-c', code, *args], env=env, capture_output=True,
+                          text=True, timeout=timeout)
+    if proc.returncode != 0:
+        raise RuntimeError('bench: measurement on %s failed: %s' % (
+            tree or 'the installed code', (proc.stderr.strip().splitlines() or ['?'])[-1]))
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def bench_batch_against(commit: str = PREVIOUS['batch'], rounds: int = 3) -> dict[str, float]:
+    """CPU time per control step of run_batch here and at ``commit``, alternated (best of)."""
+    tree = previous_tree(commit)
+    best = {'here': float('inf'), 'then': float('inf')}
+    for _ in range(rounds):
+        best['here'] = min(best['here'], _run_in(None, _BATCH_CODE, '2')['step_us'])
+        if tree is not None:
+            best['then'] = min(best['then'], _run_in(tree, _BATCH_CODE, '2')['step_us'])
+    out = {'batch_cpu_step_us': best['here']}
+    if tree is not None:
+        out['batch_cpu_step_us_%s' % commit] = best['then']
+    return out
+
+
+def bench_fleet(sizes: tuple[int, ...] = FLEET_SIZES,
+                commit: str = PREVIOUS['fleet']) -> dict[str, float]:
+    """Ship control steps per CPU second of run_fleet per batch size, here and at ``commit``."""
+    arg = ','.join(str(n) for n in sizes)
+    out = {'fleet_%d_ship_steps_per_cpu_s' % int(n): v
+           for n, v in _run_in(None, _FLEET_CODE, arg).items()}
+    tree = previous_tree(commit)
+    if tree is not None:
+        out.update({'fleet_%d_ship_steps_per_cpu_s_%s' % (int(n), commit): v
+                    for n, v in _run_in(tree, _FLEET_CODE, arg).items()})
+    return out
+
+
+def bench_campaign_previous(commit: str = PREVIOUS['campaign']) -> dict[str, float]:
+    """The bench campaign on the code at ``commit`` (empty without the git history)."""
+    tree = previous_tree(commit)
+    if tree is None:
+        return {}
+    r = _run_in(tree, _CAMPAIGN_CODE)
+    return {'%s_%s' % (k, commit): v for k, v in r.items()
+            if k in ('campaign_steps_per_s', 'campaign_steps_per_cpu_s')}
 
 
 def _probe_node(name: str) -> tuple[dict[str, str], str, Any, Any]:
@@ -229,6 +357,14 @@ BENCH_CAMPAIGN = {'base': 'paper_straight', 'sampling': 'grid', 'axes': {
     'current_speed': [0.0, 0.1, 0.2, 0.4], 'current_direction_deg': [-30.0, 0.0, 30.0, 60.0]}}
 
 
+#: The large bench campaign: 8 x 8 x 8 x 8 = 4096 variations of paper_straight, 300 s each.
+LARGE_CAMPAIGN = {'base': 'paper_straight', 'sampling': 'grid', 'time_limit': 300.0, 'axes': {
+    'psi0_deg': [0.0, 13.0, 26.0, 40.0, 60.0, 75.0, 90.0, 120.0],
+    'y0': [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0],
+    'current_speed': [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4],
+    'current_direction_deg': [-60.0, -30.0, 0.0, 30.0, 60.0, 90.0, 120.0, 180.0]}}
+
+
 def bench_campaign(spec: dict | None = None) -> dict[str, float]:
     """Run the bench campaign on a local cluster; return runs and control steps per second."""
     from distributed import Client
@@ -276,7 +412,8 @@ def _unit(name: str) -> str:
 def main(argv: list[str] | None = None) -> int:
     """Print the benchmarks selected on the command line (default: all available)."""
     ap = argparse.ArgumentParser(prog='bench')
-    ap.add_argument('parts', nargs='*', default=['batch', 'campaign', 'suite', 'wake', 'bag'])
+    ap.add_argument('parts', nargs='*', default=['batch', 'fleet', 'campaign', 'campaign_large',
+                                                 'suite', 'wake', 'bag'])
     ap.add_argument('--clock-publish-period', type=float, default=None, metavar='S',
                     help="suite: the sim's /clock period [s] (default: the sim's; 0 = every "
                     "state). VF_EXECUTOR=rclpy runs the nodes in rclpy's executor")
@@ -285,8 +422,19 @@ def main(argv: list[str] | None = None) -> int:
         r = bench_batch()
         print('batch_real_time_factor: %.0f x' % r['batch_real_time_factor'])
         print('batch_step_us: %.1f us' % r['batch_step_us'])
+        for name, value in bench_batch_against().items():
+            print('%s: %.1f us' % (name, value))
+    if 'fleet' in args.parts:
+        for name, value in bench_fleet().items():
+            print('%s: %.0f steps/CPU s' % (name, value))
     if 'campaign' in args.parts:
         for name, value in bench_campaign().items():
+            print('%s: %.1f %s' % (name, value, _unit(name)))
+        for name, value in bench_campaign_previous().items():
+            print('%s: %.1f %s' % (name, value, _unit(name.rsplit('_', 1)[0])))
+    if 'campaign_large' in args.parts:
+        for name, value in bench_campaign(LARGE_CAMPAIGN).items():
+            name = name.replace('campaign_', 'campaign_large_', 1)
             print('%s: %.1f %s' % (name, value, _unit(name)))
     if 'bag' in args.parts:
         for name, value in bench_bag().items():

@@ -9,20 +9,32 @@ cluster (``--scheduler tcp://host:port``). Each run gives one row: its inputs, i
 (:func:`classify`) and its KPIs (:func:`ship_mission.metrics.compute_metrics`), written as
 ``runs.parquet``, with a failure map and KPI distributions per law (PNG).
 
-Outcomes, precisely (README, Campaigns):
+Outcomes, precisely (README, Campaigns), from the run's ``reason_kind`` (what ended it, as
+``run_batch`` and the fleet record it) and, for runs that reached the time limit, its series:
 
 * ``completed_on_path``: the last waypoint was reached and the heading never turned through
   more than 360 deg on one leg (:func:`waypoint_manager.mission_check.heading_loops` is 0);
 * ``completed_with_loops``: reached, but with at least one such loop;
-* ``circling``: not reached by the time limit, and in the last ``WINDOW_S`` seconds the heading
+* ``off_path``: ended because a leg end was passed farther off the path than the bound;
+* ``infeasible``: ended by the waypoint manager's confirmed verdict that a leg cannot be made
+  good in the estimated current;
+* ``circling``: reached the time limit, and in the last ``WINDOW_S`` seconds the heading
   turned through more than 360 deg (range of the unwrapped heading);
-* ``no_progress``: not reached, not circling, and the path variable theta* grew by less than
-  ``PROGRESS_SHARE`` of what the desired speed through the water would cover in that window;
-* ``time_limit``: not reached, still making progress when the time limit came;
-* ``diverged``: the state became NaN or infinite (a numerical failure, never expected).
+* ``no_progress``: reached the time limit, not circling, and the path variable theta* grew by
+  less than ``PROGRESS_SHARE`` of what the desired speed through the water would cover in that
+  window;
+* ``time_limit``: reached the time limit still making progress;
+* ``diverged``: the state became NaN or infinite (a numerical failure, never expected);
+* ``unknown``: the series does not say what ended it (never from the fleet).
+
+Each row also carries ``reason_kind`` and ``reason`` (the sentence, with the numbers).
+The spec's ``max_runs`` (default :data:`MAX_RUNS`) bounds the runs: a larger grid or sample is
+refused with its count before any run is built, and the spec is validated in time linear in
+the number of axis values, not of runs (each value once against the base scenario).
 """
 
 import argparse
+import dataclasses
 import itertools
 import math
 import os
@@ -37,6 +49,7 @@ from ship_common.scenario import resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS
 from ship_mission.suite_config import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
                                        NODE_WAYPOINTS, SuiteConfig)
+from ship_mission.time_series import COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH, TIME_LIMIT
 from waypoint_manager.mission_check import heading_loops
 
 #: Axes a spec may vary: name -> (scenario section, parameter, kind).
@@ -51,15 +64,23 @@ AXES: dict[str, tuple[str, str, type]] = {
     'path_type': (NODE_WAYPOINTS, 'path_type', str),
     'guidance_law': (NODE_GUIDANCE, 'guidance_law', str),
 }
-SPEC_KEYS = ('base', 'sampling', 'samples', 'seed', 'time_limit', 'chunk_size', 'axes')
-OUTCOMES = ('completed_on_path', 'completed_with_loops', 'circling', 'no_progress',
-            'time_limit', 'diverged')
+SPEC_KEYS = ('base', 'sampling', 'samples', 'seed', 'time_limit', 'chunk_size', 'max_runs',
+             'axes')
+OUTCOMES = ('completed_on_path', 'completed_with_loops', 'off_path', 'infeasible', 'circling',
+            'no_progress', 'time_limit', 'diverged', 'unknown')
 WINDOW_S = 300.0        # [s] final window judged for circling and progress
 PROGRESS_SHARE = 0.1    # [-] share of the desired speed that counts as progress
 #: Columns run_fleet records for the KPIs and the outcome.
 RECORD = ('t', 'x', 'y', 'psi', 'u', 'v', 'delta_c', 'delta', 'y_e', 'psi_d', 'leg', 'theta',
           'u_r')
-MAX_CHUNK = 256         # runs per Dask task at most, when the spec leaves chunk_size out
+#: Runs per Dask task at most, when the spec leaves chunk_size out: a fleet step costs about
+#: 1 ms plus 2 us per run (numpy's per-call floor), so 2048 runs spend 80 % of a step on the
+#: runs themselves (docs/fast_lab.md, measured).
+MAX_CHUNK = 2048
+#: Runs a spec may give at most unless it sets ``max_runs``.
+MAX_RUNS = 5000
+#: The largest ``max_runs`` a spec may set.
+MAX_RUNS_LIMIT = 1_000_000
 
 
 class SpecError(ValueError):
@@ -124,7 +145,7 @@ def expand_spec(spec: Any) -> tuple[str, list[dict[str, Any]], dict[str, Any]]:
         if name not in AXES:
             raise SpecError('axes: unknown axis %r (known: %s)' % (name, ', '.join(AXES)))
     values = {name: _axis_values(name, v, sampling) for name, v in axes.items()}
-    opts: dict[str, Any] = {'time_limit': None, 'chunk_size': None}
+    opts: dict[str, Any] = {'time_limit': None, 'chunk_size': None, 'max_runs': MAX_RUNS}
     for key in ('samples', 'seed', 'chunk_size'):
         if key in spec and not (isinstance(spec[key], int) and not isinstance(spec[key], bool)
                                 and spec[key] >= (0 if key == 'seed' else 1)):
@@ -132,6 +153,12 @@ def expand_spec(spec: Any) -> tuple[str, list[dict[str, Any]], dict[str, Any]]:
                             % (key, 0 if key == 'seed' else 1, spec[key]))
     if 'chunk_size' in spec:
         opts['chunk_size'] = spec['chunk_size']
+    max_runs = spec.get('max_runs', MAX_RUNS)
+    if not (isinstance(max_runs, int) and not isinstance(max_runs, bool)
+            and 1 <= max_runs <= MAX_RUNS_LIMIT):
+        raise SpecError('max_runs: must be a whole number in [1, %d], got %r'
+                        % (MAX_RUNS_LIMIT, max_runs))
+    opts['max_runs'] = max_runs
     if 'time_limit' in spec:
         if not (_is_number(spec['time_limit']) and spec['time_limit'] > 0):
             raise SpecError('time_limit: must be a positive number of seconds, got %r'
@@ -142,11 +169,14 @@ def expand_spec(spec: Any) -> tuple[str, list[dict[str, Any]], dict[str, Any]]:
             if key in spec:
                 raise SpecError('%s: is for sampling: random only' % key)
         names = list(values)
+        count = math.prod(len(values[n]) for n in names)
+        _check_count(count, max_runs)
         runs = [dict(zip(names, combo)) for combo in itertools.product(
             *(values[n] for n in names))]
     else:
         if 'samples' not in spec or 'seed' not in spec:
             raise SpecError('sampling: random needs samples and seed')
+        _check_count(spec['samples'], max_runs)
         rng = np.random.default_rng(spec['seed'])
         runs = [{} for _ in range(spec['samples'])]
         for name, vals in values.items():
@@ -161,6 +191,13 @@ def expand_spec(spec: Any) -> tuple[str, list[dict[str, Any]], dict[str, Any]]:
     return base, runs, opts
 
 
+def _check_count(count: int, max_runs: int) -> None:
+    """Refuse a spec that gives more runs than ``max_runs``, with the count."""
+    if count > max_runs:
+        raise SpecError('the spec gives %d runs, more than max_runs = %d (set max_runs, at most '
+                        '%d, to run more)' % (count, max_runs, MAX_RUNS_LIMIT))
+
+
 def config_for(base: str, run: dict[str, Any], time_limit: float | None = None) -> SuiteConfig:
     """Build (and validate) the configuration of one run: the base plus its axis values."""
     overrides: dict[str, dict[str, Any]] = {}
@@ -170,6 +207,36 @@ def config_for(base: str, run: dict[str, Any], time_limit: float | None = None) 
     if time_limit is not None:
         overrides.setdefault(NODE_MISSION, {})['time_limit'] = time_limit
     return load_config(base, overrides)
+
+
+def configs_for(base: str, runs: Sequence[dict[str, Any]],
+                time_limit: float | None = None) -> list[SuiteConfig]:
+    """
+    :func:`config_for` for many runs, the scenario read once per distinct set of axis names.
+
+    Each run's sections are the base's with its axis values replaced (each section validated
+    again by its class): the same configuration as :func:`config_for`, without reading and
+    checking the scenario file per run (``raw`` stays the base's).
+    """
+    bases: dict[tuple[str, ...], SuiteConfig] = {}
+    out = []
+    for run in runs:
+        names = tuple(sorted(run))
+        if names not in bases:
+            bases[names] = config_for(base, run, time_limit)
+        cfg = bases[names]
+        changes: dict[str, dict[str, Any]] = {}
+        for name, value in run.items():
+            section, key, _ = AXES[name]
+            changes.setdefault(_FIELDS[section], {})[key] = value
+        out.append(dataclasses.replace(cfg, **{
+            field: dataclasses.replace(getattr(cfg, field), **vals)
+            for field, vals in changes.items()}))
+    return out
+
+
+#: SuiteConfig field of each scenario section an axis sets.
+_FIELDS = {NODE_SHIP: 'ship', NODE_WAYPOINTS: 'waypoints', NODE_GUIDANCE: 'guidance'}
 
 
 def _check_axis_is_a_parameter(cfg: SuiteConfig, names: Sequence[str]) -> None:
@@ -185,17 +252,22 @@ def _check_axis_is_a_parameter(cfg: SuiteConfig, names: Sequence[str]) -> None:
 def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
              progress_share: float = PROGRESS_SHARE) -> str:
     """
-    Classify a run's outcome (module docstring), from its t, x, y, psi, leg and theta.
+    Classify a run's outcome (module docstring) from its ``reason_kind`` and its series.
 
     :param desired_speed: surge speed through the water the governor holds [m/s]
     """
     t, psi, theta = ts['t'], ts['psi'], ts['theta']
-    if not (np.all(np.isfinite(ts['x'])) and np.all(np.isfinite(ts['y']))
-            and np.all(np.isfinite(psi))):
+    kind = ts.reason_kind
+    if kind == DIVERGED or not (np.all(np.isfinite(ts['x'])) and np.all(np.isfinite(ts['y']))
+                                and np.all(np.isfinite(psi))):
         return 'diverged'
-    if ts.complete:
+    if kind == COMPLETED:
         loops = heading_loops(psi, ts['leg'])
         return 'completed_with_loops' if loops else 'completed_on_path'
+    if kind in (OFF_PATH, INFEASIBLE):
+        return kind
+    if kind != TIME_LIMIT:
+        return 'unknown'
     last = t >= t[-1] - window_s
     turned = np.unwrap(psi[last])
     if float(np.max(turned) - np.min(turned)) > 2.0 * math.pi:
@@ -215,6 +287,8 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[st
             row[name] = getattr(params, key)
     row['guidance_law'] = cfg.guidance.guidance_law
     row['outcome'] = classify(ts, cfg.ship.desired_speed)
+    row['reason_kind'] = ts.reason_kind
+    row['reason'] = ts.reason
     m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max)
     missing = m.get('missing', {})
     for key, value in m.items():
@@ -233,10 +307,47 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
     """One Dask task: run these runs as one batch; return their rows and the CPU time [s]."""
     from ship_mission.fleet import run_fleet
     cpu0 = time.process_time()
-    cfgs = [config_for(base, run, time_limit) for _, run in runs]
+    cfgs = configs_for(base, [run for _, run in runs], time_limit)
     series = run_fleet(cfgs, RECORD)
     rows = [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
     return rows, time.process_time() - cpu0
+
+
+#: Axes whose values put runs in different batches (the fleet's per-run fields are the others).
+GROUP_AXES = ('model_variant', 'path_type', 'guidance_law')
+
+
+def _validate_axis_values(base: str, runs: list[dict[str, Any]],
+                          time_limit: float | None) -> None:
+    """
+    Validate each axis value once against the base scenario (time linear in the values).
+
+    The axes' parameters are range-checked one by one (no check ties two of them), so a run
+    is valid when each of its values is: each distinct value is checked once, with the first
+    run's other values, and the first run as a whole.
+    """
+    if not runs:
+        return
+    first = runs[0]
+    try:
+        cfg = config_for(base, first, time_limit)
+    except (ParameterError, ScenarioError) as exc:
+        raise SpecError('run 0 (%s): %s' % (', '.join('%s=%s' % kv for kv in first.items()),
+                                            exc)) from None
+    _check_axis_is_a_parameter(cfg, list(first))
+    seen: set[tuple[str, Any]] = set()
+    for i, run in enumerate(runs):
+        for name, value in run.items():
+            if (name, value) in seen:
+                continue
+            seen.add((name, value))
+            section, key, _ = AXES[name]
+            params = getattr(cfg, _FIELDS[section])
+            try:
+                dataclasses.replace(params, **{key: value})
+            except ParameterError as exc:
+                raise SpecError('run %d (%s): %s' % (i, ', '.join(
+                    '%s=%s' % kv for kv in run.items()), exc)) from None
 
 
 def plan_chunks(base: str, runs: list[dict[str, Any]], time_limit: float | None,
@@ -251,16 +362,18 @@ def plan_chunks(base: str, runs: list[dict[str, Any]], time_limit: float | None,
     few big chunks are fast, as long as every worker has one.
     """
     from ship_mission.fleet import batch_key
+    _validate_axis_values(base, runs, time_limit)
     groups: dict[tuple, list[tuple[int, dict[str, Any]]]] = {}
+    keys: dict[tuple, tuple] = {}      # the batch key of each combination of group axes
     for i, run in enumerate(runs):
-        try:
-            cfg = config_for(base, run, time_limit)
-        except (ParameterError, ScenarioError) as exc:
-            raise SpecError('run %d (%s): %s' % (i, ', '.join(
-                '%s=%s' % kv for kv in run.items()), exc)) from None
-        if i == 0:
-            _check_axis_is_a_parameter(cfg, list(run))
-        groups.setdefault(batch_key(cfg), []).append((i, run))
+        sig = tuple((name, run[name]) for name in sorted(run) if name in GROUP_AXES)
+        if sig not in keys:
+            try:
+                keys[sig] = batch_key(config_for(base, run, time_limit))
+            except (ParameterError, ScenarioError) as exc:
+                raise SpecError('run %d (%s): %s' % (i, ', '.join(
+                    '%s=%s' % kv for kv in run.items()), exc)) from None
+        groups.setdefault(keys[sig], []).append((i, run))
     chunks = []
     per_group = max(1, workers // len(groups))
     for members in groups.values():

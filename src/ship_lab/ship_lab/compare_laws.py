@@ -9,7 +9,9 @@ writes ``kpi.md``, ``kpi.csv``, ``kpi.json`` and, per scenario, ``<scenario>_tra
 and ``<scenario>_cte_rudder.png`` (the laws overlaid) into DIR (default
 ``out/compare-<time>``).
 
-KPIs (:mod:`ship_mission.metrics`): outcome (completed or time limit), time to complete,
+KPIs (:mod:`ship_mission.metrics`): outcome (what ended the run, from its ``reason_kind``:
+completed, off path, infeasible, time limit or diverged, with the sim time; the full reason,
+with its numbers, under the table and in ``reason``), time to complete,
 approach time (first |y_e| <= 1 m), cross-track RMS and max after the approach, heading loops
 (full turns of the heading on a leg), mean |rudder rate| and the share of time the rudder
 command is saturated. A KPI that does not exist for a run (no completion, no approach) is
@@ -99,8 +101,8 @@ def run_one(scenario: str, law: str, overrides: dict[str, dict[str, Any]]) -> Ru
     ts = run_batch(cfg)
     ts.meta['label'] = law
     m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max)
-    kpis = {'scenario': cfg.name, 'law': law,
-            'outcome': 'completed' if ts.complete else 'time limit (%.0f s)' % ts.end_time}
+    kpis = {'scenario': cfg.name, 'law': law, 'outcome': outcome_label(ts),
+            'reason_kind': ts.reason_kind, 'reason': ts.reason}
     why = m.get('missing', {})
     for key, _, _ in KPIS:
         v = m.get(key)
@@ -110,6 +112,19 @@ def run_one(scenario: str, law: str, overrides: dict[str, dict[str, Any]]) -> Ru
     kpis['missing'] = {key: why.get(key, 'not a finite number')
                        for key, _, _ in KPIS if kpis[key] is None}
     return Run(cfg.name, law, ts, cfg, kpis)
+
+
+def outcome_label(ts: TimeSeries) -> str:
+    """Short outcome of a run for the table: its reason kind and when, e.g. 'infeasible (70 s)'."""
+    if ts.complete:
+        return 'completed'
+    return '%s (%.0f s)' % (ts.reason_kind.replace('_', ' '), ts.end_time)
+
+
+def reason_notes(runs: list[Run]) -> str:
+    """Return one line per run that did not complete: what ended it, in full."""
+    return '\n'.join('%s / %s: %s' % (r.scenario, r.law, r.kpis['reason'] or r.kpis['outcome'])
+                     for r in runs if r.kpis['reason_kind'] != 'completed')
 
 
 def _cell(v: Any, fmt: str) -> str:
@@ -141,10 +156,11 @@ def write_outputs(runs: list[Run], out_dir: str) -> list[str]:
     paths = []
     p = os.path.join(out_dir, 'kpi.md')
     with open(p, 'w', encoding='utf-8') as f:
-        notes = missing_notes(runs)
+        notes = '\n'.join(n for n in (reason_notes(runs), missing_notes(runs)) if n)
         f.write(markdown_table(runs) + '\n' + ('\n' + notes + '\n' if notes else ''))
     paths.append(p)
-    cols = ['scenario', 'law', 'outcome'] + [key for key, _, _ in KPIS]
+    cols = (['scenario', 'law', 'outcome', 'reason_kind', 'reason']
+            + [key for key, _, _ in KPIS])
     p = os.path.join(out_dir, 'kpi.csv')
     with open(p, 'w', encoding='utf-8', newline='') as f:
         w = csv.DictWriter(f, fieldnames=cols)
@@ -204,7 +220,7 @@ def main(argv: list[str] | None = None) -> int:
     if overrides:
         print('Overrides in every run: %s' % ', '.join(args.overrides))
     print(markdown_table(runs))
-    notes = missing_notes(runs)
+    notes = '\n'.join(n for n in (reason_notes(runs), missing_notes(runs)) if n)
     if notes:
         print('\n' + notes)
     try:

@@ -66,10 +66,11 @@ def test_bad_value_is_refused_with_one_line_and_exit_2(tmp_path, capsys):
     assert not (tmp_path / 'out').exists()
 
 
-def _series(t, psi, leg, theta, complete):
+def _series(t, psi, leg, theta, complete, kind=''):
     n = len(t)
     return TimeSeries({'t': t, 'psi': psi, 'leg': leg, 'theta': theta, 'x': np.zeros(n),
-                       'y': np.zeros(n)}, complete, float(t[-1]))
+                       'y': np.zeros(n)}, complete, float(t[-1]),
+                      reason_kind=kind or ('completed' if complete else 'time_limit'))
 
 
 def test_outcome_classes_by_hand():
@@ -93,6 +94,41 @@ def test_outcome_classes_by_hand():
     bad = straight.copy()
     bad[-1] = math.nan
     assert classify(_series(t, bad, legs, moving, False), 0.41) == 'diverged'
+    # Circling and no progress only for runs that reached the time limit: a run ended by the
+    # checks is labelled by what ended it, whatever its heading did.
+    assert classify(_series(t, spin, legs, moving, False, 'infeasible'), 0.41) == 'infeasible'
+    assert classify(_series(t, spin, legs, 0.03 * t, False, 'off_path'), 0.41) == 'off_path'
+    assert classify(_series(t, straight, legs, moving, False, 'diverged'), 0.41) == 'diverged'
+    assert classify(_series(t, straight, legs, moving, False, 'unknown'), 0.41) == 'unknown'
+
+
+def test_max_runs_refuses_a_large_grid_with_its_count_before_building_it():
+    axes = {'x0': [float(v) for v in range(1000)], 'y0': [float(v) for v in range(1000)],
+            'psi0_deg': [float(v) for v in range(100)]}     # 10^8 runs
+    with pytest.raises(SpecError, match='gives 100000000 runs, more than max_runs = 5000'):
+        expand_spec({'base': 'paper_straight', 'axes': axes})
+    with pytest.raises(SpecError, match='gives 10000000000 runs'):
+        expand_spec({'base': 'paper_straight', 'max_runs': 1_000_000,
+                     'axes': {**axes, 'y0': [float(v) for v in range(100_000)]}})
+    with pytest.raises(SpecError, match='max_runs'):
+        expand_spec({'base': 'paper_straight', 'max_runs': 0, 'axes': {}})
+    with pytest.raises(SpecError, match='gives 6000 runs'):
+        expand_spec({'base': 'paper_straight', 'sampling': 'random', 'samples': 6000,
+                     'seed': 1, 'axes': {'x0': {'uniform': [0.0, 1.0]}}})
+
+
+def test_a_large_spec_is_validated_once_per_axis_value():
+    from ship_lab.campaign import plan_chunks
+    base, runs, opts = expand_spec({'base': 'paper_straight', 'max_runs': 20_000, 'axes': {
+        'x0': [float(v) for v in range(100)], 'y0': [float(v) for v in range(100)],
+        'guidance_law': ['los', 'vector_field']}})
+    assert len(runs) == 20_000
+    chunks = plan_chunks(base, runs, None, None, workers=2)
+    assert sorted(i for c in chunks for i, _ in c) == list(range(20_000))
+    assert max(len(c) for c in chunks) <= 2048
+    bad = runs + [{'x0': 1.0, 'y0': 2e9, 'guidance_law': 'los'}]
+    with pytest.raises(SpecError, match='run 20000 .*y0'):
+        plan_chunks(base, bad, None, None, workers=2)
 
 
 def _check_outputs(out, n_runs):

@@ -48,10 +48,25 @@ def test_table_files_and_missing_values(tmp_path, capsys):
     assert ('n/a: no_current / vector_field, approach [s]: never within 1 m of the path'
             in printed.splitlines())
     assert 'n/a: no_current / los' in (tmp_path / 'kpi.md').read_text()
+    # What ended each run, in full, as data and under the table.
+    assert [r['reason_kind'] for r in rows] == ['time_limit', 'time_limit']
+    assert ('no_current / los: sim-time limit 60 s reached before completion'
+            in printed.splitlines())
     with open(tmp_path / 'kpi.csv') as f:
         assert [r['law'] for r in csv.DictReader(f)] == ['vector_field', 'los']
     for name in ('kpi.md', 'no_current_trajectory.png', 'no_current_cte_rudder.png'):
         assert os.path.getsize(tmp_path / name) > 0
+
+
+def test_an_infeasible_mission_is_labelled_by_its_real_reason(tmp_path, capsys):
+    rc = main(['--scenarios', 'paper_literal_current', '--laws', 'los', '--out', str(tmp_path)])
+    assert rc == 0
+    printed = capsys.readouterr().out
+    assert '| paper_literal_current | los | infeasible (70 s) |' in printed
+    line = [s for s in printed.splitlines() if s.startswith('paper_literal_current / los: ')]
+    assert line and 'infeasible leg 6 (359 deg): along-track speed over ground 0.01' in line[0]
+    row = json.load(open(tmp_path / 'kpi.json'))[0]
+    assert row['reason_kind'] == 'infeasible' and row['reason'].startswith('infeasible leg 6')
 
 
 def test_laws_differ_where_they_should():

@@ -22,7 +22,6 @@ rounding (tested to 1e-9 on the paper scenarios).
 
 import copy
 import dataclasses
-import math
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -100,6 +99,19 @@ def _take(obj: Any, keep: np.ndarray) -> Any:
 def _pick(obj: Any, j: int) -> Any:
     """Return element j of every per-run array in a state object, as Python scalars."""
     return _map_arrays(obj, lambda a: a[j].item() if a.ndim else a.item())
+
+
+def _gather(segments: list[tuple[np.ndarray, list[list[np.ndarray]]]],
+            tails: dict[int, np.ndarray], n: int, n_cols: int) -> list[np.ndarray]:
+    """Return each run's samples, (steps, columns), from the fleet's segments and tails."""
+    parts: list[list[np.ndarray]] = [[] for _ in range(n)]
+    for idx, seg in segments:
+        block = np.stack([np.stack(rec) for rec in seg], axis=-1)    # (steps, runs, cols)
+        for j, i in enumerate(idx):
+            parts[i].append(block[:, j, :])
+    for i, rows in tails.items():
+        parts[i].append(rows)
+    return [np.concatenate(p) if p else np.zeros((0, n_cols)) for p in parts]
 
 
 def _off_path_reason(path: Path, leg: int, x: float, y: float) -> str:
@@ -228,7 +240,6 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     period_ns = seconds_to_ns(base.mission.control_period)
     dt = period_ns * 1e-9
     limit = base.mission.time_limit if time_limit is None else time_limit
-    max_steps = int(math.ceil(limit / dt)) + 2
     path = make_path(base.waypoints)
     zeros = np.zeros(n)
     x = ShipState(np.full(n, u0), zeros, zeros.copy(), per['x0'], per['y0'],
@@ -236,7 +247,12 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     cs = ControlState(batch_path_state(n), initial_guidance_state(n), AutopilotState(),
                       GovernorState())
     checks = FleetChecks(base, n)
-    buf = {c: np.full((max_steps, n), np.nan) for c in columns}
+    # The record: segments of steps between two drops of ended runs, each column a list of
+    # one array per step over the segment's active runs (memory: the samples taken, not
+    # max_steps x runs), and each tail run's rows.
+    segments: list[tuple[np.ndarray, list[list[np.ndarray]]]] = []
+    seg: list[list[np.ndarray]] = [[] for _ in columns]
+    tails: dict[int, np.ndarray] = {}
     col = [(c, COLUMNS.index(c)) for c in columns]
     end = np.zeros(n, dtype=np.int64)
     kind = [''] * n
@@ -252,9 +268,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
             for j, i in enumerate(idx):
                 rows, kind[i], reason[i], cstate = run_loop(
                     cfgs[i], _pick(x, j), _pick(cs, j), limit, k, t_prev, checks.state(j))
-                arr = np.array(rows, dtype=float)
-                for c, ci in col:
-                    buf[c][k:k + len(rows), i] = arr[:, ci]
+                tails[int(i)] = np.array(rows, dtype=float)[:, [ci for _, ci in col]]
                 end[i] = k + len(rows) - 1
                 assert cstate is not None
                 meta[i] = {'heading_loops': cstate.loops.loops,
@@ -265,8 +279,9 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
         t_prev = t
         row, reached, x_next, cs = control_step(
             t, dt_k, dt, x, cs, plant, path.query_batch, gparams, base.autopilot)
-        for c, i in col:
-            buf[c][k, idx] = row[i]
+        for rec, (_, ci) in zip(seg, col):
+            v = row[ci]
+            rec.append(v if isinstance(v, np.ndarray) else np.full(len(idx), v))
         infeasible = checks.step(t, cs.path.leg, row[4], row[5], x.psi, x.u_r)
         # The ends in run_loop's order: completed, off the path, infeasible, diverged, limit.
         failed = cs.path.failure & ~reached      # a leg end passed off the path
@@ -276,6 +291,8 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
         diverged = ~finite & ~reached & ~failed & ~infeasible
         done = reached | failed | infeasible | diverged | (t >= limit)
         if done.any():
+            segments.append((idx, seg))
+            seg = [[] for _ in columns]
             for j in np.flatnonzero(done):
                 i = idx[j]
                 end[i] = k
@@ -304,8 +321,11 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
             gparams = _per_run(base.guidance, {'delta': delta})
         x = x_next
         k += 1
+    if seg[0]:
+        segments.append((idx, seg))
+    data = _gather(segments, tails, n, len(columns))
     period = period_ns * 1e-9
-    return [TimeSeries({c: buf[c][:end[i] + 1, i].copy() for c in columns},
+    return [TimeSeries({c: data[i][:, m] for m, c in enumerate(columns)},
                        kind[i] == COMPLETED, to_seconds(*split_ns(int(end[i]) * period_ns)),
                        {'scenario': cfgs[i].name, 'title': cfgs[i].mission.title,
                         'guidance_law': cfgs[i].guidance.guidance_law,
