@@ -25,6 +25,7 @@ setup(
             'compare_laws = ship_lab.compare_laws:main',
             'convergence = ship_lab.convergence:main',
             'campaign = ship_lab.campaign:main',
+            'feasibility_sweep = ship_lab.feasibility_sweep:main',
         ],
     },
 )

@@ -159,7 +159,7 @@ def bench_fleet(sizes: tuple[int, ...] = FLEET_SIZES,
 
 
 def bench_campaign_previous(commit: str = PREVIOUS['campaign']) -> dict[str, float]:
-    """The bench campaign on the code at ``commit`` (empty without the git history)."""
+    """Run the bench campaign on the code at ``commit`` (nothing without the git history)."""
     tree = previous_tree(commit)
     if tree is None:
         return {}

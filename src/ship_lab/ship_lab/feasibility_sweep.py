@@ -53,7 +53,7 @@ class Verdict:
     reason: str
 
     def judged(self, deadline: float) -> str:
-        """'false alarm', 'missed', 'late' or 'ok' for this run."""
+        """Judge this run: 'false alarm', 'missed', 'late' or 'ok'."""
         if self.truly_feasible:
             return 'false alarm' if self.kind == INFEASIBLE else 'ok'
         if self.kind != INFEASIBLE:

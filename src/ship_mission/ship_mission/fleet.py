@@ -115,7 +115,7 @@ def _gather(segments: list[tuple[np.ndarray, list[list[np.ndarray]]]],
 
 
 def _off_path_reason(path: Path, leg: int, x: float, y: float) -> str:
-    """The failure sentence of the single-ship query, for a run of the batch that failed on leg."""
+    """Return the single-ship query's failure sentence for a batch run that failed on ``leg``."""
     if hasattr(path, 'unit'):        # straight legs: the end of the leg it failed on
         (ex, ey), (ux, uy), waypoint = path.wps[leg + 1], path.unit[leg], leg + 2
     else:                            # the spline: its last waypoint
@@ -184,7 +184,7 @@ class FleetChecks:
             setattr(self, name, getattr(self, name)[keep])
 
     def reason(self, j: int) -> str:
-        """The infeasible verdict of active run j, as run_batch words it."""
+        """Return the infeasible verdict of active run j, as run_batch words it."""
         k = int(self.worst[j])
         vn, ve = float(self.v_n[j]), float(self.v_e[j])
         leg = judge_leg(k, self.gammas[k], float(self.u_w[j]), vn, ve, self.cp)
@@ -193,7 +193,7 @@ class FleetChecks:
         return 'infeasible %s' % text
 
     def state(self, j: int) -> CheckState:
-        """The checks' state of active run j, for the scalar loop to go on with."""
+        """Return the checks' state of active run j, for the scalar loop to go on with."""
         if self.t is None:
             return CheckState()
         obs = ObserverState(float(self.v_n[j]), float(self.v_e[j]), float(self.u_w[j]), self.t,

@@ -20,6 +20,7 @@ current of each run) through the op namespace of :mod:`ship_common.xp`; the vari
 property of the plant object, so a batch shares it.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -296,8 +297,7 @@ class EssoOsaka:
         s = xp.stack(x)
         rhs = self.rhs
         if xp is SCALAR:
-            def f(y: Any) -> Any:
-                return rhs(0.0, y, delta_c, n)
+            f = functools.partial(rhs, 0.0, delta_c=delta_c, n=n)   # no Python frame per call
         else:
             stack = xp.stack
 
