@@ -12,10 +12,12 @@ INFEASIBLE = [(0.4, 180.0), (0.6, 90.0), (0.5, 180.0)]
 
 
 def test_a_slice_of_the_sweep_has_no_false_alarm_and_ends_every_infeasible_run_early():
+    # Both paths and both laws, paired (straight with the vector field, the spline with LOS)
+    # to keep the test short; the full sweep is ``feasibility_sweep`` (docs/fast_lab.md).
     cfgs = []
     for speed, direction in FEASIBLE + INFEASIBLE:
-        cfgs += sweep_configs('paper_straight', [speed], [direction], ['straight', 'hermite'],
-                              ['vector_field', 'los'], 150.0)
+        for path, law in (('straight', 'vector_field'), ('hermite', 'los')):
+            cfgs += sweep_configs('paper_straight', [speed], [direction], [path], [law], 150.0)
     verdicts = run_sweep(cfgs)
     text, counts = report(verdicts, 100.0)
     assert counts == {'ok': len(cfgs), 'false alarm': 0, 'missed': 0, 'late': 0}, text

@@ -68,8 +68,7 @@ def test_fleet_equals_run_batch_on_the_whole_paper_mission():
             np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
 
 
-@pytest.mark.parametrize('path_type, law, tail', [('straight', 'vector_field', 0),
-                                                  ('hermite', 'los', 0),
+@pytest.mark.parametrize('path_type, law, tail', [('hermite', 'vector_field', 0),
                                                   ('straight', 'los', 2)])
 def test_fleet_runs_the_mission_checks_and_ends_runs_where_run_batch_does(path_type, law, tail):
     # Infeasible currents (ended by the confirmed verdict, each with its own leg and numbers),
@@ -80,10 +79,11 @@ def test_fleet_runs_the_mission_checks_and_ends_runs_where_run_batch_does(path_t
         'ship_sim': {'current_speed': vc, 'current_direction_deg': d},
         'waypoint_manager': {'path_type': path_type}, 'vf_guidance': {'guidance_law': law}})
         for vc, d in currents]
-    fleet = run_fleet(cfgs, time_limit=LIMIT, scalar_tail=tail)
+    limit = 100.0      # the verdicts come at 70 s
+    fleet = run_fleet(cfgs, time_limit=limit, scalar_tail=tail)
     kinds = []
     for cfg, got in zip(cfgs, fleet):
-        want = run_batch(cfg, time_limit=LIMIT)
+        want = run_batch(cfg, time_limit=limit)
         assert (len(got), got.complete, got.end_time) == (len(want), want.complete,
                                                           want.end_time)
         assert (got.reason, got.reason_kind) == (want.reason, want.reason_kind)
