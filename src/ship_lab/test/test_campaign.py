@@ -139,6 +139,8 @@ def _check_outputs(out, n_runs):
         (a, c, law) for a in (26.0, 150.0) for c in (0.0, 0.4) for law in ('los', 'vector_field')]
     # 80 s is too short for any run to complete: each was still on its way.
     assert all(r['samples'] == 801 and not r['complete'] for r in table)
+    assert all(r['reason_kind'] == 'time_limit' for r in table)
+    assert all(r['reason'] == 'sim-time limit 80 s reached before completion' for r in table)
     assert all(math.isfinite(r['cte_rms_m']) for r in table)
     # No completion time, never a number: null, with why in the row.
     assert all(r['time_to_complete_s'] is None for r in table)

@@ -235,3 +235,26 @@ def test_mission_check_on_a_hundred_thousand_legs_judges_the_worst():
     for k in range(3):
         rep, st = mission_check(st, k * 0.1, 5, 0.41, 0.0, 0.3, 0.41, gammas, OP, cp)
     assert rep.leg.leg == _brute_worst(gammas, 5, st.observer.v_n, st.observer.v_e)
+
+
+def test_loop_step_on_arrays_counts_as_count_heading_loops_on_each_run():
+    from waypoint_manager.mission_check import loop_step
+    rng = np.random.default_rng(11)
+    runs, steps = 6, 3000
+    rate = rng.uniform(-0.2, 0.2, runs)           # some turn steadily, some weave
+    psi = np.cumsum(rate + rng.normal(0.0, 0.3, (steps, runs)), axis=0)
+    psi = (psi + math.pi) % (2 * math.pi) - math.pi
+    legs = (np.arange(steps)[:, None] // rng.integers(200, 900, runs)).astype(np.int64)
+    leg_prev, psi_prev = np.full(runs, -1), np.full(runs, np.nan)
+    turned, loops, leg_loops = np.zeros(runs), np.zeros(runs, dtype=np.int64), np.zeros(
+        runs, dtype=np.int64)
+    scalar = [LoopState() for _ in range(runs)]
+    for k in range(steps):
+        turned, loops, leg_loops = loop_step(leg_prev, psi_prev, turned, loops, leg_loops,
+                                             legs[k], psi[k])
+        leg_prev, psi_prev = legs[k], psi[k]
+        scalar = [count_heading_loops(st, int(legs[k, j]), float(psi[k, j]))
+                  for j, st in enumerate(scalar)]
+    assert [s.loops for s in scalar] == list(loops) and sum(loops) > 0
+    assert [s.leg_loops for s in scalar] == list(leg_loops)
+    np.testing.assert_allclose([s.turned for s in scalar], turned, rtol=0.0, atol=1e-12)

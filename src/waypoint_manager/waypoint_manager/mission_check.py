@@ -229,9 +229,19 @@ def loop_step(leg_prev: Any, psi_prev: Any, turned: Any, loops: Any, leg_loops: 
 
 
 def count_heading_loops(state: LoopState, leg: int, psi: float) -> LoopState:
-    """Add one heading sample [rad]; a full 360 deg of turning on one leg is one loop."""
-    turned, loops, leg_loops = loop_step(state.leg, state.psi, state.turned, state.loops,
-                                         state.leg_loops, leg, psi)
+    """
+    Add one heading sample [rad]; a full 360 deg of turning on one leg is one loop.
+
+    :func:`loop_step` on floats, written with plain branches: the metrics call this once per
+    sample of every series (the fleet's equality with run_batch tests that the two agree).
+    """
+    if leg != state.leg:
+        return LoopState(leg, psi, 0.0, state.loops, 0)
+    turned = state.turned + wrap_to_pi(psi - state.psi)
+    loops, leg_loops = state.loops, state.leg_loops
+    if abs(turned) >= TWO_PI:
+        turned -= math.copysign(TWO_PI, turned)
+        loops, leg_loops = loops + 1, leg_loops + 1
     return LoopState(leg, psi, turned, loops, leg_loops)
 
 
