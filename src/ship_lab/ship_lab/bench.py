@@ -27,6 +27,7 @@ import argparse
 import glob
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -116,6 +117,12 @@ def previous_tree(commit: str) -> str | None:
     return tree
 
 
+def _remove(tree: str | None) -> None:
+    """Remove a folder of :func:`previous_tree` (None: nothing)."""
+    if tree is not None:
+        shutil.rmtree(tree, ignore_errors=True)
+
+
 def _run_in(tree: str | None, code: str, *args: str, timeout: float = 1800.0) -> dict:
     """Run a measurement snippet on ``tree``'s sources (None: the installed code)."""
     env = dict(os.environ)
@@ -135,10 +142,13 @@ def bench_batch_against(commit: str = PREVIOUS['batch'], rounds: int = 3) -> dic
     """CPU time per control step of run_batch here and at ``commit``, alternated (best of)."""
     tree = previous_tree(commit)
     best = {'here': float('inf'), 'then': float('inf')}
-    for _ in range(rounds):
-        best['here'] = min(best['here'], _run_in(None, _BATCH_CODE, '2')['step_us'])
-        if tree is not None:
-            best['then'] = min(best['then'], _run_in(tree, _BATCH_CODE, '2')['step_us'])
+    try:
+        for _ in range(rounds):
+            best['here'] = min(best['here'], _run_in(None, _BATCH_CODE, '2')['step_us'])
+            if tree is not None:
+                best['then'] = min(best['then'], _run_in(tree, _BATCH_CODE, '2')['step_us'])
+    finally:
+        _remove(tree)
     out = {'batch_cpu_step_us': best['here']}
     if tree is not None:
         out['batch_cpu_step_us_%s' % commit] = best['then']
@@ -152,9 +162,12 @@ def bench_fleet(sizes: tuple[int, ...] = FLEET_SIZES,
     out = {'fleet_%d_ship_steps_per_cpu_s' % int(n): v
            for n, v in _run_in(None, _FLEET_CODE, arg).items()}
     tree = previous_tree(commit)
-    if tree is not None:
-        out.update({'fleet_%d_ship_steps_per_cpu_s_%s' % (int(n), commit): v
-                    for n, v in _run_in(tree, _FLEET_CODE, arg).items()})
+    try:
+        if tree is not None:
+            out.update({'fleet_%d_ship_steps_per_cpu_s_%s' % (int(n), commit): v
+                        for n, v in _run_in(tree, _FLEET_CODE, arg).items()})
+    finally:
+        _remove(tree)
     return out
 
 
@@ -163,7 +176,10 @@ def bench_campaign_previous(commit: str = PREVIOUS['campaign']) -> dict[str, flo
     tree = previous_tree(commit)
     if tree is None:
         return {}
-    r = _run_in(tree, _CAMPAIGN_CODE)
+    try:
+        r = _run_in(tree, _CAMPAIGN_CODE)
+    finally:
+        _remove(tree)
     return {'%s_%s' % (k, commit): v for k, v in r.items()
             if k in ('campaign_steps_per_s', 'campaign_steps_per_cpu_s')}
 
