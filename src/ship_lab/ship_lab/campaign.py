@@ -375,7 +375,7 @@ def _validate_axis_values(base: str, runs: list[dict[str, Any]],
                 continue
             seen.add((name, value))
             section, key, _ = AXES[name]
-            params = getattr(cfg, _FIELDS[section])
+            params = _section_params(cfg, section, key)
             try:
                 dataclasses.replace(params, **{key: value})
             except ParameterError as exc:
