@@ -30,17 +30,25 @@ class RosHarness:
         self.context = rclpy.Context()
         # A domain of its own, claimed (above the 10-101 bring-ups take), for this test only.
         self.domain_id = claim_domain_id(102, 232)
-        rclpy.init(args=[], context=self.context, domain_id=self.domain_id,
-                   signal_handler_options=SignalHandlerOptions.NO)
-        self.executor = make_executor(self.context)   # the nodes' own (LeanExecutor)
-        self.probe = Node('test_probe', context=self.context)
-        self.executor.add_node(self.probe)
+        self.executor = None
+        self.probe = None
         self.node = None
-        if node_factory is not None:
-            self.node = node_factory(context=self.context,
-                                     parameter_overrides=parameter_overrides or [])
-            self.executor.add_node(self.node)
         self.received: dict[str, list] = {}
+        try:
+            rclpy.init(args=[], context=self.context, domain_id=self.domain_id,
+                       signal_handler_options=SignalHandlerOptions.NO)
+            self.executor = make_executor(self.context)   # the nodes' own (LeanExecutor)
+            self.probe = Node('test_probe', context=self.context)
+            self.executor.add_node(self.probe)
+            if node_factory is not None:
+                self.node = node_factory(context=self.context,
+                                         parameter_overrides=parameter_overrides or [])
+                self.executor.add_node(self.node)
+        except BaseException:
+            # A node that refuses its parameters (or any failure here) still gives back the
+            # context and the claimed domain: the caller never gets a harness to close.
+            self.close()
+            raise
 
     def listen(self, msg_type: Any, topic: str, qos: Any = 10) -> list:
         """Subscribe the probe to ``topic``; return the list the messages go to."""
@@ -70,13 +78,20 @@ class RosHarness:
         return self.spin_until(lambda: pub.get_subscription_count() >= count, timeout)
 
     def close(self) -> None:
-        """Destroy everything."""
-        self.executor.shutdown()
-        if self.node is not None:
-            self.node.destroy_node()
-        self.probe.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-        release_domain_id(self.domain_id)
+        """Destroy everything and give the domain back, whatever fails on the way (idempotent)."""
+        try:
+            if self.executor is not None:
+                self.executor.shutdown()
+            if self.node is not None:
+                self.node.destroy_node()
+            if self.probe is not None:
+                self.probe.destroy_node()
+        finally:
+            self.executor = self.node = self.probe = None
+            try:
+                rclpy.try_shutdown(context=self.context)
+            finally:
+                release_domain_id(self.domain_id)
 
     def __enter__(self) -> 'RosHarness':
         """Enter the context manager."""
