@@ -25,6 +25,7 @@ setup(
             'compare_laws = ship_lab.compare_laws:main',
             'convergence = ship_lab.convergence:main',
             'campaign = ship_lab.campaign:main',
+            'bag_losses = ship_lab.bag_losses:main',
         ],
     },
 )

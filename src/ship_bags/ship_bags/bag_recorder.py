@@ -1,7 +1,7 @@
 """
 bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 
-``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--ros-args ...]``
+``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--lockstep] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
 keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched. A
@@ -15,6 +15,15 @@ the recorder lags. What a lagging recorder lost, and where it could not place me
 sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or ``inexact``, and
 ``placement_report``, JSON). Chunks are flushed every half second; SIGINT closes the bag.
 
+Readiness is proven with data (:class:`ship_bags.placement.FirstState`): the recorder says
+``/recorder_ready`` only once it holds every per-step answer to the first state, which a sim
+started with ``wait_for_recorder`` repeats until then; one copy goes into the bag, the
+repeats are dropped. ``/recorder_complete`` (latched) says the sim time of the latest state
+whose answers have all arrived: run_mission waits for it to reach the last state before it
+stops the chain. With ``--lockstep`` (every state is answered once, as run_mission's lockstep
+runs are) ``placement: exact`` means that every state has every per-step answer; a state
+without one (or with two) is named in the report with the topic, the count and the times.
+
 A write error (a full disk) stops the recorder with the reason and exit code 3, which stops
 the mission; the bag stays readable up to its last complete chunk.
 """
@@ -24,28 +33,32 @@ import json
 import os
 import subprocess
 import sys
+import time
 from typing import Any
 
 from rclpy.clock import Clock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import remove_ros_args
-from std_msgs.msg import Bool
+from std_msgs.msg import Bool, Float64
 
 from ship_bags.bag_format import BagError
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_bags.cdr import decode_stamp_ns, message_class
-from ship_bags.placement import CLOCK, STAMPED, STATE, StepPlacer
+from ship_bags.placement import CLOCK, DEDUP, FirstState, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY
 from ship_common.params import ParameterError
-from ship_common.registry import per_step_topics, recorded_topics
+from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
+                                  repeated_topics, step_topics)
 from ship_common.scenario import ScenarioError
 from ship_mission.suite_config import load_config
 
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
 PER_STEP = per_step_topics()
+#: Answers the first state must have before the recorder is ready (its state is /odom).
+FIRST_STATE_NEEDS = (CLOCK, *answer_topics())
 
 
 def git_revision() -> str:
@@ -95,11 +108,18 @@ def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
 class BagRecorder(Node):
     """Raw subscriptions to the suite's topics, written through :class:`BagWriter`."""
 
-    def __init__(self, output: str, scenario: str | None, **node_kw: Any) -> None:
+    def __init__(self, output: str, scenario: str | None, lockstep: bool = False,
+                 **node_kw: Any) -> None:
         super().__init__('bag_recorder', **node_kw)
         record, custom = scenario_record(scenario)
         self.writer = BagWriter(output, custom_data=custom, scenario_record=record)
-        self.placer = StepPlacer()
+        self.lockstep = lockstep
+        self.placer = (StepPlacer(answers=answer_topics(), after_step=step_topics())
+                       if lockstep else StepPlacer())
+        self.first = FirstState(FIRST_STATE_NEEDS, repeated_topics())
+        self.latest_src: dict[str, int] = {}     #: source time of each topic's latest placed
+        self.state_src: tuple[int, int] | None = None   #: (src, stamp) of the latest state
+        self.complete_through = -1.0
         self.warned_lag = False
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
@@ -112,21 +132,25 @@ class BagRecorder(Node):
                 message_class(type_name), topic,
                 lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
         self.create_timer(0.5, self.flush, clock=Clock(clock_type=STEADY))
-        # Ready once every per-step subscription has matched its publisher: a sim started with
-        # wait_for_recorder waits for this, so the first messages are not missed.
+        # Ready once the first state has every answer in hand (FirstState): a sim started with
+        # wait_for_recorder repeats that state until then, so no first message is missed.
         self.ready = False
         self.pub_ready = self.create_publisher(Bool, '/recorder_ready', LATCHED)
-        self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
+        self.pub_complete = self.create_publisher(Float64, '/recorder_complete', LATCHED)
+        self.pub_complete.publish(Float64(data=-1.0))
+        self.create_timer(0.05, self.report_progress, clock=Clock(clock_type=STEADY))
         self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
 
-    def check_ready(self) -> None:
-        """Publish /recorder_ready once all per-step topics have a matched publisher."""
-        if self.ready:
+    def report_progress(self) -> None:
+        """Publish /recorder_complete when a later state has all its answers (timer)."""
+        if self.state_src is None:
             return
-        if all(self._subs[t].get_publisher_count() >= 1 for t in PER_STEP):
-            self.ready = True
-            self.pub_ready.publish(Bool(data=True))
-            self.get_logger().info('all per-step topics matched: ready')
+        src, stamp = self.state_src
+        if all(self.latest_src.get(t, -1) > src for t in answer_topics()):
+            t = stamp * 1e-9
+            if t > self.complete_through:
+                self.complete_through = t
+                self.pub_complete.publish(Float64(data=float(t)))
 
     def _offered(self, topic: str) -> list:
         out = []
@@ -144,10 +168,24 @@ class BagRecorder(Node):
         stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
         # Sequence numbers count per publisher: only the per-step topics have one each.
         seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
-        placed = self.placer.on_message(topic, int(info.get('source_timestamp', 0)), data,
-                                        stamp, seq)
-        for t, log_time, raw in placed:
-            self._write(t, log_time, raw)
+        src = int(info.get('source_timestamp', 0))
+        self._place(self.first.on_message(topic, src, data, stamp, seq, time.time_ns()))
+        if not self.ready and self.first.phase == DEDUP:
+            self.ready = True
+            self.pub_ready.publish(Bool(data=True))
+            self.get_logger().info('every per-step answer to the first state is in: ready')
+
+    def _place(self, actions: list) -> None:
+        """Carry out FirstState's actions: place a message or only take its number."""
+        for place, (topic, src, data, stamp, seq) in actions:
+            if not place:
+                self.placer.note_sequence(topic, seq)
+                continue
+            for t, log_time, raw in self.placer.on_message(topic, src, data, stamp, seq):
+                self._write(t, log_time, raw)
+            self.latest_src[topic] = max(src, self.latest_src.get(topic, src))
+            if topic == STATE:
+                self.state_src = (src, stamp)
         if not self.warned_lag and self.placer.lost:
             self.warned_lag = True
             self.get_logger().warn('the recorder lags: DDS dropped messages it did not take in '
@@ -188,6 +226,10 @@ class BagRecorder(Node):
         if rep['recovered_from_clock_ns']:
             parts.append('%d states placed from /clock (their /odom lost)'
                          % len(rep['recovered_from_clock_ns']))
+        for kind, what in (('missing', 'states without'), ('extra', 'states with two of')):
+            for topic, m in sorted(rep[kind].items()):
+                parts.append('%d %s %s between t = %.1f and %.1f s' % (
+                    m['count'], what, topic, m['first_ns'] * 1e-9, m['last_ns'] * 1e-9))
         if rep['holes_ns']:
             parts.append('%d messages not placed for sure between %s' % (
                 sum(rep['uncertain'].values()), ', '.join(
@@ -198,6 +240,7 @@ class BagRecorder(Node):
         """Write what is still held, store the placement report, close the bag, then the node."""
         if not self.writer.closed:
             try:
+                self._place(self.first.give_up())
                 for t, log_time, raw in self.placer.finish():
                     self._write(t, log_time, raw)
             except SystemExit:
@@ -221,9 +264,11 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
     ap.add_argument('--output', required=True, help='bag folder to create')
     ap.add_argument('--scenario', default=None, help='scenario file to store in the bag')
+    ap.add_argument('--lockstep', action='store_true', help='the sim runs in lockstep: every '
+                    'state must have every per-step answer for placement: exact')
     args = ap.parse_args(remove_ros_args(argv)[1:])
     try:
-        return run_node(lambda: BagRecorder(args.output, args.scenario), argv)
+        return run_node(lambda: BagRecorder(args.output, args.scenario, args.lockstep), argv)
     except (BagError, OSError) as exc:      # the bag folder cannot be created or written
         print('bag_recorder: cannot record to %s: %s' % (args.output, exc), file=sys.stderr)
         return 2

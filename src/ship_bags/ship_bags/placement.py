@@ -18,9 +18,17 @@ publishers' history no longer holds. Then:
   leaves a hole: messages sent in it cannot be placed for sure. They are logged at the state
   before the hole and counted in ``uncertain``; the hole's stamps go to ``holes_ns``;
 * messages lost on a topic with one publisher are counted in ``lost`` (sequence-number gaps;
-  the numbers count per publisher, so the caller passes 0 for topics with several).
+  the numbers count per publisher, so the caller passes 0 for topics with several). The first
+  sequence number counts too: a writer's numbers start at 1, so a first message numbered 14
+  says 13 were lost before it (a reader matched late);
+* with ``answers`` (lockstep: every state is answered once on each of these topics) and
+  ``after_step`` (published by the step from a state to the next: every state but the last),
+  a state without its answer, or with two, is named in ``missing`` / ``extra`` with the
+  topic, the count and the time range.
 
 :meth:`StepPlacer.report` says all of it; the recorder stores it in the bag.
+:class:`FirstState` is the recorder's start: the sim repeats its initial state until the
+recorder has every answer to it; one copy goes to the placer, the repeats are dropped.
 """
 
 import bisect
@@ -60,6 +68,10 @@ class StepPlacer:
     uncertain: Counter = field(default_factory=Counter)
     recovered: list[int] = field(default_factory=list)
     last_odom: tuple[int, int] | None = None          #: (src, stamp) of the latest /odom
+    answers: tuple[str, ...] = ()      #: topics that answer every state once (lockstep)
+    after_step: tuple[str, ...] = ()   #: topics answered by every state but the last
+    placed: dict[str, Counter] = field(default_factory=dict)  #: topic -> {stamp: count}
+    lost_first: Counter = field(default_factory=Counter)  #: lost before a topic's first
 
     def on_message(self, topic: str, src: int, data: bytes, stamp: int | None = None,
                    seq: int = 0) -> list[tuple[str, int, bytes]]:
@@ -71,39 +83,82 @@ class StepPlacer:
         """
         gap = self._sequence(topic, seq)
         if topic == STATE:
-            return [(topic, stamp, data)] + self._on_state(src, stamp, gap)
+            return self._count([(topic, stamp, data)] + self._on_state(src, stamp, gap))
         if topic == CLOCK:
-            return [(topic, stamp, data)] + self._on_clock(src, stamp)
+            return self._count([(topic, stamp, data)] + self._on_clock(src, stamp))
         if topic in STAMPED and stamp is not None:
-            return [(topic, stamp, data)]
+            return self._count([(topic, stamp, data)])
         self.pending.append((src, topic, data))
         return []
+
+    def note_sequence(self, topic: str, seq: int) -> None:
+        """Take the sequence number of a message that is not placed (a repeat, dropped)."""
+        if seq:
+            self.last_seq[topic] = max(seq, self.last_seq.get(topic, 0))
 
     def finish(self) -> list[tuple[str, int, bytes]]:
         """Place everything still held (the end of the recording)."""
         self._recover(None)
-        return self._release(None)
+        return self._count(self._release(None))
 
     def report(self) -> dict:
         """Return what was lost or could not be placed for sure (empty when nothing was)."""
+        missing, extra = self.completeness()
         return {'lost': dict(self.lost), 'uncertain': dict(self.uncertain),
                 'recovered_from_clock_ns': list(self.recovered),
-                'holes_ns': [(h.stamp_a, h.stamp_b) for h in self.holes]}
+                'holes_ns': [(h.stamp_a, h.stamp_b) for h in self.holes],
+                'lost_before_first': dict(self.lost_first),
+                'missing': missing, 'extra': extra}
 
     def exact(self) -> bool:
-        """Return True when every message was placed for sure and none was lost."""
-        return not (self.lost or self.uncertain or self.recovered or self.holes)
+        """Return True when every state has every answer, all placed for sure, none lost."""
+        missing, extra = self.completeness()
+        return not (self.lost or self.uncertain or self.recovered or self.holes or missing
+                    or extra)
+
+    def states(self) -> list[int]:
+        """Return the stamps of the states on the timeline [ns], sorted."""
+        return sorted(set(self.stamp))
+
+    def completeness(self) -> tuple[dict, dict]:
+        """
+        Return (missing, extra): per topic, the states without its answer, and with several.
+
+        Each is ``{topic: {'count': n, 'first_ns': a, 'last_ns': b}}`` over the states on the
+        timeline (``answers`` at every state, ``after_step`` at every state but the last).
+        """
+        states = self.states()
+        missing, extra = {}, {}
+        for topic in (*self.answers, *self.after_step):
+            counts = self.placed.get(topic, Counter())
+            want = states if topic in self.answers else states[:-1]
+            for out, bad in ((missing, [s for s in want if counts[s] == 0]),
+                             (extra, [s for s in want if counts[s] > 1])):
+                if bad:
+                    out[topic] = {'count': len(bad), 'first_ns': bad[0], 'last_ns': bad[-1]}
+        return missing, extra
 
     # --- internals ---------------------------------------------------------------------------
+    def _count(self, placed: list[tuple[str, int, bytes]]) -> list[tuple[str, int, bytes]]:
+        """Count what is placed at which state (for :meth:`completeness`); return it."""
+        for topic, log_time, _ in placed:
+            if topic in self.answers or topic in self.after_step:
+                self.placed.setdefault(topic, Counter())[log_time] += 1
+        return placed
+
     def _sequence(self, topic: str, seq: int) -> int:
         """Count the messages a publication sequence-number gap says were lost."""
         last = self.last_seq.get(topic)
         gap = 0
-        if seq and last is not None and seq > last + 1:
+        if seq and last is None and seq > 1:
+            # A writer numbers from 1: the first message seen says how many came before it.
+            self.lost_first[topic] += seq - 1
+            self.lost[topic] += seq - 1
+        elif seq and last is not None and seq > last + 1:
             gap = seq - last - 1
             self.lost[topic] += gap
         if seq:
-            self.last_seq[topic] = seq
+            self.last_seq[topic] = max(seq, last or 0)
         return gap
 
     def _insert(self, src: int, stamp: int) -> None:
@@ -160,3 +215,130 @@ class StepPlacer:
             out.append((topic, self.stamp[k] if k >= 0 else 0, data))
         self.pending = keep
         return out
+
+
+#: What :class:`FirstState` is doing: holding copies of the first state, dropping its
+#: repeats, or passing everything (it gave up: the states moved on before one was complete).
+PROBE, DEDUP, PASS = 'probe', 'dedup', 'pass'
+
+
+@dataclass
+class FirstState:
+    """
+    The recorder's start: one complete copy of the first state, its repeats dropped (pure).
+
+    DDS discovery is asymmetric: the recorder's subscription may see a writer before that
+    writer has matched it, and what the writer sends in between never arrives. So the sim
+    repeats its initial state (with its /clock) until the recorder says it has every answer
+    to it (``needed``); the chain answers each repeat alike (a step of 0 s). Until then this
+    holds the first copy of each ``repeated`` topic and drops the rest; when the set is
+    complete it hands the copies on (the caller then reports ready), and afterwards drops the
+    repeats still in flight: a stamped one by its stamp, an unstamped one sent before the
+    ready report or, once the next state is known, before that state's source time. Messages
+    sent after the ready report wait until the next state arrives. If a state with another
+    stamp arrives before the set is complete, the sim went on without the recorder: the held
+    copies pass and the placer names what the first state lacks.
+
+    :meth:`on_message` returns actions in order: ``(True, msg)`` to place ``msg`` (a
+    ``(topic, src, data, stamp, seq)`` tuple), ``(False, msg)`` to only take its sequence
+    number (:meth:`StepPlacer.note_sequence`). The copies handed on at ready carry number 0,
+    after the numbers of all their repeats.
+    """
+
+    needed: tuple[str, ...]
+    repeated: tuple[str, ...]
+    stamped: tuple[str, ...] = (STATE, CLOCK, *STAMPED)
+    phase: str = PROBE
+    stamp0: int | None = None        #: stamp of the first state [ns]
+    ready_src: int | None = None     #: source time [ns] at which the set was complete
+    next_src: int | None = None      #: source time of the next state's /odom
+    held: dict[str, tuple] = field(default_factory=dict)    #: topic -> first copy
+    repeats: list[tuple] = field(default_factory=list)      #: dropped while probing
+    waiting: list[tuple] = field(default_factory=list)      #: sent after ready, next unknown
+    dropped: Counter = field(default_factory=Counter)
+
+    @property
+    def complete(self) -> bool:
+        """Return True once every needed topic (and the state) has a copy."""
+        return all(t in self.held for t in (STATE, *self.needed))
+
+    def on_message(self, topic: str, src: int, data: bytes, stamp: int | None, seq: int,
+                   now_src: int = 0) -> list[tuple[bool, tuple]]:
+        """
+        Take one arrival; return the actions (place, message) in order.
+
+        ``now_src``: the source-clock time now [ns] (the ready report's time when this call
+        completes the set).
+        """
+        msg = (topic, src, data, stamp, seq)
+        if self.phase == PASS or topic not in self.repeated:
+            return [(True, msg)]
+        if self.phase == PROBE:
+            return self._probe(msg, now_src)
+        return self._dedup(msg)
+
+    def give_up(self) -> list[tuple[bool, tuple]]:
+        """Stop holding (the end of the recording): return what is held, to be placed."""
+        if self.phase == PROBE:
+            return self._pass()
+        out = [(True, m) for m in sorted(self.waiting, key=lambda m: m[1])]
+        self.waiting = []
+        self.phase = PASS
+        return out
+
+    def _probe(self, msg: tuple, now_src: int) -> list[tuple[bool, tuple]]:
+        topic, src, _, stamp, _ = msg
+        if topic == STATE:
+            if self.stamp0 is None:
+                self.stamp0 = stamp
+            elif stamp != self.stamp0:
+                return self._pass() + [(True, msg)]     # the states moved on without us
+        if topic in self.held:
+            self.dropped[topic] += 1
+            self.repeats.append(msg)
+            return []
+        self.held[topic] = msg
+        if not self.complete:
+            return []
+        self.ready_src = now_src
+        self.phase = DEDUP
+        held = sorted(self.held.values(), key=lambda m: (m[0] != STATE, m[1]))
+        src0 = held[0][1]
+        out = [(False, m) for m in held + self.repeats]
+        out += [(True, (t, src if t == STATE else max(src, src0 + 1), d, st, 0))
+                for t, src, d, st, _ in held]
+        self.held, self.repeats = {}, []
+        return out
+
+    def _pass(self) -> list[tuple[bool, tuple]]:
+        """Give up holding: the copies with their own numbers, then the repeats' numbers."""
+        self.phase = PASS
+        out = [(True, m) for m in sorted(self.held.values(), key=lambda m: m[1])]
+        out += [(False, m) for m in self.repeats]
+        self.held, self.repeats = {}, []
+        return out
+
+    def _dedup(self, msg: tuple) -> list[tuple[bool, tuple]]:
+        topic, src, _, stamp, _ = msg
+        if topic in self.stamped and stamp is not None:
+            if stamp == self.stamp0:
+                self.dropped[topic] += 1
+                return [(False, msg)]
+            if topic == STATE and self.next_src is None:
+                self.next_src = src
+                out = []
+                for m in sorted(self.waiting, key=lambda m: m[1]):
+                    if m[1] <= src:
+                        self.dropped[m[0]] += 1
+                    out.append((m[1] > src, m))
+                self.waiting = []
+                return [(True, msg)] + out
+            return [(True, msg)]
+        limit = self.next_src if self.next_src is not None else self.ready_src
+        if src <= limit:
+            self.dropped[topic] += 1
+            return [(False, msg)]
+        if self.next_src is None:
+            self.waiting.append(msg)
+            return []
+        return [(True, msg)]

@@ -18,6 +18,8 @@ from ship_common.node_support import LATCHED
 from ship_common.timeutil import to_seconds
 from waypoint_manager import diag_keys as K
 
+#: The sim's /diagnostics status (ship_sim.node): its message starts with 'halted' at a halt.
+SIM_STATUS = 'ship_sim: plant'
 #: Topics that exactly one node of a mission publishes: the state and the control chain.
 SINGLE_PUBLISHER = ('/clock', '/odom', '/path_reference', '/heading_ref', '/rudder_cmd')
 
@@ -44,12 +46,19 @@ class Monitor:
         # manager's verdict (an infeasible leg) is one message among every node's statuses.
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 1000)
         self.node.create_subscription(String, '/mission_failed', self._failed, LATCHED)
+        # The bag recorder's progress: the latest state whose answers are all in (-1: none).
+        self.recorder_complete = -1.0
+        self.node.create_subscription(Float64, '/recorder_complete', self._recorded, LATCHED)
+        self.sim_halted = False
 
     def _odom(self, msg: Odometry) -> None:
         self.sim_time = to_seconds(msg.header.stamp.sec, msg.header.stamp.nanosec)
 
     def _cte(self, msg: Float64) -> None:
         self.y_e = msg.data
+
+    def _recorded(self, msg: Float64) -> None:
+        self.recorder_complete = max(self.recorder_complete, float(msg.data))
 
     def _done(self, msg: Bool) -> None:
         self.complete = self.complete or msg.data
@@ -60,6 +69,8 @@ class Monitor:
 
     def _diag(self, msg: DiagnosticArray) -> None:
         for st in msg.status:
+            if st.name == SIM_STATUS and st.message.startswith('halted'):
+                self.sim_halted = True
             if st.name == K.STATUS_NAME:
                 vals = {kv.key: kv.value for kv in st.values}
                 if K.LEG in vals:

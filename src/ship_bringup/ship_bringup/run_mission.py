@@ -56,10 +56,48 @@ STALL_TIMEOUT = Spec('Wall time without sim-time progress that ends the mission'
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 
 
-def recorder_command(bag: str, scenario_path: str) -> list[str]:
+def recorder_command(bag: str, scenario_path: str, lockstep: bool = False) -> list[str]:
     """Command line of the bag recorder writing ``bag`` for the scenario file."""
-    return [processes.executable('ship_bags', 'bag_recorder'), '--output', bag,
-            '--scenario', scenario_path, '--ros-args', '-p', 'use_sim_time:=true']
+    return ([processes.executable('ship_bags', 'bag_recorder'), '--output', bag,
+             '--scenario', scenario_path] + (['--lockstep'] if lockstep else [])
+            + ['--ros-args', '-p', 'use_sim_time:=true'])
+
+
+#: Wall time [s] the shutdown waits for the recorder to hold every answer to the last state.
+RECORDER_DRAIN_TIMEOUT = 30.0
+
+
+def bag_problem(bag: str) -> str | None:
+    """Return why the bag at ``bag`` is not a finished recording (None when it is)."""
+    import yaml
+    try:
+        with open(os.path.join(bag, 'metadata.yaml'), encoding='utf-8') as f:
+            info = (yaml.safe_load(f) or {}).get('rosbag2_bagfile_information') or {}
+    except (OSError, yaml.YAMLError) as exc:
+        return 'no readable metadata.yaml (%s)' % exc
+    custom = info.get('custom_data') or {}
+    if custom.get('write_error'):
+        return 'write error: %s' % custom['write_error']
+    if custom.get('closed_cleanly') != 'true':
+        return 'the recorder did not close it (closed_cleanly: false)'
+    return None
+
+
+def drain_recorder(monitor: 'object', deadline: float, children: list) -> bool:
+    """
+    Wait until the recorder holds every answer to the last state the monitor saw.
+
+    Returns False when ``deadline`` [s, monotonic] passes first (the bag then names what it
+    lacks) or the recorder is gone.
+    """
+    rec = [c for c in children if c.name == 'recorder']
+    while time.monotonic() < deadline:
+        if not rec or rec[0].proc.poll() is not None:
+            return False
+        if monitor.recorder_complete >= monitor.sim_time - 1e-6:
+            return True
+        monitor.spin(0.05)
+    return False
 
 
 def start_node(name: str, cmd: list[str], env: dict[str, str], log_dir: str,
@@ -274,7 +312,8 @@ def main(argv: list[str] | None = None) -> int:
         params_file = write_params_file(cfg, os.path.join(log_dir, 'params.yaml'))
         commands = [(node, node_command(node, params_file, sim_params)) for node in SUITE_NODES]
         if bag:
-            commands.insert(0, ('recorder', recorder_command(bag, cfg.path)))
+            commands.insert(0, ('recorder', recorder_command(bag, cfg.path,
+                                                             args.mode == 'lockstep')))
     except (UsageError, FileNotFoundError, OSError) as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         return 2
@@ -311,13 +350,31 @@ def main(argv: list[str] | None = None) -> int:
         for s, h in old.items():
             signal.signal(s, signal.SIG_IGN)
         order = sorted(children, key=lambda c: STOP_ORDER.index(c.name))
+        if bag and monitor is not None and order:
+            # The producer of time first (a halted sim makes no more states; one still
+            # stepping would), then every answer to the last state into the bag, then the rest.
+            halted = (monitor.sim_halted or monitor.complete or bool(monitor.failure)
+                      or monitor.sim_time >= time_limit)
+            if not halted:
+                processes.stop([c for c in order if c.name == 'ship_sim'])
+            if not drain_recorder(monitor, time.monotonic() + RECORDER_DRAIN_TIMEOUT,
+                                  children):
+                print('run_mission: the recorder did not confirm every answer to the last '
+                      'state (t = %.1f s); the bag says what it lacks' % monitor.sim_time,
+                      file=sys.stderr)
         processes.stop(order)
         if monitor is not None:
             monitor.close()
         for s, h in old.items():
             signal.signal(s, h)
     if bag and status in (0, 1) and os.path.isdir(bag):
-        print('run_mission: bag written to %s' % bag)
+        problem = bag_problem(bag)
+        if problem:
+            print('run_mission: the bag %s is not complete: %s' % (bag, problem),
+                  file=sys.stderr)
+            status = 1
+        else:
+            print('run_mission: bag written to %s' % bag)
     return status
 
 

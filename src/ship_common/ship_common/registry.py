@@ -23,6 +23,8 @@ class TopicSpec:
     sparse: bool = False      #: per-step, but only every few steps (``/clock``)
     column: str = ''          #: time-series column of a Float64 topic (ship_mission.time_series)
     recorded: bool = True     #: the bag recorder records it
+    with_step: bool = False   #: per-step, published by the step from a state to the next
+    each_state: bool = False  #: published once for each state, though not per-step
 
 
 TOPICS: tuple[TopicSpec, ...] = (
@@ -36,9 +38,10 @@ TOPICS: tuple[TopicSpec, ...] = (
               'actual rudder angle after the servo [rad], positive turns to starboard',
               per_step=True, column='delta'),
     TopicSpec('/shaft_speed', 'std_msgs/msg/Float64', 'ship_sim',
-              'propeller shaft speed set by the governor [rev/s]', per_step=True, column='n'),
+              'propeller shaft speed set by the governor [rev/s]', per_step=True, column='n',
+              with_step=True),
     TopicSpec('/speed_through_water', 'std_msgs/msg/Float64', 'ship_sim',
-              'surge speed through the water u_r [m/s], as a log measures it'),
+              'surge speed through the water u_r [m/s], as a log measures it', each_state=True),
     TopicSpec('/path', 'nav_msgs/msg/Path', 'waypoint_manager', 'planned path in map (ENU)',
               latched=True),
     TopicSpec('/path_reference', 'geometry_msgs/msg/PoseStamped', 'waypoint_manager',
@@ -49,7 +52,7 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/mission_failed', 'std_msgs/msg/String', 'waypoint_manager',
               'why the mission failed (empty while it has not)', latched=True),
     TopicSpec('/current_estimate', 'geometry_msgs/msg/Vector3Stamped', 'waypoint_manager',
-              'estimated ocean current in map (ENU) [m/s]'),
+              'estimated ocean current in map (ENU) [m/s]', each_state=True),
     TopicSpec('/waypoints', 'nav_msgs/msg/Path', '',
               'new waypoints in map (ENU) at run time (a user or send_waypoints)',
               recorded=False),
@@ -66,7 +69,11 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', '',
               'every node: state worth seeing, stale or dropped inputs'),
     TopicSpec('/recorder_ready', 'std_msgs/msg/Bool', 'bag_recorder',
-              'true once every per-step topic is matched', latched=True, recorded=False),
+              'true once the bag holds every per-step answer to the first state (the sim '
+              'repeats that state until then)', latched=True, recorded=False),
+    TopicSpec('/recorder_complete', 'std_msgs/msg/Float64', 'bag_recorder',
+              'sim time [s] of the latest state whose per-step answers have all reached the '
+              'recorder (-1 before the first)', latched=True, recorded=False),
 )
 
 _BY_NAME = {t.name: t for t in TOPICS}
@@ -93,6 +100,23 @@ def per_step_topics() -> tuple[str, ...]:
 def every_step_topics() -> tuple[str, ...]:
     """Return the names of the topics that carry one message per control step in lockstep."""
     return tuple(t.name for t in TOPICS if t.per_step and not t.sparse)
+
+
+def answer_topics() -> tuple[str, ...]:
+    """Return the per-step topics that answer each state once (every step, not the state)."""
+    return tuple(t.name for t in TOPICS if t.per_step and not t.sparse and not t.with_step
+                 and t.name != '/odom')
+
+
+def step_topics() -> tuple[str, ...]:
+    """Return the per-step topics published by a step (none after the last state)."""
+    return tuple(t.name for t in TOPICS if t.with_step)
+
+
+def repeated_topics() -> tuple[str, ...]:
+    """Return the topics a republished state publishes again (state, /clock, answers)."""
+    return tuple(t.name for t in TOPICS
+                 if (t.per_step and not t.with_step) or t.each_state)
 
 
 def float_columns() -> dict[str, str]:
