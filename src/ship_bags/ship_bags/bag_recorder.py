@@ -15,10 +15,15 @@ the recorder lags. What a lagging recorder lost, and where it could not place me
 sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or ``inexact``, and
 ``placement_report``, JSON). Chunks are flushed every half second; SIGINT closes the bag.
 
-Readiness is proven with data (:class:`ship_bags.placement.FirstState`): the recorder says
-``/recorder_ready`` only once it holds every per-step answer to the first state, which a sim
-started with ``wait_for_recorder`` repeats until then; one copy goes into the bag, the
-repeats are dropped. ``/recorder_complete`` (latched) says the sim time of the latest state
+Readiness is proven from the publishers' side: DDS discovery is asymmetric (this node's
+subscription may see a publisher before that publisher has matched it), so the recorder says
+``/recorder_ready`` (which a sim started with ``wait_for_recorder`` waits for before its
+first state) only once every publisher of every per-step topic reports on ``/step_matched``
+(:class:`ship_common.node_support.MatchedReport`) as many matched subscriptions as the topic
+has in the graph, this node's included. The data then prove it: a writer's first sequence
+number must be 1, every state must have its answers (``--lockstep``), or the report says
+what is lacking. A repeated first state (the sim republishes it while no command came) goes
+into the bag once (:class:`ship_bags.placement.FirstState`). ``/recorder_complete`` (latched) says the sim time of the latest state
 whose answers have all arrived: run_mission waits for it to reach the last state before it
 stops the chain. With ``--lockstep`` (every state is answered once, as run_mission's lockstep
 runs are) ``placement: exact`` means that every state has every per-step answer; a state
@@ -40,14 +45,14 @@ from rclpy.clock import Clock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import remove_ros_args
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Bool, Float64, String
 
 from ship_bags.bag_format import BagError
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_bags.cdr import decode_stamp_ns, message_class
-from ship_bags.placement import CLOCK, DEDUP, FirstState, STAMPED, STATE, StepPlacer
+from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
 from ship_common import __version__
-from ship_common.node_support import LATCHED, run_node, STEADY
+from ship_common.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
 from ship_common.params import ParameterError
 from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
                                   repeated_topics, step_topics)
@@ -123,6 +128,7 @@ class BagRecorder(Node):
         self.warned_lag = False
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
+        self._qos_seen: dict[str, list] = {}     #: topic -> QoS its publishers offered
         for topic, (type_name, latched) in TOPICS.items():
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                              reliability=ReliabilityPolicy.RELIABLE,
@@ -132,14 +138,64 @@ class BagRecorder(Node):
                 message_class(type_name), topic,
                 lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
         self.create_timer(0.5, self.flush, clock=Clock(clock_type=STEADY))
-        # Ready once the first state has every answer in hand (FirstState): a sim started with
-        # wait_for_recorder repeats that state until then, so no first message is missed.
+        # Ready once every per-step publisher has matched every subscription of its topic,
+        # as the publishers report (MatchedReport): a sim started with wait_for_recorder waits
+        # for this, so the first messages are not missed.
         self.ready = False
+        self.ready_logged_at = time.monotonic()
+        self.matched: dict[str, dict[str, int]] = {}     #: node -> {topic: matched count}
+        self.create_subscription(String, MATCHED_TOPIC, self.on_matched,
+                                 QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                                            durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.pub_ready = self.create_publisher(Bool, '/recorder_ready', LATCHED)
+        self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
         self.pub_complete = self.create_publisher(Float64, '/recorder_complete', LATCHED)
         self.pub_complete.publish(Float64(data=-1.0))
         self.create_timer(0.05, self.report_progress, clock=Clock(clock_type=STEADY))
         self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
+
+    def on_matched(self, msg: String) -> None:
+        """Take a node's matched-subscription counts (/step_matched)."""
+        try:
+            rep = json.loads(msg.data)
+            self.matched[str(rep['node'])] = {str(t): int(n)
+                                              for t, n in dict(rep['matched']).items()}
+        except (ValueError, KeyError, TypeError):
+            self.get_logger().warn('ignored a /step_matched message that is not a report',
+                                   throttle_duration_sec=5.0)
+
+    def unmatched(self) -> list[str]:
+        """Return the per-step topics not yet matched both ways, with why (empty: ready)."""
+        out = []
+        for topic in PER_STEP:
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs or self._subs[topic].get_publisher_count() < 1:
+                out.append('%s: no publisher matched' % topic)
+                continue
+            subs = self.count_subscribers(topic)
+            for info in pubs:
+                name = '/'.join(p for p in (info.node_namespace.rstrip('/'), info.node_name))
+                name = name if name.startswith('/') else '/' + name
+                have = self.matched.get(name, {}).get(topic)
+                if have is None or have < subs:
+                    out.append('%s: %s matched %s of %d subscriptions'
+                               % (topic, name, '?' if have is None else have, subs))
+        return out
+
+    def check_ready(self) -> None:
+        """Publish /recorder_ready once every per-step publisher matched every reader (timer)."""
+        if self.ready:
+            return
+        missing = self.unmatched()
+        now = time.monotonic()
+        if missing and now - self.ready_logged_at >= 5.0:
+            self.ready_logged_at = now
+            self.get_logger().info('not ready: %s' % '; '.join(missing))
+        if not missing:
+            self.ready = True
+            self.pub_ready.publish(Bool(data=True))
+            self.get_logger().info('every per-step publisher has matched every subscription: '
+                                   'ready')
 
     def report_progress(self) -> None:
         """Publish /recorder_complete when a later state has all its answers (timer)."""
@@ -165,15 +221,14 @@ class BagRecorder(Node):
     def on_message(self, topic: str, data: Any, info: dict) -> None:
         """Hand an arrival to the placer; write what it places."""
         data = bytes(data)
+        if topic not in self._qos_seen:
+            # Asked now, while the graph can be asked: the message may be written at the end.
+            self._qos_seen[topic] = self._offered(topic)
         stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
         # Sequence numbers count per publisher: only the per-step topics have one each.
         seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
         src = int(info.get('source_timestamp', 0))
         self._place(self.first.on_message(topic, src, data, stamp, seq, time.time_ns()))
-        if not self.ready and self.first.phase == DEDUP:
-            self.ready = True
-            self.pub_ready.publish(Bool(data=True))
-            self.get_logger().info('every per-step answer to the first state is in: ready')
 
     def _place(self, actions: list) -> None:
         """Carry out FirstState's actions: place a message or only take its number."""
@@ -195,7 +250,7 @@ class BagRecorder(Node):
     def _write(self, topic: str, log_time: int, data: bytes) -> None:
         try:
             if topic not in self.writer.topics:
-                self.writer.add_topic(topic, TOPICS[topic][0], self._offered(topic))
+                self.writer.add_topic(topic, TOPICS[topic][0], self._qos_seen.get(topic, []))
             self.writer.write(topic, log_time, data)
         except (BagError, OSError) as exc:
             self.fail(exc)

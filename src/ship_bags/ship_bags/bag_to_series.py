@@ -79,6 +79,29 @@ class BagSeries:
         """Return the sim-time intervals [a, b) where the recorder could not place messages."""
         return [(int(a), int(b)) for a, b in self.placement.get('holes_ns', [])]
 
+    def gaps_ns(self) -> list[tuple[str, str, int, int, int]]:
+        """
+        Return (kind, topic, states, first, last [ns]) of each answer lacking or doubled.
+
+        From the recorder's report (``missing``, ``extra``): a state without its answer on a
+        topic (kind ``missing``), or with two (``extra``: a state lost), between ``first``
+        and ``last`` inclusive.
+        """
+        out = []
+        for kind in ('missing', 'extra'):
+            for topic, m in sorted((self.placement.get(kind) or {}).items()):
+                try:
+                    out.append((kind, topic, int(m['count']), int(m['first_ns']),
+                                int(m['last_ns'])))
+                except (KeyError, TypeError, ValueError):
+                    continue
+        return out
+
+    def first_gap_ns(self) -> int | None:
+        """Return the earliest sim time [ns] the bag lacks something at (None: nothing)."""
+        starts = [a for a, _ in self.holes_ns()] + [g[3] for g in self.gaps_ns()]
+        return min(starts) if starts else None
+
 
 def placement_report(bag: BagContents) -> dict:
     """Return our recorder's placement report stored in the bag ({} when exact or unknown)."""
@@ -215,6 +238,16 @@ def load_series(path: str, scenario: str | None = None) -> BagSeries:
         hole = (stamps >= a) & (stamps < b)
         for col in FLOAT_TOPICS.values():
             data[col][hole] = np.nan
+    for m in (placement.get('extra') or {}).values():
+        # Two answers at a state: the next state was lost, the answers are not on their step
+        # for sure: left out from the first such state to the last. (A missing answer is
+        # left out already: its column has no value at that state.)
+        try:
+            hole = (stamps >= int(m['first_ns'])) & (stamps <= int(m['last_ns']))
+        except (KeyError, TypeError, ValueError):
+            continue
+        for col in FLOAT_TOPICS.values():
+            data[col][hole] = np.nan
     if 'psi_d' not in missing:
         data['psi_d'] = np.array([heading_from_topic(v) if math.isfinite(v) else np.nan
                                   for v in data['psi_d']])
@@ -290,8 +323,8 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
     heading, as the node was (not the recomputed one, so that a guidance difference does not
     show up as an autopilot one), and compared with the recorded /rudder_cmd. Returns the
     largest absolute differences [rad] and the samples compared. It stops at the first
-    placement hole of a lagging recorder (the autopilot's input in it is not known), and says
-    so (``stopped_at_s``).
+    placement hole of a lagging recorder, or the first state the bag lacks an answer at (the
+    autopilot's input from there on is not known), and says so (``stopped_at_s``).
     """
     cfg = bs.config
     if cfg is None:
@@ -309,8 +342,7 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
     t_prev = t_prev_g = None
     worst_h = worst_r = 0.0
     compared = 0
-    holes = bs.holes_ns()
-    stop_ns = min(a for a, _ in holes) if holes else None
+    stop_ns = bs.first_gap_ns()
     for i in range(len(bs.series)):
         if stop_ns is not None and bs.stamps_ns[i] >= stop_ns:
             break

@@ -11,7 +11,9 @@ scenario (file text, parameters, software version) is stored as an MCAP metadata
 short, in ``custom_data``.
 
 Crash safety: chunks are small and flushed as they close; ``metadata.yaml`` is written at the
-start with ``closed_cleanly: 'false'`` and rewritten at the end. A write error (a full disk)
+start with ``closed_cleanly: 'false'`` and rewritten at the end. The first one is padded with
+comment lines to :data:`METADATA_RESERVE` bytes, so that a full disk still takes the final
+one, written over it in place when a new file cannot be written (no stray ``.tmp`` is left). A write error (a full disk)
 makes the writer refuse every later write with the reason (BagError) and leave the file as
 the disk took it: a prefix of the MCAP stream, never a gap in it. Reading is
 :mod:`ship_bags.bag_reader`'s (through ``rosbags``); it takes a bag whose writer was
@@ -29,6 +31,8 @@ from ship_bags.bag_format import BagError, SCENARIO_RECORD
 from ship_bags.msg_schema import message_definition, type_hash
 
 INFINITE = {'sec': 9223372036, 'nsec': 854775807}
+#: Bytes the first metadata.yaml takes on the disk, for the last one to fit a full disk.
+METADATA_RESERVE = 65536
 
 
 def qos_dict(reliability: str, durability: str, depth: int = 0,
@@ -73,7 +77,7 @@ class BagWriter:
         self.last_ns = 0
         self.closed = False
         self.error: OSError | None = None      #: the first write error
-        self._write_metadata(clean=False)
+        self._write_metadata(clean=False, reserve=METADATA_RESERVE)
 
     def _guard(self, action: Any, *args: Any) -> Any:
         """Run a write to the file; on an OSError remember it and raise BagError from then on."""
@@ -129,20 +133,61 @@ class BagWriter:
                 self._f.close()
             except OSError as exc:
                 self.error = exc
-        if self.error is not None:
+        if self.error is None:
             try:
-                self._f.close()
-            except OSError:
-                pass      # what the buffer still held did not fit either
-            self.custom_data['write_error'] = str(self.error)
-            try:
-                self._write_metadata(clean=False)
-            except OSError:
-                pass      # the first metadata.yaml (closed_cleanly: 'false') stays
-            return
-        self._write_metadata(clean=True)
+                self._write_metadata(clean=True)
+                return
+            except OSError as exc:
+                self.error = exc
+        try:
+            self._f.close()
+        except OSError:
+            pass      # what the buffer still held did not fit either
+        self.custom_data['write_error'] = str(self.error)
+        try:
+            self._write_metadata(clean=False)
+        except OSError:
+            pass      # the first metadata.yaml (closed_cleanly: 'false') stays
 
-    def _write_metadata(self, clean: bool) -> None:
+    def _write_metadata(self, clean: bool, reserve: int = 0) -> None:
+        """
+        Write metadata.yaml through a .tmp file; on a full disk, over the old one in place.
+
+        ``reserve``: pad the file with comment lines to this many bytes (the first one).
+        """
+        text = self._metadata_text(clean)
+        if len(text) < reserve:
+            pad = reserve - len(text)
+            line = '#' * 79 + '\n'
+            text += line * (pad // len(line)) + '#' * (pad % len(line))
+        path = os.path.join(self.folder, 'metadata.yaml')
+        tmp = path + '.tmp'
+        try:
+            with open(tmp, 'w', encoding='utf-8') as f:
+                f.write(text)
+            os.replace(tmp, path)
+            return
+        except OSError:
+            try:
+                os.remove(tmp)
+            except OSError:
+                pass
+            if not os.path.exists(path):
+                raise
+        # The disk is full: write over the reserved bytes of the old file, padded to its size.
+        data = text.encode('utf-8')
+        size = os.path.getsize(path)
+        if len(data) > size:
+            raise OSError('metadata.yaml (%d bytes) does not fit the %d bytes reserved'
+                          % (len(data), size))
+        rest = size - len(data)
+        if rest:
+            data += b'\n' + b'#' * (rest - 1)     # a comment to the end of the old file
+        with open(path, 'r+b') as f:
+            f.write(data)
+            f.flush()
+
+    def _metadata_text(self, clean: bool) -> str:
         start = self.first_ns or 0
         duration = max(self.last_ns - start, 0) if self.first_ns is not None else 0
         count = sum(t.count for t in self.topics.values())
@@ -168,7 +213,4 @@ class BagWriter:
             'custom_data': custom,
             'ros_distro': 'jazzy',
         }
-        tmp = os.path.join(self.folder, 'metadata.yaml.tmp')
-        with open(tmp, 'w', encoding='utf-8') as f:
-            yaml.safe_dump({'rosbag2_bagfile_information': info}, f, sort_keys=False)
-        os.replace(tmp, os.path.join(self.folder, 'metadata.yaml'))
+        return yaml.safe_dump({'rosbag2_bagfile_information': info}, sort_keys=False)

@@ -139,3 +139,48 @@ def test_a_full_disk_stops_the_writer_and_leaves_a_readable_bag(tmp_path, full_d
     info = yaml.safe_load(open(tmp_path / 'b' / 'metadata.yaml'))['rosbag2_bagfile_information']
     assert info['custom_data']['closed_cleanly'] == 'false'
     assert 'No space left' in info['custom_data']['write_error']
+
+
+def test_a_disk_full_for_every_new_file_still_gets_write_error_and_no_tmp(tmp_path, monkeypatch):
+    # A real full disk refuses the .mcap's next chunk and every new file (metadata.yaml.tmp
+    # too); the metadata goes over the bytes the first metadata.yaml reserved.
+    import builtins
+    import errno
+
+    from conftest import FullDisk
+    from ship_bags import bag_writer
+
+    full = {'on': False}
+
+    class NoRoom:
+        def __init__(self, path):
+            self.f = builtins.open(path, 'w')
+
+        def write(self, data):
+            raise OSError(errno.ENOSPC, 'No space left on device')
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.f.close()
+
+    def fake_open(path, mode='r', *args, **kw):
+        if str(path).endswith('.mcap'):
+            return FullDisk(path, 30_000)
+        if full['on'] and 'w' in mode:
+            return NoRoom(path)
+        return builtins.open(path, mode, *args, **kw)
+    monkeypatch.setattr(bag_writer, 'open', fake_open, raising=False)
+    w = BagWriter(str(tmp_path / 'b'), chunk_size=4096)
+    w.add_topic('/odom', 'nav_msgs/msg/Odometry', [qos_dict('reliable', 'volatile', 10)])
+    with pytest.raises(BagError, match='No space left on device'):
+        for k in range(5000):
+            w.write('/odom', k * 100_000_000, serialize_message(_odom(k)))
+    full['on'] = True
+    w.close()
+    assert sorted(os.listdir(tmp_path / 'b')) == ['b_0.mcap', 'metadata.yaml']
+    info = yaml.safe_load(open(tmp_path / 'b' / 'metadata.yaml'))['rosbag2_bagfile_information']
+    assert info['custom_data']['closed_cleanly'] == 'false'
+    assert 'No space left' in info['custom_data']['write_error']
+    assert info['topics_with_message_count'][0]['message_count'] > 50

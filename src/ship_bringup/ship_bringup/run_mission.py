@@ -63,8 +63,10 @@ def recorder_command(bag: str, scenario_path: str, lockstep: bool = False) -> li
             + ['--ros-args', '-p', 'use_sim_time:=true'])
 
 
-#: Wall time [s] the shutdown waits for the recorder to hold every answer to the last state.
+#: Wall time [s] the shutdown waits for the recorder to hold every answer to the last state
+#: (after an interrupt: the shorter one).
 RECORDER_DRAIN_TIMEOUT = 30.0
+RECORDER_DRAIN_TIMEOUT_INTERRUPTED = 5.0
 
 
 def bag_problem(bag: str) -> str | None:
@@ -357,8 +359,9 @@ def main(argv: list[str] | None = None) -> int:
                       or monitor.sim_time >= time_limit)
             if not halted:
                 processes.stop([c for c in order if c.name == 'ship_sim'])
-            if not drain_recorder(monitor, time.monotonic() + RECORDER_DRAIN_TIMEOUT,
-                                  children):
+            wait = (RECORDER_DRAIN_TIMEOUT_INTERRUPTED if status == 130
+                    else RECORDER_DRAIN_TIMEOUT)
+            if not drain_recorder(monitor, time.monotonic() + wait, children):
                 print('run_mission: the recorder did not confirm every answer to the last '
                       'state (t = %.1f s); the bag says what it lacks' % monitor.sim_time,
                       file=sys.stderr)

@@ -14,6 +14,7 @@ alone refuses ``delta: 6`` for a double parameter).
 """
 
 import dataclasses
+import json
 import os
 import signal
 import sys
@@ -31,6 +32,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
 
 from ship_common.executor import LeanExecutor
 from ship_common.params import check_value, coerce, ParameterError, Spec
@@ -202,8 +204,58 @@ def fast_publisher(node: Node, msg_type: Any, topic: str, qos: Any = STEP_DEPTH)
     Each handler is a waitable the executor re-adds to its wait set on every spin; on the
     per-step topics they cost more than the rest of a node's work (measured with cProfile).
     """
-    return node.create_publisher(msg_type, topic, qos, event_callbacks=PublisherEventCallbacks(
+    pub = node.create_publisher(msg_type, topic, qos, event_callbacks=PublisherEventCallbacks(
         use_default_callbacks=False))
+    MatchedReport.of(node).add(topic, pub)
+    return pub
+
+
+#: Where every node says how many subscriptions each of its per-step publishers has matched.
+MATCHED_TOPIC = '/step_matched'
+#: Steady-clock period [s] of the check (a message only when a count changed).
+MATCHED_PERIOD = 0.1
+
+
+class MatchedReport:
+    """
+    The matched-subscription counts of a node's per-step publishers, on /step_matched.
+
+    DDS discovery is asymmetric: a subscription can see a publisher before that publisher has
+    matched it, and what is sent in between is lost. Only the publisher knows whom it has
+    matched, so each node says it (std_msgs/String, JSON ``{"node": "/name", "matched":
+    {"/topic": n}}``, latched, sent when a count changes): the bag recorder is ready only
+    once every per-step publisher has matched every subscription of its topic.
+    """
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        self.pubs: dict[str, Any] = {}
+        self.last: dict[str, int] | None = None
+        self.pub = node.create_publisher(String, MATCHED_TOPIC, LATCHED)
+        node.create_timer(MATCHED_PERIOD, self.check, clock=Clock(clock_type=STEADY))
+
+    @classmethod
+    def of(cls, node: Node) -> 'MatchedReport':
+        """Return the node's report, made at its first per-step publisher."""
+        rep = getattr(node, '_vf_matched_report', None)
+        if rep is None:
+            rep = cls(node)
+            node._vf_matched_report = rep
+        return rep
+
+    def add(self, topic: str, pub: Any) -> None:
+        """Report ``pub`` (a publisher of ``topic``) too; say so at once."""
+        self.pubs[topic] = pub
+        self.check()
+
+    def check(self) -> None:
+        """Publish the counts when one changed (timer)."""
+        counts = {t: p.get_subscription_count() for t, p in self.pubs.items()}
+        if counts != self.last:
+            self.last = counts
+            self.pub.publish(String(data=json.dumps(
+                {'node': self.node.get_fully_qualified_name(), 'matched': counts},
+                sort_keys=True)))
 
 
 def fast_subscription(node: Node, msg_type: Any, topic: str, callback: Callable,

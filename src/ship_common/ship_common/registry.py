@@ -69,8 +69,12 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', '',
               'every node: state worth seeing, stale or dropped inputs'),
     TopicSpec('/recorder_ready', 'std_msgs/msg/Bool', 'bag_recorder',
-              'true once the bag holds every per-step answer to the first state (the sim '
-              'repeats that state until then)', latched=True, recorded=False),
+              'true once every per-step publisher has matched every subscription of its topic '
+              '(/step_matched), the recorder included', latched=True, recorded=False),
+    TopicSpec('/step_matched', 'std_msgs/msg/String', '',
+              'every node: how many subscriptions each of its per-step publishers has matched '
+              '(JSON, latched; ship_common.node_support.MatchedReport)', latched=True,
+              recorded=False),
     TopicSpec('/recorder_complete', 'std_msgs/msg/Float64', 'bag_recorder',
               'sim time [s] of the latest state whose per-step answers have all reached the '
               'recorder (-1 before the first)', latched=True, recorded=False),

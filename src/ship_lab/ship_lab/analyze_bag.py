@@ -70,6 +70,12 @@ def main(argv: list[str] | None = None) -> int:
                          bs.placement.get('recovered_from_clock', 0),
                          ', '.join('t = %.1f-%.1f s' % (a * 1e-9, b * 1e-9)
                                    for a, b in bs.holes_ns()) or 'no interval'))
+                for kind, topic, count, a, b in bs.gaps_ns():
+                    what = ('lacks %s at' % topic if kind == 'missing'
+                            else 'has two %s (a state lost) at' % topic)
+                    print('  WARNING: the bag %s %d states between t = %.1f and %.1f s; '
+                          'those samples are left out of the metrics'
+                          % (what, count, a * 1e-9, b * 1e-9))
             print(format_metrics(m))
             if bs.placement:
                 m['placement'] = bs.placement
@@ -88,8 +94,8 @@ def main(argv: list[str] | None = None) -> int:
                       % (replay['heading_ref_max_abs_diff_rad'],
                          replay['rudder_cmd_max_abs_diff_rad'], replay['samples_compared']))
                 if 'stopped_at_s' in replay:
-                    print('  replay stopped at t = %.1f s: the recorder lost states there'
-                          % replay['stopped_at_s'])
+                    print('  replay stopped at t = %.1f s: the bag lacks data from there '
+                          '(see the warnings above)' % replay['stopped_at_s'])
     except BagError as exc:
         print('analyze_bag: %s' % exc, file=sys.stderr)
         return 2

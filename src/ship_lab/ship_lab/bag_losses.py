@@ -22,6 +22,7 @@ import argparse
 import json
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -124,6 +125,23 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--out', default=None, help='folder for the bags and logs (default: a '
                     'temporary one; bags that are not complete are kept there)')
     args = ap.parse_args(argv)
+    # Ended by SIGINT or SIGTERM (also when started with SIGINT ignored): the busy loops and
+    # the running mission are stopped on the way out.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, _terminate)
+    try:
+        return _main(args)
+    except KeyboardInterrupt:
+        print('bag_losses: interrupted', file=sys.stderr)
+        return 130
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def _main(args: argparse.Namespace) -> int:
+    """Run, judge and count (the parsed arguments)."""
     if not 1 <= args.runs <= 10000 or not 0.0 <= args.loaded <= 1.0 \
             or not 0 <= args.busy <= 16:
         print('bag_losses: --runs must be 1-10000, --loaded 0-1, --busy 0-16', file=sys.stderr)
@@ -147,11 +165,15 @@ def main(argv: list[str] | None = None) -> int:
         log_dir = bag + '-logs'
         hogs = busy_loops(args.busy) if loaded else []
         t0 = time.monotonic()
+        mission = subprocess.Popen([exe, '--scenario', args.scenario, '--bag', bag,
+                                    '--log-dir', log_dir, '--quiet'],
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:
-            rc = subprocess.run([exe, '--scenario', args.scenario, '--bag', bag, '--log-dir',
-                                 log_dir, '--quiet'], stdout=subprocess.DEVNULL,
-                                stderr=subprocess.PIPE, text=True).returncode
+            rc = mission.wait()
         finally:
+            if mission.poll() is None:
+                mission.send_signal(signal.SIGINT)    # run_mission stops its nodes in order
+                mission.wait()
             stop_all(hogs)
         wall = time.monotonic() - t0
         if rc != 0 or not os.path.isdir(bag):

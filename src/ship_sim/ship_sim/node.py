@@ -31,16 +31,12 @@ Modes
     ``lockstep`` (default): publish the state at t_k, wait for the rudder command it caused,
     integrate to t_k+1, publish again: deterministic and as fast as the machine allows. It
     starts once ``/odom`` has ``lockstep_min_subscribers`` subscribers and ``/rudder_cmd`` a
-    publisher. Until the first command arrives it republishes the initial state every
+    publisher (and, with ``wait_for_recorder``, once the recorder says ``/recorder_ready``:
+    every per-step publisher, this node's included, has matched every subscription of its
+    topic, as each reports on ``/step_matched``; so no first message is lost).
+    Until the first command arrives it republishes the initial state every
     ``lockstep_timeout`` (wall) seconds; afterwards a missing command makes it warn and step
     with the last command, so a dead controller cannot freeze a run silently.
-    With ``wait_for_recorder`` it holds the initial state until the bag recorder says
-    ``/recorder_ready`` (it has every per-step answer to that state: readiness proven with
-    data, as DDS discovery is asymmetric) and its own /shaft_speed writer has matched a
-    reader, republishing the state (and its /clock) every ``recorder_probe_period``; the
-    nodes answer a repeat alike (a step of 0 s). A command sent before the first step was
-    published (a late answer to a repeat) does not release a step. After
-    ``recorder_timeout`` it starts anyway and says so; the bag then names what it lacks.
     ``realtime``: step on a wall-clock timer at ``control_period / real_time_factor`` with the
     latest command, as a real ship would.
 """
@@ -92,14 +88,8 @@ class SimNodeSettings:
                                           'the first state', '1', 0, 100)
     start_delay: float = param(0.5, 'Wall time between the graph being ready and the first '
                                'state (lets the rest of the chain connect)', 's', 0.0, 60.0)
-    wait_for_recorder: bool = param(False, 'Lockstep: hold the initial state until '
-                                    '/recorder_ready (run_mission sets it when recording)')
-    recorder_probe_period: float = param(0.25, 'Lockstep with wait_for_recorder: wall time '
-                                         'between two repeats of the held initial state', 's',
-                                         0.0, 60.0, low_open=True)
-    recorder_timeout: float = param(60.0, 'Lockstep with wait_for_recorder: wall time to hold '
-                                    'the initial state for the recorder before starting '
-                                    'without it', 's', 0.0, 3600.0, low_open=True)
+    wait_for_recorder: bool = param(False, 'Lockstep: also wait for /recorder_ready before '
+                                    'the first state (run_mission sets it when recording)')
     time_limit: float = param(
         0.0, 'Sim time at which the sim halts, at the first state published at or after it '
         '(0: never); run_mission sets the mission time limit, so that the run ends at the '
@@ -147,18 +137,12 @@ class ShipSimNode(Node):
         self.pub_shaft = fast_publisher(self, Float64, '/shaft_speed')
         self.pub_log = fast_publisher(self, Float64, '/speed_through_water')
         self.diag = Diagnostics(self, 'ship_sim: plant')
-        fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd_info)
+        fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd)
         self.halted = False
         self.create_subscription(Bool, '/mission_complete', self.on_complete, LATCHED)
         self.create_subscription(String, '/mission_failed', self.on_failed, LATCHED)
         self.recorder_ready = False
         self.create_subscription(Bool, '/recorder_ready', self.on_recorder_ready, LATCHED)
-        # The hold of the initial state for the recorder (wait_for_recorder, lockstep).
-        s0 = self.settings.value
-        self.holding = s0.wait_for_recorder and s0.mode == 'lockstep'
-        self.hold_repeats = 0
-        self.first_step_src_ns: int | None = None   # wall ns just before state 1 went out
-        self.stale_commands = 0
         steady = Clock(clock_type=STEADY)
         s = self.settings.value
         if s.mode == 'lockstep':
@@ -218,12 +202,11 @@ class ShipSimNode(Node):
         self.diag.set(OK if not self.timeouts else WARN, 'running',
                       sim_time_s=t, steps=self.k, lockstep_timeouts=self.timeouts,
                       real_time_factor=t / wall if wall > 0 else 0.0, rudder_cmd_rad=self.cmd,
-                      bad_commands=self.bad_commands, stale_commands=self.stale_commands)
+                      bad_commands=self.bad_commands)
 
     def on_recorder_ready(self, msg: Bool) -> None:
         """Note that the bag recorder has matched every per-step topic."""
         self.recorder_ready = self.recorder_ready or msg.data
-        self._check_hold()
 
     def on_complete(self, msg: Bool) -> None:
         """Halt at the final state when the mission is complete (if so configured)."""
@@ -246,17 +229,6 @@ class ShipSimNode(Node):
         self.diag.set(OK, 'halted: %s' % why, sim_time_s=self.t_ns * 1e-9, steps=self.k)
         self.diag.publish()
 
-    def on_cmd_info(self, msg: Float64, info: Any) -> None:
-        """Take a rudder command with its message info: drop a late answer to a repeat."""
-        if self.first_step_src_ns is not None:
-            src = int(info['source_timestamp'])
-            if src < self.first_step_src_ns:
-                # Sent before state 1 was published: an answer to a repeat of state 0.
-                self.stale_commands += 1
-                return
-            self.first_step_src_ns = None    # in order from here on (one writer)
-        self.on_cmd(msg)
-
     def on_cmd(self, msg: Float64) -> None:
         """Take the rudder command; in lockstep it releases the next step."""
         value = msg.data
@@ -267,35 +239,9 @@ class ShipSimNode(Node):
             value = 0.0
         self.cmd = value
         self.got_command = True
-        if self.holding:
-            self._check_hold()
-            return
         if self.settings.value.mode == 'lockstep' and self.running and not self.halted:
             self.step()
             self.publish_state()
-
-    def _check_hold(self) -> None:
-        """Release the held initial state once the recorder has all of it, or at its timeout."""
-        if not (self.holding and self.running and self.got_command):
-            return
-        s = self.settings.value
-        ready = self.recorder_ready and self.pub_shaft.get_subscription_count() >= 1
-        late = time.monotonic() - self.wall_start >= s.recorder_timeout
-        if not (ready or late):
-            return
-        self.holding = False
-        if ready:
-            self.get_logger().info('recorder ready: starting (initial state repeated %d times)'
-                                   % self.hold_repeats)
-        else:
-            self.get_logger().warn('no /recorder_ready within %.1f s: starting without it (the '
-                                   'bag will name what it lacks)' % s.recorder_timeout)
-        if self.halted:
-            return
-        self.step()
-        if self.hold_repeats:
-            self.first_step_src_ns = time.time_ns()
-        self.publish_state()
 
     @property
     def running(self) -> bool:
@@ -305,9 +251,7 @@ class ShipSimNode(Node):
     def _advance_gate(self) -> None:
         """Step the start gate; log what it waits for every few seconds; start when open."""
         s = self.settings.value
-        # The recorder is not waited for before the first state: it proves its readiness with
-        # the answers to that state (the hold, _check_hold).
-        gs = GateSettings(s.mode == 'lockstep', s.lockstep_min_subscribers, False,
+        gs = GateSettings(s.mode == 'lockstep', s.lockstep_min_subscribers, s.wait_for_recorder,
                           s.start_delay)
         inputs = GateInputs(self.count_subscribers('/odom'),
                             self.count_publishers('/rudder_cmd'), self.recorder_ready)
@@ -334,13 +278,6 @@ class ShipSimNode(Node):
         s = self.settings.value
         if not self.running:
             self._advance_gate()
-            return
-        if self.holding and not self.halted:
-            self._check_hold()
-            if self.holding and now - self.sent_at >= s.recorder_probe_period:
-                self.hold_repeats += 1
-                self.clock_sent_ns = None     # the /clock of the state too
-                self.publish_state()
             return
         if self.halted or now - self.sent_at < s.lockstep_timeout:
             return
