@@ -59,14 +59,19 @@ def test_pause_stops_the_heading_reference_and_the_rudder_goes_amidships_at_once
     assert res.success and res.message.startswith('now: paused')
     assert h.spin_until(lambda: paused and paused[-1].data)
     n_heading, n_rudder = len(heading), len(rudder)
-    # At once, not after the autopilot's 1 s input timeout: amidships and the reason.
-    assert h.spin_until(lambda: len(rudder) > n_rudder, 0.5)
+    # At once, not after the autopilot's input timeout (which cannot come: the node clocks
+    # stand at 0 without /clock): amidships, and the pause as the reason.
+    assert h.spin_until(lambda: len(rudder) > n_rudder, 30.0)
     assert rudder[-1].data == 0.0
     assert h.autopilot.safe_reason == 'guidance paused'
+    refs_taken = []
+    add_b = h.node.pairs.add_b
+    h.node.pairs.add_b = lambda *a: (refs_taken.append(a[0]), add_b(*a))[1]
     for k in range(3, 6):                        # each state is answered with amidships
         step(h, odom, ref, k)
-        assert h.spin_until(lambda: len(rudder) > n_rudder + k - 2)
-    h.spin_for(0.2)
+        assert h.spin_until(lambda: len(rudder) > n_rudder + k - 2, 30.0)
+    # The guidance took all three states (the law runs in that callback): no heading.
+    assert h.spin_until(lambda: len(refs_taken) == 3 and h.node.stamps.last == 0.5, 30.0)
     assert len(heading) == n_heading
     assert all(r.data == 0.0 for r in rudder[n_rudder:])
     assert h.spin_until(lambda: any(s.message == 'safe output: guidance paused'

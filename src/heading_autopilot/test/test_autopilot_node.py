@@ -36,6 +36,19 @@ def _clock(clock, seconds):
     clock.publish(msg)
 
 
+def _sent(h):
+    """Return the list of every command the node publishes from now on (the node's side)."""
+    sent = []
+    publish = h.node.pub.publish
+    h.node.pub.publish = lambda msg: (sent.append(msg.data), publish(msg))[1]
+    return sent
+
+
+def _took(h, stamp_s):
+    """Spin until the node has taken the odometry stamped ``stamp_s`` (a hang's deadline)."""
+    assert h.spin_until(lambda: h.node.stamps.last == pytest.approx(stamp_s), 30.0)
+
+
 def test_one_command_per_state_and_reference_limited_to_35_deg(h):
     odom, heading, clock, cmds = _io(h)
     _clock(clock, 0.0)
@@ -43,9 +56,10 @@ def test_one_command_per_state_and_reference_limited_to_35_deg(h):
     odom.publish(fill_odometry(Odometry(), 0, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
     heading.publish(Float64(data=heading_to_topic(math.radians(90.0))))
     assert h.spin_until(lambda: len(cmds) == 1)
+    sent = _sent(h)
     odom.publish(fill_odometry(Odometry(), 100_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
-    h.spin_for(0.2)
-    assert len(cmds) == 1                    # a state alone does not make a command
+    _took(h, 0.1)
+    assert sent == []                        # a state alone does not make a command
     heading.publish(Float64(data=heading_to_topic(math.radians(90.0))))
     assert h.spin_until(lambda: len(cmds) == 2)
     for c in cmds:
@@ -138,7 +152,7 @@ def test_a_gap_between_commands_longer_than_max_step_restarts_the_controller(h):
     for k in range(1, 7):
         odom.publish(fill_odometry(Odometry(), 10_000_000_000 + k * 100_000_000, 0.0, 0.0,
                                    0.0, 0.4, 0.0, 0.0))
-    h.spin_for(0.2)
+    _took(h, 10.6)
     heading.publish(Float64(data=heading_to_topic(math.radians(20.0))))
     assert h.spin_until(lambda: 'since the last command' in h.node.safe_reason and len(cmds) == 2)
     assert cmds[-1].data == 0.0
@@ -149,6 +163,7 @@ def test_a_zero_quaternion_holds_amidships_with_the_reason(h):
     reasons = []
     hold = h.node.hold_safe
     h.node.hold_safe = lambda reason, *a: (reasons.append(reason), hold(reason, *a))
+    sent = _sent(h)
     # Asked to head north; a zero quaternion used to read as ENU yaw 0 (east), so the second
     # command turned hard to port. It has no heading: amidships, with the reason.
     for stamp in (0, 100_000_000):
@@ -157,8 +172,9 @@ def test_a_zero_quaternion_holds_amidships_with_the_reason(h):
         o.x = o.y = o.z = o.w = 0.0
         odom.publish(msg)
         heading.publish(Float64(data=heading_to_topic(0.0)))
-    assert h.spin_until(lambda: len(cmds) >= 2)
-    h.spin_for(0.2)
+    # Both states taken, each answered by a hold (a heading alone pairs with nothing).
+    assert h.spin_until(lambda: len(reasons) >= 2 and len(cmds) >= 2, 30.0)
+    assert sent and all(c == 0.0 for c in sent)
     assert all(c.data == 0.0 for c in cmds)
     assert reasons[0].startswith('odometry refused: zero orientation quaternion')
 
@@ -174,8 +190,8 @@ def test_a_dead_guidance_is_seen_from_the_odometry_stamps_alone(h):
     for k in range(1, 10):                    # 0.9 s of states without a heading: not stale
         odom.publish(fill_odometry(Odometry(), 50_000_000_000 + k * 100_000_000, 0.0, 0.0,
                                    0.0, 0.4, 0.0, 0.0))
-        h.spin_for(0.05)
-    h.spin_for(0.2)                           # the 0.1 s check ran on that time
+        _took(h, 50.0 + k * 0.1)
+    h.node.check_inputs()                     # the 0.1 s check, on that time
     assert h.node.safe_reason == ''
     odom.publish(fill_odometry(Odometry(), 51_100_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
     assert h.spin_until(lambda: h.node.safe_reason == 'stale heading reference')

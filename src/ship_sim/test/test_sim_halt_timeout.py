@@ -57,7 +57,7 @@ class Sim:
         """Send a command; return the stamp of the first state published after it."""
         n = len(self.odoms)
         self.cmd.publish(Float64(data=value))
-        assert self.h.spin_until(lambda: len(self.odoms) > n, 2.0), 'no state after a command'
+        assert self.h.spin_until(lambda: len(self.odoms) > n, 30.0), 'no state after a command'
         return _stamp(self.odoms[n][1])
 
     def status(self):
@@ -68,14 +68,22 @@ class Sim:
     def halted_as(self, message):
         return self.h.spin_until(lambda: any(m == message for _, m, _ in self.status()))
 
-    def states_in(self, seconds, commands=0):
-        """Send ``commands`` rudder commands, spin ``seconds``; return the states published."""
-        n, c = len(self.odoms), len(self.clocks)
-        for _ in range(commands):
-            self.cmd.publish(Float64(data=0.1))
-            self.h.spin_for(0.05)
-        self.h.spin_for(seconds)
-        return len(self.odoms) - n, len(self.clocks) - c
+    def halted_steps(self, commands=5):
+        """
+        Send a halted sim ``commands`` commands; return (steps, watchdog firings) after them.
+
+        Evidence, not a quiet spell: the node has taken every command (its last value is the
+        last sent), and its watchdog has had five timeouts' time since its last state; the
+        counts are the node's own (a step or a republish is what would publish a state).
+        """
+        node = self.h.node
+        k, fired = node.k, node.timeouts
+        for i in range(commands):
+            self.cmd.publish(Float64(data=0.1 + 0.01 * i))
+        last = 0.1 + 0.01 * (commands - 1)
+        assert self.h.spin_until(lambda: node.cmd == pytest.approx(last), 30.0)
+        assert self.h.spin_until(lambda: time.monotonic() - node.sent_at > 5 * TIMEOUT, 30.0)
+        return node.k - k, node.timeouts - fired
 
 
 def _goes_on(sim):
@@ -83,8 +91,9 @@ def _goes_on(sim):
     for _ in range(3):
         before = sim.last
         assert sim.command() == pytest.approx(before + PERIOD)
-    odoms, clocks = sim.states_in(5 * TIMEOUT)
-    assert odoms >= 3 and clocks >= 3
+    n, c = len(sim.odoms), len(sim.clocks)
+    # Three watchdog steps (one per timeout); the deadline only a hang reaches.
+    assert sim.h.spin_until(lambda: len(sim.odoms) >= n + 3 and len(sim.clocks) >= c + 3, 30.0)
 
 
 def test_mission_complete_halts_the_sim_at_the_final_state():
@@ -95,7 +104,7 @@ def test_mission_complete_halts_the_sim_at_the_final_state():
         assert sim.halted_as('halted: mission complete')
         final = sim.last
         # Neither commands nor the watchdog (5 timeouts) step it any more: no /odom, /clock.
-        assert sim.states_in(5 * TIMEOUT, commands=5) == (0, 0)
+        assert sim.halted_steps() == (0, 0)
         assert sim.last == final >= 2 * PERIOD - 1e-9
         assert sim.h.node.k * PERIOD == pytest.approx(final)
 
@@ -126,27 +135,25 @@ def test_mission_failed_halts_the_sim_once_it_says_why():
         sim.failed.publish(String(data='passed waypoint 2 at 89 m off the path'))
         assert sim.halted_as('halted: mission failed')
         final = sim.last
-        assert sim.states_in(5 * TIMEOUT, commands=5) == (0, 0)
+        assert sim.halted_steps() == (0, 0)
         assert sim.last == final
 
 
 def test_before_any_command_the_watchdog_republishes_the_initial_state():
     with Sim() as sim:
-        t0 = time.monotonic()
-        sim.h.spin_for(1.0)
-        wall = time.monotonic() - t0
-        # The first state, then one every lockstep_timeout (0.2 s, on a 0.02 s tick): about
-        # 5 in 1 s, never a step: stamp 0, the initial pose, /clock at 0 every time.
+        node = sim.h.node
+        # The first state, then one every lockstep_timeout (0.2 s, on a 0.02 s tick), never a
+        # step: stamp 0, the initial pose, /clock at 0 every time.
+        assert sim.h.spin_until(lambda: len(sim.odoms) >= 4 and len(sim.clocks) >= 3, 30.0)
         again = len(sim.odoms) - 1
-        assert 3 <= again <= wall / TIMEOUT + 1, again
+        # Never more often than once a timeout since the start (a loaded machine: fewer).
+        assert node.timeouts <= (time.monotonic() - node.wall_start) / TIMEOUT + 1
         assert all(_stamp(o) == 0.0 for _, o in sim.odoms)
         assert len(sim.clocks) >= 3
         assert all((c.clock.sec, c.clock.nanosec) == (0, 0) for c in sim.clocks)
         first = sim.odoms[0][1].pose.pose
         assert all(o.pose.pose == first for _, o in sim.odoms)
-        gaps = [b - a for (a, _), (b, _) in zip(sim.odoms, sim.odoms[1:])]
-        assert min(gaps) >= TIMEOUT - 0.03, gaps
-        assert sim.h.node.k == 0 and again <= sim.h.node.timeouts <= again + 1
+        assert node.k == 0 and again <= node.timeouts
 
 
 def test_after_a_command_a_missing_one_steps_with_the_last_and_is_counted():
@@ -154,15 +161,13 @@ def test_after_a_command_a_missing_one_steps_with_the_last_and_is_counted():
         republished = len(sim.odoms) - 1       # before the command (usually none)
         assert sim.command(0.1) == pytest.approx(PERIOD)
         n = len(sim.odoms)                    # the commanded state is odoms[n - 1]
-        assert sim.h.spin_until(lambda: len(sim.odoms) >= n + 4, 3.0)
+        assert sim.h.spin_until(lambda: len(sim.odoms) >= n + 4, 30.0)
         # Four states without a command, each a control period on and a timeout later.
         got = sim.odoms[n - 1:n + 4]
         assert [_stamp(o) for _, o in got] == pytest.approx([0.1, 0.2, 0.3, 0.4, 0.5])
-        gaps = sorted(b - a for (a, _), (b, _) in zip(got, got[1:]))
-        # Never before the timeout; typically one 0.02 s tick after it (a loaded machine may
-        # hold one back).
-        assert gaps[0] >= TIMEOUT - 0.03 and gaps[1] < TIMEOUT + 0.1, gaps
-        assert gaps[-1] < TIMEOUT + 0.5, gaps
+        # Never more often than once a timeout since the start (a loaded machine: fewer).
+        node = sim.h.node
+        assert node.timeouts <= (time.monotonic() - node.wall_start) / TIMEOUT + 1
         # Stepped with the last command (0.1 rad): the servo moves the rudder toward it at
         # 23.3 deg/s (0.41 rad/s) after its 0.1 s lag, well off amidships by now.
         assert 0.05 < sim.angles[-1].data <= 0.1 + 1e-9

@@ -34,15 +34,20 @@ def test_lockstep_publishes_the_initial_state_then_steps_per_command(h):
     # psi0 = 26 deg (NED) is ENU yaw 64 deg; surge 0.41 m/s plus the (zero) current.
     assert yaw_from_quaternion(q.x, q.y, q.z, q.w) == pytest.approx(math.radians(64.0))
     assert o.twist.twist.linear.x == pytest.approx(0.41)
-    h.spin_for(0.3)
-    assert len(odoms) == 1                      # lockstep: waits for the command
+    assert h.node.k == 0                        # lockstep: waits for the command
     assert h.wait_matched(cmd)
     cmd.publish(Float64(data=math.radians(10.0)))
-    assert h.spin_until(lambda: len(odoms) == 2)
-    assert odoms[1].header.stamp.nanosec == 100_000_000
-    h.spin_for(0.2)
-    # /clock with the first state, then every clock_publish_period (1 s) of sim time only
-    assert [(c.clock.sec, c.clock.nanosec) for c in clocks] == [(0, 0)]
+    # (The watchdog may have republished the initial state meanwhile: stamp 0 again.)
+
+    def stamps():
+        return [(o.header.stamp.sec, o.header.stamp.nanosec) for o in odoms]
+    assert h.spin_until(lambda: (0, 100_000_000) in stamps(), 30.0)
+    first_step = stamps().index((0, 100_000_000))
+    assert set(stamps()[:first_step]) == {(0, 0)}
+    # /clock with the first state, then every clock_publish_period (1 s) of sim time only:
+    # the node's own record of its last /clock, and what arrived of it.
+    assert h.node.k >= 1 and h.node.clock_sent_ns == 0
+    assert set((c.clock.sec, c.clock.nanosec) for c in clocks) <= {(0, 0)}
 
 
 @pytest.mark.parametrize('period, expected_ms', [(0.3, [0, 300, 600]),
@@ -60,16 +65,21 @@ def test_clock_is_published_every_clock_publish_period_and_at_a_halt(period, exp
         for k in range(1, 8):                   # states 1..7 (0.1 .. 0.7 s)
             cmd.publish(Float64(data=0.0))
             assert harness.spin_until(lambda: len(odoms) == k + 1)
-        harness.spin_for(0.2)
-        ms = [c.clock.sec * 1000 + c.clock.nanosec // 1_000_000 for c in clocks]
-        assert ms == expected_ms
+
+        def ms():
+            return [c.clock.sec * 1000 + c.clock.nanosec // 1_000_000 for c in clocks]
+        # The node sent its last /clock at 0.6 s (its own record); wait until it is here.
+        assert harness.node.clock_sent_ns == expected_ms[-1] * 1_000_000
+        assert harness.spin_until(lambda: len(ms()) >= len(expected_ms), 30.0)
+        assert ms() == expected_ms
         # A halt publishes the /clock of the state it stops at (0.7 s), once.
         assert harness.wait_matched(done)
         done.publish(Bool(data=True))
         assert harness.spin_until(lambda: harness.node.halted)
-        harness.spin_for(0.2)
-        ms = [c.clock.sec * 1000 + c.clock.nanosec // 1_000_000 for c in clocks]
-        assert ms == sorted(set(expected_ms) | {700})
+        want = sorted(set(expected_ms) | {700})
+        assert harness.node.clock_sent_ns == 700_000_000
+        assert harness.spin_until(lambda: len(ms()) >= len(want), 30.0)
+        assert ms() == want
     finally:
         harness.close()
 

@@ -31,6 +31,31 @@ def _inputs(h):
     return odom, ref, heading, cte
 
 
+def _taken(h):
+    """
+    Count what the node takes into its pairing: {'odom': n, 'ref': n} from now on.
+
+    A message the node has taken and not paired publishes nothing (the law runs in the same
+    callback): the count is the evidence that no heading will come of it, without a quiet spell.
+    """
+    seen = {'odom': 0, 'ref': 0}
+    pairs = h.node.pairs
+    add_a, add_b = pairs.add_a, pairs.add_b
+
+    def took(key, add):
+        def wrapped(*args):
+            seen[key] += 1
+            return add(*args)
+        return wrapped
+    pairs.add_a, pairs.add_b = took('odom', add_a), took('ref', add_b)
+    return seen
+
+
+def _until(h, cond):
+    """Spin until ``cond()``, with a deadline only a hang reaches."""
+    assert h.spin_until(cond, 30.0)
+
+
 def test_heading_is_enu_yaw_of_eq_43_and_cte_positive_to_starboard(h):
     odom, ref, heading, cte = _inputs(h)
     # Ship 6.5 m east of a northbound path (starboard), heading north, no sway.
@@ -44,11 +69,12 @@ def test_heading_is_enu_yaw_of_eq_43_and_cte_positive_to_starboard(h):
 
 def test_reference_and_odometry_are_paired_by_stamp_in_any_order(h):
     odom, ref, heading, cte = _inputs(h)
+    seen = _taken(h)
     ref.publish(fill_path_reference(PoseStamped(), 2_000_000_000, 0.0, 0.0, 0.0))
-    h.spin_for(0.2)
+    _until(h, lambda: seen['ref'] == 1)
     assert not heading                                  # waits for its odometry
     odom.publish(fill_odometry(Odometry(), 1_000_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
-    h.spin_for(0.2)
+    _until(h, lambda: seen['odom'] == 1)
     assert not heading                                  # other stamp: no pair
     odom.publish(fill_odometry(Odometry(), 2_000_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
     assert h.spin_until(lambda: heading and cte)
@@ -60,8 +86,9 @@ def test_nan_odometry_gives_no_heading(h):
     odom, ref, heading, cte = _inputs(h)
     odom.publish(fill_odometry(Odometry(), 1_000_000_000, float('nan'), 0.0, 0.0, 0.4, 0.0,
                                0.0))
+    seen = _taken(h)
     ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 0.0, 0.0, 0.0))
-    h.spin_for(0.3)
+    _until(h, lambda: h.node.dropped == 1 and seen['ref'] == 1)
     assert not heading and not cte
     assert h.node.dropped == 1
 
@@ -135,9 +162,10 @@ def test_a_zero_quaternion_on_odometry_gives_no_heading_and_says_why(h):
     odom, ref, heading, cte = _inputs(h)
     # Read as yaw 0 (east) it turned a northbound ship on a northbound path hard to port.
     msg = fill_odometry(Odometry(), 1_000_000_000, 10.0, 0.0, 0.0, 0.4, 0.0, 0.0)
+    seen = _taken(h)
     odom.publish(_zero_quaternion(msg, msg.pose.pose))
     ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 10.0, 0.0, 0.0))
-    h.spin_for(0.3)
+    _until(h, lambda: h.node.dropped == 1 and seen['ref'] == 1)
     assert not heading and not cte
     assert h.node.dropped == 1
     assert h.node.diag.message.startswith('dropped odometry: zero orientation quaternion')
@@ -147,8 +175,9 @@ def test_a_zero_quaternion_on_the_path_reference_is_refused(h):
     odom, ref, heading, cte = _inputs(h)
     odom.publish(fill_odometry(Odometry(), 1_000_000_000, 10.0, 0.0, 0.0, 0.4, 0.0, 0.0))
     msg = fill_path_reference(PoseStamped(), 1_000_000_000, 10.0, 0.0, 0.0)
+    seen = _taken(h)
     ref.publish(_zero_quaternion(msg, msg.pose))
-    h.spin_for(0.3)
+    _until(h, lambda: h.node.dropped == 1 and seen['odom'] == 1)
     assert not heading and not cte
     assert h.node.diag.message.startswith('dropped path reference: zero orientation')
 
@@ -174,7 +203,7 @@ def test_positions_of_absurd_magnitude_publish_nothing(h, x):
     ref.publish(fill_path_reference(PoseStamped(), 1_000_000_000, 0.0, 0.0, 0.0))
     odom.publish(fill_odometry(Odometry(), 1_100_000_000, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0))
     ref.publish(fill_path_reference(PoseStamped(), 1_100_000_000, x, -x, 0.0))
-    h.spin_for(0.4)
+    _until(h, lambda: h.node.dropped == 2)
     assert not heading and not cte
     assert h.node.dropped == 2
     assert 'beyond +-1e+07 m' in h.node.diag.message
@@ -182,10 +211,12 @@ def test_positions_of_absurd_magnitude_publish_nothing(h, x):
 
 def test_odometry_stamped_far_ahead_or_backwards_is_dropped(h):
     odom, ref, heading, cte = _inputs(h)
-    for stamp in (1_000_000_000, 2_000_000_000_000_000_000, 1_100_000_000):
+    seen = _taken(h)
+    for k, stamp in enumerate((1_000_000_000, 2_000_000_000_000_000_000, 1_100_000_000)):
         odom.publish(fill_odometry(Odometry(), stamp, 10.0, 6.5, 0.0, 0.4, 0.0, 0.0))
         ref.publish(fill_path_reference(PoseStamped(), stamp, 10.0, 0.0, 0.0))
-        h.spin_for(0.2)
+        _until(h, lambda: seen['ref'] == k + 1 and seen['odom'] + h.node.dropped == k + 1)
+    _until(h, lambda: len(heading) >= 1)
     assert len(heading) == 1      # the first; 2e9 s jumped, then 1.1 s went backwards
     assert h.node.dropped == 2
     assert 'went backwards' in h.node.diag.message
@@ -209,12 +240,13 @@ def test_odom_timeout_is_judged_from_stamps_with_no_clock_and_from_a_clock_ahead
     assert h.node.diag.message == 'guiding'
     # Still no /clock: an odometry whose reference comes only after a state 1.2 s newer has
     # arrived is stale by the data's own time, and gives no heading.
+    seen = _taken(h)
     odom.publish(fill_odometry(Odometry(), 100_300_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
     odom.publish(fill_odometry(Odometry(), 101_000_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
     odom.publish(fill_odometry(Odometry(), 101_500_000_000, 0.0, -6.5, 0.0, 0.4, 0.0, 0.0))
-    h.spin_for(0.2)
+    _until(h, lambda: seen['odom'] == 3)
     ref.publish(fill_path_reference(PoseStamped(), 100_300_000_000, 0.0, 0.0, 0.0))
-    h.spin_for(0.3)
+    _until(h, lambda: seen['ref'] == 1)
     assert len(heading) == 3
     ref.publish(fill_path_reference(PoseStamped(), 101_500_000_000, 0.0, 0.0, 0.0))
     assert h.spin_until(lambda: len(heading) == 4)
@@ -226,7 +258,7 @@ def test_odom_timeout_is_judged_from_stamps_with_no_clock_and_from_a_clock_ahead
     assert h.node.stale
     # A pair stamped 1.2 s behind that clock is stale too: still no heading.
     _pair(odom, ref, 101_800_000_000)
-    h.spin_for(0.3)
+    _until(h, lambda: seen['ref'] == 3 and seen['odom'] == 4)
     assert len(heading) == 4
     # A pair 0.9 s behind it is within odom_timeout: the heading resumes.
     _pair(odom, ref, 102_100_000_000)

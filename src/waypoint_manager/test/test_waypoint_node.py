@@ -54,7 +54,8 @@ def test_nan_odometry_is_dropped(h):
     refs = h.listen(PoseStamped, '/path_reference')
     assert h.wait_matched(odom)
     odom.publish(fill_odometry(Odometry(), 0, float('nan'), 0.0, 0.0, 0.4, 0.0, 0.0))
-    h.spin_for(0.3)
+    # Dropped in the callback, before anything is published: the count is the evidence.
+    assert h.spin_until(lambda: h.node.dropped == 1, 30.0)
     assert not refs and h.node.dropped == 1
 
 
@@ -107,6 +108,7 @@ def test_odometry_with_a_zero_quaternion_is_dropped_with_the_reason(h):
     o = msg.pose.pose.orientation
     o.x = o.y = o.z = o.w = 0.0
     odom.publish(msg)
-    h.spin_for(0.3)
+    # Dropped in the callback, before anything is published: the count is the evidence.
+    assert h.spin_until(lambda: h.node.dropped == 1, 30.0)
     assert not refs and h.node.dropped == 1
     assert 'zero orientation quaternion' in h.node.diag.message
