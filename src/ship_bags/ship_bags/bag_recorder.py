@@ -23,11 +23,12 @@ first state) only once every publisher of every per-step topic reports on ``/ste
 has in the graph, this node's included. The data then prove it: a writer's first sequence
 number must be 1, every state must have its answers (``--lockstep``), or the report says
 what is lacking. A repeated first state (the sim republishes it while no command came) goes
-into the bag once (:class:`ship_bags.placement.FirstState`). ``/recorder_complete`` (latched) says the sim time of the latest state
-whose answers have all arrived: run_mission waits for it to reach the last state before it
-stops the chain. With ``--lockstep`` (every state is answered once, as run_mission's lockstep
-runs are) ``placement: exact`` means that every state has every per-step answer; a state
-without one (or with two) is named in the report with the topic, the count and the times.
+into the bag once (:class:`ship_bags.placement.FirstState`). ``/recorder_complete``
+(latched) says the sim time of the latest state whose answers have all arrived: run_mission
+waits for it to reach the last state before it stops the chain. With ``--lockstep`` (every
+state is answered once, as in run_mission's lockstep runs) ``placement: exact`` means that
+every state has every per-step answer; a state without one (or with two) is named in the
+report with the topic, the count and the times.
 
 A write error (a full disk) stops the recorder with the reason and exit code 3, which stops
 the mission; the bag stays readable up to its last complete chunk.

@@ -13,11 +13,11 @@ short, in ``custom_data``.
 Crash safety: chunks are small and flushed as they close; ``metadata.yaml`` is written at the
 start with ``closed_cleanly: 'false'`` and rewritten at the end. The first one is padded with
 comment lines to :data:`METADATA_RESERVE` bytes, so that a full disk still takes the final
-one, written over it in place when a new file cannot be written (no stray ``.tmp`` is left). A write error (a full disk)
-makes the writer refuse every later write with the reason (BagError) and leave the file as
-the disk took it: a prefix of the MCAP stream, never a gap in it. Reading is
-:mod:`ship_bags.bag_reader`'s (through ``rosbags``); it takes a bag whose writer was
-killed up to its last complete chunk and says the bag was not closed cleanly.
+one, written over it in place when a new file cannot be written (no stray ``.tmp`` is left).
+A write error (a full disk) makes the writer refuse every later write with the reason
+(BagError) and leave the file as the disk took it: a prefix of the MCAP stream, never a gap
+in it. Reading is :mod:`ship_bags.bag_reader`'s (through ``rosbags``); it takes a bag whose
+writer was killed up to its last complete chunk and says the bag was not closed cleanly.
 """
 
 import os

@@ -141,20 +141,21 @@ def test_a_full_disk_stops_the_writer_and_leaves_a_readable_bag(tmp_path, full_d
     assert 'No space left' in info['custom_data']['write_error']
 
 
-def test_a_disk_full_for_every_new_file_still_gets_write_error_and_no_tmp(tmp_path, monkeypatch):
+def test_a_disk_full_for_every_new_file_still_gets_write_error_and_no_tmp(tmp_path, monkeypatch,
+                                                                          full_disk):
     # A real full disk refuses the .mcap's next chunk and every new file (metadata.yaml.tmp
     # too); the metadata goes over the bytes the first metadata.yaml reserved.
-    import builtins
     import errno
 
-    from conftest import FullDisk
     from ship_bags import bag_writer
 
+    full_disk(30_000)
+    mcap_open = bag_writer.open
     full = {'on': False}
 
     class NoRoom:
         def __init__(self, path):
-            self.f = builtins.open(path, 'w')
+            self.f = mcap_open(path, 'w')
 
         def write(self, data):
             raise OSError(errno.ENOSPC, 'No space left on device')
@@ -166,11 +167,9 @@ def test_a_disk_full_for_every_new_file_still_gets_write_error_and_no_tmp(tmp_pa
             self.f.close()
 
     def fake_open(path, mode='r', *args, **kw):
-        if str(path).endswith('.mcap'):
-            return FullDisk(path, 30_000)
-        if full['on'] and 'w' in mode:
+        if full['on'] and 'w' in mode and not str(path).endswith('.mcap'):
             return NoRoom(path)
-        return builtins.open(path, mode, *args, **kw)
+        return mcap_open(path, mode, *args, **kw)
     monkeypatch.setattr(bag_writer, 'open', fake_open, raising=False)
     w = BagWriter(str(tmp_path / 'b'), chunk_size=4096)
     w.add_topic('/odom', 'nav_msgs/msg/Odometry', [qos_dict('reliable', 'volatile', 10)])

@@ -71,6 +71,30 @@ def _close_probe(ctx: Any, node: Any) -> None:
     rclpy.try_shutdown(context=ctx)
 
 
+class BenchError(Exception):
+    """A benchmark part could not measure (a child died, a deadline passed): say why."""
+
+
+#: Wall time [s] the suite part waits for the first state (the graph coming up).
+SUITE_STARTUP_DEADLINE = 120.0
+
+
+def _spin_until(ex: Any, cond: Any, children: list, deadline: float, what: str) -> None:
+    """
+    Spin ``ex`` until ``cond()``; raise BenchError when a child dies or ``deadline`` passes.
+
+    ``deadline``: monotonic wall time [s]; ``what``: the awaited event, for the message.
+    """
+    while not cond():
+        dead = [c for c in children if c.proc.poll() is not None]
+        if dead:
+            raise BenchError('%s exited with code %s while waiting for %s; last output:\n%s'
+                             % (dead[0].name, dead[0].proc.returncode, what, dead[0].tail()))
+        if time.monotonic() > deadline:
+            raise BenchError('no %s before the deadline' % what)
+        ex.spin_once(timeout_sec=0.1)
+
+
 def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
                 clock_publish_period: float | None = None) -> dict:
     """
@@ -117,10 +141,14 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
         for name in SUITE_NODES:
             children.append(processes.start(name, node_command(
                 name, cfg.path, sim_params), env, log_dir))
-        while not odom_rx:
-            ex.spin_once(timeout_sec=0.1)
-        while not state['done'] and state['t'] < time_limit:
-            ex.spin_once(timeout_sec=0.1)
+        t0 = time.monotonic()
+        _spin_until(ex, lambda: bool(odom_rx), children, t0 + SUITE_STARTUP_DEADLINE,
+                    'first state')
+        # Lockstep runs far faster than real time; real time plus the start-up is the hang's
+        # deadline, not a measurement.
+        _spin_until(ex, lambda: state['done'] or state['t'] >= time_limit, children,
+                    time.monotonic() + time_limit + SUITE_STARTUP_DEADLINE,
+                    'end of the mission')
         wall = odom_rx[-1] - odom_rx[0]
         procs = {c.name: psutil.Process(c.proc.pid) for c in children}
         mem = {n: p.memory_info().rss / 2 ** 20 for n, p in procs.items()}
@@ -295,7 +323,12 @@ def main(argv: list[str] | None = None) -> int:
         for name, value in bench_wake().items():
             print('%s: %.1f %s' % (name, value, _unit(name)))
     if 'suite' in args.parts:
-        for name, value in bench_suite(clock_publish_period=args.clock_publish_period).items():
+        try:
+            suite = bench_suite(clock_publish_period=args.clock_publish_period)
+        except BenchError as exc:
+            print('bench: suite: %s' % exc, file=sys.stderr)
+            return 1
+        for name, value in suite.items():
             print('%s: %.2f %s' % (name, value, _unit(name)))
     return 0
 
