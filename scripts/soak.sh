@@ -53,6 +53,8 @@ for i in $(seq 1 "$n"); do
   t1=$(date +%s.%N)
   secs=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.0f", b - a }')
   summary="$(grep -E '^[0-9]+ passed, [0-9]+ failed' "$base/run-$i.log" | tail -n 1)"
+  timing="$(grep -E '^ci: set-up ' "$base/run-$i.log" | tail -n 1 | sed 's/^ci: //; s/, exit [0-9]*$//')"
+  [ -z "$timing" ] || summary="$summary; $timing"
   if [ "$rc" -eq 0 ]; then
     pass=$((pass + 1))
     echo "run $i/$n: pass in ${secs} s (${summary:-no summary})"
