@@ -17,6 +17,7 @@ afterwards, also on failure.
 """
 
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -126,6 +127,18 @@ def _wait_for(child, text, deadline):
     return False
 
 
+def _wait_for_complete(child, end_s, deadline):
+    """Wait until the recorder logs every answer in through ``end_s`` [s] or later."""
+    pattern = re.compile(r'every per-step answer is in through t = ([0-9.]+) s')
+    while time.monotonic() < deadline:
+        if any(float(m) >= end_s - 0.05 for m in pattern.findall(child.tail(50))):
+            return True
+        if child.proc.poll() is not None:
+            return False
+        time.sleep(0.2)
+    return False
+
+
 def test_a_mission_across_two_hosts_matches_the_in_process_runner(two_hosts):
     cfg = load_config('short_two_legs')
     log_dir = tempfile.mkdtemp(prefix='vf-two-hosts-')
@@ -161,19 +174,18 @@ def test_a_mission_across_two_hosts_matches_the_in_process_runner(two_hosts):
         assert done, {c.name: c.tail() for c in children}
         dead = [c.name for c in children if c.proc.poll() is not None]
         assert not dead, {c.name: c.tail() for c in children}
-        # The sim halts at the final state; let its last messages cross the veth to the
-        # recorder (run_mission waits 0.5 s on one host): until the veth is quiet for 0.5 s.
-        quiet, seen, end = time.monotonic(), two_hosts.veth_bytes(0), time.monotonic() + 10.0
-        while time.monotonic() - quiet < 0.5 and time.monotonic() < end:
-            time.sleep(0.1)
-            now = two_hosts.veth_bytes(0)
-            if now != seen:
-                quiet, seen = time.monotonic(), now
+        # The sim halts at the final state; its last messages cross the veth to the recorder
+        # (run_mission waits for /recorder_complete): wait for the recorder to say it has
+        # every answer through the state the in-process runner ends at.
+        end_s = run_batch(cfg).end_time
+        assert _wait_for_complete(by_name['recorder'], end_s, time.monotonic() + 60.0), \
+            by_name['recorder'].tail()
+        quiet = time.monotonic()
     finally:
         processes.stop(sorted(children, key=lambda c: STOP_ORDER.index(c.name)))
     rx, tx = (a - b for a, b in zip(two_hosts.veth_bytes(0), before))
-    print('two hosts: mission complete after %.1f s wall, veth quiet %.1f s later; veth A rx %d '
-          'B, tx %d B' % (wall, quiet - t0 - wall, rx, tx))
+    print('two hosts: mission complete after %.1f s wall, recorder complete %.1f s later; '
+          'veth A rx %d B, tx %d B' % (wall, quiet - t0 - wall, rx, tx))
     # Every step crossed the veth: /odom from A to B, the heading and the command back to A.
     # Measured for the 1564 steps: 0.48 MB and 6.6 MB; at least 130 B and 1.3 kB a step.
     assert rx > 200_000 and tx > 2_000_000, (rx, tx)

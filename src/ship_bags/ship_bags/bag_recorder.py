@@ -126,6 +126,7 @@ class BagRecorder(Node):
         self.latest_src: dict[str, int] = {}     #: source time of each topic's latest placed
         self.state_src: tuple[int, int] | None = None   #: (src, stamp) of the latest state
         self.complete_through = -1.0
+        self.mission_done = False        #: a true /mission_complete was recorded
         self.warned_lag = False
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
@@ -208,6 +209,9 @@ class BagRecorder(Node):
             if t > self.complete_through:
                 self.complete_through = t
                 self.pub_complete.publish(Float64(data=float(t)))
+                if self.mission_done:
+                    self.get_logger().info('every per-step answer is in through t = %.1f s '
+                                           '(mission complete)' % t)
 
     def _offered(self, topic: str) -> list:
         out = []
@@ -222,6 +226,8 @@ class BagRecorder(Node):
     def on_message(self, topic: str, data: Any, info: dict) -> None:
         """Hand an arrival to the placer; write what it places."""
         data = bytes(data)
+        if topic == '/mission_complete' and len(data) > 4 and data[4]:
+            self.mission_done = True        # a std_msgs/Bool true (CDR: header, then the byte)
         if topic not in self._qos_seen:
             # Asked now, while the graph can be asked: the message may be written at the end.
             self._qos_seen[topic] = self._offered(topic)
