@@ -27,8 +27,9 @@ publishers' history no longer holds. Then:
   topic, the count and the time range.
 
 :meth:`StepPlacer.report` says all of it; the recorder stores it in the bag.
-:class:`FirstState` is the recorder's start: the sim repeats its initial state until the
-recorder has every answer to it; one copy goes to the placer, the repeats are dropped.
+:class:`FirstState` is the recorder's start: when the sim republishes its initial state (its
+watchdog does while no command came), one copy of that state goes to the placer and the
+repeats are dropped.
 """
 
 import bisect
@@ -227,22 +228,20 @@ class FirstState:
     """
     The recorder's start: one complete copy of the first state, its repeats dropped (pure).
 
-    DDS discovery is asymmetric: the recorder's subscription may see a writer before that
-    writer has matched it, and what the writer sends in between never arrives. So the sim
-    repeats its initial state (with its /clock) until the recorder says it has every answer
-    to it (``needed``); the chain answers each repeat alike (a step of 0 s). Until then this
-    holds the first copy of each ``repeated`` topic and drops the rest; when the set is
-    complete it hands the copies on (the caller then reports ready), and afterwards drops the
-    repeats still in flight: a stamped one by its stamp, an unstamped one sent before the
-    ready report or, once the next state is known, before that state's source time. Messages
-    sent after the ready report wait until the next state arrives. If a state with another
-    stamp arrives before the set is complete, the sim went on without the recorder: the held
-    copies pass and the placer names what the first state lacks.
+    The sim's watchdog republishes its initial state (with its /clock) while no command has
+    come, and the chain answers each repeat alike (a step of 0 s). Until every ``needed``
+    topic has a copy of the first state, this holds the first copy of each ``repeated`` topic
+    and drops the rest; when the set is complete it hands the copies on, and afterwards drops
+    the repeats still in flight: a stamped one by its stamp, an unstamped one sent before the
+    set was complete or, once the next state is known, before that state's source time.
+    Messages sent after that wait until the next state arrives. If a state with another stamp
+    arrives before the set is complete, the first state lacks something: the held copies pass
+    and the placer names what it lacks.
 
     :meth:`on_message` returns actions in order: ``(True, msg)`` to place ``msg`` (a
     ``(topic, src, data, stamp, seq)`` tuple), ``(False, msg)`` to only take its sequence
-    number (:meth:`StepPlacer.note_sequence`). The copies handed on at ready carry number 0,
-    after the numbers of all their repeats.
+    number (:meth:`StepPlacer.note_sequence`). The copies handed on when the set is complete
+    carry number 0, after the numbers of all their repeats.
     """
 
     needed: tuple[str, ...]
@@ -267,8 +266,8 @@ class FirstState:
         """
         Take one arrival; return the actions (place, message) in order.
 
-        ``now_src``: the source-clock time now [ns] (the ready report's time when this call
-        completes the set).
+        ``now_src``: the source-clock time now [ns] (when this call completes the set, the
+        time before which a repeat is certainly a repeat).
         """
         msg = (topic, src, data, stamp, seq)
         if self.phase == PASS or topic not in self.repeated:
