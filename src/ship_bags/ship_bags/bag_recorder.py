@@ -63,8 +63,6 @@ from ship_mission.suite_config import load_config
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
 PER_STEP = per_step_topics()
-#: Answers the first state must have before the recorder is ready (its state is /odom).
-FIRST_STATE_NEEDS = (CLOCK, *answer_topics())
 
 
 def git_revision() -> str:
@@ -122,7 +120,7 @@ class BagRecorder(Node):
         self.lockstep = lockstep
         self.placer = (StepPlacer(answers=answer_topics(), after_step=step_topics())
                        if lockstep else StepPlacer())
-        self.first = FirstState(FIRST_STATE_NEEDS, repeated_topics())
+        self.first = FirstState(repeated_topics())
         self.latest_src: dict[str, int] = {}     #: source time of each topic's latest placed
         self.state_src: tuple[int, int] | None = None   #: (src, stamp) of the latest state
         self.complete_through = -1.0
@@ -235,7 +233,7 @@ class BagRecorder(Node):
         # Sequence numbers count per publisher: only the per-step topics have one each.
         seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
         src = int(info.get('source_timestamp', 0))
-        self._place(self.first.on_message(topic, src, data, stamp, seq, time.time_ns()))
+        self._place(self.first.on_message(topic, src, data, stamp, seq))
 
     def _place(self, actions: list) -> None:
         """Carry out FirstState's actions: place a message or only take its number."""

@@ -218,126 +218,81 @@ class StepPlacer:
         return out
 
 
-#: What :class:`FirstState` is doing: holding copies of the first state, dropping its
-#: repeats, or passing everything (it gave up: the states moved on before one was complete).
-PROBE, DEDUP, PASS = 'probe', 'dedup', 'pass'
+#: What :class:`FirstState` is doing: holding the first state's messages, or passing all.
+PROBE, PASS = 'probe', 'pass'
 
 
 @dataclass
 class FirstState:
     """
-    The recorder's start: one complete copy of the first state, its repeats dropped (pure).
+    The recorder's start: one copy of the first state, its repeats dropped (pure).
 
     The sim's watchdog republishes its initial state (with its /clock) while no command has
-    come, and the chain answers each repeat alike (a step of 0 s). Until every ``needed``
-    topic has a copy of the first state, this holds the first copy of each ``repeated`` topic
-    and drops the rest; when the set is complete it hands the copies on, and afterwards drops
-    the repeats still in flight: a stamped one by its stamp, an unstamped one sent before the
-    set was complete or, once the next state is known, before that state's source time.
-    Messages sent after that wait until the next state arrives. If a state with another stamp
-    arrives before the set is complete, the first state lacks something: the held copies pass
-    and the placer names what it lacks.
+    come, and the chain answers each repeat alike (a step of 0 s). So this holds every
+    message of the ``repeated`` topics until the next state's /odom arrives. From then on a
+    message of the first state (a stamped one by its stamp, an unstamped one sent before the
+    next state's source time) goes on only as the first of its topic; the others are repeats,
+    also when they arrive later. The sim does not wait for this recorder, which may lag:
+    nothing is judged a repeat before the next state says where the first one ended.
 
     :meth:`on_message` returns actions in order: ``(True, msg)`` to place ``msg`` (a
     ``(topic, src, data, stamp, seq)`` tuple), ``(False, msg)`` to only take its sequence
-    number (:meth:`StepPlacer.note_sequence`). The copies handed on when the set is complete
-    carry number 0, after the numbers of all their repeats.
+    number (:meth:`StepPlacer.note_sequence`). The copy of the first state goes on with
+    number 0 after its own number is taken: a repeat the recorder missed before it is not a
+    loss (a first state without the answer is: the placer names it).
     """
 
-    needed: tuple[str, ...]
     repeated: tuple[str, ...]
     stamped: tuple[str, ...] = (STATE, CLOCK, *STAMPED)
     phase: str = PROBE
     stamp0: int | None = None        #: stamp of the first state [ns]
-    ready_src: int | None = None     #: source time [ns] at which the set was complete
-    next_src: int | None = None      #: source time of the next state's /odom
-    held: dict[str, tuple] = field(default_factory=dict)    #: topic -> first copy
-    repeats: list[tuple] = field(default_factory=list)      #: dropped while probing
-    waiting: list[tuple] = field(default_factory=list)      #: sent after ready, next unknown
+    next_src: int | None = None      #: source time of the next state's /odom [ns]
+    held: list[tuple] = field(default_factory=list)
+    seen: set = field(default_factory=set)       #: topics whose first-state copy went on
     dropped: Counter = field(default_factory=Counter)
 
-    @property
-    def complete(self) -> bool:
-        """Return True once every needed topic (and the state) has a copy."""
-        return all(t in self.held for t in (STATE, *self.needed))
-
-    def on_message(self, topic: str, src: int, data: bytes, stamp: int | None, seq: int,
-                   now_src: int = 0) -> list[tuple[bool, tuple]]:
-        """
-        Take one arrival; return the actions (place, message) in order.
-
-        ``now_src``: the source-clock time now [ns] (when this call completes the set, the
-        time before which a repeat is certainly a repeat).
-        """
+    def on_message(self, topic: str, src: int, data: bytes, stamp: int | None,
+                   seq: int) -> list[tuple[bool, tuple]]:
+        """Take one arrival; return the actions (place, message) in order."""
         msg = (topic, src, data, stamp, seq)
-        if self.phase == PASS or topic not in self.repeated:
+        if topic not in self.repeated:
             return [(True, msg)]
-        if self.phase == PROBE:
-            return self._probe(msg, now_src)
-        return self._dedup(msg)
-
-    def give_up(self) -> list[tuple[bool, tuple]]:
-        """Stop holding (the end of the recording): return what is held, to be placed."""
-        if self.phase == PROBE:
-            return self._pass()
-        out = [(True, m) for m in sorted(self.waiting, key=lambda m: m[1])]
-        self.waiting = []
-        self.phase = PASS
-        return out
-
-    def _probe(self, msg: tuple, now_src: int) -> list[tuple[bool, tuple]]:
-        topic, src, _, stamp, _ = msg
+        if self.phase == PASS:
+            return self._judge(msg)
         if topic == STATE:
             if self.stamp0 is None:
                 self.stamp0 = stamp
             elif stamp != self.stamp0:
-                return self._pass() + [(True, msg)]     # the states moved on without us
-        if topic in self.held:
-            self.dropped[topic] += 1
-            self.repeats.append(msg)
-            return []
-        self.held[topic] = msg
-        if not self.complete:
-            return []
-        self.ready_src = now_src
-        self.phase = DEDUP
-        held = sorted(self.held.values(), key=lambda m: (m[0] != STATE, m[1]))
-        src0 = held[0][1]
-        out = [(False, m) for m in held + self.repeats]
-        out += [(True, (t, src if t == STATE else max(src, src0 + 1), d, st, 0))
-                for t, src, d, st, _ in held]
-        self.held, self.repeats = {}, []
-        return out
-
-    def _pass(self) -> list[tuple[bool, tuple]]:
-        """Give up holding: the copies with their own numbers, then the repeats' numbers."""
-        self.phase = PASS
-        out = [(True, m) for m in sorted(self.held.values(), key=lambda m: m[1])]
-        out += [(False, m) for m in self.repeats]
-        self.held, self.repeats = {}, []
-        return out
-
-    def _dedup(self, msg: tuple) -> list[tuple[bool, tuple]]:
-        topic, src, _, stamp, _ = msg
-        if topic in self.stamped and stamp is not None:
-            if stamp == self.stamp0:
-                self.dropped[topic] += 1
-                return [(False, msg)]
-            if topic == STATE and self.next_src is None:
-                self.next_src = src
+                self.phase, self.next_src = PASS, src
                 out = []
-                for m in sorted(self.waiting, key=lambda m: m[1]):
-                    if m[1] <= src:
-                        self.dropped[m[0]] += 1
-                    out.append((m[1] > src, m))
-                self.waiting = []
-                return [(True, msg)] + out
+                for m in sorted(self.held, key=lambda m: m[1]):
+                    out += self._judge(m)
+                self.held = []
+                return out + [(True, msg)]
+        self.held.append(msg)
+        return []
+
+    def give_up(self) -> list[tuple[bool, tuple]]:
+        """Stop holding (the end of the recording): the held messages, judged as above."""
+        out = []
+        if self.phase == PROBE:
+            self.phase = PASS
+            for m in sorted(self.held, key=lambda m: m[1]):
+                out += self._judge(m)
+            self.held = []
+        return out
+
+    def _judge(self, msg: tuple) -> list[tuple[bool, tuple]]:
+        """Pass a message, or drop it as a repeat of the first state."""
+        topic, src, data, stamp, seq = msg
+        if topic in self.stamped and stamp is not None:
+            first = stamp == self.stamp0
+        else:
+            first = self.next_src is None or src < self.next_src
+        if not first:
             return [(True, msg)]
-        limit = self.next_src if self.next_src is not None else self.ready_src
-        if src <= limit:
+        if topic in self.seen:
             self.dropped[topic] += 1
             return [(False, msg)]
-        if self.next_src is None:
-            self.waiting.append(msg)
-            return []
-        return [(True, msg)]
+        self.seen.add(topic)
+        return [(False, msg), (True, (topic, src, data, stamp, 0))]

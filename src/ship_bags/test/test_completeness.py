@@ -3,7 +3,7 @@ Every state has every answer, or the bag says which (issue 15): completeness, fi
 numbers, and the recorder's start on a repeated first state (pure helpers).
 """
 
-from ship_bags.placement import DEDUP, FirstState, PASS, StepPlacer
+from ship_bags.placement import FirstState, PASS, StepPlacer
 from ship_bags.test_support import arrivals, lockstep_publications, STEP
 from ship_common.registry import answer_topics, repeated_topics, step_topics
 
@@ -81,43 +81,61 @@ def test_a_state_lost_on_odom_shows_as_two_answers_at_the_state_before():
 
 def first_state_run(events):
     """Feed events through FirstState into a lockstep placer, as the recorder does."""
-    first = FirstState(('/clock', *answer_topics()), repeated_topics())
+    first = FirstState(repeated_topics())
     p = placer()
-    written, ready_at = [], None
-    for i, (topic, src, stamp, seq, data) in enumerate(events):
-        for place, (t, s, d, st, q) in first.on_message(topic, src, data, stamp, seq, src):
+    written = []
+
+    def act(actions):
+        out = []
+        for place, (t, s, d, st, q) in actions:
             if place:
-                written += p.on_message(t, s, d, st, q)
+                out += p.on_message(t, s, d, st, q)
             else:
                 p.note_sequence(t, q)
-        if ready_at is None and first.phase == DEDUP:
-            ready_at = i
-    for place, (t, s, d, st, q) in first.give_up():
-        written += p.on_message(t, s, d, st, q) if place else []
+        return out
+    for topic, src, stamp, seq, data in events:
+        written += act(first.on_message(topic, src, data, stamp, seq))
+    written += act(first.give_up())
     written += p.finish()
-    return first, p, written, ready_at
+    return first, p, written
 
 
 def test_repeats_of_the_first_state_give_one_copy_and_an_exact_bag():
-    # Round 1 of state 0 reaches the recorder without the guidance's answers (its writers had
-    # not matched the recorder yet); round 2 completes the set; round 3 was in flight.
+    # The watchdog sent state 0 three times; round 1 reached the recorder without the
+    # guidance's answers.
     pubs = lockstep_publications(50, rounds=3)
     events = [e for e in pubs if not (e[0] in ('/heading_ref', '/cross_track_error')
                                       and e[3] == 1)]
-    first, p, written, ready_at = first_state_run(events)
-    assert ready_at is not None
+    for seed in range(3):
+        first, p, written = first_state_run(arrivals(events, seed))
+        assert first.phase == PASS
+        assert p.exact(), p.report()
+        at0 = sorted(t for t, log, _ in written if log == 0 and t in repeated_topics())
+        assert at0 == sorted(repeated_topics())       # one copy of each, state 0's
+        assert first.dropped['/odom'] == 2 and first.dropped['/rudder_cmd'] == 2
+        odom_logs = sorted(log for t, log, _ in written if t == '/odom')
+        assert odom_logs == [k * STEP for k in range(50)]
+
+
+def test_a_lagging_recorder_keeps_the_next_states_answers():
+    # No repeats, but the recorder takes the guidance's topics in bursts far behind /odom:
+    # a second /heading_ref is state 1's answer, not a repeat of state 0's.
+    pubs = lockstep_publications(50)
+    late = [e for e in pubs if e[0] in ('/heading_ref', '/cross_track_error')]
+    rest = [e for e in pubs if e not in late]
+    k = next(i for i, e in enumerate(rest) if e[0] == '/odom' and e[2] == STEP)
+    events = rest[:k] + late[:10] + rest[k:] + late[10:]
+    first, p, written = first_state_run(events)
     assert p.exact(), p.report()
-    at0 = sorted(t for t, log, _ in written if log == 0 and t in repeated_topics())
-    assert at0 == sorted(repeated_topics())       # one copy of each, state 0's
-    assert first.dropped['/odom'] == 2 and first.dropped['/rudder_cmd'] == 2
-    assert [log for t, log, _ in written if t == '/odom'] == [k * STEP for k in range(50)]
+    assert sum(first.dropped.values()) == 0
+    assert len(written) == len(pubs)
 
 
-def test_a_sim_that_goes_on_without_the_recorder_leaves_the_loss_named():
+def test_a_first_state_without_an_answer_leaves_the_loss_named():
     pubs = lockstep_publications(50)
     events = [e for e in pubs if not (e[0] == '/heading_ref' and e[3] == 1)]
-    first, p, _, ready_at = first_state_run(events)
-    assert ready_at is None and first.phase == PASS
+    first, p, _ = first_state_run(events)
+    assert first.phase == PASS
     rep = p.report()
     assert not p.exact()
     assert rep['lost_before_first'] == {'/heading_ref': 1}
