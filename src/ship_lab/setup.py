@@ -27,6 +27,7 @@ setup(
             'campaign = ship_lab.campaign:main',
             'validate_plant = ship_lab.validate_plant:main',
             'feasibility_sweep = ship_lab.feasibility_sweep:main',
+            'bag_losses = ship_lab.bag_losses:main',
         ],
     },
 )

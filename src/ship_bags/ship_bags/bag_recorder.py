@@ -1,7 +1,7 @@
 """
 bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 
-``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--ros-args ...]``
+``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--lockstep] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
 keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched. A
@@ -15,6 +15,21 @@ the recorder lags. What a lagging recorder lost, and where it could not place me
 sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or ``inexact``, and
 ``placement_report``, JSON). Chunks are flushed every half second; SIGINT closes the bag.
 
+Readiness is proven from the publishers' side: DDS discovery is asymmetric (this node's
+subscription may see a publisher before that publisher has matched it), so the recorder says
+``/recorder_ready`` (which a sim started with ``wait_for_recorder`` waits for before its
+first state) only once every publisher of every per-step topic reports on ``/step_matched``
+(:class:`ship_common.node_support.MatchedReport`) as many matched subscriptions as the topic
+has in the graph, this node's included. The data then prove it: a writer's first sequence
+number must be 1, every state must have its answers (``--lockstep``), or the report says
+what is lacking. A repeated first state (the sim republishes it while no command came) goes
+into the bag once (:class:`ship_bags.placement.FirstState`). ``/recorder_complete``
+(latched) says the sim time of the latest state whose answers have all arrived: run_mission
+waits for it to reach the last state before it stops the chain. With ``--lockstep`` (every
+state is answered once, as in run_mission's lockstep runs) ``placement: exact`` means that
+every state has every per-step answer; a state without one (or with two) is named in the
+report with the topic, the count and the times.
+
 A write error (a full disk) stops the recorder with the reason and exit code 3, which stops
 the mission; the bag stays readable up to its last complete chunk.
 """
@@ -25,22 +40,24 @@ import json
 import os
 import subprocess
 import sys
+import time
 from typing import Any
 
 from rclpy.clock import Clock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.utilities import remove_ros_args
-from std_msgs.msg import Bool
+from std_msgs.msg import Bool, Float64, String
 
 from ship_bags.bag_format import BagError
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_bags.cdr import decode_stamp_ns, message_class
-from ship_bags.placement import CLOCK, STAMPED, STATE, StepPlacer
+from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
 from ship_common import __version__
-from ship_common.node_support import LATCHED, run_node, STEADY
+from ship_common.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
 from ship_common.params import ParameterError
-from ship_common.registry import per_step_topics, recorded_topics
+from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
+                                  repeated_topics, step_topics)
 from ship_common.scenario import ScenarioError
 from ship_mission.suite_config import load_config
 
@@ -101,14 +118,23 @@ def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
 class BagRecorder(Node):
     """Raw subscriptions to the suite's topics, written through :class:`BagWriter`."""
 
-    def __init__(self, output: str, scenario: str | None, **node_kw: Any) -> None:
+    def __init__(self, output: str, scenario: str | None, lockstep: bool = False,
+                 **node_kw: Any) -> None:
         super().__init__('bag_recorder', **node_kw)
         record, custom = scenario_record(scenario)
         self.writer = BagWriter(output, custom_data=custom, scenario_record=record)
-        self.placer = StepPlacer()
+        self.lockstep = lockstep
+        self.placer = (StepPlacer(answers=answer_topics(), after_step=step_topics())
+                       if lockstep else StepPlacer())
+        self.first = FirstState(repeated_topics())
+        self.latest_src: dict[str, int] = {}     #: source time of each topic's latest placed
+        self.state_src: tuple[int, int] | None = None   #: (src, stamp) of the latest state
+        self.complete_through = -1.0
+        self.mission_done = False        #: a true /mission_complete was recorded
         self.warned_lag = False
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
+        self._qos_seen: dict[str, list] = {}     #: topic -> QoS its publishers offered
         for topic, (type_name, latched) in TOPICS.items():
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                              reliability=ReliabilityPolicy.RELIABLE,
@@ -118,21 +144,78 @@ class BagRecorder(Node):
                 message_class(type_name), topic,
                 lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
         self.create_timer(0.5, self.flush, clock=Clock(clock_type=STEADY))
-        # Ready once every per-step subscription has matched its publisher: a sim started with
-        # wait_for_recorder waits for this, so the first messages are not missed.
+        # Ready once every per-step publisher has matched every subscription of its topic,
+        # as the publishers report (MatchedReport): a sim started with wait_for_recorder waits
+        # for this, so the first messages are not missed.
         self.ready = False
+        self.ready_logged_at = time.monotonic()
+        self.matched: dict[str, dict[str, int]] = {}     #: node -> {topic: matched count}
+        self.create_subscription(String, MATCHED_TOPIC, self.on_matched,
+                                 QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                                            durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.pub_ready = self.create_publisher(Bool, '/recorder_ready', LATCHED)
         self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
+        self.pub_complete = self.create_publisher(Float64, '/recorder_complete', LATCHED)
+        self.pub_complete.publish(Float64(data=-1.0))
+        self.create_timer(0.05, self.report_progress, clock=Clock(clock_type=STEADY))
         self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
 
+    def on_matched(self, msg: String) -> None:
+        """Take a node's matched-subscription counts (/step_matched)."""
+        try:
+            rep = json.loads(msg.data)
+            self.matched[str(rep['node'])] = {str(t): int(n)
+                                              for t, n in dict(rep['matched']).items()}
+        except (ValueError, KeyError, TypeError):
+            self.get_logger().warn('ignored a /step_matched message that is not a report',
+                                   throttle_duration_sec=5.0)
+
+    def unmatched(self) -> list[str]:
+        """Return the per-step topics not yet matched both ways, with why (empty: ready)."""
+        out = []
+        for topic in PER_STEP:
+            pubs = self.get_publishers_info_by_topic(topic)
+            if not pubs or self._subs[topic].get_publisher_count() < 1:
+                out.append('%s: no publisher matched' % topic)
+                continue
+            subs = self.count_subscribers(topic)
+            for info in pubs:
+                name = '/'.join(p for p in (info.node_namespace.rstrip('/'), info.node_name))
+                name = name if name.startswith('/') else '/' + name
+                have = self.matched.get(name, {}).get(topic)
+                if have is None or have < subs:
+                    out.append('%s: %s matched %s of %d subscriptions'
+                               % (topic, name, '?' if have is None else have, subs))
+        return out
+
     def check_ready(self) -> None:
-        """Publish /recorder_ready once all per-step topics have a matched publisher."""
+        """Publish /recorder_ready once every per-step publisher matched every reader (timer)."""
         if self.ready:
             return
-        if all(self._subs[t].get_publisher_count() >= 1 for t in PER_STEP):
+        missing = self.unmatched()
+        now = time.monotonic()
+        if missing and now - self.ready_logged_at >= 5.0:
+            self.ready_logged_at = now
+            self.get_logger().info('not ready: %s' % '; '.join(missing))
+        if not missing:
             self.ready = True
             self.pub_ready.publish(Bool(data=True))
-            self.get_logger().info('all per-step topics matched: ready')
+            self.get_logger().info('every per-step publisher has matched every subscription: '
+                                   'ready')
+
+    def report_progress(self) -> None:
+        """Publish /recorder_complete when a later state has all its answers (timer)."""
+        if self.state_src is None:
+            return
+        src, stamp = self.state_src
+        if all(self.latest_src.get(t, -1) > src for t in answer_topics()):
+            t = stamp * 1e-9
+            if t > self.complete_through:
+                self.complete_through = t
+                self.pub_complete.publish(Float64(data=float(t)))
+                if self.mission_done:
+                    self.get_logger().info('every per-step answer is in through t = %.1f s '
+                                           '(mission complete)' % t)
 
     def _offered(self, topic: str) -> list:
         out = []
@@ -147,13 +230,28 @@ class BagRecorder(Node):
     def on_message(self, topic: str, data: Any, info: dict) -> None:
         """Hand an arrival to the placer; write what it places."""
         data = bytes(data)
+        if topic == '/mission_complete' and len(data) > 4 and data[4]:
+            self.mission_done = True        # a std_msgs/Bool true (CDR: header, then the byte)
+        if topic not in self._qos_seen:
+            # Asked now, while the graph can be asked: the message may be written at the end.
+            self._qos_seen[topic] = self._offered(topic)
         stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
         # Sequence numbers count per publisher: only the per-step topics have one each.
         seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
-        placed = self.placer.on_message(topic, int(info.get('source_timestamp', 0)), data,
-                                        stamp, seq)
-        for t, log_time, raw in placed:
-            self._write(t, log_time, raw)
+        src = int(info.get('source_timestamp', 0))
+        self._place(self.first.on_message(topic, src, data, stamp, seq))
+
+    def _place(self, actions: list) -> None:
+        """Carry out FirstState's actions: place a message or only take its number."""
+        for place, (topic, src, data, stamp, seq) in actions:
+            if not place:
+                self.placer.note_sequence(topic, seq)
+                continue
+            for t, log_time, raw in self.placer.on_message(topic, src, data, stamp, seq):
+                self._write(t, log_time, raw)
+            self.latest_src[topic] = max(src, self.latest_src.get(topic, src))
+            if topic == STATE:
+                self.state_src = (src, stamp)
         if not self.warned_lag and self.placer.lost:
             self.warned_lag = True
             self.get_logger().warn('the recorder lags: DDS dropped messages it did not take in '
@@ -163,7 +261,7 @@ class BagRecorder(Node):
     def _write(self, topic: str, log_time: int, data: bytes) -> None:
         try:
             if topic not in self.writer.topics:
-                self.writer.add_topic(topic, TOPICS[topic][0], self._offered(topic))
+                self.writer.add_topic(topic, TOPICS[topic][0], self._qos_seen.get(topic, []))
             self.writer.write(topic, log_time, data)
         except (BagError, OSError) as exc:
             self.fail(exc)
@@ -194,6 +292,10 @@ class BagRecorder(Node):
         if rep['recovered_from_clock_ns']:
             parts.append('%d states placed from /clock (their /odom lost)'
                          % len(rep['recovered_from_clock_ns']))
+        for kind, what in (('missing', 'states without'), ('extra', 'states with two of')):
+            for topic, m in sorted(rep[kind].items()):
+                parts.append('%d %s %s between t = %.1f and %.1f s' % (
+                    m['count'], what, topic, m['first_ns'] * 1e-9, m['last_ns'] * 1e-9))
         if rep['holes_ns']:
             parts.append('%d messages not placed for sure between %s' % (
                 sum(rep['uncertain'].values()), ', '.join(
@@ -204,6 +306,7 @@ class BagRecorder(Node):
         """Write what is still held, store the placement report, close the bag, then the node."""
         if not self.writer.closed:
             try:
+                self._place(self.first.give_up())
                 for t, log_time, raw in self.placer.finish():
                     self._write(t, log_time, raw)
             except SystemExit:
@@ -227,9 +330,11 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
     ap.add_argument('--output', required=True, help='bag folder to create')
     ap.add_argument('--scenario', default=None, help='scenario file to store in the bag')
+    ap.add_argument('--lockstep', action='store_true', help='the sim runs in lockstep: every '
+                    'state must have every per-step answer for placement: exact')
     args = ap.parse_args(remove_ros_args(argv)[1:])
     try:
-        return run_node(lambda: BagRecorder(args.output, args.scenario), argv)
+        return run_node(lambda: BagRecorder(args.output, args.scenario, args.lockstep), argv)
     except (BagError, OSError) as exc:      # the bag folder cannot be created or written
         print('bag_recorder: cannot record to %s: %s' % (args.output, exc), file=sys.stderr)
         return 2

@@ -36,7 +36,9 @@ Modes
     ``lockstep`` (default): publish the state at t_k, wait for the rudder command it caused,
     integrate to t_k+1, publish again: deterministic and as fast as the machine allows. It
     starts once ``/odom`` has ``lockstep_min_subscribers`` subscribers and ``/rudder_cmd`` a
-    publisher (and, with ``wait_for_recorder``, once the recorder says ``/recorder_ready``).
+    publisher (and, with ``wait_for_recorder``, once the recorder says ``/recorder_ready``:
+    every per-step publisher, this node's included, has matched every subscription of its
+    topic, as each reports on ``/step_matched``; so no first message is lost).
     Until the first command arrives it republishes the initial state every
     ``lockstep_timeout`` (wall) seconds; afterwards a missing command makes it warn and step
     with the last command, so a dead controller cannot freeze a run silently.
