@@ -68,7 +68,8 @@ def test_test_depends_cover_the_imports_of_the_tests(pkg):
     tests = os.path.join(SRC, pkg, 'test')
     if not os.path.isdir(tests):
         pytest.skip('no tests')
-    code = dependency_keys(imported_modules(tests), pkg)
+    local = {f[:-3] for f in os.listdir(tests) if f.endswith('.py')}   # the tests' own helpers
+    code = dependency_keys(imported_modules(tests) - local, pkg)
     have = declared(pkg, ('exec_depend', 'depend', 'test_depend'))
     assert code - have == set(), 'test imports not declared in %s/package.xml' % pkg
 
