@@ -1,6 +1,6 @@
 """Placement of unstamped per-step messages under a lagging, lossy recorder (pure helper)."""
 
-import random
+from lockstep_data import arrivals
 
 from ship_bags.placement import StepPlacer
 
@@ -19,21 +19,6 @@ def publications(n):
             stamp = k * STEP if topic in ('/odom', '/clock', '/path_reference') else None
             out.append((topic, 1_000_000_000 + k * 1_000_000 + offset, stamp, k + 1,
                         b'%s %d' % (topic.encode(), k)))
-    return out
-
-
-def arrivals(pubs, seed, burst=40):
-    """Each topic in order, the topics in random bursts of up to ``burst`` (a lagging reader)."""
-    rng = random.Random(seed)
-    queues = {}
-    for p in pubs:
-        queues.setdefault(p[0], []).append(p)
-    out = []
-    while any(queues.values()):
-        topic = rng.choice([t for t, q in queues.items() if q])
-        k = rng.randint(1, burst)
-        out += queues[topic][:k]
-        del queues[topic][:k]
     return out
 
 

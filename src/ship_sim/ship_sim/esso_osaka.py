@@ -166,13 +166,7 @@ class EssoOsaka:
         det = a * d - b * c
         self.inv = (d / det, -b / det, -c / det, a / det)
         self.literal = p.model_variant == 'literal'
-        if current is None:
-            current = (p.current_speed, math.radians(p.current_direction_deg))
-        self.Vc, self.beta_c = current
-        #: the current's velocity in NED (north, east) [m/s]
-        xp = ops(self.beta_c)
-        self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
-        self.set_wind(p.wind_speed, math.radians(p.wind_direction_deg), on=p.wind_speed > 0.0)
+        self.set_environment(p, current)
         self._k = self._constants()
         #: the constants :meth:`forces` reads, in its order (locals cost less than dict lookups)
         self._kv = tuple(self._k[name] for name in (
@@ -214,6 +208,16 @@ class EssoOsaka:
         b = self.p.thrust_factor * T_UN * L ** 3 * u
         c = (T_UU * L * L - C_R * self.S) * u * u
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+
+    def set_environment(self, p: ShipParams, current: tuple[Any, Any] | None) -> None:
+        """Set the current (given, or the parameters') and the parameters' wind."""
+        if current is None:
+            current = (p.current_speed, math.radians(p.current_direction_deg))
+        self.Vc, self.beta_c = current
+        #: the current's velocity in NED (north, east) [m/s]
+        xp = ops(self.beta_c)
+        self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
+        self.set_wind(p.wind_speed, math.radians(p.wind_direction_deg), on=p.wind_speed > 0.0)
 
     def set_wind(self, speed: Any, from_rad: Any, on: bool = True) -> None:
         """

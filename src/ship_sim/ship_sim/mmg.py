@@ -163,12 +163,7 @@ class MmgEssoOsaka(EssoOsaka):
         d = IJ * q_m * L * L + self.xg ** 2 * m
         det = a * d - b * c
         self.inv = (d / det, -b / det, -c / det, a / det)
-        if current is None:
-            current = (p.current_speed, math.radians(p.current_direction_deg))
-        self.Vc, self.beta_c = current
-        xp = ops(self.beta_c)
-        self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
-        self.set_wind(p.wind_speed, math.radians(p.wind_direction_deg), on=p.wind_speed > 0.0)
+        self.set_environment(p, current)
         self.c0 = 0.0
 
     # --- auxiliaries --------------------------------------------------------------------------
