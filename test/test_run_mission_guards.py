@@ -85,8 +85,7 @@ def test_integers_reach_the_nodes_as_floats_and_the_time_limit_ends_the_run(tmp_
 
 def test_ctrl_c_stops_everything_with_130():
     with _mission('--scenario', 'paper_straight') as proc:
-        _domain(proc)
-        time.sleep(3.0)
+        _domain(proc)     # printed once every child has been started
         family = psutil.Process(proc.pid).children(recursive=True)
         assert len(family) >= 4
         proc.send_signal(signal.SIGINT)

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 from ship_bringup import processes
 from ship_common import domains
-from ship_common.interrupts import interruptible, note
+from ship_common.interrupts import interruptible, note, signal_name, signal_seen
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
@@ -351,6 +351,14 @@ def main(argv: list[str] | None = None) -> int:
     except FileNotFoundError as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         status = 2
+    except Exception:
+        # The signal's Interrupted, raised inside rclpy's message conversion, comes out as
+        # another exception (RuntimeError: Unable to convert call argument): still the signal.
+        sig = signal_seen()
+        if sig is None:
+            raise
+        print('\nrun_mission: %s: stopping' % signal_name(sig), file=sys.stderr)
+        status = 130
     finally:
         for s, h in old.items():
             signal.signal(s, signal.SIG_IGN)
