@@ -13,6 +13,7 @@
   <exec_depend>std_msgs</exec_depend>
 
   <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>lifecycle_msgs</test_depend>
   <test_depend>ship_testing</test_depend>
   <test_depend>python3-numpy</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -9,13 +9,16 @@
 
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>lifecycle_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_mission</exec_depend>
   <exec_depend>ship_sim</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>waypoint_manager</exec_depend>
+  <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 

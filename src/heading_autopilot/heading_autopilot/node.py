@@ -1,8 +1,9 @@
 """
 heading_autopilot node: the sliding-mode heading autopilot, eqs. (21)-(24).
 
-Subscribes
-    ``/odom`` (nav_msgs/Odometry): heading and yaw rate (ENU yaw, FLU angular z).
+Subscribes (relative names: ``-r __ns:=/NS`` moves them to ``/NS/...``)
+    ``/odom`` (nav_msgs/Odometry): heading and yaw rate (ENU yaw, FLU angular z); reliable or
+    best effort as ``odom_reliability`` says (``auto``: ship_common.qos_watch).
     ``/heading_ref`` (std_msgs/Float64): desired heading, ENU yaw [rad].
 Publishes
     ``/rudder_cmd`` (std_msgs/Float64): commanded rudder angle [rad], positive turns the ship to
@@ -18,7 +19,9 @@ no stamp, so its receive time on that clock is used), the node publishes 0.0 (ru
 amidships), says so on /diagnostics, and restarts the controller from the measured heading when
 inputs return.
 While ``/guidance_paused`` (std_msgs/Bool, transient local, from vf_guidance) is true it does
-the same at once: rudder amidships for each odometry, 'safe output: guidance paused'.
+the same at once: rudder amidships for each odometry, 'safe output: guidance paused'. It is a
+managed node (ship_common.lifecycle): deactivated, it publishes rudder amidships at once and for
+every odometry message until activated again.
 Likewise for an odometry stamp that goes backwards or jumps more than ``max_step`` ahead
 (:mod:`ship_common.stamp_guard`): the reference filter integrates over the step, so a bad
 stamp would ask it for an absurd number of substeps.
@@ -30,14 +33,16 @@ from typing import Any
 
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
-from rclpy.node import Node
 from std_msgs.msg import Bool, Float64
 
 from heading_autopilot.smc import autopilot_step, AutopilotParams, AutopilotState
 from ship_common.inputs import DataClock, FreshPair, InputWatchdog
+from ship_common.lifecycle import ManagedNode
 from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
                                       LATCHED, OK, ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
+from ship_common.qos import RELIABILITY_CHOICES
+from ship_common.qos_watch import QosWatch
 from ship_common.ros_conversions import (float64_msg, heading_from_topic, Measurement,
                                          MessageRefused, odometry_to_measurement)
 from ship_common.stamp_guard import StampGuard, step_since
@@ -58,18 +63,25 @@ class AutopilotNodeSettings:
                             'periods of 0.1 s); a longer step or a stamp going backwards '
                             'restarts the controller and holds the rudder amidships', 's',
                             0.0, 3600.0, low_open=True)
+    odom_reliability: str = param('auto', 'Reliability of the odometry subscription: auto '
+                                  '(reliable, best effort once a best-effort publisher '
+                                  'appears), reliable or best_effort', choices=RELIABILITY_CHOICES,
+                                  read_only=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""
         validate_fields(self)
 
 
-class AutopilotNode(Node):
-    """Thin node around :func:`heading_autopilot.smc.autopilot_step`."""
+class AutopilotNode(ManagedNode):
+    """Thin node around :func:`heading_autopilot.smc.autopilot_step` (a managed node)."""
 
     def __init__(self, **kwargs: Any) -> None:
         """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
         super().__init__('heading_autopilot', **kwargs)
+
+    def setup(self) -> None:
+        """Declare and validate the parameters; create the endpoints (lifecycle configure)."""
         self.settings = ParamBinding(self, AutopilotNodeSettings, on_change=self._new_settings)
         self.stamps = StampGuard(self.settings.value.max_step)
         self.params = ParamBinding(self, AutopilotParams)
@@ -79,15 +91,21 @@ class AutopilotNode(Node):
         self.watch = InputWatchdog((ODOM, HEADING))
         self.t_prev: float | None = None
         self.safe_reason = ''
-        self.pub = fast_publisher(self, Float64, '/rudder_cmd')
+        self.pub = fast_publisher(self, Float64, 'rudder_cmd')
         self.diag = Diagnostics(self, 'heading_autopilot: SMC')
-        fast_subscription(self, Odometry, '/odom', self.on_odom)
-        fast_subscription(self, Float64, '/heading_ref', self.on_heading)
+        self.qos = QosWatch(self, self.diag)
+        self.qos.sensor_subscription(Odometry, 'odom', self.on_odom,
+                                     self.settings.value.odom_reliability)
+        fast_subscription(self, Float64, 'heading_ref', self.on_heading)
         self.guidance_paused = False
-        self.create_subscription(Bool, '/guidance_paused', self.on_paused, LATCHED)
+        self.create_subscription(Bool, 'guidance_paused', self.on_paused, LATCHED)
         self.create_timer(self.settings.value.safe_output_period, self.check_inputs,
                           clock=Clock(clock_type=STEADY))
         self.diag.set(OK, 'waiting for /odom and /heading_ref')
+
+    def on_inactive(self) -> None:
+        """Deactivated: rudder amidships now, and for every state until activated."""
+        self.hold_safe('node inactive (lifecycle)')
 
     def _new_settings(self, settings: AutopilotNodeSettings) -> None:
         self.stamps.max_step = settings.max_step
@@ -119,6 +137,9 @@ class AutopilotNode(Node):
             return
         self.clock.saw(m.t)
         self.watch.fed(ODOM, m.t)
+        if not self.active:
+            self.hold_safe('node inactive (lifecycle)')   # one amidships command per state
+            return
         if self.guidance_paused:
             self.hold_safe('guidance paused')   # one amidships command per state (lockstep)
             return
@@ -132,6 +153,8 @@ class AutopilotNode(Node):
             self.hold_safe('non-finite heading reference')
             return
         self.watch.fed(HEADING, self._now())
+        if not self.active:
+            return
         pair = self.pair.put_b(heading_from_topic(msg.data))
         if pair is not None:
             self._compute(*pair)
@@ -180,7 +203,7 @@ class AutopilotNode(Node):
 
     def check_inputs(self) -> None:
         """Hold the safe output while odometry or the heading reference is stale."""
-        if self.guidance_paused:
+        if self.guidance_paused or not self.active:
             return
         stale = self.watch.stale(self._now(), self.settings.value.input_timeout)
         if stale:

@@ -4,7 +4,11 @@ bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 ``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
-keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched. A
+keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched; the
+sensor topics (/odom, /speed_through_water) turn best effort when their publisher is
+(ship_common.qos_watch). Names are relative: under ``-r __ns:=/NS`` it records ``/NS/odom``
+... and stores them under the suite's names (``/odom``), with the namespace in the bag's
+metadata and custom_data (``namespace``), so that the bag tools read it as any other bag. A
 topic's channel is registered at its first message with the QoS its publishers offer.
 
 Log times are sim time. /clock, /odom and /path_reference carry theirs. Any other message is
@@ -39,12 +43,15 @@ from ship_bags.placement import CLOCK, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_common.node_support import LATCHED, run_node, STEADY
 from ship_common.params import ParameterError
+from ship_common.qos_watch import QosWatch
 from ship_common.registry import per_step_topics, recorded_topics
 from ship_common.scenario import ScenarioError
 from ship_mission.suite_config import load_config
 
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
+#: the sensor topics (their publishers may be best effort: ship_common.qos_watch)
+SENSOR = {t.name for t in recorded_topics() if t.sensor}
 PER_STEP = per_step_topics()
 
 
@@ -98,24 +105,35 @@ class BagRecorder(Node):
     def __init__(self, output: str, scenario: str | None, **node_kw: Any) -> None:
         super().__init__('bag_recorder', **node_kw)
         record, custom = scenario_record(scenario)
+        if self.get_namespace() != '/':
+            # Topics are stored under the suite's names (/odom), as the bag tools read them;
+            # the namespace they were recorded in is stored beside them.
+            custom['namespace'] = record['namespace'] = self.get_namespace()
         self.writer = BagWriter(output, custom_data=custom, scenario_record=record)
         self.placer = StepPlacer()
         self.warned_lag = False
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
+        self.qos = QosWatch(self)
         for topic, (type_name, latched) in TOPICS.items():
+            if topic in SENSOR:     # reliable, or best effort for a best-effort source
+                self._subs[topic] = self.qos.sensor_subscription(
+                    message_class(type_name), topic.lstrip('/'),
+                    lambda data, info, t=topic: self.on_message(t, data, info), 'auto',
+                    depth=5000, raw=True)
+                continue
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                              else DurabilityPolicy.VOLATILE)
             self._subs[topic] = self.create_subscription(
-                message_class(type_name), topic,
+                message_class(type_name), topic.lstrip('/'),
                 lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
         self.create_timer(0.5, self.flush, clock=Clock(clock_type=STEADY))
         # Ready once every per-step subscription has matched its publisher: a sim started with
         # wait_for_recorder waits for this, so the first messages are not missed.
         self.ready = False
-        self.pub_ready = self.create_publisher(Bool, '/recorder_ready', LATCHED)
+        self.pub_ready = self.create_publisher(Bool, 'recorder_ready', LATCHED)
         self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
         self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
 
@@ -130,7 +148,7 @@ class BagRecorder(Node):
 
     def _offered(self, topic: str) -> list:
         out = []
-        for info in self.get_publishers_info_by_topic(topic):
+        for info in self.get_publishers_info_by_topic(self.resolve_topic_name(topic.lstrip('/'))):
             q = info.qos_profile
             out.append(qos_dict(
                 'reliable' if q.reliability == ReliabilityPolicy.RELIABLE else 'best_effort',

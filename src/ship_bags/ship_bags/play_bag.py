@@ -74,10 +74,11 @@ def main(argv: list[str] | None = None) -> int:
         qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                          else DurabilityPolicy.VOLATILE)
-        pubs[topic] = node.create_publisher(cls, topic, qos)
+        # Relative: ``--ros-args -r __ns:=/NS`` plays the bag into a namespace.
+        pubs[topic] = node.create_publisher(cls, topic.lstrip('/'), qos)
     clock_pub = None
     if '/clock' not in pubs and not args.no_clock:
-        clock_pub = node.create_publisher(Clock, '/clock', 10)
+        clock_pub = node.create_publisher(Clock, 'clock', 10)
     msgs = sorted(bag.messages, key=lambda m: m[1])
     if not bag.complete:
         print('play_bag: the bag was not closed cleanly; playing its %d readable messages'

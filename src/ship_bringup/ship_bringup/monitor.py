@@ -4,13 +4,20 @@ The supervisor's own node: watches the graph, progress and completion of a missi
 Besides progress it counts the publishers of the topics one mission has exactly one of
 (:data:`SINGLE_PUBLISHER`): a second /clock or /odom publisher (or a second guidance or
 autopilot) means another mission or a stray node shares the ROS_DOMAIN_ID, and the two would
-mix silently.
+mix silently. In a namespace (run_mission --namespace) it watches that namespace's topics and
+nodes only, so two missions share a domain. It also drives the nodes' lifecycle transitions
+(:meth:`Monitor.transition`) for a managed start.
 """
+
+import time
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Bool, Float64, String
 
@@ -25,11 +32,12 @@ SINGLE_PUBLISHER = ('/clock', '/odom', '/path_reference', '/heading_ref', '/rudd
 class Monitor:
     """A small rclpy node in the supervisor process (its own context)."""
 
-    def __init__(self) -> None:
+    def __init__(self, namespace: str = '') -> None:
         self.context = rclpy.Context()
         rclpy.init(args=[], context=self.context,
                    signal_handler_options=SignalHandlerOptions.NO)
-        self.node = Node('mission_monitor', context=self.context)
+        self.namespace = '/' + namespace.strip('/') if namespace.strip('/') else '/'
+        self.node = Node('mission_monitor', namespace=self.namespace, context=self.context)
         self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.sim_time = 0.0
@@ -37,13 +45,14 @@ class Monitor:
         self.leg = '-'
         self.complete = False
         self.failure = ''   # why the mission failed: /mission_failed, or an infeasible leg
-        self.node.create_subscription(Odometry, '/odom', self._odom, 10)
-        self.node.create_subscription(Float64, '/cross_track_error', self._cte, 10)
-        self.node.create_subscription(Bool, '/mission_complete', self._done, LATCHED)
+        # Best effort: it matches a reliable and a best-effort odometry source alike.
+        self.node.create_subscription(Odometry, 'odom', self._odom, qos_profile_sensor_data)
+        self.node.create_subscription(Float64, 'cross_track_error', self._cte, 10)
+        self.node.create_subscription(Bool, 'mission_complete', self._done, LATCHED)
         # Deep: a loaded machine can starve this process for seconds, and the waypoint
         # manager's verdict (an infeasible leg) is one message among every node's statuses.
-        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._diag, 1000)
-        self.node.create_subscription(String, '/mission_failed', self._failed, LATCHED)
+        self.node.create_subscription(DiagnosticArray, 'diagnostics', self._diag, 1000)
+        self.node.create_subscription(String, 'mission_failed', self._failed, LATCHED)
 
     def _odom(self, msg: Odometry) -> None:
         self.sim_time = to_seconds(msg.header.stamp.sec, msg.header.stamp.nanosec)
@@ -73,7 +82,8 @@ class Monitor:
 
     def missing(self, names: tuple[str, ...]) -> list[str]:
         """Nodes of ``names`` not (yet) in the graph."""
-        present = set(self.node.get_node_names())
+        present = {name for name, ns in self.node.get_node_names_and_namespaces()
+                   if ns == self.namespace}
         return [n for n in names if n not in present]
 
     def graph_ready(self, names: tuple[str, ...]) -> bool:
@@ -82,11 +92,49 @@ class Monitor:
 
     def publisher_counts(self, topics: tuple[str, ...] = SINGLE_PUBLISHER) -> dict[str, int]:
         """Return {topic: number of publishers in the graph}."""
-        return {t: self.node.count_publishers(t) for t in topics}
+        return {t: self.node.count_publishers(t.lstrip('/')) for t in topics}
 
     def progress_line(self) -> str:
         """One line: sim time, leg, cross-track error."""
         return 't = %7.1f s   leg %-5s   y_e = %+7.2f m' % (self.sim_time, self.leg, self.y_e)
+
+    def _call(self, srv_type: type, service: str, request: object, timeout: float) -> object:
+        """Call a service of this namespace; return the response, or None past ``timeout``."""
+        client = self.node.create_client(srv_type, service)
+        try:
+            end = time.monotonic() + timeout
+            while not client.service_is_ready():
+                if time.monotonic() > end:
+                    return None
+                self.spin(0.05)
+            future = client.call_async(request)
+            while not future.done():
+                if time.monotonic() > end:
+                    return None
+                self.spin(0.05)
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
+
+    def transition(self, node: str, label: str, timeout: float = 30.0) -> str | None:
+        """
+        Drive ``node`` through the lifecycle transition ``label`` (configure, activate ...).
+
+        Return None on success, else why not (no service, refused, the state it is in).
+        """
+        ids = {'configure': Transition.TRANSITION_CONFIGURE,
+               'activate': Transition.TRANSITION_ACTIVATE,
+               'deactivate': Transition.TRANSITION_DEACTIVATE,
+               'shutdown': Transition.TRANSITION_UNCONFIGURED_SHUTDOWN}
+        res = self._call(ChangeState, '%s/change_state' % node,
+                         ChangeState.Request(transition=Transition(id=ids[label])), timeout)
+        if res is None:
+            return '%s: no answer from %s/change_state within %.0f s' % (node, node, timeout)
+        if res.success:
+            return None
+        state = self._call(GetState, '%s/get_state' % node, GetState.Request(), timeout)
+        return '%s: %s failed (now %s; its log says why)' % (
+            node, label, state.current_state.label if state is not None else 'unknown')
 
     def close(self) -> None:
         """Destroy the node and shut its context down."""

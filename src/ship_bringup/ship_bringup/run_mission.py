@@ -13,16 +13,26 @@ leg infeasible (/diagnostics), a node dies, the sim-time limit or the wall-clock
 sim time stops advancing, a second /clock, /odom (or control-chain) publisher appears, or on
 Ctrl-C. Exit status: 0 only on completion; 1 on failure; 2 for a bad scenario or arguments
 (one line, before anything starts); 130 on Ctrl-C. No process outlives it.
+
+The nodes are managed (ship_common.lifecycle): started with ``autostart:=false``, they are
+configured (each validates its parameters) and then activated, the sim last, through their
+``change_state`` services; ``--unmanaged`` starts them active instead. ``--namespace NAME``
+puts the whole suite (nodes, topics, services, the recorder and the monitor) under ``/NAME``,
+locks (domain, namespace) instead of the domain, and watches for duplicate publishers in that
+namespace only: two missions in two namespaces can share one ``--domain-id``.
 """
 
 import argparse
 import math
 import os
+import re
 import signal
 import sys
 import tempfile
 import time
 from dataclasses import dataclass
+
+import yaml
 
 from ship_bringup import processes
 from ship_common import domains
@@ -34,18 +44,35 @@ from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, 
 from ship_sim.node import SimNodeSettings
 
 
-def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | None = None
-                 ) -> list[str]:
+def namespace_args(namespace: str) -> list[str]:
+    """
+    ROS arguments that put a node into ``namespace`` ('' or '/': none).
+
+    ``__ns`` moves every relative name; /clock is remapped too, since rclpy's sim-time
+    subscription is absolute and each namespace's sim owns its own time.
+    """
+    ns = namespace.strip('/')
+    if not ns:
+        return []
+    return ['-r', '__ns:=/%s' % ns, '-r', '/clock:=/%s/clock' % ns]
+
+
+def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | None = None,
+                 namespace: str = '', managed: bool = False) -> list[str]:
     """Command line of one suite node with the scenario file (and ship_sim's overrides)."""
     spec = node_spec(node)
     cmd = [processes.executable(spec.package, spec.executable), '--ros-args', '--params-file',
-           scenario_path]
+           scenario_path] + namespace_args(namespace)
+    if managed:
+        cmd += ['-p', 'autostart:=false']
     if node == 'ship_sim':
         for key, value in (sim_params or {}).items():
             cmd += ['-p', '%s:=%s' % (key, value)]
     return cmd
 
 
+#: Managed start: the order of activation (the producer of time last).
+ACTIVATE_ORDER = ('waypoint_manager', 'vf_guidance', 'heading_autopilot', 'ship_sim')
 #: ROS_DOMAIN_ID values Fast DDS accepts (its port formula overflows past 232).
 DOMAIN_ID = Spec('ROS_DOMAIN_ID', '', 0, 232)
 #: Limits of the supervisor's own options.
@@ -56,10 +83,44 @@ STALL_TIMEOUT = Spec('Wall time without sim-time progress that ends the mission'
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 
 
-def recorder_command(bag: str, scenario_path: str) -> list[str]:
+def recorder_command(bag: str, scenario_path: str, namespace: str = '') -> list[str]:
     """Command line of the bag recorder writing ``bag`` for the scenario file."""
     return [processes.executable('ship_bags', 'bag_recorder'), '--output', bag,
-            '--scenario', scenario_path, '--ros-args', '-p', 'use_sim_time:=true']
+            '--scenario', scenario_path, '--ros-args', '-p',
+            'use_sim_time:=true'] + namespace_args(namespace)
+
+
+#: A namespace: ROS name tokens (a letter or _, then letters, digits, _) joined by '/'.
+NAMESPACE_RE = re.compile(r'^/?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
+
+
+def namespace_arg(text: str) -> str:
+    """Argparse type: a ROS namespace, returned as '/a/b' ('' or '/' for none)."""
+    if text.strip('/') == '':
+        return ''
+    if not NAMESPACE_RE.match(text.rstrip('/')) or '__' in text:
+        raise argparse.ArgumentTypeError(
+            'invalid namespace %r: ROS name tokens (letters, digits, _; not starting with a '
+            'digit) separated by /' % text)
+    return '/' + text.strip('/')
+
+
+def namespace_params_file(path: str, namespace: str) -> str:
+    """
+    Rewrite a parameter file's node sections for ``namespace`` (``ship_sim`` -> ``/NS/ship_sim``).
+
+    rcl matches a section by the node's fully qualified name: ``ship_sim`` means
+    ``/ship_sim``, which a node in a namespace is not. ``/**`` (every node) stays.
+    """
+    if not namespace:
+        return path
+    with open(path, encoding='utf-8') as f:
+        doc = yaml.safe_load(f)
+    out = {('%s/%s' % (namespace, k) if not k.startswith('/') else k): v
+           for k, v in doc.items()}
+    with open(path, 'w', encoding='utf-8') as f:
+        yaml.safe_dump(out, f, sort_keys=False)
+    return path
 
 
 def start_node(name: str, cmd: list[str], env: dict[str, str], log_dir: str,
@@ -128,13 +189,16 @@ def default_stall_timeout(mode: str, real_time_factor: float, control_period: fl
     return 30.0
 
 
-def publisher_fault(counts: dict[str, int], domain_id: int) -> str | None:
+def publisher_fault(counts: dict[str, int], domain_id: int, namespace: str = ''
+                    ) -> str | None:
     """Reason to stop when a topic of one publisher has more (another mission on the domain)."""
-    extra = ['%s has %d publishers' % (t, n) for t, n in sorted(counts.items()) if n > 1]
+    extra = ['%s%s has %d publishers' % (namespace, t, n) for t, n in sorted(counts.items())
+             if n > 1]
     if not extra:
         return None
-    return ('%s: another mission or node publishes on ROS_DOMAIN_ID %d, and the two would mix'
-            % (', '.join(extra), domain_id))
+    return ('%s: another mission or node publishes on ROS_DOMAIN_ID %d%s, and the two would mix'
+            % (', '.join(extra), domain_id,
+               ' in namespace %s' % namespace if namespace else ''))
 
 
 @dataclass
@@ -215,6 +279,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
                     'ROS_STATIC_PEERS passes through)')
     ap.add_argument('--startup-timeout', default=30.0, type=_number(STARTUP_TIMEOUT),
                     help='wall seconds to wait for the graph')
+    ap.add_argument('--namespace', default='', type=namespace_arg,
+                    help='ROS namespace of the suite (every topic, node and service under '
+                    '/NAME); two missions in two namespaces may share a --domain-id')
+    ap.add_argument('--unmanaged', action='store_true',
+                    help='start the nodes active (autostart), as ros2 run does, instead of '
+                    'driving their lifecycle transitions (configure, then activate)')
     ap.add_argument('--quiet', action='store_true', help='no progress line')
     return ap.parse_args(argv)
 
@@ -244,10 +314,11 @@ def preflight(args: argparse.Namespace) -> tuple:
             raise UsageError('cannot write the bag: %s' % problem)
     if args.domain_id is not None:
         domain = args.domain_id
-        if not domains.lock_domain_id(domain):
-            raise UsageError('ROS_DOMAIN_ID %d is in use by another mission on this machine '
+        if not domains.lock_domain_id(domain, args.namespace):
+            raise UsageError('ROS_DOMAIN_ID %d%s is in use by another mission on this machine '
                              '(%s is locked); give another --domain-id or leave it out'
-                             % (domain, domains.domain_lock_path(domain)))
+                             % (domain, ' namespace %s' % args.namespace if args.namespace
+                                else '', domains.domain_lock_path(domain, args.namespace)))
     else:
         try:
             domain = domains.claim_domain_id()
@@ -271,10 +342,12 @@ def main(argv: list[str] | None = None) -> int:
                       'lockstep_min_subscribers': str(n_subs),
                       'wait_for_recorder': 'true' if bag else 'false'}
         # The checked scenario, each value in its parameter's type, is what the nodes read.
-        params_file = write_params_file(cfg, os.path.join(log_dir, 'params.yaml'))
-        commands = [(node, node_command(node, params_file, sim_params)) for node in SUITE_NODES]
+        params_file = namespace_params_file(
+            write_params_file(cfg, os.path.join(log_dir, 'params.yaml')), args.namespace)
+        commands = [(node, node_command(node, params_file, sim_params, args.namespace,
+                                        managed=not args.unmanaged)) for node in SUITE_NODES]
         if bag:
-            commands.insert(0, ('recorder', recorder_command(bag, cfg.path)))
+            commands.insert(0, ('recorder', recorder_command(bag, cfg.path, args.namespace)))
     except (UsageError, FileNotFoundError, OSError) as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         return 2
@@ -292,11 +365,12 @@ def main(argv: list[str] | None = None) -> int:
     status = 1
     try:
         from ship_bringup.monitor import Monitor
-        monitor = Monitor()
+        monitor = Monitor(args.namespace)
         for name, cmd in commands:
             children.append(start_node(name, cmd, env, log_dir))
-        print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d%s, logs in %s%s'
+        print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d%s%s, logs in %s%s'
               % (cfg.name, cfg.mission.title, args.mode, domain,
+                 ', namespace %s' % args.namespace if args.namespace else '',
                  '' if args.discovery_range == 'LOCALHOST'
                  else ', discovery %s' % args.discovery_range, log_dir,
                  ', bag %s' % bag if bag else ''), flush=True)
@@ -341,6 +415,15 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             return stop('the graph did not come up within %.0f s (missing: %s)'
                         % (args.startup_timeout, ', '.join(monitor.missing(SUITE_NODES))))
         monitor.spin(0.05)
+    if not args.unmanaged:
+        # Managed start: configure every node (each validates its parameters), then activate
+        # them, the sim last (its start gate opens once the chain is active).
+        for label, order in (('configure', SUITE_NODES), ('activate', ACTIVATE_ORDER)):
+            for node in order:
+                why = monitor.transition(node, label, args.startup_timeout)
+                if why:
+                    dead = [c for c in children if c.proc.poll() is not None]
+                    return report_dead(dead) if dead else stop(why)
     last_print = -1e9
     last_graph = -1e9
     while True:
@@ -353,7 +436,7 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
         wall = time.monotonic() - t0
         if wall - last_graph >= 0.5:
             last_graph = wall
-            reason = publisher_fault(monitor.publisher_counts(), domain)
+            reason = publisher_fault(monitor.publisher_counts(), domain, args.namespace)
             if reason:
                 return stop(reason)
         line = monitor.progress_line()

@@ -75,6 +75,8 @@ def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], 
     ap.add_argument('--file', help='YAML file with waypoints_ned / waypoints_enu, or a '
                     'scenario file')
     ap.add_argument('--frame-id', default='map', help='frame of the Path (default: map)')
+    ap.add_argument('--namespace', default='', help='namespace of the suite (run_mission '
+                    '--namespace): publish on /NAME/waypoints')
     ap.add_argument('--timeout', type=float, default=10.0,
                     help='wall seconds to wait for a subscriber and the acknowledgement')
     args = ap.parse_args(argv)
@@ -106,14 +108,15 @@ def main(argv: list[str] | None = None) -> int:
     from ship_common.node_support import LATCHED
     from ship_common.ros_conversions import fill_path
     rclpy.init(args=[])
-    node = rclpy.create_node('send_waypoints')
+    node = rclpy.create_node('send_waypoints', namespace='/' + args.namespace.strip('/'))
     try:
-        pub = node.create_publisher(Path, '/waypoints', LATCHED)
+        pub = node.create_publisher(Path, 'waypoints', LATCHED)
         end = time.monotonic() + args.timeout
         while pub.get_subscription_count() < 1:
             if time.monotonic() > end:
-                print('send_waypoints: no subscriber on /waypoints within %.0f s (is the '
-                      'waypoint manager running, on this ROS_DOMAIN_ID?)' % args.timeout,
+                print('send_waypoints: no subscriber on %s within %.0f s (is the '
+                      'waypoint manager running, on this ROS_DOMAIN_ID?)'
+                      % (pub.topic_name, args.timeout),
                       file=sys.stderr)
                 return 1
             rclpy.spin_once(node, timeout_sec=0.05)
@@ -122,8 +125,8 @@ def main(argv: list[str] | None = None) -> int:
                 seconds=max(end - time.monotonic(), 1.0))):
             print('send_waypoints: /waypoints was not acknowledged', file=sys.stderr)
             return 1
-        print('send_waypoints: sent %d waypoints (%d legs) on /waypoints in %s'
-              % (len(pts), len(pts) - 1, args.frame_id))
+        print('send_waypoints: sent %d waypoints (%d legs) on %s in %s'
+              % (len(pts), len(pts) - 1, pub.topic_name, args.frame_id))
         return 0
     finally:
         node.destroy_node()

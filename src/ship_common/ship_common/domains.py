@@ -15,26 +15,33 @@ import os
 import sys
 from typing import IO
 
-_HELD: dict[int, IO] = {}
+_HELD: dict[int | tuple[int, str], IO] = {}    #: id, or (id, namespace), -> its lock file
 _NEXT: dict[tuple[int, int], int] = {}    #: where the next claim of a range starts
 
 
-def domain_lock_path(domain_id: int) -> str:
-    """Lock file of a ROS_DOMAIN_ID on this machine."""
-    return '/tmp/vf-path-following-domain-%d.lock' % domain_id
+def domain_lock_path(domain_id: int, namespace: str = '') -> str:
+    """
+    Lock file of a ROS_DOMAIN_ID on this machine, or of one namespace on it.
+
+    Two missions in two namespaces (run_mission --namespace) may share a domain: each locks
+    (domain, namespace), not the domain.
+    """
+    ns = namespace.strip('/').replace('/', '+')
+    return '/tmp/vf-path-following-domain-%d%s.lock' % (domain_id, '-ns-' + ns if ns else '')
 
 
-def lock_domain_id(domain_id: int) -> bool:
+def lock_domain_id(domain_id: int, namespace: str = '') -> bool:
     """Take the lock of ``domain_id`` until :func:`release_domain_id` or this process ends."""
-    if domain_id in _HELD:
+    key = (domain_id, namespace.strip('/')) if namespace.strip('/') else domain_id
+    if key in _HELD:
         return False           # held here already: one claim per id, as across processes
-    f = open(domain_lock_path(domain_id), 'w')
+    f = open(domain_lock_path(domain_id, namespace), 'w')
     try:
         fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
         f.close()
         return False
-    _HELD[domain_id] = f
+    _HELD[key] = f
     return True
 
 

@@ -78,6 +78,22 @@ def _to_python(param: Parameter, default: Any) -> Any:
 #: node converts the types (rclpy hands every pre-set callback the whole list and joins what
 #: they return, so one callback per binding would duplicate the parameters).
 _TYPED: 'weakref.WeakKeyDictionary[Node, dict[str, Any]]' = weakref.WeakKeyDictionary()
+#: node -> its ParamBindings in creation order (a managed node drops those of a failed configure)
+_BINDINGS: 'weakref.WeakKeyDictionary[Node, list]' = weakref.WeakKeyDictionary()
+
+
+def binding_count(node: Node) -> int:
+    """Return how many ParamBindings ``node`` has."""
+    return len(_BINDINGS.get(node, []))
+
+
+def drop_bindings(node: Node, since: int) -> None:
+    """Remove the set-callbacks of the bindings made after the first ``since`` ones."""
+    bindings = _BINDINGS.get(node, [])
+    for b in bindings[since:]:
+        node.remove_on_set_parameters_callback(b._validate)
+        node.remove_post_set_parameters_callback(b._apply)
+    del bindings[since:]
 
 
 def _to_ros(value: Any) -> Any:
@@ -98,6 +114,8 @@ def _coerce_types(node: Node, params: list[Parameter]) -> list[Parameter]:
 
 def _declare(node: Node, name: str, default: Any, spec: Spec) -> Parameter:
     """Declare one parameter; an int given for a float one is taken as that float."""
+    if node.has_parameter(name):     # a managed node's second configure: the value set since
+        return node.get_parameter(name)
     desc = _descriptor(name, default, spec)
     if isinstance(default, tuple) and not default:
         value: Any = Parameter.Type.DOUBLE_ARRAY
@@ -145,6 +163,7 @@ class ParamBinding(Generic[T]):
         self._pending: T | None = None
         node.add_on_set_parameters_callback(self._validate)
         node.add_post_set_parameters_callback(self._apply)
+        _BINDINGS.setdefault(node, []).append(self)
 
     def _build(self, values: dict[str, Any]) -> T:
         obj = self.cls(**values)
@@ -215,15 +234,21 @@ def fast_subscription(node: Node, msg_type: Any, topic: str, callback: Callable,
 
 
 class Diagnostics:
-    """One DiagnosticStatus per node on /diagnostics, published about 1 Hz (steady clock)."""
+    """
+    One DiagnosticStatus per node on diagnostics, published about 1 Hz (steady clock).
+
+    The topic name is relative (``/NS/diagnostics`` under ``-r __ns:=/NS``). ``set_extra``
+    adds a status of its own beside the node's (``<name>: <part>``, e.g. the QoS watch's).
+    """
 
     def __init__(self, node: Node, name: str, period: float = 1.0) -> None:
         self.node = node
         self.name = name
-        self.pub = node.create_publisher(DiagnosticArray, '/diagnostics', 10)
+        self.pub = node.create_publisher(DiagnosticArray, 'diagnostics', 10)
         self.level: bytes = OK
         self.message = 'starting'
         self.values: dict[str, Any] = {}
+        self.extra: dict[str, tuple[bytes, str, dict[str, Any]]] = {}
         self.timer = node.create_timer(period, self.publish, clock=Clock(clock_type=STEADY))
 
     def set(self, level: bytes, message: str, **values: Any) -> None:
@@ -240,7 +265,16 @@ class Diagnostics:
                               hardware_id=self.node.get_fully_qualified_name())
         st.values = [KeyValue(key=k, value=_fmt(v)) for k, v in sorted(self.values.items())]
         msg.status = [st]
+        for part, (level, message, values) in sorted(self.extra.items()):
+            msg.status.append(DiagnosticStatus(
+                level=level, name='%s: %s' % (self.name.split(':')[0], part), message=message,
+                hardware_id=st.hardware_id,
+                values=[KeyValue(key=k, value=_fmt(v)) for k, v in sorted(values.items())]))
         self.pub.publish(msg)
+
+    def set_extra(self, part: str, level: bytes, message: str, **values: Any) -> None:
+        """Set the extra status ``part`` (replaces its values)."""
+        self.extra[part] = (level, message, values)
 
 
 def make_executor(context: Any = None) -> Any:

@@ -23,6 +23,28 @@ class TopicSpec:
     sparse: bool = False      #: per-step, but only every few steps (``/clock``)
     column: str = ''          #: time-series column of a Float64 topic (ship_mission.time_series)
     recorded: bool = True     #: the bag recorder records it
+    sensor: bool = False      #: a sensor-like input: subscriptions accept best-effort sources
+    depth: int = 1000         #: history depth (keep last) of its publishers (STEP_DEPTH)
+
+    @property
+    def relative(self) -> str:
+        """Return the name the nodes use, relative (``odom``): it follows ``-r __ns:=/NS``."""
+        return self.name.lstrip('/')
+
+    def qos(self) -> str:
+        """
+        Return the QoS of its publishers and subscriptions in words (the docs' topic table).
+
+        Publishers are reliable; a latched topic is transient local with depth 1. A sensor topic's
+        subscriptions choose their reliability with a parameter (``auto`` by default: reliable,
+        best effort once a best-effort publisher appears, see ship_common.qos).
+        """
+        durability = 'transient local' if self.latched else 'volatile'
+        depth = 1 if self.latched else self.depth
+        text = 'reliable, %s, keep last %d' % (durability, depth)
+        if self.sensor:
+            text += '; subscriptions: auto (reliable or best effort)'
+        return text
 
 
 TOPICS: tuple[TopicSpec, ...] = (
@@ -31,14 +53,14 @@ TOPICS: tuple[TopicSpec, ...] = (
               'in their stamps)', per_step=True, sparse=True),
     TopicSpec('/odom', 'nav_msgs/msg/Odometry', 'ship_sim',
               'pose in map (ENU), twist in base_link (FLU), velocity over ground; stamp = sim '
-              'time of the state', per_step=True),
+              'time of the state', per_step=True, sensor=True),
     TopicSpec('/rudder_angle', 'std_msgs/msg/Float64', 'ship_sim',
               'actual rudder angle after the servo [rad], positive turns to starboard',
               per_step=True, column='delta'),
     TopicSpec('/shaft_speed', 'std_msgs/msg/Float64', 'ship_sim',
               'propeller shaft speed set by the governor [rev/s]', per_step=True, column='n'),
     TopicSpec('/speed_through_water', 'std_msgs/msg/Float64', 'ship_sim',
-              'surge speed through the water u_r [m/s], as a log measures it'),
+              'surge speed through the water u_r [m/s], as a log measures it', sensor=True),
     TopicSpec('/path', 'nav_msgs/msg/Path', 'waypoint_manager', 'planned path in map (ENU)',
               latched=True),
     TopicSpec('/path_reference', 'geometry_msgs/msg/PoseStamped', 'waypoint_manager',
@@ -52,7 +74,7 @@ TOPICS: tuple[TopicSpec, ...] = (
               'estimated ocean current in map (ENU) [m/s]'),
     TopicSpec('/waypoints', 'nav_msgs/msg/Path', '',
               'new waypoints in map (ENU) at run time (a user or send_waypoints)',
-              recorded=False),
+              recorded=False, depth=10),
     TopicSpec('/heading_ref', 'std_msgs/msg/Float64', 'vf_guidance',
               'desired heading psi_d of eq. (43), ENU yaw [rad]', per_step=True, column='psi_d'),
     TopicSpec('/guidance_paused', 'std_msgs/msg/Bool', 'vf_guidance',
@@ -64,7 +86,8 @@ TOPICS: tuple[TopicSpec, ...] = (
               'commanded rudder angle [rad], positive turns to starboard, limited to +-35 deg',
               per_step=True, column='delta_c'),
     TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', '',
-              'every node: state worth seeing, stale or dropped inputs'),
+              'every node: state worth seeing, stale or dropped inputs; incompatible QoS',
+              depth=10),
     TopicSpec('/recorder_ready', 'std_msgs/msg/Bool', 'bag_recorder',
               'true once every per-step topic is matched', latched=True, recorded=False),
 )

@@ -37,6 +37,12 @@ Modes
     with the last command, so a dead controller cannot freeze a run silently.
     ``realtime``: step on a wall-clock timer at ``control_period / real_time_factor`` with the
     latest command, as a real ship would.
+
+Names are relative (``-r __ns:=/NS`` moves every topic, /clock too, to ``/NS/...``; the other
+nodes' sim-time subscription is remapped with ``-r /clock:=/NS/clock``, as run_mission
+--namespace does). ``sensor_reliability: best_effort`` publishes /odom and /speed_through_water
+best effort, as a sensor driver with sensor-data QoS does. It is a managed node
+(ship_common.lifecycle): inactive, it does not step (the state holds) and its start gate waits.
 """
 
 import math
@@ -46,14 +52,16 @@ from typing import Any
 
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
-from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Bool, Float64, String
 
+from ship_common.lifecycle import ManagedNode
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
-                                      ParamBinding, run_node, STEADY, WARN)
+                                      ParamBinding, run_node, STEADY, STEP_DEPTH, WARN)
 from ship_common.params import param, validate_fields
+from ship_common.qos_watch import QosWatch
 from ship_common.ros_conversions import fill_clock, fill_odometry, float64_msg
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import (advance, EssoOsaka, GovernorState, initial_state,
@@ -97,18 +105,25 @@ class SimNodeSettings:
                                            'ends at the final state')
     frame_id: str = param('map', 'World frame of /odom (ENU)')
     child_frame_id: str = param('base_link', 'Body frame of /odom twist (FLU)')
+    sensor_reliability: str = param(
+        'reliable', 'Reliability of the /odom and /speed_through_water publishers: reliable, or '
+        'best_effort as a sensor driver with sensor-data QoS publishes (REP 2003)',
+        choices=('reliable', 'best_effort'), read_only=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""
         validate_fields(self)
 
 
-class ShipSimNode(Node):
-    """Thin node around :class:`ship_sim.esso_osaka.EssoOsaka`."""
+class ShipSimNode(ManagedNode):
+    """Thin node around :class:`ship_sim.esso_osaka.EssoOsaka` (a managed node)."""
 
     def __init__(self, **kwargs: Any) -> None:
         """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
         super().__init__('ship_sim', **kwargs)
+
+    def setup(self) -> None:
+        """Declare and validate the parameters; create the endpoints (lifecycle configure)."""
         # The sim owns /clock: its own clock is wall time even when the scenario's shared
         # section sets use_sim_time for every node.
         self.set_parameters([Parameter('use_sim_time', value=False)])
@@ -129,18 +144,22 @@ class ShipSimNode(Node):
         self.sent_at = 0.0
         self.clock_sent_ns: int | None = None   # sim time of the last /clock [ns]
         self.wall_start = 0.0
-        self.pub_clock = fast_publisher(self, ClockMsg, '/clock')
-        self.pub_odom = fast_publisher(self, Odometry, '/odom')
-        self.pub_rudder = fast_publisher(self, Float64, '/rudder_angle')
-        self.pub_shaft = fast_publisher(self, Float64, '/shaft_speed')
-        self.pub_log = fast_publisher(self, Float64, '/speed_through_water')
+        sensor = QoSProfile(depth=STEP_DEPTH, reliability=ReliabilityPolicy.BEST_EFFORT
+                            if self.settings.value.sensor_reliability == 'best_effort'
+                            else ReliabilityPolicy.RELIABLE)
+        self.pub_clock = fast_publisher(self, ClockMsg, 'clock')
+        self.pub_odom = fast_publisher(self, Odometry, 'odom', sensor)
+        self.pub_rudder = fast_publisher(self, Float64, 'rudder_angle')
+        self.pub_shaft = fast_publisher(self, Float64, 'shaft_speed')
+        self.pub_log = fast_publisher(self, Float64, 'speed_through_water', sensor)
         self.diag = Diagnostics(self, 'ship_sim: plant')
-        fast_subscription(self, Float64, '/rudder_cmd', self.on_cmd)
+        self.qos = QosWatch(self, self.diag)
+        fast_subscription(self, Float64, 'rudder_cmd', self.on_cmd)
         self.halted = False
-        self.create_subscription(Bool, '/mission_complete', self.on_complete, LATCHED)
-        self.create_subscription(String, '/mission_failed', self.on_failed, LATCHED)
+        self.create_subscription(Bool, 'mission_complete', self.on_complete, LATCHED)
+        self.create_subscription(String, 'mission_failed', self.on_failed, LATCHED)
         self.recorder_ready = False
-        self.create_subscription(Bool, '/recorder_ready', self.on_recorder_ready, LATCHED)
+        self.create_subscription(Bool, 'recorder_ready', self.on_recorder_ready, LATCHED)
         steady = Clock(clock_type=STEADY)
         s = self.settings.value
         if s.mode == 'lockstep':
@@ -237,7 +256,8 @@ class ShipSimNode(Node):
             value = 0.0
         self.cmd = value
         self.got_command = True
-        if self.settings.value.mode == 'lockstep' and self.running and not self.halted:
+        if (self.settings.value.mode == 'lockstep' and self.running and not self.halted
+                and self.active):
             self.step()
             self.publish_state()
 
@@ -251,8 +271,8 @@ class ShipSimNode(Node):
         s = self.settings.value
         gs = GateSettings(s.mode == 'lockstep', s.lockstep_min_subscribers, s.wait_for_recorder,
                           s.start_delay)
-        inputs = GateInputs(self.count_subscribers('/odom'),
-                            self.count_publishers('/rudder_cmd'), self.recorder_ready)
+        inputs = GateInputs(self.count_subscribers('odom'),
+                            self.count_publishers('rudder_cmd'), self.recorder_ready)
         now = time.monotonic()
         self.gate = gate_step(self.gate, now, inputs, gs)
         if self.gate.phase == WAITING:
@@ -274,6 +294,8 @@ class ShipSimNode(Node):
         """Start gate, then the lockstep watchdog."""
         now = time.monotonic()
         s = self.settings.value
+        if not self.active:
+            return      # inactive (lifecycle): the ship's state holds
         if not self.running:
             self._advance_gate()
             return
@@ -295,6 +317,8 @@ class ShipSimNode(Node):
 
     def realtime_tick(self) -> None:
         """Realtime mode: one step per tick with the latest command."""
+        if not self.active:
+            return
         if not self.running:
             self._advance_gate()
             return

@@ -1,8 +1,9 @@
 """
 vf_guidance node: the time-varying vector-field law, eqs. (6), (13) and (43), or a baseline.
 
-Subscribes
-    ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), velocity over ground in ``base_link``.
+Subscribes (relative names: ``-r __ns:=/NS`` moves them to ``/NS/...``)
+    ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), velocity over ground in ``base_link``;
+    reliable or best effort as ``odom_reliability`` says (``auto``: ship_common.qos_watch).
     ``/path_reference`` (geometry_msgs/PoseStamped): path-tangential frame, same stamp.
 Publishes
     ``/heading_ref`` (std_msgs/Float64): desired heading psi_d of eq. (43) as an ENU yaw
@@ -31,7 +32,8 @@ crab-angle filter) lives here between evaluations; a run-time change of ``guidan
 Services (std_srvs/Trigger) ``~/pause`` and ``~/resume`` (``/vf_guidance/pause``,
 ``/vf_guidance/resume``): paused, no heading reference is published, the latched
 ``/guidance_paused`` (std_msgs/Bool) is true, and the autopilot holds the rudder amidships at
-once (it listens to /guidance_paused, so it need not wait for its input timeout).
+once (it listens to /guidance_paused, so it need not wait for its input timeout). It is a
+managed node (ship_common.lifecycle): inactive, it behaves as paused.
 """
 
 import math
@@ -41,14 +43,16 @@ from typing import Any
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
-from rclpy.node import Node
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 
 from ship_common.inputs import DataClock, is_stale, StampPairer
+from ship_common.lifecycle import ManagedNode
 from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED,
                                       OK, ParamBinding, run_node, STEADY, WARN)
 from ship_common.params import param, validate_fields
+from ship_common.qos import RELIABILITY_CHOICES
+from ship_common.qos_watch import QosWatch
 from ship_common.ros_conversions import (float64_msg, heading_to_topic, Measurement,
                                          MessageRefused, odometry_to_measurement,
                                          path_reference_to_ned, PathPose,
@@ -69,18 +73,25 @@ class GuidanceNodeSettings:
                             'the odometry went stale in between); odometry stamped further '
                             'ahead, or going backwards, is dropped', 's', 0.0, 3600.0,
                             low_open=True)
+    odom_reliability: str = param('auto', 'Reliability of the odometry subscription: auto '
+                                  '(reliable, best effort once a best-effort publisher '
+                                  'appears), reliable or best_effort', choices=RELIABILITY_CHOICES,
+                                  read_only=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""
         validate_fields(self)
 
 
-class GuidanceNode(Node):
-    """Thin node around :func:`vf_guidance.guidance.guidance`."""
+class GuidanceNode(ManagedNode):
+    """Thin node around :func:`vf_guidance.guidance.guidance` (a managed node)."""
 
     def __init__(self, **kwargs: Any) -> None:
         """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
         super().__init__('vf_guidance', **kwargs)
+
+    def setup(self) -> None:
+        """Declare and validate the parameters; create the endpoints (lifecycle configure)."""
         self.settings = ParamBinding(
             self, GuidanceNodeSettings,
             on_change=lambda st: setattr(self.stamps, 'max_step', st.max_step))
@@ -94,26 +105,30 @@ class GuidanceNode(Node):
         self.clock = DataClock()      # .stamp: the newest accepted odometry stamp [s]
         self.dropped = 0
         self.stale = False
-        self.pub_heading = fast_publisher(self, Float64, '/heading_ref')
-        self.pub_cte = fast_publisher(self, Float64, '/cross_track_error')
+        self.pub_heading = fast_publisher(self, Float64, 'heading_ref')
+        self.pub_cte = fast_publisher(self, Float64, 'cross_track_error')
         self.diag = Diagnostics(self, 'vf_guidance: law')
-        fast_subscription(self, Odometry, '/odom', self.on_odom)
-        fast_subscription(self, PoseStamped, '/path_reference', self.on_ref)
+        self.qos = QosWatch(self, self.diag)
+        self.qos.sensor_subscription(Odometry, 'odom', self.on_odom,
+                                     self.settings.value.odom_reliability)
+        fast_subscription(self, PoseStamped, 'path_reference', self.on_ref)
         self.create_timer(0.1, self.check_stale, clock=Clock(clock_type=STEADY))
         self.diag.set(OK, 'waiting for /odom and /path_reference',
                       guidance_law=self.params.value.guidance_law)
         self.get_logger().info('guidance law: %s' % self.params.value.guidance_law)
-        self.active = (self.params.value.guidance_law, self.params.value.crab_source)
+        self.active_law = (self.params.value.guidance_law, self.params.value.crab_source)
         self.paused = False
-        self.pub_paused = self.create_publisher(Bool, '/guidance_paused', LATCHED)
-        self.pub_paused.publish(Bool(data=False))
+        self.pub_paused = self.create_publisher(Bool, 'guidance_paused', LATCHED)
+        # A managed start is paused until activated: the autopilot holds the rudder amidships.
+        self.paused_sent: bool | None = None
+        self._publish_paused(not self.lifecycle.value.autostart)
         self.create_service(Trigger, '~/pause', lambda req, res: self._set_paused(True, res))
         self.create_service(Trigger, '~/resume', lambda req, res: self._set_paused(False, res))
 
     def _set_paused(self, paused: bool, res: Trigger.Response) -> Trigger.Response:
         """Pause or resume the heading reference; answer the Trigger service."""
         was, self.paused = self.paused, paused
-        self.pub_paused.publish(Bool(data=paused))
+        self._publish_paused(paused or not self.active)
         res.success = True
         res.message = ('%s: %s' % ('already' if was == paused else 'now',
                                    'paused, no heading reference (autopilot holds rudder '
@@ -126,14 +141,30 @@ class GuidanceNode(Node):
         self.diag.publish()
         return res
 
+    def on_active(self) -> None:
+        """Activated: the heading reference resumes (unless paused by ~/pause)."""
+        self._publish_paused(self.paused)
+
+    def _publish_paused(self, paused: bool) -> None:
+        """Publish the latched /guidance_paused when it changes."""
+        if paused != self.paused_sent:
+            self.pub_paused.publish(Bool(data=paused))
+            self.paused_sent = paused
+
+    def on_inactive(self) -> None:
+        """Deactivated: no heading reference; /guidance_paused true (rudder amidships)."""
+        self._publish_paused(True)
+        self.diag.set(WARN, 'inactive (lifecycle): no heading reference')
+        self.diag.publish()
+
     def on_params(self, new: GuidanceParams) -> None:
         """Restart the law's state when the law or the crab-angle source changed."""
         active = (new.guidance_law, new.crab_source)
-        if active == self.active:
+        if active == self.active_law:
             return
         what = 'guidance law %s -> %s, crab source %s -> %s: state reset' % (
-            self.active[0], active[0], self.active[1], active[1])
-        self.active = active
+            self.active_law[0], active[0], self.active_law[1], active[1])
+        self.active_law = active
         self.law_state = initial_guidance_state()
         self.law_t = None
         self.get_logger().info(what)
@@ -187,7 +218,7 @@ class GuidanceNode(Node):
                                throttle_duration_sec=5.0)
 
     def _compute(self, m: Measurement, ref: PathPose) -> None:
-        if self.paused or self._is_stale(m.t):
+        if self.paused or not self.active or self._is_stale(m.t):
             return
         dt = 0.0 if self.law_t is None else max(m.t - self.law_t, 0.0)
         out, law_state = guidance(m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p,

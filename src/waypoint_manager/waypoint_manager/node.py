@@ -29,6 +29,12 @@ Publishes
     feasibility of the remaining legs (ERROR when one is infeasible, WARN when slow), heading
     loops (WARN), the failure reason (ERROR). Keys: waypoint_manager.diag_keys.
 
+Topic names are relative: ``-r __ns:=/NS`` moves them to ``/NS/...``. /odom and
+/speed_through_water are subscribed reliable or best effort as ``odom_reliability`` and
+``speed_through_water_reliability`` say (``auto``: ship_common.qos_watch). It is a managed node
+(ship_common.lifecycle): inactive, it publishes no path reference (the guidance then publishes no
+heading reference and the autopilot holds the rudder amidships once its input goes stale).
+
 Odometry no core can use (NaN or inf, a zero quaternion, a position beyond 1e7 m; see
 :mod:`ship_common.ros_conversions`) is dropped (no reference is published for it) and counted
 on /diagnostics with the reason.
@@ -40,15 +46,17 @@ from typing import Any
 
 from geometry_msgs.msg import PoseStamped, Vector3Stamped
 from nav_msgs.msg import Odometry, Path as PathMsg
-from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Bool, Float64, String
 
 from ship_common.inputs import DataClock, is_stale
-from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
-                                      LATCHED, OK, ParamBinding, run_node, WARN)
+from ship_common.lifecycle import ManagedNode
+from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, LATCHED, OK,
+                                      ParamBinding, run_node, WARN)
 from ship_common.params import param, validate_fields
+from ship_common.qos import RELIABILITY_CHOICES
+from ship_common.qos_watch import QosWatch
 from ship_common.ros_conversions import (fill_path, fill_path_reference, fill_vector_ned,
                                          MessageRefused, odometry_to_measurement,
                                          path_to_points_ned)
@@ -75,18 +83,28 @@ class WaypointNodeSettings:
     speed_through_water_timeout: float = param(
         1.0, 'A /speed_through_water older than this (sim time) is not used: the observer '
         'assumes assumed_speed_through_water', 's', 0.0, 3600.0, low_open=True)
+    odom_reliability: str = param('auto', 'Reliability of the odometry subscription: auto '
+                                  '(reliable, best effort once a best-effort publisher '
+                                  'appears), reliable or best_effort', choices=RELIABILITY_CHOICES,
+                                  read_only=True)
+    speed_through_water_reliability: str = param(
+        'auto', 'Reliability of the /speed_through_water subscription (as odom_reliability)',
+        choices=RELIABILITY_CHOICES, read_only=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""
         validate_fields(self)
 
 
-class WaypointManagerNode(Node):
-    """Thin node around :mod:`waypoint_manager.path`."""
+class WaypointManagerNode(ManagedNode):
+    """Thin node around :mod:`waypoint_manager.path` (a managed node)."""
 
     def __init__(self, **kwargs: Any) -> None:
         """Create the node; ``kwargs`` go to rclpy's Node (context, parameter_overrides)."""
         super().__init__('waypoint_manager', **kwargs)
+
+    def setup(self) -> None:
+        """Declare and validate the parameters; create the endpoints (lifecycle configure)."""
         self.settings = ParamBinding(self, WaypointNodeSettings,
                                      on_change=lambda _s: self._publish_path())
         self.params = ParamBinding(self, PathParams, on_change=self._new_path)
@@ -103,15 +121,18 @@ class WaypointManagerNode(Node):
         self.refused = '-'
         self.dropped = 0
         self.last_leg = -1
-        self.pub_ref = fast_publisher(self, PoseStamped, '/path_reference')
-        self.pub_path = self.create_publisher(PathMsg, '/path', LATCHED)
-        self.pub_done = self.create_publisher(Bool, '/mission_complete', LATCHED)
-        self.pub_failed = self.create_publisher(String, '/mission_failed', LATCHED)
-        self.pub_current = fast_publisher(self, Vector3Stamped, '/current_estimate')
+        self.pub_ref = fast_publisher(self, PoseStamped, 'path_reference')
+        self.pub_path = self.create_publisher(PathMsg, 'path', LATCHED)
+        self.pub_done = self.create_publisher(Bool, 'mission_complete', LATCHED)
+        self.pub_failed = self.create_publisher(String, 'mission_failed', LATCHED)
+        self.pub_current = fast_publisher(self, Vector3Stamped, 'current_estimate')
         self.diag = Diagnostics(self, K.STATUS_NAME)
-        fast_subscription(self, Odometry, '/odom', self.on_odom)
-        fast_subscription(self, Float64, '/speed_through_water', self.on_speed)
-        self.create_subscription(PathMsg, '/waypoints', self.on_waypoints, WAYPOINTS_QOS)
+        self.qos = QosWatch(self, self.diag)
+        s = self.settings.value
+        self.qos.sensor_subscription(Odometry, 'odom', self.on_odom, s.odom_reliability)
+        self.qos.sensor_subscription(Float64, 'speed_through_water', self.on_speed,
+                                     s.speed_through_water_reliability)
+        self.create_subscription(PathMsg, 'waypoints', self.on_waypoints, WAYPOINTS_QOS)
         self._publish_path()
         self.pub_done.publish(Bool(data=False))
         self.pub_failed.publish(String(data=''))
@@ -209,6 +230,8 @@ class WaypointManagerNode(Node):
                                    % (exc.reason, self.dropped), throttle_duration_sec=5.0)
             return
         self.clock.saw(m.t)
+        if not self.active:
+            return      # inactive (lifecycle): no path reference, no verdicts
         was_complete, was_failed = self.state.complete, self.state.failure
         ref, self.state = self.path.query(m.x, m.y, self.state)
         frame = self.settings.value.frame_id

@@ -1,0 +1,260 @@
+"""
+System tests of issue 16: namespaces, best-effort sources, managed nodes, the ros2 verbs.
+
+Real processes over DDS on this machine (LOCALHOST discovery). Two missions run at once in two
+namespaces on one ROS_DOMAIN_ID and each equals its in-process run; a best-effort /odom source
+drives a mission to completion; the ros2 verbs are run against a live suite (a realtime
+mission), the refusals included, and the autopilot is deactivated through its lifecycle.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from ship_bags.bag_reader import read_bag
+from ship_bags.bag_to_series import load_series
+from ship_common import domains
+from ship_mission.closed_loop import run_batch
+from ship_mission.suite_config import load_config
+
+ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, 'test'))
+from test_system import curved_scenario, ilos_scenario  # noqa: E402
+
+#: A deadline only a hung process reaches (a mission here takes 20-90 s of wall time).
+HANG = 600
+
+
+def run(cmd, env=None, timeout=HANG):
+    return subprocess.run(cmd, env=env or ENV, capture_output=True, text=True, timeout=timeout)
+
+
+def mission_cmd(scenario, *extra):
+    return ['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario', scenario, '--quiet',
+            *extra]
+
+
+def assert_equals_in_process(bag, scenario):
+    ros = load_series(bag).series
+    ref = run_batch(load_config(scenario))
+    assert len(ros) == len(ref) and ros.complete and ref.complete
+    for col in ('x', 'y', 'psi', 'r', 'delta', 'delta_c', 'y_e', 'psi_d'):
+        assert np.max(np.abs(ros[col] - ref[col])) < 1e-9, col
+
+
+@pytest.fixture(scope='module')
+def vessels(tmp_path_factory):
+    """Two missions at once in /vessel1 and /vessel2 on one claimed domain, each with a bag."""
+    base = tmp_path_factory.mktemp('vessels')
+    domain = domains.claim_domain_id()      # held by this process: nobody else joins it
+    runs = {'vessel1': curved_scenario(str(base)), 'vessel2': ilos_scenario(str(base))}
+    procs = {}
+    try:
+        for ns, scenario in runs.items():
+            procs[ns] = subprocess.Popen(
+                mission_cmd(scenario, '--namespace', ns, '--domain-id', str(domain), '--bag',
+                            str(base / ns)), env=ENV, stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE, text=True)
+        out = {}
+        for ns, p in procs.items():
+            stdout, stderr = p.communicate(timeout=HANG)
+            out[ns] = {'rc': p.returncode, 'stdout': stdout, 'stderr': stderr,
+                       'bag': str(base / ns), 'scenario': runs[ns]}
+            print(ns, stdout, stderr)
+        yield domain, out
+    finally:
+        for p in procs.values():
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        domains.release_domain_id(domain)
+
+
+def test_two_namespaced_missions_share_a_domain_and_equal_the_in_process_runner(vessels):
+    domain, out = vessels
+    for ns, m in out.items():
+        assert m['rc'] == 0, (ns, m['stdout'], m['stderr'])
+        assert 'ROS_DOMAIN_ID=%d, namespace /%s' % (domain, ns) in m['stdout']
+        assert 'mission complete' in m['stdout']
+        assert_equals_in_process(m['bag'], m['scenario'])
+        bag = read_bag(m['bag'])
+        assert bag.metadata['custom_data']['namespace'] == '/' + ns
+        assert bag.scenario['namespace'] == '/' + ns
+
+
+def test_the_same_namespace_twice_on_one_domain_is_refused():
+    domain = domains.claim_domain_id()
+    try:
+        assert domains.lock_domain_id(domain, '/vessel1')
+        proc = run(mission_cmd('paper_straight', '--namespace', 'vessel1', '--domain-id',
+                               str(domain), '--no-bag'))
+        assert proc.returncode == 2
+        assert 'namespace /vessel1 is in use by another mission' in proc.stderr
+        bad = run(mission_cmd('paper_straight', '--namespace', '2bad', '--no-bag'))
+        assert bad.returncode == 2 and "invalid namespace '2bad'" in bad.stderr
+    finally:
+        domains.release_domain_id(domain)
+
+
+def test_ros2_bag_info_prints_what_rosbag2_would(vessels):
+    _domain, out = vessels
+    bag = out['vessel1']['bag']
+    proc = run(['ros2', 'bag', 'info', bag])
+    assert proc.returncode == 0, proc.stderr
+    with open(os.path.join(bag, 'metadata.yaml'), encoding='utf-8') as f:
+        meta = yaml.safe_load(f)['rosbag2_bagfile_information']
+    lines = proc.stdout.split('\n')
+    assert lines[0] == ''
+    fields = {line[:19].strip(' :'): line[19:] for line in lines[1:] if line[:19].strip()}
+    assert fields['Files'] == meta['relative_file_paths'][0]
+    assert fields['Storage id'] == 'mcap'
+    assert fields['ROS Distro'] == meta.get('ros_distro', 'unknown')
+    ns = meta['duration']['nanoseconds']
+    assert fields['Duration'] == '%d.%09ds' % divmod(ns, 10**9)
+    start = meta['starting_time']['nanoseconds_since_epoch']
+    assert fields['Start'].endswith('(%d.%09d)' % divmod(start, 10**9))
+    assert fields['Messages'] == str(meta['message_count'])
+    topics = [line.strip() for line in lines if '| Serialization Format: ' in line]
+    want = sorted('Topic: %s | Type: %s | Count: %d | Serialization Format: cdr'
+                  % (t['topic_metadata']['name'], t['topic_metadata']['type'],
+                     t['message_count']) for t in meta['topics_with_message_count'])
+    assert [t.replace('Topic information: ', '') for t in topics] == want
+    assert lines[-3:] == ['Service:           0', 'Service information: ', '']
+    missing = run(['ros2', 'bag', 'info', bag + '-nothere'])
+    assert missing.returncode == 1 and 'does not exist' in missing.stderr
+
+
+def test_a_best_effort_odometry_source_drives_a_mission_to_completion(tmp_path):
+    # The sim publishes /odom and /speed_through_water best effort, as an INS driver with
+    # sensor-data QoS does: every subscription in auto turns best effort and says so.
+    scenario = ilos_scenario(str(tmp_path))
+    with open(scenario, encoding='utf-8') as f:
+        text = f.read()
+    text = text.replace('ship_sim:\n  ros__parameters:\n',
+                        'ship_sim:\n  ros__parameters:\n    sensor_reliability: best_effort\n', 1)
+    path = str(tmp_path / 'ilos_best_effort.yaml')
+    with open(path, 'w', encoding='utf-8') as f:
+        f.write(text)
+    logs = tmp_path / 'logs'
+    proc = run(mission_cmd(path, '--bag', str(tmp_path / 'bag'), '--log-dir', str(logs)))
+    assert proc.returncode == 0, (proc.stdout, proc.stderr)
+    assert 'mission complete' in proc.stdout
+    for node in ('waypoint_manager', 'vf_guidance', 'heading_autopilot', 'recorder'):
+        with open(logs / ('%s.log' % node), encoding='utf-8') as f:
+            log = f.read()
+        assert 'odom: best-effort publisher (/ship_sim): subscription now best effort' in log, \
+            node
+    series = load_series(str(tmp_path / 'bag')).series
+    assert series.complete and len(series) > 1000
+
+
+class LiveSuite:
+    """A realtime mission in the background, on the domain it claimed (read from its output)."""
+
+    def __init__(self, tmp_path):
+        self.proc = subprocess.Popen(
+            mission_cmd('paper_straight', '--mode', 'realtime', '--real-time-factor', '4',
+                        '--no-bag', '--log-dir', str(tmp_path)),
+            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        first = self.proc.stdout.readline()
+        assert 'ROS_DOMAIN_ID=' in first, (first, self.proc.stderr.read())
+        self.domain = int(first.split('ROS_DOMAIN_ID=')[1].split(',')[0])
+        self.env = dict(ENV, ROS_DOMAIN_ID=str(self.domain))
+
+    def ros2(self, *args):
+        return run(['ros2', *args], env=self.env)
+
+    def close(self):
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+            try:
+                self.proc.communicate(timeout=60)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.communicate()
+
+
+@pytest.fixture
+def live(tmp_path):
+    suite = LiveSuite(tmp_path)
+    try:
+        # Evidence that the suite runs: the sim is active and stepping.
+        end = time.monotonic() + HANG
+        while True:
+            got = suite.ros2('lifecycle', 'get', '/ship_sim')
+            if got.stdout.strip() == 'active [3]':
+                break
+            assert time.monotonic() < end and suite.proc.poll() is None, got
+        yield suite
+    finally:
+        suite.close()
+
+
+def test_the_daily_ros2_verbs_against_live_nodes(live):
+    cfg = load_config('paper_straight')
+    names = live.ros2('node', 'list')
+    assert names.returncode == 0, names.stderr
+    for n in ('/ship_sim', '/waypoint_manager', '/vf_guidance', '/heading_autopilot',
+              '/mission_monitor'):
+        assert n in names.stdout.split('\n')
+    topics = live.ros2('topic', 'list', '-t').stdout.split('\n')
+    assert '/odom [nav_msgs/msg/Odometry]' in topics
+    assert '/rudder_cmd [std_msgs/msg/Float64]' in topics
+    info = live.ros2('topic', 'info', '/odom').stdout.split('\n')
+    assert info[0] == 'Type: nav_msgs/msg/Odometry' and info[1] == 'Publisher count: 1'
+    verbose = live.ros2('topic', 'info', '-v', '/odom').stdout
+    assert 'Node name: ship_sim' in verbose and 'Reliability: RELIABLE' in verbose
+    assert 'History (Depth): KEEP_LAST (1000)' in verbose
+    echo = live.ros2('topic', 'echo', '--once', '/odom')
+    assert echo.returncode == 0 and echo.stdout.endswith('---\n'), echo.stderr
+    msg = yaml.safe_load(echo.stdout[:-4])
+    assert list(msg) == ['header', 'child_frame_id', 'pose', 'twist']
+    assert msg['header']['frame_id'] == 'map' and msg['child_frame_id'] == 'base_link'
+    assert list(msg['header']['stamp']) == ['sec', 'nanosec']
+    assert len(msg['pose']['covariance']) == 36
+    hz = live.ros2('topic', 'hz', '/odom', '--times', '1').stdout.split('\n')
+    assert hz[0].startswith('average rate: ') and hz[1].startswith('\tmin: ')
+    get = live.ros2('param', 'get', '/vf_guidance', 'delta')
+    assert get.stdout == 'Double value is: %r\n' % cfg.guidance.delta, get.stderr
+    law = live.ros2('param', 'get', '/vf_guidance', 'guidance_law').stdout
+    assert law == 'String value is: vector_field\n'
+    refused = live.ros2('param', 'set', '/vf_guidance', 'delta', '-1.0')
+    assert refused.returncode == 1
+    assert refused.stderr.startswith('Setting parameter failed: ') and 'delta' in refused.stderr
+    ok = live.ros2('param', 'set', '/vf_guidance', 'delta', repr(cfg.guidance.delta))
+    assert ok.returncode == 0 and ok.stdout == 'Set parameter successful\n', ok.stderr
+    listed = live.ros2('param', 'list', '/vf_guidance').stdout.split('\n')
+    assert listed[0] == '/vf_guidance:' and '  delta' in listed
+    dump = yaml.safe_load(live.ros2('param', 'dump', '/vf_guidance').stdout)
+    assert dump['/vf_guidance']['ros__parameters']['delta'] == cfg.guidance.delta
+    services = live.ros2('service', 'list', '-t').stdout.split('\n')
+    assert '/vf_guidance/pause [std_srvs/srv/Trigger]' in services
+    call = live.ros2('service', 'call', '/vf_guidance/get_parameters',
+                     'rcl_interfaces/srv/GetParameters', '{names: [delta]}')
+    assert call.returncode == 0 and 'double_value=%r' % cfg.guidance.delta in call.stdout
+    nodes = live.ros2('lifecycle', 'nodes').stdout.split()
+    assert nodes == ['/heading_autopilot', '/ship_sim', '/vf_guidance', '/waypoint_manager']
+    missing = live.ros2('param', 'get', '/no_such_node', 'delta', '--timeout', '1')
+    assert missing.returncode == 1 and missing.stderr == 'Node not found\n'
+
+
+def test_lifecycle_set_deactivates_the_autopilot_and_the_rudder_goes_amidships(live):
+    assert live.ros2('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
+    off = live.ros2('lifecycle', 'set', '/heading_autopilot', 'deactivate')
+    assert off.returncode == 0 and off.stdout == 'Transitioning successful\n', off.stderr
+    assert live.ros2('lifecycle', 'get', '/heading_autopilot').stdout == 'inactive [2]\n'
+    # Every command published after the transition answered is amidships.
+    echo = live.ros2('topic', 'echo', '/rudder_cmd', '--times', '3')
+    assert echo.stdout == 'data: 0.0\n---\n' * 3, echo.stderr
+    bad = live.ros2('lifecycle', 'set', '/heading_autopilot', 'jump')
+    assert bad.returncode == 1 and 'Unknown transition requested' in bad.stderr
+    on = live.ros2('lifecycle', 'set', '/heading_autopilot', 'activate')
+    assert on.returncode == 0 and on.stdout == 'Transitioning successful\n'
+    assert live.ros2('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
