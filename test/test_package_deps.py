@@ -18,6 +18,7 @@ ROSDEP = {
     'matplotlib': 'python3-matplotlib', 'psutil': 'python3-psutil', 'mcap': 'python3-mcap',
     'rosbags': 'python3-rosbags', 'dask': 'python3-dask', 'distributed': 'python3-distributed',
     'pyarrow': 'python3-pyarrow', 'pytest': 'python3-pytest',
+    'foxglove': 'python3-foxglove-sdk-pip', 'websockets': 'python3-websockets',
 }
 #: Modules that come with the ones declared (rclpy brings its own extensions).
 IMPLIED = {'rclpy'}

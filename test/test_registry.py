@@ -14,9 +14,11 @@ PUBLISHERS = {
     'vf_guidance': 'src/vf_guidance/vf_guidance/node.py',
     'heading_autopilot': 'src/heading_autopilot/heading_autopilot/node.py',
     'bag_recorder': 'src/ship_bags/ship_bags/bag_recorder.py',
+    'live_view': 'src/ship_bringup/ship_bringup/live_view.py',
 }
-# fast_publisher(self, Type, '/topic' ...) or self.create_publisher(Type, '/topic', QOS)
-PUB_RE = re.compile(r"(fast_publisher\(self, |create_publisher\()\w+, '(/\w+)'(, (\w+))?")
+# fast_publisher(self, Type, 'topic' ...) or self.create_publisher(Type, 'topic', QOS): relative
+# names (the registry's are absolute: /topic)
+PUB_RE = re.compile(r"(fast_publisher\(self, |create_publisher\()\w+, '/?(\w+)'(, (\w+))?")
 
 
 def published_by_code() -> dict[str, tuple[str, bool]]:
@@ -25,7 +27,7 @@ def published_by_code() -> dict[str, tuple[str, bool]]:
         with open(os.path.join(ROOT, rel), encoding='utf-8') as f:
             text = f.read()
         for m in PUB_RE.finditer(text):
-            out[m.group(2)] = (node, m.group(4) == 'LATCHED')
+            out['/' + m.group(2)] = (node, m.group(4) == 'LATCHED')
     return out
 
 

@@ -7,8 +7,12 @@ drives a mission to completion; the ros2 verbs are run against a live suite (a r
 mission), the refusals included, and the autopilot is deactivated through its lifecycle.
 """
 
+import asyncio
+import json
 import os
 import signal
+import socket
+import struct
 import subprocess
 import sys
 import time
@@ -211,7 +215,7 @@ def test_the_daily_ros2_verbs_against_live_nodes(live):
     assert info[0] == 'Type: nav_msgs/msg/Odometry' and info[1] == 'Publisher count: 1'
     verbose = live.ros2('topic', 'info', '-v', '/odom').stdout
     assert 'Node name: ship_sim' in verbose and 'Reliability: RELIABLE' in verbose
-    assert 'History (Depth): KEEP_LAST (1000)' in verbose
+    assert 'Durability: VOLATILE' in verbose and 'Endpoint type: PUBLISHER' in verbose
     echo = live.ros2('topic', 'echo', '--once', '/odom')
     assert echo.returncode == 0 and echo.stdout.endswith('---\n'), echo.stderr
     msg = yaml.safe_load(echo.stdout[:-4])
@@ -258,3 +262,88 @@ def test_lifecycle_set_deactivates_the_autopilot_and_the_rudder_goes_amidships(l
     on = live.ros2('lifecycle', 'set', '/heading_autopilot', 'activate')
     assert on.returncode == 0 and on.stdout == 'Transitioning successful\n'
     assert live.ros2('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+async def _foxglove_client(port, n_odom, deadline):
+    """Connect on foxglove.sdk.v1; return (negotiated subprotocol, channels, /odom, times)."""
+    import websockets
+    while True:
+        try:
+            ws = await websockets.connect('ws://127.0.0.1:%d' % port, max_size=None,
+                                          subprotocols=['foxglove.sdk.v1'])
+            break
+        except OSError:
+            assert time.monotonic() < deadline, 'live_view did not listen'
+            await asyncio.sleep(0.2)
+    channels, odom, times = {}, [], []
+    subscribed = False
+    async with ws:
+        while len(odom) < n_odom or not times:
+            try:
+                raw = await asyncio.wait_for(ws.recv(), timeout=deadline - time.monotonic())
+            except websockets.exceptions.ConnectionClosed as exc:
+                raise AssertionError('closed by live_view (%s) after %d /odom, %d times, '
+                                     'channels %s' % (exc, len(odom), len(times),
+                                                      sorted(channels))) from exc
+            if isinstance(raw, str):
+                msg = json.loads(raw)
+                if msg.get('op') == 'advertise':
+                    channels.update({ch['topic']: ch for ch in msg['channels']})
+                if not subscribed and '/odom' in channels:
+                    subscribed = True
+                    await ws.send(json.dumps({'op': 'subscribe', 'subscriptions': [
+                        {'id': 1, 'channelId': channels['/odom']['id']}]}))
+            elif raw[0] == 1:                       # message data
+                _sub, log_ns = struct.unpack_from('<IQ', raw, 1)
+                odom.append((log_ns, bytes(raw[13:])))
+            elif raw[0] == 2:                       # time
+                times.append(struct.unpack_from('<Q', raw, 1)[0])
+        return ws.subprotocol, channels, odom, times
+
+
+def test_a_protocol_client_receives_odom_from_live_view_as_the_bag_has_it(tmp_path):
+    from mcap.reader import make_reader
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import deserialize_message
+    port = _free_port()
+    scenario = ilos_scenario(str(tmp_path))
+    bag = str(tmp_path / 'bag')
+    proc = subprocess.Popen(mission_cmd(scenario, '--mode', 'realtime', '--real-time-factor',
+                                        '5', '--live', '--live-port', str(port), '--bag', bag),
+                            env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        proto, channels, odom, times = asyncio.run(
+            _foxglove_client(port, 20, time.monotonic() + HANG))
+        stdout, stderr = proc.communicate(timeout=HANG)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 0, (stdout, stderr)
+    assert proto == 'foxglove.sdk.v1'
+    mcap_file = sorted(f for f in os.listdir(bag) if f.endswith('.mcap'))[0]
+    with open(os.path.join(bag, mcap_file), 'rb') as f:
+        summary = make_reader(f).get_summary()
+    # Every topic of the bag is advertised with the bag's schema (name, encoding, text).
+    for ch in summary.channels.values():
+        schema = summary.schemas[ch.schema_id]
+        live = channels[ch.topic]
+        assert (live['schemaName'], live['schemaEncoding'], live['encoding']) == (
+            schema.name, schema.encoding, ch.message_encoding), ch.topic
+        assert live['schema'] == schema.data.decode(), ch.topic
+    recorded = {log_ns: data for topic, log_ns, data in read_bag(bag).messages
+                if topic == '/odom'}
+    for log_ns, data in odom:
+        msg = deserialize_message(data, Odometry)
+        stamp = msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+        assert log_ns == stamp                      # logged at sim time
+        assert recorded[stamp] == data              # the bag's message, byte for byte
+        assert msg.header.frame_id == 'map'
+    assert set(times) <= set(recorded) | {0}       # the server's time is sim time
+    assert max(times) > 0

@@ -35,6 +35,7 @@ setup(
         'console_scripts': [
             'run_mission = ship_bringup.run_mission:main',
             'send_waypoints = ship_bringup.send_waypoints:main',
+            'live_view = ship_bringup.live_view:main',
         ],
     },
 )

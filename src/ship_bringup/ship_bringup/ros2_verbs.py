@@ -19,8 +19,10 @@ prints the reason and exits 0); a node, topic or service that is not there exits
 ros2cli's message. What is left out is listed in docs/ros_integration.md.
 
 The graph is read by a node of its own (no daemon): the verbs that list the graph spin until
-what they see has not changed for ``--spin-time`` seconds (default 1.0); those that talk to a
-node wait for its service (``--timeout``, default 5 s).
+what they see has not changed for ``--spin-time`` seconds (default 3.5: a new participant may
+learn of the others only from their periodic announcements, every 3 s in Fast DDS, measured:
+a 1 s wait listed one node of five); those that talk to a node wait until it is in the graph and
+its service answers (``--timeout``, default 5 s).
 """
 
 import argparse
@@ -104,7 +106,7 @@ def message_class(type_name: str) -> Any:
 class Graph:
     """An rclpy node in a context of its own, for the verbs (like ros2cli's DirectNode)."""
 
-    def __init__(self, spin_time: float = 1.0) -> None:
+    def __init__(self, spin_time: float = 3.5) -> None:
         import rclpy
         from rclpy.signals import SignalHandlerOptions
         self.rclpy = rclpy
@@ -123,13 +125,13 @@ class Graph:
             self.executor.spin_once(timeout_sec=min(0.05, max(end - time.monotonic(), 0.0)))
 
     def settle(self) -> None:
-        """Spin until the graph has not changed for ``spin_time`` seconds (at most 10 s)."""
+        """Spin until the graph has not changed for ``spin_time`` seconds (at most 30 s)."""
         def snapshot() -> tuple:
             return (tuple(sorted(self.node.get_node_names_and_namespaces())),
                     tuple(sorted((n, tuple(t)) for n, t in self.node.get_topic_names_and_types())),
                     tuple(sorted(n for n, _t in self.node.get_service_names_and_types())))
         last, since = snapshot(), time.monotonic()
-        end = since + 10.0
+        end = since + 30.0
         while time.monotonic() - since < self.spin_time and time.monotonic() < end:
             self.spin(0.1)
             now = snapshot()
@@ -652,7 +654,7 @@ def parser() -> argparse.ArgumentParser:
     def verb(group: Any, name: str, func: Any, graph: bool = True) -> argparse.ArgumentParser:
         p = group.add_parser(name)
         p.set_defaults(func=func, graph=graph)
-        p.add_argument('--spin-time', type=float, default=1.0,
+        p.add_argument('--spin-time', type=float, default=3.5,
                        help='seconds the graph must stay unchanged before it is listed')
         p.add_argument('--timeout', type=float, default=5.0,
                        help='seconds to wait for a node, topic or service')

@@ -80,6 +80,7 @@ STARTUP_TIMEOUT = Spec('Wall time to wait for the graph', 's', 0.0, 3600.0, low_
 WALL_LIMIT = Spec('Wall-clock limit of the whole mission', 's', 0.0, 1e7, low_open=True)
 STALL_TIMEOUT = Spec('Wall time without sim-time progress that ends the mission', 's', 0.0,
                      1e6, low_open=True)
+LIVE_PORT = Spec('TCP port of the live view', '1', 1, 65535)
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 
 
@@ -88,6 +89,13 @@ def recorder_command(bag: str, scenario_path: str, namespace: str = '') -> list[
     return [processes.executable('ship_bags', 'bag_recorder'), '--output', bag,
             '--scenario', scenario_path, '--ros-args', '-p',
             'use_sim_time:=true'] + namespace_args(namespace)
+
+
+def live_view_command(scenario_path: str, port: int, namespace: str = '') -> list[str]:
+    """Command line of the live view (Foxglove WebSocket on 127.0.0.1:``port``)."""
+    return [processes.executable('ship_bringup', 'live_view'), '--scenario', scenario_path,
+            '--ros-args', '-p', 'use_sim_time:=true', '-p',
+            'port:=%d' % port] + namespace_args(namespace)
 
 
 #: A namespace: ROS name tokens (a letter or _, then letters, digits, _) joined by '/'.
@@ -282,6 +290,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument('--namespace', default='', type=namespace_arg,
                     help='ROS namespace of the suite (every topic, node and service under '
                     '/NAME); two missions in two namespaces may share a --domain-id')
+    ap.add_argument('--live', action='store_true',
+                    help='serve the mission to Foxglove (live_view) on ws://127.0.0.1:PORT')
+    ap.add_argument('--live-port', default=8765, type=_number(LIVE_PORT, integer=True),
+                    help='port of the live view (default 8765)')
     ap.add_argument('--unmanaged', action='store_true',
                     help='start the nodes active (autostart), as ros2 run does, instead of '
                     'driving their lifecycle transitions (configure, then activate)')
@@ -332,8 +344,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = parse_args(argv)
         cfg, domain, log_dir, bag = preflight(args)
-        # Subscribers of /odom the sim waits for: the three nodes, the monitor, the recorder.
-        n_subs = 4 + (1 if bag else 0)
+        # Subscribers of /odom the sim waits for: the three nodes, the monitor, the recorder,
+        # the live view.
+        n_subs = 4 + (1 if bag else 0) + (1 if args.live else 0)
         time_limit = cfg.mission.time_limit if args.time_limit is None else args.time_limit
         # The sim halts at the limit itself, at the state run_batch ends at; the supervisor
         # then sees sim time at the limit and stops the rest.
@@ -348,6 +361,9 @@ def main(argv: list[str] | None = None) -> int:
                                         managed=not args.unmanaged)) for node in SUITE_NODES]
         if bag:
             commands.insert(0, ('recorder', recorder_command(bag, cfg.path, args.namespace)))
+        if args.live:
+            commands.insert(0, ('live_view', live_view_command(cfg.path, args.live_port,
+                                                               args.namespace)))
     except (UsageError, FileNotFoundError, OSError) as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         return 2

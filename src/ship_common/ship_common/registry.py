@@ -88,6 +88,9 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', '',
               'every node: state worth seeing, stale or dropped inputs; incompatible QoS',
               depth=10),
+    TopicSpec('/path_markers', 'visualization_msgs/msg/MarkerArray', 'live_view',
+              'the path and the waypoints with their circles of acceptance in map (ENU), for '
+              'RViz', latched=True, recorded=False),
     TopicSpec('/recorder_ready', 'std_msgs/msg/Bool', 'bag_recorder',
               'true once every per-step topic is matched', latched=True, recorded=False),
 )
@@ -142,7 +145,7 @@ NODES: tuple[NodeSpec, ...] = (
 
 #: Shutdown order: the producer of time first, the recorder last (it flushes the bag).
 STOP_ORDER: tuple[str, ...] = ('ship_sim', 'heading_autopilot', 'vf_guidance',
-                               'waypoint_manager', 'recorder')
+                               'waypoint_manager', 'live_view', 'recorder')
 
 
 def node(name: str) -> NodeSpec:
