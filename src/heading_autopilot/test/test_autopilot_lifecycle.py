@@ -1,8 +1,7 @@
-"""The autopilot as a managed node: managed start, refused configure, deactivate holds amidships."""
+"""The autopilot as a managed node: managed start, a refused configure, deactivate holds."""
 
 import math
 
-import pytest
 from lifecycle_msgs.msg import Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from nav_msgs.msg import Odometry

@@ -263,7 +263,7 @@ def _topic_type(g: Graph, name: str, given: str | None, timeout: float) -> str:
 
 
 def _subscription_qos(g: Graph, name: str) -> Any:
-    """QoS matching what the publishers offer (best effort if any is), as ros2cli picks it."""
+    """Pick a QoS that matches what the publishers offer (best effort if any is), as ros2cli."""
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     pubs = g.node.get_publishers_info_by_topic(name)
     best_effort = any(p.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for p in pubs)
@@ -647,7 +647,7 @@ def bag_info(g: Any, args: argparse.Namespace) -> None:
 # -- command line ---------------------------------------------------------------------------------
 
 def parser() -> argparse.ArgumentParser:
-    """The verbs' command line, with ros2cli's names."""
+    """Build the verbs' command line, with ros2cli's names."""
     ap = argparse.ArgumentParser(prog='ros2')
     cmds = ap.add_subparsers(dest='command', required=True)
 

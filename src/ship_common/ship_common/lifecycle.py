@@ -89,7 +89,7 @@ class ManagedNode(LifecycleNode):
         """Hold the safe output: called at deactivate (subclasses)."""
 
     def on_active(self) -> None:
-        """Called at activate, after ``active`` is set (subclasses)."""
+        """Start what activation starts, after ``active`` is set (subclasses)."""
 
     def on_configure(self, state: LifecycleState) -> TransitionCallbackReturn:
         """Run :meth:`setup`; a refused parameter fails the transition with the reason."""

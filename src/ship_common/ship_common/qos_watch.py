@@ -112,7 +112,7 @@ class QosWatch:
                 and info.node_namespace == self.node.get_namespace())
 
     def incompatible(self) -> list[str]:
-        """Return one line per incompatible (own endpoint, other endpoint) pair, sorted."""
+        """List the incompatible pairs of an own and another endpoint, one line each, sorted."""
         out = []
         me = self.node.get_fully_qualified_name()
         for pub in list(self.node.publishers):

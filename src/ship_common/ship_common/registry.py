@@ -28,7 +28,7 @@ class TopicSpec:
 
     @property
     def relative(self) -> str:
-        """Return the name the nodes use, relative (``odom``): it follows ``-r __ns:=/NS``."""
+        """Give the name the nodes use, without the leading slash: it follows ``-r __ns:=/NS``."""
         return self.name.lstrip('/')
 
     def qos(self) -> str:
