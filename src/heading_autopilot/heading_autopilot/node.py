@@ -116,6 +116,8 @@ class AutopilotNode(ManagedNode):
     def on_paused(self, msg: Bool) -> None:
         """Guidance paused: hold the rudder amidships now; resumed: wait for its reference."""
         was, self.guidance_paused = self.guidance_paused, bool(msg.data)
+        if not self.active:
+            return      # inactive: amidships for each state already, nothing to publish now
         if self.guidance_paused:
             self.hold_safe('guidance paused')
         elif was:

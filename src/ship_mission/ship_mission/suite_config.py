@@ -40,15 +40,19 @@ SUITE_NODES = tuple(n.name for n in NODES)   # start order (ship_common.registry
 #: use only (:func:`section_classes`).
 SECTION_CLASSES = {
     NODE_MISSION: ('ship_mission.suite_config:MissionParams',),
-    NODE_SHIP: ('ship_sim.esso_osaka:ShipParams', 'ship_sim.node:SimNodeSettings'),
+    NODE_SHIP: ('ship_sim.esso_osaka:ShipParams', 'ship_sim.node:SimNodeSettings',
+                'ship_common.lifecycle:LifecycleSettings'),
     NODE_WAYPOINTS: ('waypoint_manager.path:PathParams',
                      'waypoint_manager.node:WaypointNodeSettings',
                      'waypoint_manager.current_observer:ObserverParams',
-                     'waypoint_manager.mission_check:CheckParams'),
+                     'waypoint_manager.mission_check:CheckParams',
+                     'ship_common.lifecycle:LifecycleSettings'),
     NODE_GUIDANCE: ('vf_guidance.guidance:GuidanceParams',
-                    'vf_guidance.node:GuidanceNodeSettings'),
+                    'vf_guidance.node:GuidanceNodeSettings',
+                    'ship_common.lifecycle:LifecycleSettings'),
     NODE_AUTOPILOT: ('heading_autopilot.smc:AutopilotParams',
-                     'heading_autopilot.node:AutopilotNodeSettings'),
+                     'heading_autopilot.node:AutopilotNodeSettings',
+                     'ship_common.lifecycle:LifecycleSettings'),
 }
 #: Parameters rclpy declares on every node itself; allowed in any node's section and in /**.
 ROS_BUILTIN = ('use_sim_time',)

@@ -119,9 +119,9 @@ class GuidanceNode(ManagedNode):
         self.active_law = (self.params.value.guidance_law, self.params.value.crab_source)
         self.paused = False
         self.pub_paused = self.create_publisher(Bool, 'guidance_paused', LATCHED)
-        # A managed start is paused until activated: the autopilot holds the rudder amidships.
+        # Published from activation on (false, unless ~/pause said otherwise), so that a managed
+        # start leaves the same single message on the latched topic as an unmanaged one.
         self.paused_sent: bool | None = None
-        self._publish_paused(not self.lifecycle.value.autostart)
         self.create_service(Trigger, '~/pause', lambda req, res: self._set_paused(True, res))
         self.create_service(Trigger, '~/resume', lambda req, res: self._set_paused(False, res))
 
