@@ -27,7 +27,6 @@
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>ship_testing</test_depend>
-  <test_depend>python3-websockets</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>
