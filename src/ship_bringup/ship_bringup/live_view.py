@@ -8,8 +8,9 @@ live_view node: the running mission served to Foxglove over its WebSocket protoc
 * Every topic the bag recorder records, as recorded: one channel per topic with the bag's
   schema (``ros2msg`` text of :func:`ship_bags.msg_schema.message_definition`) and the CDR
   bytes as they arrived (raw subscriptions: nothing is decoded and encoded again), so the
-  panels decode the same messages as the bag. Log times are sim time (the newest /odom or
-  /clock stamp), and the server's time (``Time`` capability) is sim time.
+  panels decode the same messages as the bag. Log times are sim time (/odom and /clock at
+  their stamps, the others at the newest of those), and the server's time (``Time``
+  capability) is sim time.
 * ``/scene`` (foxglove.SceneUpdate, frame ``map``): the path (from /path), the waypoints with
   their circles of acceptance (from the scenario: ``waypoints_ned``, ``acceptance_radius``),
   the ship's outline at its pose (a pointed box of the hull's length and beam) and the current
@@ -142,12 +143,13 @@ class LiveView(Node):
 
     def on_message(self, topic: str, data: bytes) -> None:
         """Forward one message (CDR as received) at sim time; update the scene."""
-        if topic in ('/odom', '/clock'):
-            stamp = decode_stamp_ns(data)
-            if stamp is not None and stamp >= self.sim_ns:
-                self.sim_ns = stamp
-                self.server.broadcast_time(stamp)
-        self.channels[topic].log(data, log_time=self.sim_ns)
+        stamp = decode_stamp_ns(data) if topic in ('/odom', '/clock') else None
+        if stamp is not None and stamp > self.sim_ns:
+            self.sim_ns = stamp
+            self.server.broadcast_time(stamp)
+        # /odom and /clock at their own stamps (the executor may hand a /clock before the
+        # /odom of the state before it); the others at the newest sim time seen.
+        self.channels[topic].log(data, log_time=self.sim_ns if stamp is None else stamp)
         try:
             self._update_scene(topic, data)
         except Exception as exc:      # noqa: B902 - the scene must not stop the forwarding
