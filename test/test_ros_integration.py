@@ -150,7 +150,7 @@ def test_a_best_effort_odometry_source_drives_a_mission_to_completion(tmp_path):
     proc = run(mission_cmd(path, '--bag', str(tmp_path / 'bag'), '--log-dir', str(logs)))
     assert proc.returncode == 0, (proc.stdout, proc.stderr)
     assert 'mission complete' in proc.stdout
-    for node in ('waypoint_manager', 'vf_guidance', 'heading_autopilot', 'recorder'):
+    for node in ('waypoint_manager', 'vf_guidance', 'heading_autopilot', 'bag_recorder'):
         with open(logs / ('%s.log' % node), encoding='utf-8') as f:
             log = f.read()
         assert 'odom: best-effort publisher (/ship_sim): subscription now best effort' in log, \

@@ -25,6 +25,8 @@ setup(
             'compare_laws = ship_lab.compare_laws:main',
             'convergence = ship_lab.convergence:main',
             'campaign = ship_lab.campaign:main',
+            'validate_plant = ship_lab.validate_plant:main',
+            'feasibility_sweep = ship_lab.feasibility_sweep:main',
         ],
     },
 )

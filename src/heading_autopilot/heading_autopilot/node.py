@@ -24,7 +24,9 @@ managed node (ship_common.lifecycle): deactivated, it publishes rudder amidships
 every odometry message until activated again.
 Likewise for an odometry stamp that goes backwards or jumps more than ``max_step`` ahead
 (:mod:`ship_common.stamp_guard`): the reference filter integrates over the step, so a bad
-stamp would ask it for an absurd number of substeps.
+stamp would ask it for an absurd number of substeps. A pause or an outage therefore restarts
+the controller from the measured heading; the core's own gap rule (``max_integration_step``,
+:mod:`heading_autopilot.smc`) freezes filter and integral over any longer step it is given.
 """
 
 import math

@@ -20,9 +20,17 @@ psi_d, r_d = psi_d_dot and a_d = psi_d_ddot come from a third-order reference fi
 with a wrapped input error and |r_d| <= ref_max_rate, so that a step in the guidance's
 heading at a waypoint switch does not kick the rudder. The acceleration feed-forward T a_d / K
 makes the kick scale with w^3: on the paper's straight legs w = 0.5 rad/s keeps the command's
-largest change after a switch at 8 deg per 0.1 s step (w = 1: 38 deg, to saturation), for a
-cross-track RMS of 0.72 m instead of 0.39 m. A spline has no heading steps, so the curved
-scenario uses w = 1 (README, Reference filter).
+change after a switch well short of the rudder limit (w = 1 drives it to saturation), at the
+price of a larger cross-track error. A spline has no heading steps, so the curved scenario
+uses w = 1 (docs/plant.md, Reference filter).
+
+Gap rule (no jump after a gap): the filter and z integrate over the step dt only when dt <=
+``max_integration_step``. A longer step (a pause of the guidance, an outage) is a gap: both
+are frozen over it (the step integrates over 0 s) and integrate normally from the next step,
+so that the command after a gap is the law's answer to the state it finds, not 600 s of
+integral at once (z += 600 psi~ would reach its clamp in one step). The node never hands the
+core such a step (a step beyond its ``max_step`` restarts the controller, see
+heading_autopilot.node); the in-process runners and any other caller get the same rule here.
 
 One ship or many: the functions take floats or numpy arrays (one element per run) through the
 op namespace of :mod:`ship_common.xp`; branches on the state are written with ``where``.
@@ -32,14 +40,15 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any
 
+from heading_autopilot.wave_filter import notch_step, NotchState
 from ship_common.integrate import rk4_step
-from ship_common.limits import RUDDER_STOP_RAD
+from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
-#: well below this; the core refuses a longer step instead of spinning for hours (one /odom
-#: stamped 2e9 s ahead once asked for ~2e9 substeps).
+#: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
+#: ahead, e.g. a corrupt /odom, would ask for that many substeps).
 MAX_FILTER_SUBSTEPS = 10_000
 
 
@@ -70,6 +79,23 @@ class AutopilotParams:
                             low_open=True)
     ref_max_rate: float = param(0.15, 'Limit of the reference heading rate r_d', 'rad/s', 0.0,
                                 10.0, low_open=True)
+    max_integration_step: float = param(
+        1.0, 'Longest step the reference filter and the integral z integrate over; a longer '
+        'one (a pause, an outage) is a gap over which they are frozen', 's', 0.0, 3600.0,
+        low_open=True)
+    wave_filter: str = param('none', 'Filter of the measured heading and yaw rate against '
+                             'first-order waves (heading_autopilot.wave_filter)',
+                             choices=('none', 'notch', 'notch_lowpass'))
+    wave_filter_period: float = param(0.8, 'Wave filter: period of the notch, 2 pi / w_0 (the '
+                                      "sea's peak encounter period)", 's', 0.0, 1000.0,
+                                      low_open=True)
+    wave_filter_depth: float = param(0.1, 'Wave filter: zeta_n of eq. (11.221), 0 is an '
+                                     'infinitely deep notch', '1', 0.0, 10.0)
+    wave_filter_width: float = param(1.0, 'Wave filter: zeta_d of eq. (11.221), the width of '
+                                     'the notch', '1', 0.0, 10.0, low_open=True)
+    wave_filter_cutoff: float = param(2.0, 'Wave filter notch_lowpass: corner of the '
+                                      'first-order low-pass', 'rad/s', 0.0, 1000.0,
+                                      low_open=True)
 
     def __post_init__(self) -> None:
         """Validate every field (finite, in range)."""
@@ -87,10 +113,11 @@ class ReferenceState:
 
 @dataclass(frozen=True)
 class AutopilotState:
-    """Controller state: the heading-error integral z [rad s] and the reference filter."""
+    """Controller state: the heading-error integral z [rad s], reference and wave filters."""
 
     z: Any = 0.0
     ref: ReferenceState | None = None
+    wave: NotchState | None = None   #: the wave filter's (``wave_filter: notch``)
 
 
 @dataclass(frozen=True)
@@ -130,7 +157,7 @@ def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
 
     def f(y: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
         psi, r, a = y
-        r = xp.clip(r, -rmax, rmax)
+        r = saturate(r, rmax)
         return r, a, w3 * xp.wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
 
     n = max(int(math.ceil(dt * w / 0.5)), 1)
@@ -156,7 +183,7 @@ def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
     r_r = r - s
     r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
-    delta_c = xp.clip(delta_u, -p.delta_max, p.delta_max)
+    delta_c = saturate(delta_u, p.delta_max)
     return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
 
 
@@ -166,14 +193,25 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
     One autopilot step: filter the guidance heading, evaluate the SMC law, integrate.
 
     :param state: controller state; a fresh state starts the filter at the measured heading
-    :param psi: measured heading [rad]
-    :param r: measured yaw rate [rad/s]
+    :param psi: measured heading [rad] (through the wave filter when ``wave_filter`` is on)
+    :param r: measured yaw rate [rad/s] (likewise)
     :param psi_ref: desired heading from the guidance, eq. (43) [rad]
-    :param dt: time since the previous step [s]; 0 on the first step
+    :param dt: time since the previous step [s]; 0 on the first step; longer than
+        ``p.max_integration_step``, a gap: the filter and z are frozen over it (gap rule)
     :returns: the output and the new state
-    :raises ValueError: dt is not finite or too long for the filter (see MAX_FILTER_SUBSTEPS)
+    :raises ValueError: dt is not finite
     """
+    if not math.isfinite(dt):
+        raise ValueError('reference filter: dt = %r s is not finite' % (dt,))
+    if dt > p.max_integration_step:
+        dt = 0.0
     xp = ops(psi)
+    wave = state.wave
+    if p.wave_filter != 'none':
+        psi, r, wave = notch_step(wave, psi, r, dt, 2.0 * math.pi / p.wave_filter_period,
+                                  p.wave_filter_depth, p.wave_filter_width,
+                                  p.wave_filter_cutoff if p.wave_filter == 'notch_lowpass'
+                                  else 0.0)
     ref = state.ref if state.ref is not None else ReferenceState(xp.wrap_to_pi(psi), r, 0.0)
     ref = reference_filter_step(ref, psi_ref, dt, p)
     out = smc_law(psi, r, ref, state.z, p)
@@ -184,5 +222,5 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
         # likewise the other way round.
         windup = ((out.delta_u > p.delta_max) & (dz < 0.0)) | (
             (out.delta_u < -p.delta_max) & (dz > 0.0))
-        z = xp.where(windup, z, xp.clip(z + dz, -p.integral_limit, p.integral_limit))
-    return out, replace(state, z=z, ref=ref)
+        z = xp.where(windup, z, saturate(z + dz, p.integral_limit))
+    return out, replace(state, z=z, ref=ref, wave=wave)

@@ -36,6 +36,7 @@ import yaml
 
 from ship_bringup import processes
 from ship_common import domains
+from ship_common.interrupts import interruptible, note
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
@@ -252,6 +253,7 @@ def output_dir_problem(folder: str) -> str | None:
 
 
 def _raise_interrupt(signum: int, frame: object) -> None:
+    note(signum)     # whatever this raises inside rclpy's conversion counts as the signal
     raise Interrupted(signal.Signals(signum).name)
 
 
@@ -339,6 +341,7 @@ def preflight(args: argparse.Namespace) -> tuple:
     return cfg, domain, log_dir, bag
 
 
+@interruptible('run_mission')
 def main(argv: list[str] | None = None) -> int:
     """Bring a mission up, watch it, and bring it down."""
     try:
@@ -360,7 +363,7 @@ def main(argv: list[str] | None = None) -> int:
         commands = [(node, node_command(node, params_file, sim_params, args.namespace,
                                         managed=not args.unmanaged)) for node in SUITE_NODES]
         if bag:
-            commands.insert(0, ('recorder', recorder_command(bag, cfg.path, args.namespace)))
+            commands.insert(0, ('bag_recorder', recorder_command(bag, cfg.path, args.namespace)))
         if args.live:
             commands.insert(0, ('live_view', live_view_command(cfg.path, args.live_port,
                                                                args.namespace)))

@@ -4,7 +4,7 @@ The suite's names in one place: its topics and its nodes (pure: no rclpy, no mes
 Every tool that needs a list of topics (the bag recorder, the bag reader, the benchmarks, the
 system tests) or of nodes (the bring-up, the benchmarks) takes it from here, so that a topic or a
 node added to the suite is added once. Meanings, units and frames are those of
-``shared/DESIGN.md`` and the README's topic table.
+``docs/design.md`` and the topic table of ``docs/frames_and_topics.md`` (generated from it).
 """
 
 from dataclasses import dataclass
@@ -54,6 +54,9 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/odom', 'nav_msgs/msg/Odometry', 'ship_sim',
               'pose in map (ENU), twist in base_link (FLU), velocity over ground; stamp = sim '
               'time of the state', per_step=True, sensor=True),
+    TopicSpec('/ground_truth', 'nav_msgs/msg/Odometry', 'ship_sim',
+              'the true motion /odom measures (with the waves), as /odom; equal to /odom when '
+              'the sensors are exact; for the recorder and the metrics only', per_step=True),
     TopicSpec('/rudder_angle', 'std_msgs/msg/Float64', 'ship_sim',
               'actual rudder angle after the servo [rad], positive turns to starboard',
               per_step=True, column='delta'),
@@ -75,6 +78,9 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/waypoints', 'nav_msgs/msg/Path', '',
               'new waypoints in map (ENU) at run time (a user or send_waypoints)',
               recorded=False, depth=10),
+    TopicSpec('/waypoints_verdict', 'diagnostic_msgs/msg/DiagnosticStatus', 'waypoint_manager',
+              'verdict on the last /waypoints: OK accepted or ERROR refused with the reason; '
+              'stamp_ns names the message it answers', latched=True, recorded=False),
     TopicSpec('/heading_ref', 'std_msgs/msg/Float64', 'vf_guidance',
               'desired heading psi_d of eq. (43), ENU yaw [rad]', per_step=True, column='psi_d'),
     TopicSpec('/guidance_paused', 'std_msgs/msg/Bool', 'vf_guidance',
@@ -145,7 +151,7 @@ NODES: tuple[NodeSpec, ...] = (
 
 #: Shutdown order: the producer of time first, the recorder last (it flushes the bag).
 STOP_ORDER: tuple[str, ...] = ('ship_sim', 'heading_autopilot', 'vf_guidance',
-                               'waypoint_manager', 'live_view', 'recorder')
+                               'waypoint_manager', 'live_view', 'bag_recorder')
 
 
 def node(name: str) -> NodeSpec:

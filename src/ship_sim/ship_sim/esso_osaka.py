@@ -1,7 +1,7 @@
 """
 3-DOF (surge, sway, yaw) Esso Osaka model, Abkowitz (1980), Froude-scaled (default 1:100).
 
-The equations, coefficients and the two variants are those of ``shared/esso_osaka_model.md``.
+The equations, coefficients and the two variants are those of ``docs/plant.md``.
 The state is the velocity relative to the water and the pose in NED::
 
     x = (u_r [m/s], v_r [m/s], r [rad/s], x_n [m], y_e [m], psi [rad], delta [rad])
@@ -20,16 +20,18 @@ current of each run) through the op namespace of :mod:`ship_common.xp`; the vari
 property of the plant object, so a batch shares it.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 from ship_common.angles import wrap_to_pi
-from ship_common.frames import rudder_to_sname
+from ship_common.frames import body_to_ned, current_body, rudder_to_sname
 from ship_common.integrate import rk4_step
-from ship_common.limits import RUDDER_STOP_RAD
+from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops, Ops, SCALAR
+from ship_sim.wind import wind_force, wind_velocity_ned
 
 KNOT = 0.5144  # [m/s]
 
@@ -50,15 +52,20 @@ class ShipState(NamedTuple):
 class ShipParams:
     """Parameters of the simulated ship; defaults are the paper's scenario at 1:100."""
 
-    model_variant: str = param('literal', 'Model variant (esso_osaka_model.md): literal is the '
-                               'course-stable source model, consistent is course-unstable',
-                               choices=('literal', 'consistent'))
+    model_variant: str = param('literal', 'Model variant (docs/plant.md): literal is the '
+                               'course-stable source model, consistent is course-unstable, mmg '
+                               'is the MMG model of the 3.0 m Esso Osaka (ship_sim.mmg)',
+                               choices=('literal', 'consistent', 'mmg'))
     scale: float = param(100.0, 'Froude scale ratio of the model (full scale / model)', '1',
                          1.0, 1000.0)
     current_speed: float = param(0.0, 'Ocean current speed V_c', 'm/s', 0.0, 10.0)
     current_direction_deg: float = param(
         0.0, 'Direction the current flows toward, beta_c, clockwise from North', 'deg',
         -360.0, 360.0)
+    wind_speed: float = param(0.0, 'True wind speed V_w at the plant scale (0: no wind force; '
+                              'ship_sim.wind)', 'm/s', 0.0, 30.0)
+    wind_direction_deg: float = param(
+        0.0, 'Direction the wind comes from, clockwise from North', 'deg', -360.0, 360.0)
     rudder_limit: float = param(RUDDER_STOP_RAD, 'Rudder angle limit', 'rad', 0.0, 1.5,
                                 low_open=True)
     rudder_rate_limit: float = param(math.radians(23.3), 'Rudder rate limit (2.33 deg/s full '
@@ -69,6 +76,10 @@ class ShipParams:
                                     low_open=True)
     thrust_nn: float = param(0.0309e-5, "Propeller coefficient T'_nn", '1', 0.0, 1.0,
                              low_open=True)
+    thrust_factor: float = param(
+        1.0, 'Factor on the propeller thrust and slipstream loading of the Abkowitz variants '
+        '(1: the source table; 0.39 balances the FRT-DS-ESSO straight runs, '
+        'docs/plant_validation.md; no effect on mmg)', '1', 0.01, 10.0)
     # The initial state is used once, at start-up: read-only on the node.
     x0: float = param(0.0, 'Initial position north', 'm', -1e7, 1e7, read_only=True)
     y0: float = param(0.0, 'Initial position east', 'm', -1e7, 1e7, read_only=True)
@@ -91,7 +102,7 @@ class ShipParams:
         validate_fields(self)
 
 
-# Prime coefficients (esso_osaka_model.md, Abkowitz 1980).
+# Prime coefficients (docs/plant.md, Abkowitz 1980).
 M_P = 0.0181
 M_XUDOT = 0.0188     # m' - X'_udot
 M_YVDOT = 0.0352     # m' - Y'_vdot
@@ -161,49 +172,68 @@ class EssoOsaka:
         #: the current's velocity in NED (north, east) [m/s]
         xp = ops(self.beta_c)
         self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
+        self.set_wind(p.wind_speed, math.radians(p.wind_direction_deg), on=p.wind_speed > 0.0)
         self._k = self._constants()
+        #: the constants :meth:`forces` reads, in its order (locals cost less than dict lookups)
+        self._kv = tuple(self._k[name] for name in (
+            'uu', 'un', 'nn', 'vv', 'ee', 'rr', 'vr', 'vvrr', 'y0', 'yv', 'yd2', 'l3', 'yd3',
+            'yvrr', 'yeee', 'n0', 'nv', 'nd3', 'l4', 'nd4', 'nvrr', 'neee'))
+        w, ratio = p.wake_fraction, self.A_P / self.A_R
+        #: constants of the inflow: 1 - w, (1 - w)^2, (8 / pi) K_T f_T, k, A_P / A_R and
+        #: (1 - A_P / A_R) (1 - w)^2
+        self._inflow = (1 - w, (1 - w) ** 2,
+                        (8.0 / math.pi) * p.thrust_coefficient * p.thrust_factor,
+                        p.slipstream_factor, ratio, (1 - ratio) * (1 - w) ** 2)
         #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
 
     # --- auxiliaries --------------------------------------------------------------------------
     def induced_velocity(self, u: float, n: float, xp: Ops | None = None) -> float:
         """Induced axial velocity uA behind the propeller disk [m/s] (``xp``: ops of u)."""
-        w = self.p.wake_fraction
+        w1, w1sq, kt8, _, _, _ = self._inflow
         root = (xp or ops(u)).sqrt
-        return -(1 - w) * u + root((1 - w) ** 2 * u * u
-                                   + (8.0 / math.pi) * self.p.thrust_coefficient
-                                   * (n * self.D) ** 2)
+        # -(1 - w) u + sqrt((1 - w)^2 u^2 + (8 / pi) K_T f_T (n D)^2), f_T = thrust_factor
+        return -w1 * u + root(w1sq * u * u + kt8 * (n * self.D) ** 2)
 
     def rudder_inflow(self, u: float, n: float, xp: Ops | None = None) -> tuple[float, float]:
         """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
         xp = xp or ops(u)
-        w, k = self.p.wake_fraction, self.p.slipstream_factor
+        w1, _, _, k, ratio, rest = self._inflow
         uA = self.induced_velocity(u, n, xp)
-        ratio = self.A_P / self.A_R
+        # rest = (1 - A_P / A_R) (1 - w)^2
         if self.literal:
-            c2 = (ratio * ((1 - w) * u + k * uA)) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
+            c2 = (ratio * (w1 * u + k * uA)) ** 2 + rest * u * u
         else:
-            c2 = ratio * ((1 - w) * u + k * uA) ** 2 + (1 - ratio) * (1 - w) ** 2 * u * u
+            c2 = ratio * (w1 * u + k * uA) ** 2 + rest * u * u
         return xp.sqrt(c2), uA
 
     def shaft_speed_for(self, u: float) -> float:
         """Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion."""
         L = self.L
-        a = self.p.thrust_nn * L ** 4
-        b = T_UN * L ** 3 * u
+        a = self.p.thrust_factor * self.p.thrust_nn * L ** 4
+        b = self.p.thrust_factor * T_UN * L ** 3 * u
         c = (T_UU * L * L - C_R * self.S) * u * u
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
 
+    def set_wind(self, speed: Any, from_rad: Any, on: bool = True) -> None:
+        """
+        Set the true wind (speed [m/s], direction it comes from [rad]) held from now on.
+
+        ``on=False`` removes the wind force altogether (the default without ``wind_speed``);
+        with it on, a calm (speed 0) still leaves the air drag of the ship's own motion.
+        """
+        self.wind_ned = wind_velocity_ned(speed, from_rad) if on else None
+
     def current_body(self, psi: float) -> tuple[float, float]:
         """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
-        xp = ops(psi)
-        return (self.Vc * xp.cos(self.beta_c - psi), self.Vc * xp.sin(self.beta_c - psi))
+        return current_body(self.Vc, self.beta_c, psi)
 
     # --- dynamics -----------------------------------------------------------------------------
     def forces(self, u: float, v: float, r: float, delta: float, n: float,
                xp: Ops | None = None) -> tuple[float, float, float]:
         """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
-        k = self._k
+        (k_uu, k_un, k_nn, k_vv, k_ee, k_rr, k_vr, k_vvrr, k_y0, k_yv, k_yd2, k_l3, k_yd3,
+         k_yvrr, k_yeee, k_n0, k_nv, k_nd3, k_l4, k_nd4, k_nvrr, k_neee) = self._kv
         xp = xp or ops(u)
         uu, vv = u * u, v * v
         U = xp.maximum(xp.sqrt(uu + vv), U_EPS)
@@ -231,23 +261,24 @@ class EssoOsaka:
         dcv = dc * v
         dcr = dc * r
         vrr_U = v * rr / U
-        X = (k['uu'] * uu + k['un'] * (u * n) + k['nn'] * (n * n) + k['vv'] * vv
-             + k['ee'] * c2e2 + k['rr'] * rr + k['vr'] * vr + k['vvrr'] * (vr * vr) / (U * U))
-        Y = (k['y0'] * ua2 + k['yv'] * Uv + (sy * k['yd2']) * dcv
-             + (Y_R * U - M_P * C) * (k['l3'] * r) - (sy * 0.5 * k['yd3']) * dcr
-             + k['yd2'] * c2d + k['yvrr'] * vrr_U + k['yeee'] * c2e3)
-        N = (k['n0'] * ua2 + k['nv'] * Uv - k['nd3'] * dcv
-             + (N_R * U - M_P * self.xg * C) * (k['l4'] * r) + (0.5 * k['nd4']) * dcr
-             + k['nd3'] * c2d + k['nvrr'] * vrr_U + k['neee'] * c2e3)
+        X = (k_uu * uu + k_un * (u * n) + k_nn * (n * n) + k_vv * vv
+             + k_ee * c2e2 + k_rr * rr + k_vr * vr + k_vvrr * (vr * vr) / (U * U))
+        Y = (k_y0 * ua2 + k_yv * Uv + (sy * k_yd2) * dcv
+             + (Y_R * U - M_P * C) * (k_l3 * r) - (sy * 0.5 * k_yd3) * dcr
+             + k_yd2 * c2d + k_yvrr * vrr_U + k_yeee * c2e3)
+        N = (k_n0 * ua2 + k_nv * Uv - k_nd3 * dcv
+             + (N_R * U - M_P * self.xg * C) * (k_l4 * r) + (0.5 * k_nd4) * dcr
+             + k_nd3 * c2d + k_nvrr * vrr_U + k_neee * c2e3)
         return X, Y, N
 
     def _constants(self) -> dict[str, float]:
         """Products of prime coefficients, rho' and powers of L used by :meth:`forces`."""
         L, rp = self.L, self.rp
         L2, L3, L4, L5 = L ** 2, L ** 3, L ** 4, L ** 5
+        f = self.p.thrust_factor
         return {
-            'uu': rp * (T_UU * L2 - C_R * self.S), 'un': rp * T_UN * L3,
-            'nn': rp * self.p.thrust_nn * L4, 'vv': X_VV * rp * L2, 'ee': X_EE * rp * L2,
+            'uu': rp * (T_UU * L2 - C_R * self.S), 'un': rp * T_UN * L3 * f,
+            'nn': rp * self.p.thrust_nn * L4 * f, 'vv': X_VV * rp * L2, 'ee': X_EE * rp * L2,
             'rr': (X_RR + M_P * self.xg) * rp * L4, 'vr': X_VR_M * rp * L3,
             'vvrr': X_VVRR * rp * L4,
             'y0': Y_0 * rp * L2, 'yv': Y_V * rp * L2, 'yd2': Y_D * rp * L2, 'yd3': Y_D * rp * L3,
@@ -264,17 +295,19 @@ class EssoOsaka:
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
         i11, i12, i21, i22 = self.inv
         p = self.p
-        lim = p.rudder_limit
-        target = xp.clip(delta_c, -lim, lim)
-        ddelta = xp.clip((target - delta) / p.rudder_time_constant, -p.rudder_rate_limit,
-                         p.rudder_rate_limit)
-        cpsi, spsi = xp.cos(psi), xp.sin(psi)
+        target = saturate(delta_c, p.rudder_limit)
+        ddelta = saturate((target - delta) / p.rudder_time_constant, p.rudder_rate_limit)
+        vn, ve = body_to_ned(u, v, psi, xp)
         cn, ce = self.current_ned
+        if self.wind_ned is not None:
+            uc, vc = self.current_body(psi)
+            xw, yw, nw = wind_force(u + uc, v + vc, psi, self.wind_ned, self.L, xp)
+            X, Y, N = X + xw, Y + yw, N + nw
         return (X / self.m11,
                 i11 * Y + i12 * N,
                 i21 * Y + i22 * N,
-                u * cpsi - v * spsi + cn,
-                u * spsi + v * cpsi + ce,
+                vn + cn,
+                ve + ce,
                 r,
                 ddelta)
 
@@ -285,16 +318,18 @@ class EssoOsaka:
         xp = ops(x.u_r)
         # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
         s = xp.stack(x)
-        stack = xp.stack if xp is not SCALAR else None
+        rhs = self.rhs
+        if xp is SCALAR:
+            f = functools.partial(rhs, 0.0, delta_c=delta_c, n=n)   # no Python frame per call
+        else:
+            stack = xp.stack
 
-        def f(y: Any) -> Any:
-            d = self.rhs(0.0, y, delta_c, n)
-            return stack(d) if stack else d
+            def f(y: Any) -> Any:
+                return stack(rhs(0.0, y, delta_c, n))
         for _ in range(steps):
             s = rk4_step(f, s, h)
-        lim = self.p.rudder_limit
         return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
-                         xp.clip(s[6], -lim, lim))
+                         saturate(s[6], self.p.rudder_limit))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
