@@ -10,8 +10,8 @@ mission), the refusals included, and the autopilot is deactivated through its li
 import asyncio
 import json
 import os
+import re
 import signal
-import socket
 import struct
 import subprocess
 import sys
@@ -164,7 +164,7 @@ class LiveSuite:
 
     def __init__(self, tmp_path):
         self.proc = subprocess.Popen(
-            mission_cmd('paper_straight', '--mode', 'realtime', '--real-time-factor', '4',
+            mission_cmd('paper_straight', '--mode', 'realtime', '--real-time-factor', '1',
                         '--no-bag', '--log-dir', str(tmp_path)),
             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         first = self.proc.stdout.readline()
@@ -174,6 +174,19 @@ class LiveSuite:
 
     def ros2(self, *args):
         return run(['ros2', *args], env=self.env)
+
+    def verb(self, *args):
+        """Run a verb that addresses a node, topic or service: it waits for it (HANG at most)."""
+        return self.ros2(*args, '--timeout', str(HANG))
+
+    def until(self, done, *args):
+        """Run a listing verb until ``done(stdout)`` (evidence), failing only at HANG."""
+        end = time.monotonic() + HANG
+        while True:
+            got = self.ros2(*args)
+            if got.returncode == 0 and done(got.stdout):
+                return got
+            assert time.monotonic() < end and self.proc.poll() is None, (args, got)
 
     def close(self):
         if self.proc.poll() is None:
@@ -202,85 +215,99 @@ def live(tmp_path):
 
 
 def test_the_daily_ros2_verbs_against_live_nodes(live):
+    # Each verb is a process of its own that discovers the graph afresh: the listings are
+    # polled until they show what the suite has (evidence), never judged after a fixed wait.
     cfg = load_config('paper_straight')
-    names = live.ros2('node', 'list')
+    suite_nodes = ('/ship_sim', '/waypoint_manager', '/vf_guidance', '/heading_autopilot',
+                   '/mission_monitor')
+    names = live.until(lambda out: all(n in out.split('\n') for n in suite_nodes),
+                       'node', 'list')
     assert names.returncode == 0, names.stderr
-    for n in ('/ship_sim', '/waypoint_manager', '/vf_guidance', '/heading_autopilot',
-              '/mission_monitor'):
-        assert n in names.stdout.split('\n')
-    topics = live.ros2('topic', 'list', '-t').stdout.split('\n')
-    assert '/odom [nav_msgs/msg/Odometry]' in topics
-    assert '/rudder_cmd [std_msgs/msg/Float64]' in topics
-    info = live.ros2('topic', 'info', '/odom').stdout.split('\n')
+    want = ('/odom [nav_msgs/msg/Odometry]', '/rudder_cmd [std_msgs/msg/Float64]',
+            '/ground_truth [nav_msgs/msg/Odometry]',
+            '/waypoints_verdict [diagnostic_msgs/msg/DiagnosticStatus]')
+    live.until(lambda out: all(t in out.split('\n') for t in want), 'topic', 'list', '-t')
+    info = live.until(lambda out: out.split('\n')[1:2] == ['Publisher count: 1'],
+                      'topic', 'info', '/odom').stdout.split('\n')
     assert info[0] == 'Type: nav_msgs/msg/Odometry' and info[1] == 'Publisher count: 1'
-    verbose = live.ros2('topic', 'info', '-v', '/odom').stdout
+    verbose = live.until(lambda out: 'Node name: ship_sim' in out,
+                         'topic', 'info', '-v', '/odom').stdout
     assert 'Node name: ship_sim' in verbose and 'Reliability: RELIABLE' in verbose
     assert 'Durability: VOLATILE' in verbose and 'Endpoint type: PUBLISHER' in verbose
-    echo = live.ros2('topic', 'echo', '--once', '/odom')
+    echo = live.verb('topic', 'echo', '--once', '/odom')
     assert echo.returncode == 0 and echo.stdout.endswith('---\n'), echo.stderr
     msg = yaml.safe_load(echo.stdout[:-4])
     assert list(msg) == ['header', 'child_frame_id', 'pose', 'twist']
     assert msg['header']['frame_id'] == 'map' and msg['child_frame_id'] == 'base_link'
     assert list(msg['header']['stamp']) == ['sec', 'nanosec']
     assert len(msg['pose']['covariance']) == 36
-    hz = live.ros2('topic', 'hz', '/odom', '--times', '1').stdout.split('\n')
+    hz = live.verb('topic', 'hz', '/odom', '--times', '1').stdout.split('\n')
     assert hz[0].startswith('average rate: ') and hz[1].startswith('\tmin: ')
-    get = live.ros2('param', 'get', '/vf_guidance', 'delta')
+    get = live.verb('param', 'get', '/vf_guidance', 'delta')
     assert get.stdout == 'Double value is: %r\n' % cfg.guidance.delta, get.stderr
-    law = live.ros2('param', 'get', '/vf_guidance', 'guidance_law').stdout
+    law = live.verb('param', 'get', '/vf_guidance', 'guidance_law').stdout
     assert law == 'String value is: vector_field\n'
-    refused = live.ros2('param', 'set', '/vf_guidance', 'delta', '-1.0')
+    refused = live.verb('param', 'set', '/vf_guidance', 'delta', '-1.0')
     assert refused.returncode == 1
     assert refused.stderr.startswith('Setting parameter failed: ') and 'delta' in refused.stderr
-    ok = live.ros2('param', 'set', '/vf_guidance', 'delta', repr(cfg.guidance.delta))
+    ok = live.verb('param', 'set', '/vf_guidance', 'delta', repr(cfg.guidance.delta))
     assert ok.returncode == 0 and ok.stdout == 'Set parameter successful\n', ok.stderr
-    listed = live.ros2('param', 'list', '/vf_guidance').stdout.split('\n')
+    listed = live.verb('param', 'list', '/vf_guidance').stdout.split('\n')
     assert listed[0] == '/vf_guidance:' and '  delta' in listed
-    dump = yaml.safe_load(live.ros2('param', 'dump', '/vf_guidance').stdout)
+    dump = yaml.safe_load(live.verb('param', 'dump', '/vf_guidance').stdout)
     assert dump['/vf_guidance']['ros__parameters']['delta'] == cfg.guidance.delta
-    services = live.ros2('service', 'list', '-t').stdout.split('\n')
-    assert '/vf_guidance/pause [std_srvs/srv/Trigger]' in services
-    call = live.ros2('service', 'call', '/vf_guidance/get_parameters',
+    services = live.until(lambda out: '/vf_guidance/pause [std_srvs/srv/Trigger]' in
+                          out.split('\n'), 'service', 'list', '-t')
+    assert services.returncode == 0
+    call = live.verb('service', 'call', '/vf_guidance/get_parameters',
                      'rcl_interfaces/srv/GetParameters', '{names: [delta]}')
     assert call.returncode == 0 and 'double_value=%r' % cfg.guidance.delta in call.stdout
-    nodes = live.ros2('lifecycle', 'nodes').stdout.split()
-    assert nodes == ['/heading_autopilot', '/ship_sim', '/vf_guidance', '/waypoint_manager']
+    lifecycle = ['/heading_autopilot', '/ship_sim', '/vf_guidance', '/waypoint_manager']
+    nodes = live.until(lambda out: out.split() == lifecycle, 'lifecycle', 'nodes')
+    assert nodes.stdout.split() == lifecycle
     missing = live.ros2('param', 'get', '/no_such_node', 'delta', '--timeout', '1')
     assert missing.returncode == 1 and missing.stderr == 'Node not found\n'
 
 
 def test_lifecycle_set_deactivates_the_autopilot_and_the_rudder_goes_amidships(live):
-    assert live.ros2('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
-    off = live.ros2('lifecycle', 'set', '/heading_autopilot', 'deactivate')
+    assert live.verb('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
+    off = live.verb('lifecycle', 'set', '/heading_autopilot', 'deactivate')
     assert off.returncode == 0 and off.stdout == 'Transitioning successful\n', off.stderr
-    assert live.ros2('lifecycle', 'get', '/heading_autopilot').stdout == 'inactive [2]\n'
+    assert live.verb('lifecycle', 'get', '/heading_autopilot').stdout == 'inactive [2]\n'
     # Every command published after the transition answered is amidships.
-    echo = live.ros2('topic', 'echo', '/rudder_cmd', '--times', '3')
+    echo = live.verb('topic', 'echo', '/rudder_cmd', '--times', '3')
     assert echo.stdout == 'data: 0.0\n---\n' * 3, echo.stderr
-    bad = live.ros2('lifecycle', 'set', '/heading_autopilot', 'jump')
+    bad = live.verb('lifecycle', 'set', '/heading_autopilot', 'jump')
     assert bad.returncode == 1 and 'Unknown transition requested' in bad.stderr
-    on = live.ros2('lifecycle', 'set', '/heading_autopilot', 'activate')
+    on = live.verb('lifecycle', 'set', '/heading_autopilot', 'activate')
     assert on.returncode == 0 and on.stdout == 'Transitioning successful\n'
-    assert live.ros2('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
+    assert live.verb('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
+def _live_view_port(log_path, proc):
+    """Wait for the live view to say where it listens (evidence); return the port."""
+    end = time.monotonic() + HANG
+    while True:
+        try:
+            with open(log_path, encoding='utf-8') as f:
+                found = re.search(r'Foxglove WebSocket server on ws://127\.0\.0\.1:(\d+)',
+                                  f.read())
+        except FileNotFoundError:
+            found = None
+        if found:
+            return int(found.group(1))
+        assert proc.poll() is None, 'run_mission ended before the live view listened'
+        assert time.monotonic() < end, 'the live view never listened'
+        time.sleep(0.2)
 
 
 async def _foxglove_client(port, n_odom, deadline):
     """Connect on foxglove.sdk.v1; return (negotiated subprotocol, channels, /odom, times)."""
     import websockets
-    while True:
-        try:
-            ws = await websockets.connect('ws://127.0.0.1:%d' % port, max_size=None,
-                                          subprotocols=['foxglove.sdk.v1'])
-            break
-        except OSError:
-            assert time.monotonic() < deadline, 'live_view did not listen'
-            await asyncio.sleep(0.2)
+    # The server is listening (its log said so on that port): one connection attempt.
+    ws = await websockets.connect('ws://127.0.0.1:%d' % port, max_size=None,
+                                  subprotocols=['foxglove.sdk.v1'],
+                                  open_timeout=deadline - time.monotonic())
     channels, odom, times = {}, [], []
     subscribed = False
     async with ws:
@@ -311,15 +338,28 @@ def test_a_protocol_client_receives_odom_from_live_view_as_the_bag_has_it(tmp_pa
     from mcap.reader import make_reader
     from nav_msgs.msg import Odometry
     from rclpy.serialization import deserialize_message
-    port = _free_port()
     scenario = ilos_scenario(str(tmp_path))
     bag = str(tmp_path / 'bag')
+    logs = tmp_path / 'logs'
+    # Port 0: the live view binds a free port itself and names it in its log. A port chosen
+    # here and bound later by the live view could be taken in between (another mission's live
+    # view on this shared machine, or this client's own retries connecting to themselves).
     proc = subprocess.Popen(mission_cmd(scenario, '--mode', 'realtime', '--real-time-factor',
-                                        '5', '--live', '--live-port', str(port), '--bag', bag),
+                                        '5', '--live', '--live-port', '0', '--bag', bag,
+                                        '--log-dir', str(logs)),
                             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        proto, channels, odom, times = asyncio.run(
-            _foxglove_client(port, 20, time.monotonic() + HANG))
+        try:
+            port = _live_view_port(logs / 'live_view.log', proc)
+            proto, channels, odom, times = asyncio.run(
+                _foxglove_client(port, 20, time.monotonic() + HANG))
+        except AssertionError as exc:
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGINT)
+            out, err = proc.communicate(timeout=HANG)
+            with open(logs / 'live_view.log', encoding='utf-8') as f:
+                raise AssertionError('%s\nrun_mission: %s %s\nlive_view.log: %s'
+                                     % (exc, out, err, f.read())) from exc
         stdout, stderr = proc.communicate(timeout=HANG)
     finally:
         if proc.poll() is None:

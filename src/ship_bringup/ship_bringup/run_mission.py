@@ -81,7 +81,7 @@ STARTUP_TIMEOUT = Spec('Wall time to wait for the graph', 's', 0.0, 3600.0, low_
 WALL_LIMIT = Spec('Wall-clock limit of the whole mission', 's', 0.0, 1e7, low_open=True)
 STALL_TIMEOUT = Spec('Wall time without sim-time progress that ends the mission', 's', 0.0,
                      1e6, low_open=True)
-LIVE_PORT = Spec('TCP port of the live view', '1', 1, 65535)
+LIVE_PORT = Spec('TCP port of the live view (0: any free port)', '1', 0, 65535)
 DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 
 
@@ -295,7 +295,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument('--live', action='store_true',
                     help='serve the mission to Foxglove (live_view) on ws://127.0.0.1:PORT')
     ap.add_argument('--live-port', default=8765, type=_number(LIVE_PORT, integer=True),
-                    help='port of the live view (default 8765)')
+                    help='port of the live view (default 8765; 0: any free port, named in '
+                    'LOG_DIR/live_view.log)')
     ap.add_argument('--unmanaged', action='store_true',
                     help='start the nodes active (autostart), as ros2 run does, instead of '
                     'driving their lifecycle transitions (configure, then activate)')
