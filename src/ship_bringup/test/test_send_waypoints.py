@@ -8,6 +8,7 @@ import threading
 import time
 
 import pytest
+from diagnostic_msgs.msg import DiagnosticStatus
 from nav_msgs.msg import Path
 from rclpy.parameter import Parameter
 
@@ -140,3 +141,18 @@ def test_more_waypoints_than_max_waypoints_is_refused_before_sending(capsys):
         argv = ['--timeout', '60'] + [str(v) for k in range(8) for v in (0, 10 * k)]
         rc, out, err = _run_beside(h, argv, capsys)
     assert rc == 2 and 'at most 7 waypoints (max_waypoints), got 8' in err
+
+
+def test_a_namespaced_manager_gets_them_and_its_verdict_comes_back(capsys):
+    """--namespace vessel2: /vessel2/waypoints, the verdict on /vessel2/waypoints_verdict."""
+    def manager(**kwargs):
+        return WaypointManagerNode(namespace='/vessel2', **kwargs)
+    with RosHarness(manager) as h:
+        verdicts = h.listen(DiagnosticStatus, '/vessel2/waypoints_verdict', LATCHED)
+        rc, out, err = _run_beside(h, ['--timeout', '60', '--namespace', 'vessel2', '--ned',
+                                       '10', '5', '40', '5'], capsys)
+        assert rc == 0, err
+        assert ('accepted by the waypoint manager: 2 waypoints (1 legs) on /vessel2/waypoints '
+                'in map' in out)
+        assert h.node.params.value.waypoints_ned == (10.0, 5.0, 40.0, 5.0)
+        assert h.spin_until(lambda: verdicts and verdicts[-1].level == DiagnosticStatus.OK)
