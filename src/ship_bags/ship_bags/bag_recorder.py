@@ -15,9 +15,11 @@ Log times are sim time. /clock, /odom and /path_reference carry theirs. Any othe
 logged at the sim time of the latest state the sim had published before it was sent (by the
 publishers' source timestamps; :class:`ship_bags.placement.StepPlacer`), so a command is
 logged at the step it answers even when the executor hands this node the next /odom first or
-the recorder lags. What a lagging recorder lost, and where it could not place messages for
-sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or ``inexact``, and
-``placement_report``, JSON). Chunks are flushed every half second; SIGINT closes the bag.
+the recorder lags; at the stop it takes what is still queued before it closes the bag
+(:meth:`BagRecorder.drain`). What a lagging recorder lost, and where it could not place
+messages for sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or
+``inexact``, and ``placement_report``, JSON). Chunks are flushed every half second; SIGINT
+closes the bag.
 
 A write error (a full disk) stops the recorder with the reason and exit code 3, which stops
 the mission; the bag stays readable up to its last complete chunk.
@@ -54,6 +56,9 @@ TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
 #: the sensor topics (their publishers may be best effort: ship_common.qos_watch)
 SENSOR = {t.name for t in recorded_topics() if t.sensor}
 PER_STEP = per_step_topics()
+#: Passes over the subscriptions at the stop (each takes what is queued; publishers still
+#: running, when the recorder is stopped first by hand, cannot keep it from closing).
+DRAIN_PASSES = 5
 
 
 def git_revision() -> str:
@@ -218,10 +223,43 @@ class BagRecorder(Node):
                     't = %.1f-%.1f s' % (a * 1e-9, b * 1e-9) for a, b in rep['holes_ns'])))
         return '; '.join(parts)
 
+    def drain(self) -> int:
+        """
+        Take what DDS delivered and the executor had not handed over yet; return the count.
+
+        Called at the stop, after the publishers (run_mission stops the recorder last): a
+        recorder behind on CPU would otherwise close the bag without the last states it had
+        already received. Each topic's messages keep their order; the topics are fed by
+        source timestamp, as the placer expects.
+        """
+        total = 0
+        for _pass in range(DRAIN_PASSES):
+            taken = []
+            for topic, entry in self._subs.items():
+                sub = getattr(entry, 'sub', entry)     # a SensorSubscription holds its own
+                while True:
+                    with sub.handle:
+                        got = sub.handle.take_message(sub.msg_type, sub.raw)
+                    if got is None:
+                        break
+                    data, info = got
+                    taken.append((int(info.get('source_timestamp', 0)), len(taken), topic,
+                                  data, info))
+            if not taken:
+                return total
+            for _src, _k, topic, data, info in sorted(taken, key=lambda m: m[:2]):
+                self.on_message(topic, data, info)
+            total += len(taken)
+        return total
+
     def destroy_node(self) -> None:
         """Write what is still held, store the placement report, close the bag, then the node."""
         if not self.writer.closed:
             try:
+                drained = self.drain()
+                if drained:
+                    self.get_logger().info('took %d messages still queued at the stop'
+                                           % drained)
                 for t, log_time, raw in self.placer.finish():
                     self._write(t, log_time, raw)
             except SystemExit:
