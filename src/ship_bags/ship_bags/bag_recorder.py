@@ -4,16 +4,22 @@ bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 ``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--lockstep] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
-keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched. A
+keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched; the
+sensor topics (/odom, /speed_through_water) turn best effort when their publisher is
+(ship_common.qos_watch). Names are relative: under ``-r __ns:=/NS`` it records ``/NS/odom``
+... and stores them under the suite's names (``/odom``), with the namespace in the bag's
+metadata and custom_data (``namespace``), so that the bag tools read it as any other bag. A
 topic's channel is registered at its first message with the QoS its publishers offer.
 
 Log times are sim time. /clock, /odom and /path_reference carry theirs. Any other message is
 logged at the sim time of the latest state the sim had published before it was sent (by the
 publishers' source timestamps; :class:`ship_bags.placement.StepPlacer`), so a command is
 logged at the step it answers even when the executor hands this node the next /odom first or
-the recorder lags. What a lagging recorder lost, and where it could not place messages for
-sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or ``inexact``, and
-``placement_report``, JSON). Chunks are flushed every half second; SIGINT closes the bag.
+the recorder lags; at the stop it takes what is still queued before it closes the bag
+(:meth:`BagRecorder.drain`). What a lagging recorder lost, and where it could not place
+messages for sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or
+``inexact``, and ``placement_report``, JSON). Chunks are flushed every half second; SIGINT
+closes the bag.
 
 Readiness is proven from the publishers' side: DDS discovery is asymmetric (this node's
 subscription may see a publisher before that publisher has matched it), so the recorder says
@@ -56,6 +62,7 @@ from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_common.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
 from ship_common.params import ParameterError
+from ship_common.qos_watch import QosWatch
 from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
                                   repeated_topics, step_topics)
 from ship_common.scenario import ScenarioError
@@ -63,7 +70,12 @@ from ship_mission.suite_config import load_config
 
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
+#: the sensor topics (their publishers may be best effort: ship_common.qos_watch)
+SENSOR = {t.name for t in recorded_topics() if t.sensor}
 PER_STEP = per_step_topics()
+#: Passes over the subscriptions at the stop (each takes what is queued; publishers still
+#: running, when the recorder is stopped first by hand, cannot keep it from closing).
+DRAIN_PASSES = 5
 
 
 def git_revision() -> str:
@@ -122,6 +134,10 @@ class BagRecorder(Node):
                  **node_kw: Any) -> None:
         super().__init__('bag_recorder', **node_kw)
         record, custom = scenario_record(scenario)
+        if self.get_namespace() != '/':
+            # Topics are stored under the suite's names (/odom), as the bag tools read them;
+            # the namespace they were recorded in is stored beside them.
+            custom['namespace'] = record['namespace'] = self.get_namespace()
         self.writer = BagWriter(output, custom_data=custom, scenario_record=record)
         self.lockstep = lockstep
         self.placer = (StepPlacer(answers=answer_topics(), after_step=step_topics())
@@ -135,13 +151,20 @@ class BagRecorder(Node):
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
         self._qos_seen: dict[str, list] = {}     #: topic -> QoS its publishers offered
+        self.qos = QosWatch(self)
         for topic, (type_name, latched) in TOPICS.items():
+            if topic in SENSOR:     # reliable, or best effort for a best-effort source
+                self._subs[topic] = self.qos.sensor_subscription(
+                    message_class(type_name), topic.lstrip('/'),
+                    lambda data, info, t=topic: self.on_message(t, data, info), 'auto',
+                    depth=5000, raw=True)
+                continue
             qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                              else DurabilityPolicy.VOLATILE)
             self._subs[topic] = self.create_subscription(
-                message_class(type_name), topic,
+                message_class(type_name), topic.lstrip('/'),
                 lambda data, info, t=topic: self.on_message(t, data, info), qos, raw=True)
         self.create_timer(0.5, self.flush, clock=Clock(clock_type=STEADY))
         # Ready once every per-step publisher has matched every subscription of its topic,
@@ -153,9 +176,9 @@ class BagRecorder(Node):
         self.create_subscription(String, MATCHED_TOPIC, self.on_matched,
                                  QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                             durability=DurabilityPolicy.TRANSIENT_LOCAL))
-        self.pub_ready = self.create_publisher(Bool, '/recorder_ready', LATCHED)
+        self.pub_ready = self.create_publisher(Bool, 'recorder_ready', LATCHED)
         self.create_timer(0.05, self.check_ready, clock=Clock(clock_type=STEADY))
-        self.pub_complete = self.create_publisher(Float64, '/recorder_complete', LATCHED)
+        self.pub_complete = self.create_publisher(Float64, 'recorder_complete', LATCHED)
         self.pub_complete.publish(Float64(data=-1.0))
         self.create_timer(0.05, self.report_progress, clock=Clock(clock_type=STEADY))
         self.get_logger().info('recording %d topics to %s' % (len(TOPICS), output))
@@ -174,18 +197,19 @@ class BagRecorder(Node):
         """Return the per-step topics not yet matched both ways, with why (empty: ready)."""
         out = []
         for topic in PER_STEP:
-            pubs = self.get_publishers_info_by_topic(topic)
+            full = self.resolve_topic_name(topic.lstrip('/'))   # /NS/odom in a namespace
+            pubs = self.get_publishers_info_by_topic(full)
             if not pubs or self._subs[topic].get_publisher_count() < 1:
-                out.append('%s: no publisher matched' % topic)
+                out.append('%s: no publisher matched' % full)
                 continue
-            subs = self.count_subscribers(topic)
+            subs = self.count_subscribers(full)
             for info in pubs:
                 name = '/'.join(p for p in (info.node_namespace.rstrip('/'), info.node_name))
                 name = name if name.startswith('/') else '/' + name
-                have = self.matched.get(name, {}).get(topic)
+                have = self.matched.get(name, {}).get(full)
                 if have is None or have < subs:
                     out.append('%s: %s matched %s of %d subscriptions'
-                               % (topic, name, '?' if have is None else have, subs))
+                               % (full, name, '?' if have is None else have, subs))
         return out
 
     def check_ready(self) -> None:
@@ -219,7 +243,7 @@ class BagRecorder(Node):
 
     def _offered(self, topic: str) -> list:
         out = []
-        for info in self.get_publishers_info_by_topic(topic):
+        for info in self.get_publishers_info_by_topic(self.resolve_topic_name(topic.lstrip('/'))):
             q = info.qos_profile
             out.append(qos_dict(
                 'reliable' if q.reliability == ReliabilityPolicy.RELIABLE else 'best_effort',
@@ -302,10 +326,43 @@ class BagRecorder(Node):
                     't = %.1f-%.1f s' % (a * 1e-9, b * 1e-9) for a, b in rep['holes_ns'])))
         return '; '.join(parts)
 
+    def drain(self) -> int:
+        """
+        Take what DDS delivered and the executor had not handed over yet; return the count.
+
+        Called at the stop, after the publishers (run_mission stops the recorder last): a
+        recorder behind on CPU would otherwise close the bag without the last states it had
+        already received. Each topic's messages keep their order; the topics are fed by
+        source timestamp, as the placer expects.
+        """
+        total = 0
+        for _pass in range(DRAIN_PASSES):
+            taken = []
+            for topic, entry in self._subs.items():
+                sub = getattr(entry, 'sub', entry)     # a SensorSubscription holds its own
+                while True:
+                    with sub.handle:
+                        got = sub.handle.take_message(sub.msg_type, sub.raw)
+                    if got is None:
+                        break
+                    data, info = got
+                    taken.append((int(info.get('source_timestamp', 0)), len(taken), topic,
+                                  data, info))
+            if not taken:
+                return total
+            for _src, _k, topic, data, info in sorted(taken, key=lambda m: m[:2]):
+                self.on_message(topic, data, info)
+            total += len(taken)
+        return total
+
     def destroy_node(self) -> None:
         """Write what is still held, store the placement report, close the bag, then the node."""
         if not self.writer.closed:
             try:
+                drained = self.drain()
+                if drained:
+                    self.get_logger().info('took %d messages still queued at the stop'
+                                           % drained)
                 self._place(self.first.give_up())
                 for t, log_time, raw in self.placer.finish():
                     self._write(t, log_time, raw)

@@ -25,6 +25,28 @@ class TopicSpec:
     recorded: bool = True     #: the bag recorder records it
     with_step: bool = False   #: per-step, published by the step from a state to the next
     each_state: bool = False  #: published once for each state, though not per-step
+    sensor: bool = False      #: a sensor-like input: subscriptions accept best-effort sources
+    depth: int = 1000         #: history depth (keep last) of its publishers (STEP_DEPTH)
+
+    @property
+    def relative(self) -> str:
+        """Give the name the nodes use, without the leading slash: it follows ``-r __ns:=/NS``."""
+        return self.name.lstrip('/')
+
+    def qos(self) -> str:
+        """
+        Return the QoS of its publishers and subscriptions in words (the docs' topic table).
+
+        Publishers are reliable; a latched topic is transient local with depth 1. A sensor topic's
+        subscriptions choose their reliability with a parameter (``auto`` by default: reliable,
+        best effort once a best-effort publisher appears, see ship_common.qos).
+        """
+        durability = 'transient local' if self.latched else 'volatile'
+        depth = 1 if self.latched else self.depth
+        text = 'reliable, %s, keep last %d' % (durability, depth)
+        if self.sensor:
+            text += '; subscriptions: auto (reliable or best effort)'
+        return text
 
 
 TOPICS: tuple[TopicSpec, ...] = (
@@ -33,7 +55,7 @@ TOPICS: tuple[TopicSpec, ...] = (
               'in their stamps)', per_step=True, sparse=True),
     TopicSpec('/odom', 'nav_msgs/msg/Odometry', 'ship_sim',
               'pose in map (ENU), twist in base_link (FLU), velocity over ground; stamp = sim '
-              'time of the state', per_step=True),
+              'time of the state', per_step=True, sensor=True),
     TopicSpec('/ground_truth', 'nav_msgs/msg/Odometry', 'ship_sim',
               'the true motion /odom measures (with the waves), as /odom; equal to /odom when '
               'the sensors are exact; for the recorder and the metrics only', per_step=True),
@@ -44,7 +66,8 @@ TOPICS: tuple[TopicSpec, ...] = (
               'propeller shaft speed set by the governor [rev/s]', per_step=True, column='n',
               with_step=True),
     TopicSpec('/speed_through_water', 'std_msgs/msg/Float64', 'ship_sim',
-              'surge speed through the water u_r [m/s], as a log measures it', each_state=True),
+              'surge speed through the water u_r [m/s], as a log measures it', each_state=True,
+              sensor=True),
     TopicSpec('/path', 'nav_msgs/msg/Path', 'waypoint_manager', 'planned path in map (ENU)',
               latched=True),
     TopicSpec('/path_reference', 'geometry_msgs/msg/PoseStamped', 'waypoint_manager',
@@ -58,7 +81,7 @@ TOPICS: tuple[TopicSpec, ...] = (
               'estimated ocean current in map (ENU) [m/s]', each_state=True),
     TopicSpec('/waypoints', 'nav_msgs/msg/Path', '',
               'new waypoints in map (ENU) at run time (a user or send_waypoints)',
-              recorded=False),
+              recorded=False, depth=10),
     TopicSpec('/waypoints_verdict', 'diagnostic_msgs/msg/DiagnosticStatus', 'waypoint_manager',
               'verdict on the last /waypoints: OK accepted or ERROR refused with the reason; '
               'stamp_ns names the message it answers', latched=True, recorded=False),
@@ -73,7 +96,11 @@ TOPICS: tuple[TopicSpec, ...] = (
               'commanded rudder angle [rad], positive turns to starboard, limited to +-35 deg',
               per_step=True, column='delta_c'),
     TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', '',
-              'every node: state worth seeing, stale or dropped inputs'),
+              'every node: state worth seeing, stale or dropped inputs; incompatible QoS',
+              depth=10),
+    TopicSpec('/path_markers', 'visualization_msgs/msg/MarkerArray', 'live_view',
+              'the path and the waypoints with their circles of acceptance in map (ENU), for '
+              'RViz', latched=True, recorded=False),
     TopicSpec('/recorder_ready', 'std_msgs/msg/Bool', 'bag_recorder',
               'true once every per-step publisher has matched every subscription of its topic '
               '(/step_matched), the recorder included', latched=True, recorded=False),
@@ -153,7 +180,7 @@ NODES: tuple[NodeSpec, ...] = (
 
 #: Shutdown order: the producer of time first, the recorder last (it flushes the bag).
 STOP_ORDER: tuple[str, ...] = ('ship_sim', 'heading_autopilot', 'vf_guidance',
-                               'waypoint_manager', 'bag_recorder')
+                               'waypoint_manager', 'live_view', 'bag_recorder')
 
 
 def node(name: str) -> NodeSpec:
