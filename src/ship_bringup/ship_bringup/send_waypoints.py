@@ -97,9 +97,11 @@ def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], 
     ap.add_argument('--file', help='YAML file with waypoints_ned / waypoints_enu, or a '
                     'scenario file')
     ap.add_argument('--frame-id', default='map', help='frame of the Path (default: map)')
-    ap.add_argument('--manager', default='/waypoint_manager',
-                    help='fully qualified name of the waypoint manager node (default: '
-                    '%(default)s), whose parameters the list is checked with')
+    ap.add_argument('--namespace', default='', help='namespace of the suite (run_mission '
+                    '--namespace): publish on /NAME/waypoints')
+    ap.add_argument('--manager', default='waypoint_manager',
+                    help='name of the waypoint manager node, whose parameters the list is '
+                    'checked with; relative names are in --namespace (default: %(default)s)')
     ap.add_argument('--timeout', type=float, default=10.0,
                     help='wall seconds to wait for the manager and its verdict')
     args = ap.parse_args(argv)
@@ -178,24 +180,27 @@ def main(argv: list[str] | None = None) -> int:
     from ship_common.node_support import LATCHED
     from ship_common.ros_conversions import fill_path
     rclpy.init(args=[])
-    node = rclpy.create_node('send_waypoints')
+    node = rclpy.create_node('send_waypoints', namespace='/' + args.namespace.strip('/'))
     try:
         verdicts: list[Any] = []
-        node.create_subscription(DiagnosticStatus, '/waypoints_verdict', verdicts.append,
-                                 LATCHED)
-        pub = node.create_publisher(Path, '/waypoints', LATCHED)
+        sub = node.create_subscription(DiagnosticStatus, 'waypoints_verdict', verdicts.append,
+                                       LATCHED)
+        pub = node.create_publisher(Path, 'waypoints', LATCHED)
         end = time.monotonic() + args.timeout
         while pub.get_subscription_count() < 1:
             if time.monotonic() > end:
-                print('send_waypoints: no subscriber on /waypoints within %.0f s (is the '
-                      'waypoint manager running, on this ROS_DOMAIN_ID?)' % args.timeout,
+                print('send_waypoints: no subscriber on %s within %.0f s (is the '
+                      'waypoint manager running, on this ROS_DOMAIN_ID?)'
+                      % (pub.topic_name, args.timeout),
                       file=sys.stderr)
                 return 1
             rclpy.spin_once(node, timeout_sec=0.05)
-        values = _manager_values(node, args.manager, end)
+        manager = (args.manager if args.manager.startswith('/')
+                   else '%s/%s' % (node.get_namespace().rstrip('/'), args.manager))
+        values = _manager_values(node, manager, end)
         if values is None:
             print('send_waypoints: %s answered no parameter request within %.0f s'
-                  % (args.manager, args.timeout), file=sys.stderr)
+                  % (manager, args.timeout), file=sys.stderr)
             return 1
         try:
             check_with_manager(pts, values)
@@ -212,7 +217,7 @@ def main(argv: list[str] | None = None) -> int:
                 break
             if time.monotonic() > end:
                 print('send_waypoints: no verdict from the waypoint manager on '
-                      '/waypoints_verdict within %.0f s' % args.timeout, file=sys.stderr)
+                      '%s within %.0f s' % (sub.topic_name, args.timeout), file=sys.stderr)
                 return 1
             rclpy.spin_once(node, timeout_sec=0.05)
         verdict = answer[-1]
@@ -220,7 +225,7 @@ def main(argv: list[str] | None = None) -> int:
             print('send_waypoints: the waypoint manager %s' % verdict.message, file=sys.stderr)
             return 3
         print('send_waypoints: accepted by the waypoint manager: %d waypoints (%d legs) on '
-              '/waypoints in %s' % (len(pts), len(pts) - 1, args.frame_id))
+              '%s in %s' % (len(pts), len(pts) - 1, pub.topic_name, args.frame_id))
         return 0
     finally:
         node.destroy_node()

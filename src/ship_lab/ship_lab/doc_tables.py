@@ -12,6 +12,7 @@ from its source; ``--check`` (what ``test/test_docs.py`` runs) exits 1 and names
 that differ, so a table cannot drift from the code. The sources:
 
 * ``topics``, ``nodes``: :mod:`ship_common.registry`, the one list of topics and nodes;
+* ``qos``: the QoS of each topic, from the same registry (``TopicSpec.qos``);
 * ``parameters-<section>``: the parameter classes of a scenario section
   (:data:`ship_mission.suite_config.SECTION_CLASSES`), from their :class:`ship_common.params.Spec`;
 * ``results``: the in-process runner (:func:`ship_mission.closed_loop.run_batch`) on the
@@ -46,6 +47,15 @@ def topics_table() -> str:
         rows.append('| `%s` | %s | %s | %s | %s | %s |' % (
             t.name, t.type_name, t.publisher or 'every node', _cell(t.meaning),
             'yes' if t.latched else '', 'yes' if t.per_step else ''))
+    return '\n'.join(rows)
+
+
+def qos_table() -> str:
+    """Return the QoS table: name, type, publisher, QoS of its endpoints."""
+    rows = ['| topic | type | publisher | QoS |', '| --- | --- | --- | --- |']
+    for t in registry.TOPICS:
+        rows.append('| `%s` | `%s` | %s | %s |'
+                    % (t.name, t.type_name, t.publisher or '-', t.qos()))
     return '\n'.join(rows)
 
 
@@ -123,6 +133,8 @@ def generator(name: str) -> Callable[[], str] | None:
         return topics_table
     if name == 'nodes':
         return nodes_table
+    if name == 'qos':
+        return qos_table
     if name == 'results':
         return results_table
     if name.startswith('parameters-'):
