@@ -177,6 +177,14 @@ def _hidden(name: str) -> bool:
     return any(tok.startswith('_') for tok in name.split('/') if tok)
 
 
+def _print_names(names_and_types: list, hidden: bool, show_types: bool) -> None:
+    """Print ``name`` or ``name [types]`` per entry, sorted, hidden names only if asked."""
+    for name, types in sorted(names_and_types):
+        if _hidden(name) and not hidden:
+            continue
+        print('%s [%s]' % (name, ', '.join(types)) if show_types else name)
+
+
 def _need_node(g: Graph, node: str, timeout: float) -> str:
     name = _absolute(node)
     end = time.monotonic() + timeout
@@ -192,10 +200,8 @@ def _need_node(g: Graph, node: str, timeout: float) -> str:
 def topic_list(g: Graph, args: argparse.Namespace) -> None:
     """``ros2 topic list [-t]``."""
     g.settle()
-    for name, types in sorted(g.node.get_topic_names_and_types()):
-        if _hidden(name) and not args.include_hidden_topics:
-            continue
-        print('%s [%s]' % (name, ', '.join(types)) if args.show_types else name)
+    _print_names(g.node.get_topic_names_and_types(), args.include_hidden_topics,
+                 args.show_types)
 
 
 def _qos_lines(q: Any) -> list[str]:
@@ -473,10 +479,8 @@ def param_dump(g: Graph, args: argparse.Namespace) -> None:
 def service_list(g: Graph, args: argparse.Namespace) -> None:
     """``ros2 service list [-t]``."""
     g.settle()
-    for name, types in sorted(g.node.get_service_names_and_types()):
-        if _hidden(name) and not args.include_hidden_services:
-            continue
-        print('%s [%s]' % (name, ', '.join(types)) if args.show_types else name)
+    _print_names(g.node.get_service_names_and_types(), args.include_hidden_services,
+                 args.show_types)
 
 
 def _fill(msg: Any, values: dict) -> Any:

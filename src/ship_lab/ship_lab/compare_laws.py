@@ -235,17 +235,14 @@ SEED_KPIS = ('cte_rms_after_approach_m', 'cte_max_after_approach_m', 'time_to_co
              'rudder_saturated_share')
 
 
-def _iv_cell(iv: Interval, fmt: str) -> str:
+def _iv_cell(iv: Interval, fmt: str, n_seeds: int) -> str:
+    """Mean [interval] of a KPI; n is said only where fewer than the ``n_seeds`` counted."""
     if iv.mean is None:
         return 'n/a'
     if iv.lo is None:
         return (fmt % iv.mean) + ' (n=1)'
     return '%s [%s, %s]' % (fmt % iv.mean, fmt % iv.lo, fmt % iv.hi) + (
-        '' if iv.n == SEEDS_N[0] else ' (n=%d)' % iv.n)
-
-
-#: The number of seeds of the current summary (cells say n only where it is smaller).
-SEEDS_N = [0]
+        '' if iv.n == n_seeds else ' (n=%d)' % iv.n)
 
 
 def seed_summary(runs: list[Run], seeds_of: dict[str, list[int]]) -> tuple[str, dict]:
@@ -263,7 +260,6 @@ def seed_summary(runs: list[Run], seeds_of: dict[str, list[int]]) -> tuple[str, 
         by_scenario.setdefault(r.scenario, {}).setdefault(r.law, {})[r.kpis['seed']] = r
     for scenario, laws in by_scenario.items():
         seeds = next(v for k, v in seeds_of.items() if load_config(k).name == scenario)
-        SEEDS_N[0] = len(seeds)
         head = ['law', 'completed'] + [titles[k][0] for k in SEED_KPIS]
         lines += ['', '### %s: mean [95 %% interval] over %d seeds (%d..%d)'
                   % (scenario, len(seeds), seeds[0], seeds[-1]), '',
@@ -279,7 +275,7 @@ def seed_summary(runs: list[Run], seeds_of: dict[str, list[int]]) -> tuple[str, 
                 vals = [per_seed[sd].kpis.get(k) if sd in per_seed else None for sd in seeds]
                 values[k][law] = vals
                 iv = interval(vals)
-                cells.append(_iv_cell(iv, titles[k][1]))
+                cells.append(_iv_cell(iv, titles[k][1], len(seeds)))
                 js['laws'][law][k] = vars(iv)
             lines.append('| ' + ' | '.join(cells) + ' |')
         lines += ['', 'Significant differences (paired over the seeds, Holm-corrected, '
