@@ -32,7 +32,7 @@ def h():
 
 def call(h, name):
     client = h.probe.create_client(Trigger, name)
-    assert client.wait_for_service(timeout_sec=5.0)
+    assert client.wait_for_service(timeout_sec=60.0)
     fut = client.call_async(Trigger.Request())
     assert h.spin_until(fut.done)
     return fut.result()

@@ -10,10 +10,11 @@ nodes only, so two missions share a domain. It also drives the nodes' lifecycle 
 """
 
 import time
+from typing import Any, Callable
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.msg import State, Transition
 from lifecycle_msgs.srv import ChangeState, GetState
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
@@ -22,6 +23,7 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Bool, Float64, String
 
 from ship_common.node_support import LATCHED
+from ship_common.service_call import call_service
 from ship_common.timeutil import to_seconds
 from waypoint_manager import diag_keys as K
 
@@ -29,6 +31,10 @@ from waypoint_manager import diag_keys as K
 SIM_STATUS = 'ship_sim: plant'
 #: Topics that exactly one node of a mission publishes: the state and the control chain.
 SINGLE_PUBLISHER = ('/clock', '/odom', '/path_reference', '/heading_ref', '/rudder_cmd')
+#: The primary state each lifecycle transition ends in (its id in lifecycle_msgs/State).
+GOAL_STATE = {'configure': State.PRIMARY_STATE_INACTIVE, 'activate': State.PRIMARY_STATE_ACTIVE,
+              'deactivate': State.PRIMARY_STATE_INACTIVE,
+              'shutdown': State.PRIMARY_STATE_FINALIZED}
 
 
 class Monitor:
@@ -59,6 +65,7 @@ class Monitor:
         self.recorder_complete = -1.0
         self.node.create_subscription(Float64, 'recorder_complete', self._recorded, LATCHED)
         self.sim_halted = False
+        self.halt_time: float | None = None    # the sim's time at its halt [s], from its status
 
     def _odom(self, msg: Odometry) -> None:
         self.sim_time = to_seconds(msg.header.stamp.sec, msg.header.stamp.nanosec)
@@ -80,6 +87,11 @@ class Monitor:
         for st in msg.status:
             if st.name == SIM_STATUS and st.message.startswith('halted'):
                 self.sim_halted = True
+                try:
+                    self.halt_time = float({kv.key: kv.value for kv in st.values}
+                                           ['sim_time_s'])
+                except (KeyError, ValueError):
+                    pass
             if st.name == K.STATUS_NAME:
                 vals = {kv.key: kv.value for kv in st.values}
                 if K.LEG in vals:
@@ -105,47 +117,65 @@ class Monitor:
         """Return {topic: number of publishers in the graph}."""
         return {t: self.node.count_publishers(t.lstrip('/')) for t in topics}
 
+    def end_time(self, deadline_s: float = 10.0) -> float:
+        """
+        Return the sim time the mission ended at [s]: the sim's own, once it says it halted.
+
+        The odometry this node saw last may lag the sim on a loaded machine (best effort);
+        the sim's halt status carries the time of its last state. Without a halt status
+        within ``deadline_s`` (a sim told not to halt), the last odometry's time.
+        """
+        end = time.monotonic() + deadline_s
+        while self.halt_time is None and time.monotonic() < end:
+            self.spin(0.05)
+        return self.sim_time if self.halt_time is None else max(self.halt_time, self.sim_time)
+
     def progress_line(self) -> str:
         """One line: sim time, leg, cross-track error."""
         return 't = %7.1f s   leg %-5s   y_e = %+7.2f m' % (self.sim_time, self.leg, self.y_e)
 
-    def _call(self, srv_type: type, service: str, request: object, timeout: float) -> object:
-        """Call a service of this namespace; return the response, or None past ``timeout``."""
-        client = self.node.create_client(srv_type, service)
-        try:
-            end = time.monotonic() + timeout
-            while not client.service_is_ready():
-                if time.monotonic() > end:
-                    return None
-                self.spin(0.05)
-            future = client.call_async(request)
-            while not future.done():
-                if time.monotonic() > end:
-                    return None
-                self.spin(0.05)
-            return future.result()
-        finally:
-            self.node.destroy_client(client)
+    def _call(self, srv_type: type, service: str, request: object, timeout: float,
+              settled: Callable[[], Any] | None = None) -> Any:
+        """Call a service of this namespace (resent until answered); None past ``timeout``."""
+        return call_service(self.node, self.spin, srv_type, service, request, timeout,
+                            settled=settled)
+
+    def state_of(self, node: str, timeout: float = 30.0) -> Any:
+        """Return ``node``'s lifecycle state (lifecycle_msgs/State), None without an answer."""
+        res = self._call(GetState, '%s/get_state' % node, GetState.Request(), timeout)
+        return None if res is None else res.current_state
 
     def transition(self, node: str, label: str, timeout: float = 30.0) -> str | None:
         """
         Drive ``node`` through the lifecycle transition ``label`` (configure, activate ...).
 
-        Return None on success, else why not (no service, refused, the state it is in).
+        Return None on success, else why not (no service, refused, the state it is in). A
+        request whose answer was lost took effect when the node is in the goal state: it is
+        not sent again then (:mod:`ship_common.service_call`).
         """
         ids = {'configure': Transition.TRANSITION_CONFIGURE,
                'activate': Transition.TRANSITION_ACTIVATE,
                'deactivate': Transition.TRANSITION_DEACTIVATE,
                'shutdown': Transition.TRANSITION_UNCONFIGURED_SHUTDOWN}
+        goal = GOAL_STATE[label]
+
+        def reached() -> Any:
+            state = self.state_of(node, 5.0)
+            return (ChangeState.Response(success=True)
+                    if state is not None and state.id == goal else None)
+
         res = self._call(ChangeState, '%s/change_state' % node,
-                         ChangeState.Request(transition=Transition(id=ids[label])), timeout)
+                         ChangeState.Request(transition=Transition(id=ids[label])), timeout,
+                         settled=reached)
         if res is None:
             return '%s: no answer from %s/change_state within %.0f s' % (node, node, timeout)
         if res.success:
             return None
-        state = self._call(GetState, '%s/get_state' % node, GetState.Request(), timeout)
+        state = self.state_of(node, timeout)
+        if state is not None and state.id == goal:    # an earlier request's answer was lost
+            return None
         return '%s: %s failed (now %s; its log says why)' % (
-            node, label, state.current_state.label if state is not None else 'unknown')
+            node, label, state.label if state is not None else 'unknown')
 
     def close(self) -> None:
         """Destroy the node and shut its context down."""

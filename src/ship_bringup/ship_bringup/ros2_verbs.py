@@ -36,6 +36,8 @@ from typing import Any
 
 import yaml
 
+from ship_common.service_call import call_service
+
 #: rcl_interfaces ParameterType -> (ros2 param get label, ParameterValue field)
 PARAM_LABELS = {
     1: ('Boolean value is:', 'bool_value'), 2: ('Integer value is:', 'integer_value'),
@@ -144,21 +146,31 @@ class Graph:
         return sorted({(ns.rstrip('/') + '/' + n) for n, ns in
                        self.node.get_node_names_and_namespaces()} - {me})
 
-    def call(self, srv_type: Any, name: str, request: Any, timeout: float) -> Any:
-        """Call a service; VerbError when it is not there or does not answer."""
+    def call(self, srv_type: Any, name: str, request: Any, timeout: float,
+             resend: bool = True, settled: Any = None) -> Any:
+        """
+        Call a service; VerbError when it is not there or does not answer.
+
+        The request is sent again while no answer comes (a lost answer,
+        :mod:`ship_common.service_call`), unless ``resend`` is False.
+        """
+        if not self._wait_for(srv_type, name, timeout):
+            raise VerbError('Waiting for service %s timed out' % name)
+        res = call_service(self.node, self.spin, srv_type, name, request, timeout + 30.0,
+                           resend=resend, settled=settled)
+        if res is None:
+            raise VerbError('no response from %s' % name)
+        return res
+
+    def _wait_for(self, srv_type: Any, name: str, timeout: float) -> bool:
         client = self.node.create_client(srv_type, name)
         try:
             end = time.monotonic() + timeout
             while not client.service_is_ready():
                 if time.monotonic() > end:
-                    raise VerbError('Waiting for service %s timed out' % name)
+                    return False
                 self.spin(0.05)
-            future = client.call_async(request)
-            while not future.done():
-                if time.monotonic() > end + 30.0:
-                    raise VerbError('no response from %s' % name)
-                self.spin(0.05)
-            return future.result()
+            return True
         finally:
             self.node.destroy_client(client)
 
@@ -509,7 +521,7 @@ def service_call(g: Graph, args: argparse.Namespace) -> None:
     request = _fill(srv.Request(), values)
     name = _absolute(args.service_name)
     print('waiting for service to become available...')
-    response = g.call(srv, name, request, args.timeout)
+    response = g.call(srv, name, request, args.timeout, resend=False)   # as ros2cli: once
     print('requester: making request: %r\n' % request)
     print('response:\n%r\n' % response)
 
@@ -542,7 +554,7 @@ def lifecycle_get(g: Graph, args: argparse.Namespace) -> None:
 def lifecycle_set(g: Graph, args: argparse.Namespace) -> int:
     """``ros2 lifecycle set NODE TRANSITION``: ``Transitioning successful``."""
     from lifecycle_msgs.msg import Transition
-    from lifecycle_msgs.srv import ChangeState, GetAvailableTransitions
+    from lifecycle_msgs.srv import ChangeState, GetAvailableTransitions, GetState
     node = _need_node(g, args.node_name, args.timeout)
     avail = g.call(GetAvailableTransitions, node + '/get_available_transitions',
                    GetAvailableTransitions.Request(), args.timeout)
@@ -550,9 +562,18 @@ def lifecycle_set(g: Graph, args: argparse.Namespace) -> int:
     if args.transition not in labels:
         raise VerbError('Unknown transition requested, available ones are:'
                         + ''.join('\n- %s [%d]' % kv for kv in sorted(labels.items())))
+    goal = {t.transition.label: t.goal_state.id for t in avail.available_transitions}
+
+    def reached() -> Any:      # a lost answer: the transition took effect already
+        state = g.call(GetState, node + '/get_state', GetState.Request(), 5.0)
+        ok = state.current_state.id == goal[args.transition]
+        return ChangeState.Response(success=True) if ok else None
+
     res = g.call(ChangeState, node + '/change_state',
                  ChangeState.Request(transition=Transition(id=labels[args.transition])),
-                 args.timeout)
+                 args.timeout, settled=reached)
+    if not res.success and reached() is not None:
+        res = ChangeState.Response(success=True)
     if res.success:
         print('Transitioning successful')
         return 0

@@ -154,16 +154,17 @@ def _manager_values(node: Any, manager: str, end: float) -> dict[str, Any] | Non
     import rclpy
     from rcl_interfaces.srv import GetParameters
     from rclpy.parameter import parameter_value_to_python
-    client = node.create_client(GetParameters, '%s/get_parameters' % manager.rstrip('/'))
-    if not client.wait_for_service(timeout_sec=max(end - time.monotonic(), 0.1)):
-        return None
-    futs = {n: client.call_async(GetParameters.Request(names=[n])) for n in MANAGER_PARAMETERS}
-    while not all(f.done() for f in futs.values()):
-        if time.monotonic() > end:
+    from ship_common.service_call import call_service
+    out: dict[str, Any] = {}
+    for n in MANAGER_PARAMETERS:
+        res = call_service(node, lambda s: rclpy.spin_once(node, timeout_sec=s), GetParameters,
+                           '%s/get_parameters' % manager.rstrip('/'),
+                           GetParameters.Request(names=[n]), max(end - time.monotonic(), 0.1))
+        if res is None:
             return None
-        rclpy.spin_once(node, timeout_sec=0.05)
-    return {n: parameter_value_to_python(f.result().values[0]) for n, f in futs.items()
-            if f.result() is not None and len(f.result().values) == 1}
+        if len(res.values) == 1:
+            out[n] = parameter_value_to_python(res.values[0])
+    return out
 
 
 @interruptible('send_waypoints')

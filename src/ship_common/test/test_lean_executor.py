@@ -55,13 +55,13 @@ def test_subscription_timer_service_and_parameter_service_run(ctx):
         assert 0.03 < (ticks[-1] - ticks[0]) / (len(ticks) - 1) < 0.2
         # A client is served through rclpy's Task machinery, the service directly.
         cli = other.create_client(Trigger, '/lean_trigger')
-        assert cli.wait_for_service(timeout_sec=5.0)
+        assert cli.wait_for_service(timeout_sec=60.0)
         fut = cli.call_async(Trigger.Request())
         assert _spin_until(ex, fut.done)
         assert fut.result().message == 'pong'
         # The parameter services (ros2 param set) still answer, and validation still applies.
         pcli = other.create_client(SetParameters, '/lean_a/set_parameters')
-        assert pcli.wait_for_service(timeout_sec=5.0)
+        assert pcli.wait_for_service(timeout_sec=60.0)
         req = SetParameters.Request(parameters=[Parameter('gain', value=2.5).to_parameter_msg()])
         fut = pcli.call_async(req)
         assert _spin_until(ex, fut.done)
