@@ -546,13 +546,14 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             if tty:
                 print()
             print('run_mission: mission complete at t = %.1f s (sim), %.1f s wall'
-                  % (monitor.sim_time, time.monotonic() - t0))
+                  % (monitor.end_time(), time.monotonic() - t0))
             return 0
         if monitor.failure:
             if tty:
                 print()
             print('run_mission: mission failed at t = %.1f s (sim), %.1f s wall: %s'
-                  % (monitor.sim_time, time.monotonic() - t0, monitor.failure), file=sys.stderr)
+                  % (monitor.end_time(), time.monotonic() - t0, monitor.failure),
+                  file=sys.stderr)
             return 1
         if reason:
             return stop(reason)
