@@ -1,15 +1,23 @@
 #!/usr/bin/env bash
-# Every test: the packages' unit and node tests through colcon test, then the system tests in
-# test/ with pytest. Fails when any test fails or when no test ran.
+# Every test: the packages' unit and node tests through colcon test, and the system tests in
+# test/ with pytest, side by side. Fails when any test fails or when no test ran.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 env="$root/scripts/with_env.sh"
 status=0
 
-# Two colcon runs side by side, one worker each (two cores): the mission, bag and laboratory
-# packages (the longest tests, and they depend on every other package), and the other packages
-# in the meantime. Each has its own log base; the results go to build/<pkg>/ as usual.
+# Three runs side by side (two cores; the system tests wait on processes and timers much of
+# the time): the system tests in test/ (pytest-xdist, SYS_WORKERS workers, tests that share a
+# module's mission kept on one worker: test/conftest.py), the mission, bag and laboratory
+# packages (the longest package tests), and the other packages. Each colcon run has its own
+# log base; the results go to build/<pkg>/ as usual.
+sys_log="$(mktemp)"
+"$env" python -m pytest -q -p no:cacheprovider -n "${SYS_WORKERS:-3}" --dist loadgroup test \
+  >"$sys_log" 2>&1 &
+sys_pid=$!
+heavy_pid=''
+trap 'kill $sys_pid $heavy_pid 2>/dev/null; exit 130' INT TERM
 test_args=(--base-paths src --return-code-on-test-failure --parallel-workers 1
   --event-handlers console_cohesion+ summary+ --pytest-args -q -p no:cacheprovider)
 heavy=(ship_mission ship_bags ship_lab)
@@ -30,10 +38,9 @@ if [ -z "$pkg_total" ] || [ "$pkg_total" -eq 0 ]; then
   status=1; pkg_total=0; pkg_bad=${pkg_bad:-0}
 fi
 
-sys_log="$(mktemp)"
-"$env" python -m pytest -q -p no:cacheprovider test 2>&1 | tee "$sys_log"
-rc=${PIPESTATUS[0]}
-[ "$rc" -eq 0 ] || status=1
+wait "$sys_pid"
+rc=$?
+cat "$sys_log"
 last="$(grep -E '[0-9]+ (passed|failed)' "$sys_log" | tail -n 1)"
 sys_pass=$(grep -oE '[0-9]+ passed' <<<"$last" | grep -oE '[0-9]+' || echo 0)
 sys_fail=$(grep -oE '[0-9]+ failed' <<<"$last" | grep -oE '[0-9]+' || echo 0)
