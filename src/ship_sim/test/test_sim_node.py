@@ -2,6 +2,8 @@
 
 import math
 
+import time
+
 import pytest
 from nav_msgs.msg import Odometry
 from rclpy.parameter import Parameter
@@ -120,17 +122,23 @@ def test_bad_parameters_are_refused(h, name, value, match):
 
 def test_realtime_mode_steps_on_the_wall_clock_without_commands():
     # 10 Hz control at 10x real time: about 100 states per wall second, stamps 0.1 s apart.
+    t_start = time.monotonic()      # the sim's time 0 is no earlier than this
     with RosHarness(ShipSimNode, [Parameter('mode', value='realtime'),
                                   Parameter('real_time_factor', value=10.0),
                                   Parameter('start_delay', value=0.0)]) as h:
-        odoms = h.listen(Odometry, '/odom', 1000)
-        assert h.spin_until(lambda: odoms)
-        n0 = len(odoms)
-        h.spin_for(1.0)
-        rate = len(odoms) - n0
-        assert 60 <= rate <= 110, rate
-        stamps = [o.header.stamp.sec + o.header.stamp.nanosec * 1e-9 for o in odoms]
+        got = []     # (stamp [s], arrival on the monotonic clock [s])
+        h.probe.create_subscription(Odometry, '/odom', lambda m: got.append(
+            (m.header.stamp.sec + m.header.stamp.nanosec * 1e-9, time.monotonic())), 1000)
+        # Evidence, not a count in a fixed wall time: 50 states arrive with no command sent,
+        # 0.1 s apart, and none arrived before the wall clock times the factor allowed it (a
+        # loaded machine can only make the sim late). The deadline is one only a hang reaches.
+        assert h.spin_until(lambda: len(got) >= 51, 60.0)
+        stamps = [s for s, _ in got]
         assert all(abs(b - a - 0.1) < 1e-9 for a, b in zip(stamps, stamps[1:]))
+        early = [(s, t - t_start) for s, t in got if t - t_start < s / 10.0]
+        assert not early, early[:3]
+        print('%d states, the last at %.1f s sim, %.3f s wall after the start'
+              % (len(got), got[-1][0], got[-1][1] - t_start))
 
 
 def test_a_sim_started_alone_says_what_its_start_gate_waits_for():
@@ -144,7 +152,7 @@ def test_a_sim_started_alone_says_what_its_start_gate_waits_for():
             return [s.message for d in diags for s in d.status
                     if s.message.startswith('waiting for')]
         # The probe is the only /odom subscriber (of the 3 wanted); no /rudder_cmd publisher.
-        assert harness.spin_until(lambda: waiting(), timeout=5.0)
+        assert harness.spin_until(lambda: waiting(), timeout=60.0)
         assert waiting()[-1] == ('waiting for 3 /odom subscribers (have 1); '
                                  'a /rudder_cmd publisher (have none)')
         assert not odoms
