@@ -2,7 +2,7 @@
 The plant against free-running model tests: turning circles and zig-zags, measured vs simulated.
 
 ``validate_plant FILE... [--variant literal|consistent|mmg ...] [--wind measured|none]
-[--thrust-factor F] [--json OUT] [--out DIR]`` reads free-running test records in the
+[--thrust-factor F] [--mmg-crossflow-yaw-factor F] [--json OUT] [--out DIR]`` reads free-running test records in the
 FRT-DS-ESSO CSV layout (columns ``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``,
 ``y_position_mid [m]``, ``vm_velo [m/s]``, ``psi_hat [rad]``, ``r_angvelo [rad/s]``,
 ``n_prop [rps]``, ``delta_rudder [rad]``, and for ``--wind measured`` (default none)
@@ -562,6 +562,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--thrust-factor', type=float, default=1.0,
                     help='thrust_factor of the Abkowitz variants (default: %(default)s, the '
                     'source table; 0.39 balances the straight runs)')
+    ap.add_argument('--mmg-crossflow-yaw-factor', type=float, default=1.0,
+                    help='mmg_crossflow_yaw_factor of the MMG variant (default: %(default)s, '
+                    'as published; 0.4 fits the speed loss in 35-deg turns)')
     ap.add_argument('--json', help='write the per-test results to this file')
     ap.add_argument('--out', help='folder for the figures and validation.md')
     args = ap.parse_args(argv)
@@ -575,9 +578,11 @@ def main(argv: list[str] | None = None) -> int:
             print('validate_plant: cannot create %s: %s' % (args.out, exc), file=sys.stderr)
             return 2
     try:
-        base = ShipParams(thrust_factor=args.thrust_factor)
+        base = ShipParams(thrust_factor=args.thrust_factor,
+                          mmg_crossflow_yaw_factor=args.mmg_crossflow_yaw_factor)
     except ValueError as exc:
-        print('validate_plant: --thrust-factor: %s' % exc, file=sys.stderr)
+        print('validate_plant: --thrust-factor or --mmg-crossflow-yaw-factor: %s' % exc,
+              file=sys.stderr)
         return 2
     t0 = time.perf_counter()
     try:

@@ -25,7 +25,8 @@ def write_csv(path, rows, header=HEADER, tail=''):
     return str(path)
 
 
-def own_record(path, variant, zigzag=None, hold_s=120.0, dt=0.1, before=0.1, wind=None):
+def own_record(path, variant, zigzag=None, hold_s=120.0, dt=0.1, before=0.1, wind=None,
+               crossflow_yaw_factor=1.0):
     """
     Simulate the plant with a held command (logged as the record's rudder) and write it.
 
@@ -36,7 +37,8 @@ def own_record(path, variant, zigzag=None, hold_s=120.0, dt=0.1, before=0.1, win
     The record starts at 0.41 m/s, the speed at which validate_plant takes the literal plant's
     rudder inflow c0 (its speed at execute), so that the replay is the same computation.
     """
-    plant = make_plant(ShipParams(model_variant=variant), 0.41)
+    plant = make_plant(ShipParams(model_variant=variant,
+                                  mmg_crossflow_yaw_factor=crossflow_yaw_factor), 0.41)
     n = plant.shaft_speed_for(0.41)
     x = ShipState(0.41, 0.0, 0.0, 1.0, 2.0, 0.3, 0.0)
     rows = []
@@ -84,6 +86,22 @@ def test_the_own_plant_s_turn_replays_exactly(tmp_path):
     assert res['plant']['position_error_60_m'] == pytest.approx(0.0, abs=1e-9)
     # The literal plant keeps most of its speed in a 35-deg turn (issue 18's finding).
     assert 0.8 < res['measured']['speed_ratio'] < 1.1
+
+
+def test_the_corrected_mmg_turn_replays_exactly_only_with_its_factor(tmp_path, capsys):
+    path = own_record(tmp_path / 'turn_04.csv', 'mmg', crossflow_yaw_factor=0.4)
+    out = tmp_path / 'o.json'
+    assert main([path, '--variant', 'mmg', '--model-length', '3.25',
+                 '--mmg-crossflow-yaw-factor', '0.4', '--json', str(out)]) == 0
+    [res] = json.loads(out.read_text())
+    for key in ('advance_L', 'tactical_diameter_L', 'steady_turn_rate_deg_s', 'speed_ratio'):
+        assert res['plant'][key] == pytest.approx(res['measured'][key], abs=1e-9), key
+    assert res['plant']['r_rms_deg_s'] == pytest.approx(0.0, abs=1e-9)
+    # The published model (the default) keeps more speed on the same record.
+    [pub] = validate([path], ['mmg'], model_length=L)
+    assert pub['plant']['speed_ratio'] > res['measured']['speed_ratio'] + 0.05
+    assert main([path, '--mmg-crossflow-yaw-factor', '-1']) == 2
+    assert 'mmg-crossflow-yaw-factor' in capsys.readouterr().err
 
 
 def test_the_own_plant_s_zigzag_replays_exactly_with_its_check_heading(tmp_path):

@@ -80,6 +80,11 @@ class ShipParams:
         1.0, 'Factor on the propeller thrust and slipstream loading of the Abkowitz variants '
         '(1: the source table; 0.39 balances the FRT-DS-ESSO straight runs, '
         'docs/plant_validation.md; no effect on mmg)', '1', 0.01, 10.0)
+    mmg_crossflow_yaw_factor: float = param(
+        1.0, "Factor on C_rY, the yaw-rate weighting of the mmg hull's sway cross-flow drag "
+        '(1: Miyauchi et al. 2022 as published; 0.4 fits the FRT-DS-ESSO speed loss in '
+        '35-deg turns, docs/plant_validation.md; no effect on literal, consistent)', '1',
+        0.0, 5.0)
     # The initial state is used once, at start-up: read-only on the node.
     x0: float = param(0.0, 'Initial position north', 'm', -1e7, 1e7, read_only=True)
     y0: float = param(0.0, 'Initial position east', 'm', -1e7, 1e7, read_only=True)

@@ -15,6 +15,7 @@ suite's sign)::
 
     X_H = rho/2 L d [(X'_0F + (X'_0A - X'_0F) |beta| / pi) u U + X'_vr v r L]
     Y_H = rho/2 L d [Y'_v v |u| + Y'_r r L u - C_D int |v + C_rY r L x'| (v + C_rY r L x') dx']
+                                  (C_rY times ``mmg_crossflow_yaw_factor``, 1 as published)
     N_H = rho/2 L^2 d [N'_v v u + N'_r r L |u| - C_D int |v + C_rN r L x'| (..) x' dx']
                                              (x' over -1/2..1/2, integrated in closed form)
     X_P = (1 - t_P) rho n^2 D^4 K_T(J_P),  K_T = k0 + k1 J + k2 J^2            (Y&Y 9-10)
@@ -150,6 +151,8 @@ class MmgEssoOsaka(EssoOsaka):
         self.x_R = XR * L
         self.l_R = LR * L
         self.x_H = XH * L
+        #: C_rY of the sway cross-flow integral: as published times the correction factor
+        self.c_ry = C_RY * p.mmg_crossflow_yaw_factor
         rho = RHO
         self.rho = rho
         q_m = 0.5 * rho * L * L * self.d           # rho/2 L^2 d
@@ -212,7 +215,7 @@ class MmgEssoOsaka(EssoOsaka):
         x0 = X_0F + (X_0A - X_0F) * beta / math.pi
         XH = self.q_f * (x0 * u * U + X_VR * v * rL)
         YH = self.q_f * (Y_V * v * xp.abs(u) + Y_R * rL * u
-                         - C_D * cross_flow_y(v, C_RY * rL, xp))
+                         - C_D * cross_flow_y(v, self.c_ry * rL, xp))
         NH = self.q_n * (N_V * v * u + N_R * rL * xp.abs(u)
                          - C_D * cross_flow_n(v, C_RN * rL, xp))
         # Propeller: wake in manoeuvring motion, thrust with the thrust deduction.

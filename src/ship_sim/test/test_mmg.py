@@ -97,3 +97,39 @@ def test_governor_holds_the_desired_speed_on_the_mmg_plant():
         x, gov, n = advance(plant, x, gov, 0.0, 0.1)
     assert x.u_r == pytest.approx(0.41, abs=1e-4)
     assert n == pytest.approx(plant.shaft_speed_for(0.41), abs=1e-3)
+
+
+def test_crossflow_yaw_factor_changes_only_the_sway_cross_flow_in_yaw():
+    one = make_plant(P, 0.41)
+    low = make_plant(replace(P, mmg_crossflow_yaw_factor=0.4), 0.41)
+    assert P.mmg_crossflow_yaw_factor == 1.0 and one.c_ry == 2.217   # as published
+    u, v, r, n = 0.3, -0.08, 0.03, 9.5
+    # Pure drift (r = 0): the same forces to the last bit.
+    assert low.forces(u, v, 0.0, 0.2, n) == one.forces(u, v, 0.0, 0.2, n)
+    # Turning: X and N unchanged, Y by rho/2 L d C_D [int(C_rY) - int(0.4 C_rY)].
+    x1, y1, n1 = one.forces(u, v, r, -0.5, n)
+    x4, y4, n4 = low.forces(u, v, r, -0.5, n)
+    assert (x4, n4) == (x1, n1)
+    rl = r * one.L
+    want = one.q_f * 0.9665 * (cross_flow_y(v, 2.217 * rl, SCALAR)
+                               - cross_flow_y(v, 0.4 * 2.217 * rl, SCALAR))
+    assert y4 - y1 == pytest.approx(want, rel=1e-12)
+
+
+@pytest.mark.parametrize('factor, rate_deg_s, speed_ratio, drift', [
+    # Pinned (deterministic): 35 deg from 0.41 m/s at its shaft speed, 300 s.
+    (1.0, 2.208851360549376, 0.47762460166607756, -0.1695722410602903),
+    # The correction: more drift (v/U; the 35-deg tests: -0.29 to -0.40), more speed loss.
+    (0.4, 2.177512072608444, 0.361577753520666, -0.2972827560078612),
+])
+def test_steady_35_deg_turn_with_and_without_the_correction(factor, rate_deg_s, speed_ratio,
+                                                            drift):
+    plant = make_plant(replace(P, mmg_crossflow_yaw_factor=factor), 0.41)
+    n = plant.shaft_speed_for(0.41)
+    x = ShipState(0.41, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    for _ in range(3000):
+        x = plant.step(x, math.radians(35.0), n, 0.1)
+    U = math.hypot(x.u_r, x.v_r)
+    assert math.degrees(x.r) == pytest.approx(rate_deg_s, abs=1e-9)
+    assert U / 0.41 == pytest.approx(speed_ratio, abs=1e-9)
+    assert x.v_r / U == pytest.approx(drift, abs=1e-9)
