@@ -2,9 +2,10 @@
 The plant against free-running model tests: turning circles and zig-zags, measured vs simulated.
 
 ``validate_plant FILE... [--variant literal|consistent|mmg ...] [--wind measured|none]
-[--thrust-factor F] [--mmg-crossflow-yaw-factor F] [--json OUT] [--out DIR]`` reads free-running test records in the
-FRT-DS-ESSO CSV layout (columns ``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``,
-``y_position_mid [m]``, ``vm_velo [m/s]``, ``psi_hat [rad]``, ``r_angvelo [rad/s]``,
+[--thrust-factor F] [--mmg-crossflow-yaw-factor F] [--json OUT] [--out DIR]`` reads
+free-running test records in the FRT-DS-ESSO CSV layout (columns ``t [s]``,
+``x_position_mid [m]``, ``u_velo [m/s]``, ``y_position_mid [m]``, ``vm_velo [m/s]``,
+``psi_hat [rad]``, ``r_angvelo [rad/s]``,
 ``n_prop [rps]``, ``delta_rudder [rad]``, and for ``--wind measured`` (default none)
 ``wind_velo_true [m/s]`` and ``wind_dir_true [rad]``, the direction the true wind comes
 from; more columns are ignored), Froude-scales each record from the model's length
