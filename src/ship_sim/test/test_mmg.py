@@ -68,13 +68,15 @@ def test_positive_rudder_turns_to_starboard_and_slows_down():
     assert x.v_r < 0.0     # the bow points into the circle: drift to port at midship
 
 
-def test_one_ship_and_a_fleet_give_the_same_steps():
+@pytest.mark.parametrize('factor', [1.0, 0.4])
+def test_one_ship_and_a_fleet_give_the_same_steps(factor):
+    p = replace(P, mmg_crossflow_yaw_factor=factor)
     vc = np.array([0.0, 0.1, 0.3])
     bc = np.array([0.0, 1.0, -2.0])
-    fleet = make_plant(P, 0.41, current=(vc, bc))
+    fleet = make_plant(p, 0.41, current=(vc, bc))
     xs = ShipState(np.full(3, 0.41), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3),
                    np.array([0.0, 0.5, -1.0]), np.zeros(3))
-    singles = [make_plant(P, 0.41, current=(float(vc[i]), float(bc[i]))) for i in range(3)]
+    singles = [make_plant(p, 0.41, current=(float(vc[i]), float(bc[i]))) for i in range(3)]
     ones = [ShipState(*(float(c[i]) for c in xs)) for i in range(3)]
     gov = GovernorState(np.zeros(3))
     govs = [GovernorState() for _ in range(3)]
