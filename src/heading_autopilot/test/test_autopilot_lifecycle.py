@@ -13,21 +13,24 @@ from ship_common.ros_conversions import fill_odometry, heading_to_topic
 from ship_testing.node_harness import RosHarness
 
 
-def _call(h, srv_type, name, request):
-    client = h.probe.create_client(srv_type, name)
-    assert h.spin_until(client.service_is_ready, 30.0)
-    future = client.call_async(request)
-    assert h.spin_until(future.done, 30.0)
-    return future.result()
+#: The state each transition ends in (lifecycle_msgs/State ids).
+GOAL = {Transition.TRANSITION_CONFIGURE: 2, Transition.TRANSITION_ACTIVATE: 3,
+        Transition.TRANSITION_DEACTIVATE: 2, Transition.TRANSITION_CLEANUP: 1}
 
 
 def _state(h):
-    return _call(h, GetState, '/heading_autopilot/get_state', GetState.Request()).current_state
+    res = h.call(GetState, '/heading_autopilot/get_state', GetState.Request())
+    assert res is not None
+    return res.current_state
 
 
 def _transition(h, tid):
+    # Resent while no answer comes; an answer lost on the way counts if the node got there.
     req = ChangeState.Request(transition=Transition(id=tid))
-    return _call(h, ChangeState, '/heading_autopilot/change_state', req).success
+    res = h.call(ChangeState, '/heading_autopilot/change_state', req, settled=lambda: (
+        ChangeState.Response(success=True) if _state(h).id == GOAL[tid] else None))
+    assert res is not None
+    return res.success
 
 
 def test_managed_start_waits_unconfigured_then_configures_and_activates():
@@ -50,7 +53,10 @@ def test_a_refused_parameter_fails_configure_with_the_reason():
 
 
 def test_deactivate_holds_rudder_amidships_at_once_and_for_every_state():
-    with RosHarness(AutopilotNode) as h:
+    # Sim time, as in a mission: input ages are judged on the stamps. On the wall clock the
+    # stamps below (0-0.4 s) would be decades old, and the safe-output timer's amidships
+    # commands (every 0.1 s wall) would mix with the answers counted here on a slow machine.
+    with RosHarness(AutopilotNode, [Parameter('use_sim_time', value=True)]) as h:
         assert _state(h).label == 'active'       # autostart: active as with ros2 run
         odom = h.publisher(Odometry, '/odom')
         heading = h.publisher(Float64, '/heading_ref')

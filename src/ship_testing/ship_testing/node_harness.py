@@ -18,6 +18,10 @@ from rclpy.signals import SignalHandlerOptions
 
 from ship_common.domains import claim_domain_id, release_domain_id
 from ship_common.node_support import make_executor
+from ship_common.service_call import call_service
+
+#: The default deadline of every wait [s]: one only a hung node reaches.
+HANG_S = 60.0
 
 
 class RosHarness:
@@ -60,8 +64,13 @@ class RosHarness:
         """Create a probe publisher."""
         return self.probe.create_publisher(msg_type, topic, qos)
 
-    def spin_until(self, cond: Callable[[], bool], timeout: float = 5.0) -> bool:
-        """Spin until ``cond()`` is true or the timeout [s] passes; return cond()."""
+    def spin_until(self, cond: Callable[[], bool], timeout: float = HANG_S) -> bool:
+        """
+        Spin until ``cond()`` is true or the timeout [s] passes; return cond().
+
+        The default deadline is one only a hang reaches (:data:`HANG_S`), not a margin: a
+        loaded machine may starve a test for seconds.
+        """
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             if cond():
@@ -73,9 +82,21 @@ class RosHarness:
         """Spin for a while."""
         self.spin_until(lambda: False, seconds)
 
-    def wait_matched(self, pub: Any, count: int = 1, timeout: float = 5.0) -> bool:
+    def wait_matched(self, pub: Any, count: int = 1, timeout: float = HANG_S) -> bool:
         """Wait until a probe publisher has ``count`` subscribers."""
         return self.spin_until(lambda: pub.get_subscription_count() >= count, timeout)
+
+    def call(self, srv_type: Any, name: str, request: Any, timeout: float = HANG_S,
+             settled: Callable[[], Any] | None = None) -> Any:
+        """
+        Call a service from the probe, resent while no answer comes; None past ``timeout``.
+
+        :func:`ship_common.service_call.call_service`: a first answer can be lost while the
+        server has not yet discovered the probe; ``settled`` says whether a request whose
+        answer was lost took effect (then its return value is the response).
+        """
+        return call_service(self.probe, lambda s: self.executor.spin_once(timeout_sec=s),
+                            srv_type, name, request, timeout, settled=settled)
 
     def close(self) -> None:
         """Destroy everything and give the domain back, whatever fails on the way (idempotent)."""
