@@ -44,7 +44,7 @@ from heading_autopilot.wave_filter import notch_step, NotchState
 from ship_common.integrate import rk4_step
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops
+from ship_common.xp import ops, Ops
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
 #: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
@@ -143,33 +143,62 @@ def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
 
     :raises ValueError: dt is not finite, or needs more than MAX_FILTER_SUBSTEPS substeps
     """
+    xp = ops(psi_ref)
+    w = p.ref_omega
+    if ops(dt).traced:     # a traced step (compiled fleet): the same substeps, masked
+        return _reference_filter_traced(ref, psi_ref, dt, p, xp)
     if not math.isfinite(dt):
         raise ValueError('reference filter: dt = %r s is not finite' % (dt,))
     if dt <= 0.0:
         return ref
-    w, z2 = p.ref_omega, 2.0 * p.ref_zeta + 1.0
     if dt * w / 0.5 > MAX_FILTER_SUBSTEPS:
         raise ValueError('reference filter: dt = %.6g s needs more than %d substeps at '
                          'ref_omega = %g rad/s; refused' % (dt, MAX_FILTER_SUBSTEPS, w))
+    n = max(int(math.ceil(dt * w / 0.5)), 1)
+    y = (ref.psi, ref.r, ref.a)
+    for _ in range(n):
+        y = _reference_substep(y, psi_ref, dt / n, p, xp)
+    return ReferenceState(xp.wrap_to_pi(y[0]), y[1], y[2])
+
+
+def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: AutopilotParams,
+                       xp: Ops) -> tuple[Any, Any, Any]:
+    """One RK4 substep of length h [s] of the reference filter, with the rate limit."""
+    w, z2 = p.ref_omega, 2.0 * p.ref_zeta + 1.0
     w3, w2 = w ** 3, w * w
     rmax = p.ref_max_rate
-    xp = ops(psi_ref)
 
     def f(y: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
         psi, r, a = y
         r = saturate(r, rmax)
         return r, a, w3 * xp.wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
 
-    n = max(int(math.ceil(dt * w / 0.5)), 1)
+    psi, r, a = rk4_step(f, y, h)
+    limited = xp.abs(r) >= rmax
+    r = xp.where(limited, xp.copysign(rmax, r), r)
+    a = xp.where(limited & (a * r > 0.0), 0.0, a)
+    return psi, r, a
+
+
+def _reference_filter_traced(ref: ReferenceState, psi_ref: Any, dt: Any, p: AutopilotParams,
+                             xp: Ops) -> ReferenceState:
+    """
+    :func:`reference_filter_step` for a traced dt: the same n = ceil(dt w / 0.5) substeps.
+
+    The loop runs the most substeps a step within ``max_integration_step`` can need (the
+    autopilot zeroes a longer one) and keeps the result of the first n; dt <= 0 keeps ref.
+    """
+    w = p.ref_omega
+    n_max = max(int(math.ceil(p.max_integration_step * w / 0.5)), 1)
+    n = xp.maximum(xp.ceil(dt * w / 0.5), 1.0)
     h = dt / n
     y = (ref.psi, ref.r, ref.a)
-    for _ in range(n):
-        psi, r, a = rk4_step(f, y, h)
-        limited = xp.abs(r) >= rmax
-        r = xp.where(limited, xp.copysign(rmax, r), r)
-        a = xp.where(limited & (a * r > 0.0), 0.0, a)
-        y = (psi, r, a)
-    return ReferenceState(xp.wrap_to_pi(y[0]), y[1], y[2])
+    for i in range(n_max):
+        new = _reference_substep(y, psi_ref, h, p, xp)
+        y = tuple(xp.where(i < n, b, a) for a, b in zip(y, new))
+    out = (xp.wrap_to_pi(y[0]), y[1], y[2])
+    return ReferenceState(*(xp.where(dt > 0.0, b, a) for a, b in zip(
+        (ref.psi, ref.r, ref.a), out)))
 
 
 def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
@@ -201,11 +230,15 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
     :returns: the output and the new state
     :raises ValueError: dt is not finite
     """
-    if not math.isfinite(dt):
-        raise ValueError('reference filter: dt = %r s is not finite' % (dt,))
-    if dt > p.max_integration_step:
-        dt = 0.0
     xp = ops(psi)
+    traced = ops(dt).traced          # the compiled fleet: dt is a value of the trace
+    if traced:
+        dt = xp.where(dt > p.max_integration_step, 0.0, dt)
+    else:
+        if not math.isfinite(dt):
+            raise ValueError('reference filter: dt = %r s is not finite' % (dt,))
+        if dt > p.max_integration_step:
+            dt = 0.0
     wave = state.wave
     if p.wave_filter != 'none':
         psi, r, wave = notch_step(wave, psi, r, dt, 2.0 * math.pi / p.wave_filter_period,
@@ -216,11 +249,12 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
     ref = reference_filter_step(ref, psi_ref, dt, p)
     out = smc_law(psi, r, ref, state.z, p)
     z = state.z
-    if dt > 0.0:
+    if traced or dt > 0.0:
         dz = out.psi_tilde * dt
         # dz > 0 lowers delta: skip it when the command is already at the lower limit, and
         # likewise the other way round.
         windup = ((out.delta_u > p.delta_max) & (dz < 0.0)) | (
             (out.delta_u < -p.delta_max) & (dz > 0.0))
-        z = xp.where(windup, z, saturate(z + dz, p.integral_limit))
+        z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit))
+        z = xp.where(dt > 0.0, z_new, z) if traced else z_new
     return out, replace(state, z=z, ref=ref, wave=wave)

@@ -22,13 +22,14 @@ rounding (tested to 1e-9 on the paper scenarios).
 
 import copy
 import dataclasses
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, NamedTuple, Sequence
 
 import numpy as np
 
 from heading_autopilot.smc import AutopilotState
 from ship_common.angles import wrap_to_pi
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
+from ship_common.xp import ops
 from ship_mission.closed_loop import control_step, ControlState, diverged_reason, run_loop
 from ship_mission.suite_config import SuiteConfig, time_limit_reason
 from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,
@@ -37,9 +38,9 @@ from ship_sim.esso_osaka import GovernorState, ShipState
 from ship_sim.plants import make_plant
 from vf_guidance.guidance import initial_guidance_state
 from waypoint_manager.current_observer import current_residual, observer_gain, ObserverState
-from waypoint_manager.mission_check import (along_track_speed, CheckState, confirm_infeasible,
-                                            judge_leg, leg_directions, loop_step, LoopState,
-                                            upstream_distance)
+from waypoint_manager.mission_check import (along_track_speed, CheckParams, CheckState,
+                                            confirm_infeasible, judge_leg, leg_directions,
+                                            loop_step, LoopState, upstream_distance)
 from waypoint_manager.path import (batch_path_state, leg_end_masks, make_path, passed_off_reason,
                                    Path)
 
@@ -125,13 +126,83 @@ def _off_path_reason(path: Path, leg: int, x: float, y: float) -> str:
     return passed_off_reason(waypoint, off)
 
 
+class CheckArrays(NamedTuple):
+    """The waypoint manager's check states of a batch: one element per run (arrays)."""
+
+    v_n: Any           #: current estimate toward north [m/s]
+    v_e: Any           #: current estimate toward east [m/s]
+    u_w: Any           #: filtered speed through the water [m/s] (NaN before the first)
+    leg_prev: Any      #: leg of the previous sample (-1 before the first)
+    psi_prev: Any      #: heading of the previous sample [rad]
+    turned: Any        #: turning summed on the leg [rad]
+    loops: Any         #: heading loops in the mission
+    leg_loops: Any     #: heading loops on the current leg
+    since: Any         #: time the infeasible verdict began and held [s] (NaN: it does not)
+    worst: Any         #: the worst remaining leg (index) at the last judged check
+
+
+def initial_checks(n: int) -> CheckArrays:
+    """Return the check states of n runs before their first measurement (numpy arrays)."""
+    z, nan = np.zeros(n), np.full(n, np.nan)
+    ints = np.zeros(n, dtype=np.int64)
+    return CheckArrays(z, z.copy(), nan, np.full(n, -1, dtype=np.int64), nan.copy(), z.copy(),
+                       ints, ints.copy(), nan.copy(), ints.copy())
+
+
+def check_step(st: CheckArrays, first: Any, alpha: Any, judge: Any, t: Any, leg: Any, u: Any,
+               v: Any, psi: Any, u_water: Any, gam: Any, leg_ids: Any, cp: CheckParams
+               ) -> tuple[CheckArrays, Any]:
+    """
+    One check of every run of a batch at t [s] (numpy or JAX arrays): the new states, confirmed.
+
+    What :func:`waypoint_manager.mission_check.mission_check` does for one ship, with its
+    functions on arrays: the current observer (alpha = 1 - exp(-dt / tau) of the time since
+    the previous check; the first check starts it at zero and the measured speed), the
+    heading-loop counter, and, when ``judge`` (feasibility checked and the estimate settled),
+    the worst remaining leg (nearest upstream), its along-track speed and the confirm window.
+
+    :param first: this is the first check (a bool, or a traced one)
+    :param gam: the leg directions as a (legs, 1) array [rad]; ``leg_ids`` their indices
+    :returns: the new states, and the runs whose infeasible verdict is confirmed (a mask)
+    """
+    xp = ops(u)
+    rn, re = current_residual(u, v, psi, u_water)
+    v_n = xp.where(first, 0.0 * u, st.v_n + alpha * (rn - st.v_n))
+    v_e = xp.where(first, 0.0 * u, st.v_e + alpha * (re - st.v_e))
+    u_w = xp.where(first, u_water, st.u_w + alpha * (u_water - st.u_w))
+    turned, loops, leg_loops = loop_step(st.leg_prev, st.psi_prev, st.turned, st.loops,
+                                         st.leg_loops, leg, psi)
+    since, worst = st.since, st.worst
+    confirmed = leg != leg   # no run (a mask of the runs' shape)
+    if cp.check_feasibility and (xp.traced or judge):
+        start = xp.clip(leg, 0, gam.shape[0] - 1)
+        dist = xp.where(leg_ids >= start, upstream_distance(gam, v_n, v_e), np.inf)
+        new_worst = xp.argmin(dist, axis=0)
+        speed = along_track_speed(u_w, v_n, v_e, xp.take(gam[:, 0], new_worst))[0]
+        new_since, new_confirmed = confirm_infeasible(
+            since, t, ~(speed >= cp.min_progress_speed), cp.feasibility_confirm_time)
+        since = xp.where(judge, new_since, since)
+        worst = xp.where(judge, new_worst, worst)
+        confirmed = new_confirmed & judge
+    return CheckArrays(v_n, v_e, u_w, leg, psi, turned, loops, leg_loops, since,
+                       worst), confirmed
+
+
+def infeasible_reason(gammas: Sequence[float], cp: CheckParams, worst: int, v_n: float,
+                      v_e: float, u_w: float) -> str:
+    """Return a run's infeasible verdict on its worst leg, as run_batch words it."""
+    leg = judge_leg(worst, gammas[worst], u_w, v_n, v_e, cp)
+    obs = ObserverState(v_n, v_e)
+    return 'infeasible %s' % leg.describe(obs.speed(), obs.direction(), cp.min_progress_speed)
+
+
 class FleetChecks:
     """
     The waypoint manager's checks (:func:`waypoint_manager.mission_check.mission_check`) on arrays.
 
     One element per active run; the runs share the clock (the fleet's steps), so the observer's
     first measurement and its gain are shared. :meth:`step` returns the confirmed-infeasible
-    mask; :meth:`reason` the run's sentence, as run_batch words it.
+    mask (:func:`check_step`); :meth:`reason` the run's sentence, as run_batch words it.
     """
 
     def __init__(self, cfg: SuiteConfig, n: int) -> None:
@@ -139,59 +210,38 @@ class FleetChecks:
         self.gammas = leg_directions(cfg.waypoints.waypoints())
         self.gam = np.array(self.gammas)[:, None]            # (legs, 1)
         self.leg_ids = np.arange(len(self.gammas))[:, None]
-        z = np.zeros(n)
-        self.v_n, self.v_e, self.u_w = z, z.copy(), np.full(n, np.nan)
+        self.st = initial_checks(n)
         self.t_first: float | None = None
         self.t: float | None = None
-        self.leg_prev, self.psi_prev = np.full(n, -1, dtype=np.int64), np.full(n, np.nan)
-        self.turned, self.loops = z.copy(), np.zeros(n, dtype=np.int64)
-        self.leg_loops = np.zeros(n, dtype=np.int64)
-        self.since = np.full(n, np.nan)
-        self.worst = np.zeros(n, dtype=np.int64)
+
+    def __getattr__(self, name: str) -> Any:
+        """Read a state array (``loops``, ``v_n``, ...) of the active runs."""
+        if name in CheckArrays._fields:
+            return getattr(self.__dict__['st'], name)
+        raise AttributeError(name)
 
     def step(self, t: float, leg: np.ndarray, u: np.ndarray, v: np.ndarray, psi: np.ndarray,
              u_water: np.ndarray) -> np.ndarray:
         """One check of every run at t [s]; return the runs judged infeasible (confirmed)."""
-        if self.t is None:
-            self.v_n, self.v_e, self.u_w = np.zeros(len(u)), np.zeros(len(u)), u_water.copy()
+        first = self.t is None
+        alpha = 0.0 if self.t is None else observer_gain(t - self.t,
+                                                         self.op.current_time_constant)
+        if self.t_first is None:
             self.t_first = t
-        else:
-            rn, re = current_residual(u, v, psi, u_water)
-            alpha = observer_gain(t - self.t, self.op.current_time_constant)
-            self.v_n = self.v_n + alpha * (rn - self.v_n)
-            self.v_e = self.v_e + alpha * (re - self.v_e)
-            self.u_w = self.u_w + alpha * (u_water - self.u_w)
         self.t = t
-        self.turned, self.loops, self.leg_loops = loop_step(
-            self.leg_prev, self.psi_prev, self.turned, self.loops, self.leg_loops, leg, psi)
-        self.leg_prev, self.psi_prev = leg, psi
-        assert self.t_first is not None
-        if not self.cp.check_feasibility or t - self.t_first < self.cp.feasibility_settle_time:
-            return np.zeros(len(u), dtype=bool)
-        start = np.clip(leg, 0, len(self.gammas) - 1)
-        dist = np.where(self.leg_ids >= start, upstream_distance(self.gam, self.v_n, self.v_e),
-                        np.inf)
-        self.worst = np.argmin(dist, axis=0)
-        speed = along_track_speed(self.u_w, self.v_n, self.v_e, self.gam[self.worst, 0])[0]
-        self.since, confirmed = confirm_infeasible(
-            self.since, t, ~(speed >= self.cp.min_progress_speed),
-            self.cp.feasibility_confirm_time)
+        judge = not t - self.t_first < self.cp.feasibility_settle_time
+        self.st, confirmed = check_step(self.st, first, alpha, judge, t, leg, u, v, psi,
+                                        u_water, self.gam, self.leg_ids, self.cp)
         return confirmed
 
     def take(self, keep: np.ndarray) -> None:
         """Keep the runs ``keep`` (a mask) of every per-run array."""
-        for name in ('v_n', 'v_e', 'u_w', 'leg_prev', 'psi_prev', 'turned', 'loops',
-                     'leg_loops', 'since', 'worst'):
-            setattr(self, name, getattr(self, name)[keep])
+        self.st = CheckArrays(*(a[keep] for a in self.st))
 
     def reason(self, j: int) -> str:
         """Return the infeasible verdict of active run j, as run_batch words it."""
-        k = int(self.worst[j])
-        vn, ve = float(self.v_n[j]), float(self.v_e[j])
-        leg = judge_leg(k, self.gammas[k], float(self.u_w[j]), vn, ve, self.cp)
-        obs = ObserverState(vn, ve)
-        text = leg.describe(obs.speed(), obs.direction(), self.cp.min_progress_speed)
-        return 'infeasible %s' % text
+        return infeasible_reason(self.gammas, self.cp, int(self.worst[j]), float(self.v_n[j]),
+                                 float(self.v_e[j]), float(self.u_w[j]))
 
     def state(self, j: int) -> CheckState:
         """Return the checks' state of active run j, for the scalar loop to go on with."""

@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ship_common.params import ParameterError, param, validate_fields
-from ship_common.xp import ops
+from ship_common.xp import ops, SCALAR
 
 #: The paper's waypoints (section 6), (north, east) [m].
 PAPER_WAYPOINTS: tuple[tuple[float, float], ...] = (
@@ -243,7 +243,9 @@ def batch_path_state(n: int) -> PathState:
 def _failed(state: PathState, n: int) -> npt.NDArray[np.bool_]:
     """Return a batch state's failure flags as a new boolean array."""
     f = state.failure
-    return f.copy() if isinstance(f, np.ndarray) else np.full(n, bool(f))
+    if isinstance(f, (str, bool)):
+        return np.full(n, bool(f))
+    return f | False       # a new array (numpy or JAX)
 
 
 class StraightPath:
@@ -301,26 +303,33 @@ class StraightPath:
         The same rules in the same order: each pass switches every ship whose active leg's
         circle or end it has reached, until none switches (at most one pass per leg).
         """
-        k = np.clip(state.leg, 0, self.n_legs - 1)
-        complete = state.complete.copy()
+        xp = ops(x)
+        take = xp.take
+        wx, wy, ux, uy = (self.wps[:, 0], self.wps[:, 1], self.unit[:, 0], self.unit[:, 1])
+        k = xp.clip(state.leg, 0, self.n_legs - 1)
+        complete = state.complete | False
         failed = _failed(state, len(x))
+        # Traced (compiled fleet): every pass runs; a pass in which no ship switches changes
+        # nothing, so the passes after it are no-ops and the answer is the same.
         for _ in range(self.n_legs):
-            circle, past, off = leg_end_masks(x - self.wps[k + 1, 0], y - self.wps[k + 1, 1],
-                                              self.unit[k, 0], self.unit[k, 1], self.radius)
+            circle, past, off = leg_end_masks(x - take(wx, k + 1), y - take(wy, k + 1),
+                                              take(ux, k), take(uy, k), self.radius)
             open_ = ~complete & ~failed
-            failed |= open_ & ~circle & past & (off > self.bound)
+            failed = failed | (open_ & ~circle & past & (off > self.bound))
             hit = open_ & (circle | (past & (off <= self.bound)))
-            if not hit.any():
+            if not xp.traced and not hit.any():
                 break
             last = k == self.n_legs - 1
-            complete |= hit & last
-            k = np.where(hit & ~last, k + 1, k)
-        s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
-        x_p = self.wps[k, 0] + s * self.unit[k, 0]
-        y_p = self.wps[k, 1] + s * self.unit[k, 1]
-        theta = self.cum[k] + s
-        progress = np.where(complete, 1.0, np.clip(theta / self.length, 0.0, 1.0))
-        ref = PathReference(x_p, y_p, self.gamma[k], k, theta, progress, complete, '', failed)
+            complete = complete | (hit & last)
+            k = xp.where(hit & ~last, k + 1, k)
+        uxk, uyk, wxk, wyk = take(ux, k), take(uy, k), take(wx, k), take(wy, k)
+        s = (x - wxk) * uxk + (y - wyk) * uyk
+        x_p = wxk + s * uxk
+        y_p = wyk + s * uyk
+        theta = take(self.cum, k) + s
+        progress = xp.where(complete, 1.0, xp.clip(theta / self.length, 0.0, 1.0))
+        ref = PathReference(x_p, y_p, take(self.gamma, k), k, theta, progress, complete, '',
+                            failed)
         return ref, PathState(k, theta, complete, failed)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
@@ -436,11 +445,12 @@ class HermitePath:
         theta is clipped to [0, length]. A float gives plain numbers (bisect on lists: the hot
         path of :meth:`project`); a numpy array gives arrays, elementwise (searchsorted).
         """
-        if isinstance(theta, np.ndarray):
-            th = np.clip(theta, 0.0, self.length)
-            j = np.clip(np.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
-            h = self.h[j]
-            return j, (th - self.knots[j]) / h, h
+        xp = ops(theta)
+        if xp is not SCALAR:
+            th = xp.clip(theta, 0.0, self.length)
+            j = xp.clip(xp.searchsorted(self.knots, th, side='right') - 1, 0, self.n_seg - 1)
+            h = xp.take(self.h, j)
+            return j, (th - xp.take(self.knots, j)) / h, h
         th = min(max(theta, 0.0), self.length)
         j = min(max(bisect.bisect_right(self._knots_list, th) - 1, 0), self.n_seg - 1)
         h = self._h_list[j]
@@ -479,14 +489,16 @@ class HermitePath:
 
     def eval_array(self, theta: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
         """:meth:`eval_scalar` elementwise: one theta per ship, each on its own segment."""
-        j, t, h = self._locate(np.asarray(theta, dtype=float))
-        w0, w1, m0, m1 = self.wps[j], self.wps[j + 1], self.m[j], self.m[j + 1]
+        j, t, h = self._locate(theta if ops(theta).traced else np.asarray(theta, dtype=float))
+        take = ops(j).take
+        w0, w1, m0, m1 = take(self.wps, j), take(self.wps, j + 1), take(self.m, j), take(
+            self.m, j + 1)
         return self._basis(t, h, w0[:, 0], w0[:, 1], w1[:, 0], w1[:, 1], m0[:, 0], m0[:, 1],
                            m1[:, 0], m1[:, 1])
 
     def segments_of(self, theta: npt.NDArray[np.float64]) -> npt.NDArray[np.int64]:
         """:meth:`segment_of` elementwise."""
-        return self._locate(np.asarray(theta, dtype=float))[0]
+        return self._locate(theta if ops(theta).traced else np.asarray(theta, dtype=float))[0]
 
     @staticmethod
     def _basis(t: Any, h: Any, x0: Any, y0: Any, x1: Any, y1: Any, mx0: Any, my0: Any,
@@ -573,50 +585,48 @@ class HermitePath:
         Each ship leaves the bracket search and the Newton refinement on its own condition,
         so each takes the iterations it takes in :meth:`project` (and gets its answer).
         """
-        lo = np.maximum(theta_prev - 0.25 * self.window, 0.0)
-        hi = np.minimum(theta_prev + self.window, self.length)
-        th = np.minimum(np.maximum(theta_prev, lo), hi)
-        out = th.copy()
+        xp = ops(x)
+        lo = xp.maximum(theta_prev - 0.25 * self.window, 0.0)
+        hi = xp.minimum(theta_prev + self.window, self.length)
+        th = xp.minimum(xp.maximum(theta_prev, lo), hi)
         f0, _ = self._normal_array(th, x, y)
-        search = f0 != 0.0
-        direction = np.where(f0 > 0.0, -1.0, 1.0)
-        a, b = th.copy(), th.copy()
-        newton = np.zeros(len(x), dtype=bool)
-        while search.any():
-            i = np.flatnonzero(search)
-            bi = np.minimum(np.maximum(a[i] + direction[i] * step, lo[i]), hi[i])
-            end = bi == a[i]                    # window or path end: the answer is a
-            out[i[end]] = a[i[end]]
-            fb, _ = self._normal_array(bi, x[i], y[i])
-            zero = ~end & (fb == 0.0)
-            out[i[zero]] = bi[zero]
-            change = ~end & ~zero & ((fb > 0.0) == (f0[i] < 0.0))
-            b[i] = bi
-            newton[i[change]] = True
-            go_on = ~end & ~zero & ~change
-            a[i[go_on]] = bi[go_on]
-            search[i[~go_on]] = False
-        i = np.flatnonzero(newton)
-        lo_b, hi_b = np.minimum(a[i], b[i]), np.maximum(a[i], b[i])
-        th = 0.5 * (lo_b + hi_b)
-        active = np.ones(len(i), dtype=bool)
-        for _ in range(30):
-            if not active.any():
-                break
-            f, df = self._normal_array(th, x[i], y[i])
-            stop = active & (f == 0.0)
-            active &= ~stop
+        direction = xp.where(f0 > 0.0, -1.0, 1.0)
+
+        def search_step(s: tuple) -> tuple:
+            # One step of the bracket search of every ship still searching (masks).
+            search, a, b, out, newton = s
+            bi = xp.minimum(xp.maximum(a + direction * step, lo), hi)
+            end = search & (bi == a)                 # window or path end: the answer is a
+            out = xp.where(end, a, out)
+            fb, _ = self._normal_array(bi, x, y)
+            zero = search & ~end & (fb == 0.0)
+            out = xp.where(zero, bi, out)
+            change = search & ~end & ~zero & ((fb > 0.0) == (f0 < 0.0))
+            b = xp.where(search, bi, b)
+            go_on = search & ~end & ~zero & ~change
+            return go_on, xp.where(go_on, bi, a), b, out, newton | change
+
+        search, a, b, out, newton = xp.while_loop(
+            lambda s: s[0].any(), search_step, (f0 != 0.0, th, th, th, f0 != f0))
+        lo_b, hi_b = xp.minimum(a, b), xp.maximum(a, b)
+
+        def newton_step(s: tuple) -> tuple:
+            # One safeguarded Newton step of every ship still refining (masks).
+            i, active, th, lo_b, hi_b = s
+            f, df = self._normal_array(th, x, y)
+            active = active & ~(f == 0.0)
             below = active & (f < 0.0)
-            lo_b = np.where(below, th, lo_b)
-            hi_b = np.where(active & ~below, th, hi_b)
+            lo_b = xp.where(below, th, lo_b)
+            hi_b = xp.where(active & ~below, th, hi_b)
             with np.errstate(divide='ignore', invalid='ignore'):
-                new = np.where(df > 0.0, th - f / df, 0.5 * (lo_b + hi_b))
-            new = np.where((lo_b < new) & (new < hi_b), new, 0.5 * (lo_b + hi_b))
-            conv = active & (np.abs(new - th) < 1e-10)
-            th = np.where(active, new, th)
-            active &= ~conv
-        out[i] = th
-        return out
+                new = xp.where(df > 0.0, th - f / df, 0.5 * (lo_b + hi_b))
+            new = xp.where((lo_b < new) & (new < hi_b), new, 0.5 * (lo_b + hi_b))
+            conv = active & (xp.abs(new - th) < 1e-10)
+            return i + 1, active & ~conv, xp.where(active, new, th), lo_b, hi_b
+
+        th = xp.while_loop(lambda s: (s[0] < 30) & s[1].any(), newton_step,
+                           (0, newton, 0.5 * (lo_b + hi_b), lo_b, hi_b))[2]
+        return xp.where(newton, th, out)
 
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """
@@ -648,24 +658,28 @@ class HermitePath:
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
                     state: PathState) -> tuple[PathReference, PathState]:
         """:meth:`query` for many ships (vectorised projection, :meth:`project_batch`)."""
-        complete = state.complete.copy()
-        theta = state.theta.copy()
+        xp = ops(x)
+        complete = state.complete | False
         open_ = ~complete
-        if open_.any():
-            theta[open_] = self.project_batch(x[open_], y[open_], state.theta[open_])
+        if xp.traced:         # no boolean indexing in a trace: project all, keep the open
+            theta = xp.where(open_, self.project_batch(x, y, state.theta), state.theta)
+        else:
+            theta = state.theta.copy()
+            if open_.any():
+                theta[open_] = self.project_batch(x[open_], y[open_], state.theta[open_])
         ex, ey = self.wps[-1]
         on_last = self.segments_of(theta) == self.n_seg - 1
         circle, past, off = leg_end_masks(x - ex, y - ey, self.end_unit[0], self.end_unit[1],
                                           self.radius)
         failed = _failed(state, len(x))
         open_ = ~complete & ~failed
-        past &= on_last
-        failed |= open_ & ~circle & past & (off > self.bound)
-        complete |= open_ & (circle | (past & (off <= self.bound)))
+        past = past & on_last
+        failed = failed | (open_ & ~circle & past & (off > self.bound))
+        complete = complete | (open_ & (circle | (past & (off <= self.bound))))
         px, py, dx, dy, _, _ = self.eval_array(theta)
         seg = self.segments_of(theta)
-        progress = np.where(complete, 1.0, theta / self.length)
-        ref = PathReference(px, py, np.arctan2(dy, dx), seg, theta, progress, complete, '',
+        progress = xp.where(complete, 1.0, theta / self.length)
+        ref = PathReference(px, py, xp.atan2(dy, dx), seg, theta, progress, complete, '',
                             failed)
         return ref, PathState(seg, theta, complete, failed)
 
