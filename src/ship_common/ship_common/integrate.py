@@ -10,7 +10,12 @@ from typing import Any, Callable
 
 import numpy as np
 
+from ship_common.xp import ops, Ops
+
 State = Any
+
+#: RK4's stage offsets c_i (the stage is evaluated at y + c_i h k_{i-1}) and weights b_i * 6.
+_STAGES = ((0.0, 1.0), (0.5, 2.0), (0.5, 2.0), (1.0, 1.0))
 
 
 def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
@@ -22,6 +27,9 @@ def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
     :param h: step length [s]
     :returns: the state after h
     """
+    xp = ops(y)
+    if xp.traced:     # JAX (compiled fleet): the four stages as one loop, the same sums
+        return _rk4_traced(f, y, h, xp)
     if isinstance(y, np.ndarray):     # one array for the whole state: the same sums
         k1 = f(y)
         k2 = f(y + 0.5 * h * k1)
@@ -36,3 +44,21 @@ def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
     k4 = f([a + h * b for a, b in zip(y, k3)])
     return [a + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
             for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4)]
+
+
+def _rk4_traced(f: Callable[[State], State], y: State, h: float, xp: Ops) -> State:
+    """
+    :func:`rk4_step` on one traced array: the stages as a loop (``xp.scan``), so f is traced once.
+
+    Stage i evaluates k_i = f(y + (c_i h) k_{i-1}) and adds b_i k_i to the sum, in the order of
+    the unrolled step (0 + 1.0 k1 = k1 exactly, c_1 = 0 gives y + 0 = y), so the sums are the
+    same floating-point operations.
+    """
+    def stage(carry: tuple, cw: Any) -> tuple:
+        acc, k = carry
+        k = f(y + cw[0] * h * k)
+        return (acc + cw[1] * k, k), None
+
+    zero = 0.0 * y
+    acc = xp.scan(stage, (zero, zero), xp.asarray(_STAGES))[0][0]
+    return y + h / 6.0 * acc

@@ -331,15 +331,49 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[st
     return row
 
 
+#: Fleets a campaign may run its batches with: ``auto`` is the compiled one when JAX is
+#: installed, else numpy (with a one-line notice).
+ENGINES = ('auto', 'compiled', 'numpy')
+
+
+def pick_engine(engine: str = 'auto') -> tuple[str, str]:
+    """
+    Return the fleet to run batches with ('compiled' or 'numpy') and a notice ('' for none).
+
+    :raises SpecError: ``compiled`` asked for without JAX installed
+    """
+    from ship_mission.compiled_fleet import available
+    if engine not in ENGINES:
+        raise SpecError('engine must be one of %s, not %r' % (ENGINES, engine))
+    if engine == 'numpy':
+        return 'numpy', ''
+    if available():
+        return 'compiled', ''
+    if engine == 'compiled':
+        raise SpecError('engine compiled: jax is not installed (pip install -r requirements.txt)')
+    return 'numpy', ('campaign: jax is not installed: the numpy fleet runs the batches '
+                     '(slower; pip install -r requirements.txt for the compiled fleet)')
+
+
 def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
-              time_limit: float | None) -> tuple[list[dict[str, Any]], float]:
-    """One Dask task: run these runs as one batch; return their rows and the CPU time [s]."""
+              time_limit: float | None, engine: str = 'numpy'
+              ) -> tuple[list[dict[str, Any]], float]:
+    """
+    One Dask task: run these runs as one batch; return their rows and the CPU time [s].
+
+    :param engine: 'compiled' (:func:`ship_mission.compiled_fleet.run_fleet_compiled`) or
+        'numpy' (:func:`ship_mission.fleet.run_fleet`); runs with sensors or waves, or an
+        autopilot wave filter on the compiled path, go through the fleet that models them
+    """
     from ship_mission.closed_loop import run_batch
     from ship_mission.fleet import run_fleet
     cpu0 = time.process_time()
     cfgs = configs_for(base, [run for _, run in runs], time_limit)
     if any(c.sensors.active or c.waves.active for c in cfgs):
         series = [run_batch(c) for c in cfgs]     # sensors and waves: one by one
+    elif engine == 'compiled' and cfgs[0].autopilot.wave_filter == 'none':
+        from ship_mission.compiled_fleet import run_fleet_compiled
+        series = run_fleet_compiled(cfgs, RECORD)
     else:
         series = run_fleet(cfgs, RECORD)
     rows = [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
@@ -427,19 +461,23 @@ def start_local_cluster(workers: int | None = None) -> Any:
 
 
 def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[str, Any],
-                 progress: bool = True) -> tuple[list[dict[str, Any]], dict[str, float]]:
+                 progress: bool = True) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """
     Run every run on the cluster behind ``client``; return the rows (in run order) and stats.
 
-    The stats: wall time [s], runs and control steps per second of wall time, and control
-    steps per second of the tasks' own CPU time (what one free core would give, whatever else
-    the machine runs).
+    The stats: the fleet that ran the batches (``engine``, :func:`pick_engine` of
+    ``opts['engine']``), wall time [s], runs and control steps per second of wall time, and
+    control steps per second of the tasks' own CPU time (what one free core would give,
+    whatever else the machine runs).
     """
     from distributed import as_completed
     workers = max(len(client.scheduler_info()['workers']), 1)
     chunks = plan_chunks(base, runs, opts['time_limit'], opts['chunk_size'], workers)
+    engine, notice = pick_engine(opts.get('engine', 'auto'))
+    if notice and progress:
+        print(notice, file=sys.stderr)
     t0 = time.perf_counter()
-    futures = [client.submit(run_chunk, base, c, opts['time_limit'], pure=False)
+    futures = [client.submit(run_chunk, base, c, opts['time_limit'], engine, pure=False)
                for c in chunks]
     rows: list[dict[str, Any]] = []
     cpu = 0.0
@@ -454,7 +492,7 @@ def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[
         sys.stderr.write('\n')
     rows.sort(key=lambda r: r['run'])
     steps = float(sum(r['samples'] for r in rows))
-    return rows, {'wall_s': wall, 'runs': float(len(rows)), 'steps': steps,
+    return rows, {'engine': engine, 'wall_s': wall, 'runs': float(len(rows)), 'steps': steps,
                   'runs_per_s': len(rows) / wall, 'steps_per_s': steps / wall,
                   'tasks': float(len(chunks)), 'cpu_s': cpu, 'steps_per_cpu_s': steps / cpu,
                   'workers': float(workers)}
@@ -564,6 +602,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--workers', type=int, help='workers of the local cluster (default: cores)')
     ap.add_argument('--out', help='output folder (default: out/campaign/<spec name>)')
     ap.add_argument('--no-progress', action='store_true', help='no progress bar on stderr')
+    ap.add_argument('--engine', choices=ENGINES, default='auto',
+                    help='fleet for the batches: compiled (JAX), numpy, or auto (compiled when '
+                    'JAX is installed, else numpy with a notice)')
     args = ap.parse_args(argv)
     try:
         with open(args.spec, encoding='utf-8') as f:
@@ -572,6 +613,8 @@ def main(argv: list[str] | None = None) -> int:
         if not runs:
             raise SpecError('the spec gives no runs')
         plan_chunks(base, runs, opts['time_limit'], opts['chunk_size'])
+        opts['engine'] = args.engine
+        engine, notice = pick_engine(args.engine)
     except UnicodeDecodeError as exc:
         print('campaign: cannot read %s: not UTF-8 text (byte 0x%02x at offset %d)'
               % (args.spec, exc.object[exc.start], exc.start), file=sys.stderr)
@@ -603,6 +646,8 @@ def main(argv: list[str] | None = None) -> int:
             client = Client(cluster)
         with client:
             workers = len(client.scheduler_info()['workers'])
+            if notice and args.no_progress:
+                print(notice, file=sys.stderr)
             rows, stats = run_campaign(client, base, runs, opts, not args.no_progress)
     finally:
         if cluster is not None:
@@ -612,9 +657,10 @@ def main(argv: list[str] | None = None) -> int:
     plot_failure_map(rows, os.path.join(out, 'failure_map.png'))
     plot_kpis(rows, os.path.join(out, 'kpis_per_law.png'))
     print(summary(rows))
-    print('campaign: %d runs, %d control steps in %.1f s on %d workers: %.1f runs/s, '
-          '%.0f steps/s' % (stats['runs'], stats['steps'], stats['wall_s'], workers,
-                            stats['runs_per_s'], stats['steps_per_s']))
+    print('campaign: %d runs, %d control steps in %.1f s on %d workers (%s fleet): '
+          '%.1f runs/s, %.0f steps/s' % (stats['runs'], stats['steps'], stats['wall_s'],
+                                         workers, engine, stats['runs_per_s'],
+                                         stats['steps_per_s']))
     print('campaign: wrote %s (runs.parquet, failure_map.png, kpis_per_law.png)' % out)
     return 0
 

@@ -7,9 +7,10 @@ on JAX arrays (:data:`JAX`, the third namespace of :mod:`ship_common.xp`, regist
 compiled by ``jax.jit``; ``lax.scan`` runs ``steps_per_call`` control steps per call. Shapes are
 fixed: a run that ends is frozen by masks (its state no longer changes) instead of dropped, and
 its end step and kind are recorded where ``run_batch`` decides them (completed, off the path,
-confirmed infeasible, diverged, time limit, in that order). Between calls the batch is cut to
-the smallest of :data:`BUCKETS` that holds the runs still going (a few sizes, so few compiles);
-the compiled functions are cached in the process per batch key, columns and size.
+confirmed infeasible, diverged, time limit, in that order). Between calls, once the runs still
+going fit a batch :data:`REPACK` times smaller, they are re-packed into it (batch sizes are
+powers of two, padded with frozen copies, so few compiles); the compiled functions are cached
+in the process per batch key, columns and size, and on disk by JAX (:func:`cache_dir`).
 
 The clock is the host's: t_k, dt_k = t_k - t_{k-1}, the observer gain of dt_k and whether the
 feasibility check judges at t_k are computed on the host as run_batch computes them and fed to
@@ -20,6 +21,7 @@ from the frozen state of each ended run. float64 throughout (``jax_enable_x64``)
 import dataclasses
 import functools
 import math
+import os
 from typing import Any, Sequence
 
 import numpy as np
@@ -50,8 +52,9 @@ from waypoint_manager.path import batch_path_state, make_path, PathState
 
 #: Control steps per compiled call (lax.scan length): measured, docs/fast_lab.md (Speed).
 STEPS_PER_CALL = 256
-#: Batch sizes the runs still going are re-packed into between calls (one compile each).
-BUCKETS = (8, 32, 128, 512, 2048)
+#: Between calls, the runs still going are re-packed into a batch this many times smaller
+#: (or more): batch sizes are powers of two, and each size is compiled once.
+REPACK = 4
 #: Kind codes recorded in the scan, in run_batch's order of the checks (0: still going).
 KINDS = ('', COMPLETED, OFF_PATH, INFEASIBLE, DIVERGED, TIME_LIMIT)
 
@@ -63,6 +66,19 @@ def available() -> bool:
     return jax is not None
 
 
+def cache_dir() -> str:
+    """
+    Return the folder of JAX's persistent compilation cache ('' for none).
+
+    ``SHIP_JAX_CACHE`` names it ('' turns the cache off); the default is
+    ``$XDG_CACHE_HOME/vf-path-following/jax`` (``~/.cache`` without XDG_CACHE_HOME).
+    """
+    if 'SHIP_JAX_CACHE' in os.environ:
+        return os.environ['SHIP_JAX_CACHE']
+    root = os.environ.get('XDG_CACHE_HOME') or os.path.join(os.path.expanduser('~'), '.cache')
+    return os.path.join(root, 'vf-path-following', 'jax')
+
+
 def _setup() -> Ops:
     """Enable float64, register the JAX namespace and the state types as pytrees (once)."""
     global JAX
@@ -71,6 +87,10 @@ def _setup() -> Ops:
     if jax is None:
         raise RuntimeError('compiled fleet: jax is not installed')
     jax.config.update('jax_enable_x64', True)
+    cache = cache_dir()
+    if cache:       # compiled functions kept on disk: a later process loads them (no compile)
+        jax.config.update('jax_compilation_cache_dir', cache)
+        jax.config.update('jax_persistent_cache_min_compile_time_secs', 0.0)
 
     def clip(a: Any, lo: Any, hi: Any) -> Any:
         return jnp.minimum(jnp.maximum(a, lo), hi)
@@ -81,7 +101,14 @@ def _setup() -> Ops:
     def while_loop(cond: Any, body: Any, state: Any) -> Any:
         return lax.while_loop(cond, body, jax.tree.map(jnp.asarray, state))
 
-    ns = Ops('jax', traced=True, take=take, while_loop=while_loop,
+    def scan(body: Any, carry: Any, xs: Any) -> Any:
+        return lax.scan(body, carry, xs)
+
+    def repeat(fn: Any, n: int, state: Any) -> Any:
+        return lax.fori_loop(0, n, lambda _, s: fn(s), state)
+
+    ns = Ops('jax', traced=True, take=take, while_loop=while_loop, scan=scan, repeat=repeat,
+             asarray=jnp.asarray,
              searchsorted=jnp.searchsorted, argmin=jnp.argmin, ceil=jnp.ceil, abs=jnp.abs,
              where=jnp.where, clip=clip, minimum=jnp.minimum, maximum=jnp.maximum,
              stack=jnp.stack, wrap_to_pi=wrap_to_pi, isnan=jnp.isnan,
@@ -164,7 +191,9 @@ def _compiled(key: tuple, columns: tuple[str, ...], limit: float, steps: int,
         st = _Static(base, columns, limit)
 
         def run(params: tuple, carry: tuple, xs: tuple) -> tuple[tuple, Any]:
-            return lax.scan(functools.partial(_step, st, params), carry, xs, length=steps)
+            carry, rec = lax.scan(functools.partial(_step, st, params), carry, xs,
+                                  length=steps)
+            return carry, jnp.transpose(rec, (2, 0, 1))    # (runs, steps, columns)
 
         _CACHE[full] = (jax.jit(run), st)
     return _CACHE[full]
@@ -182,11 +211,8 @@ def _clock(st: _Static, n_steps: int, op_tau: float, settle: float, check: bool
 
 
 def _bucket(n: int) -> int:
-    """Return the smallest bucket size that holds n runs (a multiple of the largest above)."""
-    for b in BUCKETS:
-        if n <= b:
-            return b
-    return int(math.ceil(n / BUCKETS[-1]) * BUCKETS[-1])
+    """Return the batch size for n runs: the smallest power of two >= n, at least 8."""
+    return max(8, 1 << max(n - 1, 0).bit_length())
 
 
 def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
@@ -262,7 +288,7 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
         xs = tuple(jnp.asarray(a[sl]) for a in clock)
         alive_before = np.asarray(carry[3])
         carry, rec = fn(params, carry, xs)
-        rec = np.asarray(rec)                       # (steps, columns, batch)
+        rec = np.asarray(rec)                       # (batch, steps, columns)
         host = jax.tree.map(np.asarray, carry)
         alive, end = host[3], host[4]
         k0 = call * steps_per_call
@@ -271,14 +297,14 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
             if i in final:
                 continue
             m = steps_per_call if alive[j] else int(end[j]) - k0 + 1
-            blocks[i].append(rec[:m, :, j].copy())
+            blocks[i].append(rec[j, :m])
             if not alive[j]:
                 final[i] = _pick(host, j)
         if not alive.any():
             break
         going = np.flatnonzero(alive)
         new_size = _bucket(len(going))
-        if new_size < size:
+        if new_size * REPACK <= size:
             size = new_size
             carry, runs, params = _pack(host, runs, params, going, size)
     period = st.dt
@@ -331,4 +357,4 @@ def _pack(carry: tuple, runs: np.ndarray, params: tuple, keep: np.ndarray, size:
             tuple(jnp.asarray(p) for p in params))
 
 
-__all__ = ['BUCKETS', 'CheckArrays', 'STEPS_PER_CALL', 'available', 'run_fleet_compiled']
+__all__ = ['REPACK', 'CheckArrays', 'STEPS_PER_CALL', 'available', 'run_fleet_compiled']

@@ -52,9 +52,17 @@ PER_RUN: dict[str, tuple[str, ...]] = {
 
 
 def _blank(params: Any, names: Sequence[str]) -> Any:
-    """Return ``params`` with the fields ``names`` set to their defaults."""
-    defaults = {f.name: f.default for f in dataclasses.fields(params) if f.name in names}
-    return dataclasses.replace(params, **defaults)
+    """
+    Return ``params`` with the fields ``names`` set to their defaults.
+
+    A copy without the dataclass's validation (the defaults are valid): a key is built for
+    every run of a batch.
+    """
+    out = copy.copy(params)
+    for f in dataclasses.fields(params):
+        if f.name in names:
+            object.__setattr__(out, f.name, f.default)
+    return out
 
 
 def batch_key(cfg: SuiteConfig) -> tuple:
@@ -63,7 +71,7 @@ def batch_key(cfg: SuiteConfig) -> tuple:
 
     Two configurations with equal keys can be stepped together by :func:`run_fleet`.
     """
-    return (dataclasses.replace(cfg.mission, title=''), _blank(cfg.ship, PER_RUN['ship']),
+    return (_blank(cfg.mission, ('title',)), _blank(cfg.ship, PER_RUN['ship']),
             cfg.waypoints, _blank(cfg.guidance, PER_RUN['guidance']), cfg.autopilot)
 
 

@@ -330,8 +330,11 @@ class EssoOsaka:
 
             def f(y: Any) -> Any:
                 return stack(rhs(0.0, y, delta_c, n))
-        for _ in range(steps):
-            s = rk4_step(f, s, h)
+        if xp.traced:       # JAX: the substeps as one loop (the right-hand side traced once)
+            s = xp.repeat(lambda y: rk4_step(f, y, h), steps, s)
+        else:
+            for _ in range(steps):
+                s = rk4_step(f, s, h)
         return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
                          saturate(s[6], self.p.rudder_limit))
 

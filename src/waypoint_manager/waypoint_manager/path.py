@@ -309,19 +309,22 @@ class StraightPath:
         k = xp.clip(state.leg, 0, self.n_legs - 1)
         complete = state.complete | False
         failed = _failed(state, len(x))
-        # Traced (compiled fleet): every pass runs; a pass in which no ship switches changes
-        # nothing, so the passes after it are no-ops and the answer is the same.
-        for _ in range(self.n_legs):
+
+        def switch(s: tuple) -> tuple:
+            # One pass: fail or switch every ship whose active leg's circle or end it reached.
+            k, complete, failed, _ = s
             circle, past, off = leg_end_masks(x - take(wx, k + 1), y - take(wy, k + 1),
                                               take(ux, k), take(uy, k), self.radius)
             open_ = ~complete & ~failed
             failed = failed | (open_ & ~circle & past & (off > self.bound))
             hit = open_ & (circle | (past & (off <= self.bound)))
-            if not xp.traced and not hit.any():
-                break
             last = k == self.n_legs - 1
-            complete = complete | (hit & last)
-            k = xp.where(hit & ~last, k + 1, k)
+            return xp.where(hit & ~last, k + 1, k), complete | (hit & last), failed, hit
+
+        # Until a pass in which no ship switches (that pass changes nothing else: it fails
+        # only ships that are past their leg's end, as the next would), at most one per leg.
+        k, complete, failed = xp.while_loop(lambda s: s[3].any(), switch,
+                                            (k, complete, failed, k == k))[:3]
         uxk, uyk, wxk, wyk = take(ux, k), take(uy, k), take(wx, k), take(wy, k)
         s = (x - wxk) * uxk + (y - wyk) * uyk
         x_p = wxk + s * uxk
@@ -375,6 +378,13 @@ def pchip_slopes(h: npt.NDArray[np.float64],
     m[0] = end(h[0], h[1], delta[0], delta[1])
     m[-1] = end(h[-1], h[-2], delta[-1], delta[-2])
     return m
+
+
+#: Most safeguarded Newton steps of the spline projection. Where the distance is flat or
+#: concave (a ship beyond the centre of a tight bend), the steps fall back to bisection; 40
+#: halve the 0.5 m bracket to 5e-13 m, so the answer no longer depends on the last bits of its
+#: inputs (with 30, 5e-10 m: the compiled fleet's theta* differed from run_batch's by 1.2e-9 m).
+PROJECTION_ITERATIONS = 40
 
 
 def hermite_basis(t: Any) -> tuple[tuple[Any, ...], tuple[Any, ...], tuple[Any, ...]]:
@@ -551,7 +561,7 @@ class HermitePath:
             a = b
         lo_b, hi_b = (a, b) if a < b else (b, a)
         th = 0.5 * (lo_b + hi_b)
-        for _ in range(30):
+        for _ in range(PROJECTION_ITERATIONS):
             f, df = self._normal(th, x, y)
             if f == 0.0:
                 break
@@ -624,7 +634,7 @@ class HermitePath:
             conv = active & (xp.abs(new - th) < 1e-10)
             return i + 1, active & ~conv, xp.where(active, new, th), lo_b, hi_b
 
-        th = xp.while_loop(lambda s: (s[0] < 30) & s[1].any(), newton_step,
+        th = xp.while_loop(lambda s: (s[0] < PROJECTION_ITERATIONS) & s[1].any(), newton_step,
                            (0, newton, 0.5 * (lo_b + hi_b), lo_b, hi_b))[2]
         return xp.where(newton, th, out)
 
