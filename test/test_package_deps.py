@@ -19,6 +19,7 @@ ROSDEP = {
     'rosbags': 'python3-rosbags', 'dask': 'python3-dask', 'distributed': 'python3-distributed',
     'pyarrow': 'python3-pyarrow', 'pytest': 'python3-pytest',
     'foxglove': 'python3-foxglove-sdk-pip', 'websockets': 'python3-websockets',
+    'jax': 'python3-jax-pip',
 }
 #: Modules that come with the ones declared (rclpy brings its own extensions).
 IMPLIED = {'rclpy'}

@@ -13,6 +13,8 @@
   <exec_depend>vf_guidance</exec_depend>
   <exec_depend>waypoint_manager</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <!-- optional: the compiled fleet (ship_mission.compiled_fleet); the numpy fleet runs without it -->
+  <exec_depend>python3-jax-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

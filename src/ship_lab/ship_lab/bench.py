@@ -7,14 +7,18 @@ control step, alternated with the same measurement of the code at commit :data:`
 history into a temporary folder (left out, with a note, where there is no history).
 fleet: :func:`ship_mission.fleet.run_fleet` (mission checks on) on batches of 16 to 4096
 variations of ``paper_straight`` for 60 s of sim time: ship control steps per CPU second per
-batch size, beside the same figure of the code before this laboratory work (250f29d).
+batch size, beside the same figure of the code before this laboratory work (250f29d); then the
+compiled fleet (:mod:`ship_mission.compiled_fleet`, JAX) on the same batches: steps per CPU
+and per wall second after a first call, that first call (compile or disk-cache load) and a
+compile without the disk cache.
 suite: ``paper_straight`` in lockstep through the four node processes over DDS; a probe node
 in this process timestamps each /odom and the /rudder_cmd that answers it (wall clock), and
 reads each node's memory and CPU time before stopping them.
 campaign: a 256-run campaign of ``paper_straight`` variations (initial heading, offset, current
 speed and direction) on a local Dask cluster, one worker per core; the cluster's start-up is
-timed apart from the runs; beside it the same campaign of 250f29d. ``campaign_large``: a
-4096-run grid (8 x 8 x 8 x 8) with a 300 s time limit.
+timed apart from the runs, with the compiled fleet when JAX is installed (``campaign_*``) and
+with the numpy fleet (``campaign_numpy_*``); beside them the same campaign of 250f29d.
+``campaign_large``: a 4096-run grid (8 x 8 x 8 x 8) with a 300 s time limit.
 wake: the cost of one rclpy publish of a Float64 (no subscriber) in a tight loop and after the
 process slept 0.1 ms and 1 ms, as each lockstep node does between two messages: on a virtual
 machine whose idle vCPUs halt, the cold call costs many times the hot one, and that, once per
@@ -87,6 +91,30 @@ for n in [int(v) for v in sys.argv[1].split(',')]:
     series = run_fleet(cfgs, columns=('t', 'x', 'y', 'psi'), time_limit=60.0)
     cpu = time.process_time() - t0
     out[str(n)] = sum(len(ts) for ts in series) / cpu
+print(json.dumps(out))
+"""
+
+#: The compiled fleet on the same batches as _FLEET_CODE: the first call of each size (the
+#: compile, or its load from JAX's disk cache) timed apart; argv[2] == 'cold': no disk cache.
+_COMPILED_FLEET_CODE = """
+import json, os, sys, time
+if sys.argv[2] == 'cold':
+    os.environ['SHIP_JAX_CACHE'] = ''
+from ship_mission.compiled_fleet import run_fleet_compiled
+from ship_mission.suite_config import load_config
+out = {}
+for n in [int(v) for v in sys.argv[1].split(',')]:
+    cfgs = [load_config('paper_straight', {'ship_sim': {
+        'psi0_deg': float(10 * (i % 9)), 'y0': float(i % 7), 'current_speed': 0.05 * (i % 5),
+        'current_direction_deg': float(30 * (i % 4))}}) for i in range(n)]
+    t0 = time.perf_counter()
+    run_fleet_compiled(cfgs, columns=('t', 'x', 'y', 'psi'), time_limit=60.0)
+    first = time.perf_counter() - t0
+    c0, t0 = time.process_time(), time.perf_counter()
+    series = run_fleet_compiled(cfgs, columns=('t', 'x', 'y', 'psi'), time_limit=60.0)
+    cpu, wall = time.process_time() - c0, time.perf_counter() - t0
+    steps = sum(len(ts) for ts in series)
+    out[str(n)] = [steps / cpu, steps / wall, first]
 print(json.dumps(out))
 """
 
@@ -168,6 +196,29 @@ def bench_fleet(sizes: tuple[int, ...] = FLEET_SIZES,
                         for n, v in _run_in(tree, _FLEET_CODE, arg).items()})
     finally:
         _remove(tree)
+    return out
+
+
+def bench_compiled_fleet(sizes: tuple[int, ...] = FLEET_SIZES) -> dict[str, float]:
+    """
+    Measure the compiled fleet's ship control steps per CPU and wall second per batch size.
+
+    Also the first call of each size (compile or disk-cache load) and, in a process without
+    the disk cache, the compile of the 256-run batch. Nothing when JAX is not installed.
+    """
+    from ship_mission.compiled_fleet import available
+    if not available():
+        print('bench: fleet: jax is not installed: no compiled fleet figures', file=sys.stderr)
+        return {}
+    out = {}
+    for n, (per_cpu, per_wall, first) in _run_in(None, _COMPILED_FLEET_CODE,
+                                                 ','.join(str(n) for n in sizes),
+                                                 'warm').items():
+        out['compiled_fleet_%d_ship_steps_per_cpu_s' % int(n)] = per_cpu
+        out['compiled_fleet_%d_ship_steps_per_s' % int(n)] = per_wall
+        out['compiled_fleet_%d_first_call_s' % int(n)] = first
+    cold = _run_in(None, _COMPILED_FLEET_CODE, '256', 'cold')['256']
+    out['compiled_fleet_256_compile_s'] = cold[2]
     return out
 
 
@@ -409,17 +460,25 @@ LARGE_CAMPAIGN = {'base': 'paper_straight', 'sampling': 'grid', 'time_limit': 30
     'current_direction_deg': [-60.0, -30.0, 0.0, 30.0, 60.0, 90.0, 120.0, 180.0]}}
 
 
-def bench_campaign(spec: dict | None = None) -> dict[str, float]:
-    """Run the bench campaign on a local cluster; return runs and control steps per second."""
+def bench_campaign(spec: dict | None = None, engine: str = 'auto') -> dict[str, float]:
+    """
+    Run the bench campaign on a local cluster; return runs and control steps per second.
+
+    :param engine: the campaign's fleet (:data:`ship_lab.campaign.ENGINES`; ``auto`` is the
+        compiled one when JAX is installed)
+    """
     from distributed import Client
 
-    from ship_lab.campaign import expand_spec, run_campaign, start_local_cluster
+    from ship_lab.campaign import (expand_spec, pick_engine, run_campaign, start_local_cluster,
+                                   warm_up_workers)
     base, runs, opts = expand_spec(spec or BENCH_CAMPAIGN)
+    opts['engine'] = engine
     t0 = time.perf_counter()
     cluster = start_local_cluster()
     try:
         with Client(cluster) as client:
             workers = len(client.scheduler_info()['workers'])
+            warm_up_workers(client, pick_engine(engine)[0])
             start_s = time.perf_counter() - t0
             rows, stats = run_campaign(client, base, runs, opts, progress=False)
     finally:
@@ -427,7 +486,8 @@ def bench_campaign(spec: dict | None = None) -> dict[str, float]:
     outcomes = {r['outcome'] for r in rows}
     if len(rows) != len(runs):
         raise RuntimeError('bench campaign: %d of %d runs came back' % (len(rows), len(runs)))
-    return {'campaign_runs_per_s': stats['runs_per_s'],
+    return {'campaign_compiled': float(stats.get('engine') == 'compiled'),
+            'campaign_runs_per_s': stats['runs_per_s'],
             'campaign_steps_per_s': stats['steps_per_s'],
             'campaign_steps_per_cpu_s': stats['steps_per_cpu_s'],
             'campaign_wall_s': stats['wall_s'], 'campaign_cluster_start_s': start_s,
@@ -443,7 +503,8 @@ UNITS = {'_us': 'us', 'runs_per_s': 'runs/s', 'steps_per_s': 'steps/s',
 def _unit(name: str) -> str:
     if name.endswith('_messages'):
         return 'messages'
-    if name in ('campaign_workers', 'campaign_runs', 'campaign_steps', 'campaign_outcome_kinds'):
+    if name.rsplit('campaign_', 1)[-1] in ('workers', 'runs', 'steps', 'outcome_kinds',
+                                           'compiled'):
         return ''
     if name.endswith('_per_10k_odom'):
         return 's'
@@ -471,8 +532,13 @@ def main(argv: list[str] | None = None) -> int:
     if 'fleet' in args.parts:
         for name, value in bench_fleet().items():
             print('%s: %.0f steps/CPU s' % (name, value))
+        for name, value in bench_compiled_fleet().items():
+            print('%s: %.1f %s' % (name, value, _unit(name)))
     if 'campaign' in args.parts:
         for name, value in bench_campaign().items():
+            print('%s: %.1f %s' % (name, value, _unit(name)))
+        for name, value in bench_campaign(engine='numpy').items():
+            name = name.replace('campaign_', 'campaign_numpy_', 1)
             print('%s: %.1f %s' % (name, value, _unit(name)))
         for name, value in bench_campaign_previous().items():
             print('%s: %.1f %s' % (name, value, _unit(name.rsplit('_', 1)[0])))

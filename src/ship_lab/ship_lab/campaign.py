@@ -460,6 +460,13 @@ def start_local_cluster(workers: int | None = None) -> Any:
                         processes=True, host='127.0.0.1', dashboard_address=None)
 
 
+def warm_up_workers(client: Any, engine: str) -> None:
+    """Import and set up JAX in every worker once (part of the cluster's start, not a run)."""
+    if engine == 'compiled':
+        from ship_mission.compiled_fleet import warm_up
+        client.run(warm_up)
+
+
 def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[str, Any],
                  progress: bool = True) -> tuple[list[dict[str, Any]], dict[str, Any]]:
     """
@@ -646,6 +653,7 @@ def main(argv: list[str] | None = None) -> int:
             client = Client(cluster)
         with client:
             workers = len(client.scheduler_info()['workers'])
+            warm_up_workers(client, engine)
             if notice and args.no_progress:
                 print(notice, file=sys.stderr)
             rows, stats = run_campaign(client, base, runs, opts, not args.no_progress)

@@ -54,7 +54,7 @@ from waypoint_manager.path import batch_path_state, make_path, PathState
 STEPS_PER_CALL = 256
 #: Between calls, the runs still going are re-packed into a batch this many times smaller
 #: (or more): batch sizes are powers of two, and each size is compiled once.
-REPACK = 4
+REPACK = 8
 #: Kind codes recorded in the scan, in run_batch's order of the checks (0: still going).
 KINDS = ('', COMPLETED, OFF_PATH, INFEASIBLE, DIVERGED, TIME_LIMIT)
 
@@ -64,6 +64,15 @@ JAX: Ops | None = None
 def available() -> bool:
     """Return whether JAX is installed (the compiled fleet can run)."""
     return jax is not None
+
+
+def warm_up() -> bool:
+    """Import and set up JAX in this process (e.g. each Dask worker at the cluster's start)."""
+    if jax is None:
+        return False
+    _setup()
+    jnp.zeros(1).block_until_ready()      # the backend's start
+    return True
 
 
 def cache_dir() -> str:

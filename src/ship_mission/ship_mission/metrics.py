@@ -215,16 +215,23 @@ def rudder_reversals(delta: np.ndarray, band: float = REVERSAL_BAND_RAD) -> int:
     """
     count = 0
     direction = 0             # +1 rising, -1 falling, 0 not yet moved by more than band
-    ext = float(delta[0]) if len(delta) else 0.0
-    for d in (float(v) for v in delta[1:]):
+    values = np.asarray(delta, dtype=float).tolist()    # floats: the cheapest loop
+    ext = values[0] if values else 0.0
+    for d in values[1:]:
         if direction == 0:
             if abs(d - ext) > band:
                 direction, ext = (1 if d > ext else -1), d
-        elif direction * (d - ext) > 0.0:
-            ext = d                                     # further the same way
-        elif direction * (ext - d) > band:
+        elif direction > 0:
+            if d > ext:
+                ext = d                                 # further the same way
+            elif ext - d > band:
+                count += 1
+                direction, ext = -1, d
+        elif d < ext:
+            ext = d
+        elif d - ext > band:
             count += 1
-            direction, ext = -direction, d
+            direction, ext = 1, d
     return count
 
 

@@ -258,3 +258,35 @@ def test_loop_step_on_arrays_counts_as_count_heading_loops_on_each_run():
     assert [s.loops for s in scalar] == list(loops) and sum(loops) > 0
     assert [s.leg_loops for s in scalar] == list(leg_loops)
     np.testing.assert_allclose([s.turned for s in scalar], turned, rtol=0.0, atol=1e-12)
+
+
+def test_heading_loops_per_leg_counts_as_count_heading_loops_sample_by_sample():
+    # The numpy count (runs of one leg, cumulative sums restarted after each loop) against
+    # the sample-by-sample counter on random series: drifting turns, legs met again, NaNs.
+    from waypoint_manager.mission_check import (count_heading_loops, heading_loops_per_leg,
+                                                LoopState)
+
+    def by_sample(psi, leg):
+        st, out = LoopState(), {}
+        for p, k in zip(psi, leg):
+            if math.isfinite(p) and math.isfinite(k):
+                st = count_heading_loops(st, int(k), float(p))
+                out[str(int(k))] = st.leg_loops
+        return out
+
+    rng = np.random.default_rng(3)
+    loops = 0
+    for trial in range(300):
+        n = int(rng.integers(0, 400))
+        psi = np.angle(np.exp(1j * np.cumsum(rng.normal(rng.uniform(-0.3, 0.3),
+                                                        rng.uniform(0.01, 1.5), n))))
+        leg = (rng.integers(0, 3, n) if trial % 3 == 0
+               else np.sort(rng.integers(0, 5, n))).astype(float)
+        if n and trial % 5 == 0:
+            psi[rng.integers(0, n, 3)] = np.nan
+            leg[rng.integers(0, n, 2)] = np.nan
+        want = by_sample(psi, leg)
+        got = heading_loops_per_leg(psi, leg)
+        assert (got, list(got)) == (want, list(want))
+        loops += sum(want.values())
+    assert loops > 50           # the series did loop

@@ -246,13 +246,35 @@ def count_heading_loops(state: LoopState, leg: int, psi: float) -> LoopState:
 
 
 def heading_loops_per_leg(psi: npt.ArrayLike, leg: npt.ArrayLike) -> dict[str, int]:
-    """Count the heading loops of a series on each leg ({leg index: loops}), NaN skipped."""
-    st = LoopState()
+    """
+    Count the heading loops of a series on each leg ({leg index: loops}), NaN skipped.
+
+    :func:`count_heading_loops` sample by sample, in numpy: on each run of samples on one leg
+    the turning is the running sum of the wrapped heading steps (``np.cumsum`` adds in the
+    same order), restarted after each loop from the remainder, so the counts are the same.
+    A leg met again later counts from zero again (the last visit's loops are reported).
+    """
+    p = np.asarray(psi, dtype=float)
+    k = np.asarray(leg, dtype=float)
+    ok = np.isfinite(p) & np.isfinite(k)
+    p, legs = p[ok], k[ok].astype(np.int64)
     out: dict[str, int] = {}
-    for p, k in zip(np.asarray(psi, dtype=float), np.asarray(leg, dtype=float)):
-        if math.isfinite(p) and math.isfinite(k):
-            st = count_heading_loops(st, int(k), float(p))
-            out[str(int(k))] = st.leg_loops
+    if not len(p):
+        return out
+    starts = np.flatnonzero(np.concatenate(([True], legs[1:] != legs[:-1])))
+    ends = np.concatenate((starts[1:], [len(p)]))
+    for a, b in zip(starts, ends):
+        steps = wrap_to_pi(p[a + 1:b] - p[a:b - 1])
+        loops, start, turned = 0, 0, 0.0
+        while start < len(steps):
+            run = np.cumsum(np.concatenate(([turned], steps[start:])))[1:]
+            hit = np.flatnonzero(np.abs(run) >= TWO_PI)
+            if not len(hit):
+                break
+            i = int(hit[0])
+            turned = float(run[i]) - math.copysign(TWO_PI, float(run[i]))
+            loops, start = loops + 1, start + i + 1
+        out[str(int(legs[a]))] = loops
     return out
 
 
