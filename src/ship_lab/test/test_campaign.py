@@ -214,3 +214,29 @@ def test_campaign_on_an_external_cluster(tmp_path):
                 p.kill()
                 p.wait()
         log.close()
+
+
+def test_the_compiled_and_the_numpy_fleet_give_the_same_rows():
+    from ship_lab.campaign import pick_engine, run_chunk
+    from ship_mission.compiled_fleet import available
+    assert pick_engine('numpy') == ('numpy', '')
+    with pytest.raises(SpecError, match='engine must be one of'):
+        pick_engine('fortran')
+    if not available():
+        engine, notice = pick_engine('auto')
+        assert engine == 'numpy' and 'jax is not installed' in notice
+        pytest.skip('jax is not installed: only the fallback is checked')
+    assert pick_engine('auto') == ('compiled', '')
+    runs = list(enumerate([{'psi0_deg': 26.0, 'current_speed': 0.0},
+                           {'psi0_deg': 150.0, 'current_speed': 0.4},
+                           {'psi0_deg': 60.0, 'current_speed': 0.6,
+                            'current_direction_deg': 180.0}]))
+    compiled, _ = run_chunk('paper_straight', runs, 100.0, 'compiled')
+    numpy_rows, _ = run_chunk('paper_straight', runs, 100.0, 'numpy')
+    for a, b in zip(compiled, numpy_rows):
+        assert a.keys() == b.keys()
+        for key, value in a.items():
+            if isinstance(value, float) and math.isfinite(value):
+                assert abs(value - b[key]) <= 1e-9, key
+            else:
+                assert value == b[key] or (value != value and b[key] != b[key]), key

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from ship_mission import compiled_fleet
 from ship_mission.closed_loop import run_batch
 from ship_mission.fleet import run_fleet
 from ship_mission.suite_config import load_config
@@ -28,3 +29,16 @@ def test_fleet_equals_run_batch_on_the_mmg_plant(name, tail):
             # may stop one iteration apart, 1e-9 away, on an odd step (the next step agrees).
             atol = 1e-8 if (c == 'theta' and name == 'paper_curved') else 1e-9
             np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=atol, err_msg=c)
+
+
+@pytest.mark.skipif(not compiled_fleet.available(), reason='jax is not installed')
+def test_compiled_fleet_equals_run_batch_on_the_mmg_plant():
+    cfgs = [load_config('paper_curved', {'ship_sim': {**r, 'model_variant': 'mmg'}})
+            for r in RUNS]
+    got_all = compiled_fleet.run_fleet_compiled(cfgs, time_limit=LIMIT, steps_per_call=64)
+    for cfg, got in zip(cfgs, got_all):
+        want = run_batch(cfg, time_limit=LIMIT)
+        assert (len(got), got.complete, got.end_time, got.reason_kind) == (
+            len(want), want.complete, want.end_time, want.reason_kind)
+        for c in COLUMNS:
+            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
