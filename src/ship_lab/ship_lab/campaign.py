@@ -355,6 +355,12 @@ def pick_engine(engine: str = 'auto') -> tuple[str, str]:
                      '(slower; pip install -r requirements.txt for the compiled fleet)')
 
 
+def _compiled_here() -> bool:
+    """Return whether this process (a worker, perhaps on another machine) has JAX."""
+    from ship_mission.compiled_fleet import available
+    return available()
+
+
 def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
               time_limit: float | None, engine: str = 'numpy'
               ) -> tuple[list[dict[str, Any]], float]:
@@ -363,7 +369,8 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
 
     :param engine: 'compiled' (:func:`ship_mission.compiled_fleet.run_fleet_compiled`) or
         'numpy' (:func:`ship_mission.fleet.run_fleet`); runs with sensors or waves, or an
-        autopilot wave filter on the compiled path, go through the fleet that models them
+        autopilot wave filter on the compiled path, go through the fleet that models them,
+        and a worker without JAX runs the numpy fleet
     """
     from ship_mission.closed_loop import run_batch
     from ship_mission.fleet import run_fleet
@@ -371,7 +378,7 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
     cfgs = configs_for(base, [run for _, run in runs], time_limit)
     if any(c.sensors.active or c.waves.active for c in cfgs):
         series = [run_batch(c) for c in cfgs]     # sensors and waves: one by one
-    elif engine == 'compiled' and cfgs[0].autopilot.wave_filter == 'none':
+    elif engine == 'compiled' and cfgs[0].autopilot.wave_filter == 'none' and _compiled_here():
         from ship_mission.compiled_fleet import run_fleet_compiled
         series = run_fleet_compiled(cfgs, RECORD)
     else:

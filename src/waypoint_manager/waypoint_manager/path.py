@@ -606,7 +606,8 @@ class HermitePath:
             # One step of the bracket search of every ship still searching (masks).
             search, a, b, out, newton = s
             bi = xp.minimum(xp.maximum(a + direction * step, lo), hi)
-            end = search & (bi == a)                 # window or path end: the answer is a
+            # Window or path end: the answer is a (a NaN position ends the search too).
+            end = search & ((bi == a) | (bi != bi))
             out = xp.where(end, a, out)
             fb, _ = self._normal_array(bi, x, y)
             zero = search & ~end & (fb == 0.0)
