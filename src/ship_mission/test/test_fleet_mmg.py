@@ -24,11 +24,7 @@ def test_fleet_equals_run_batch_on_the_mmg_plant(name, tail):
         assert (len(got), got.complete, got.end_time) == (len(want), want.complete,
                                                           want.end_time)
         for c in COLUMNS:
-            # On the spline, theta* is a Newton root that stops when a step is below 1e-10:
-            # arrays and floats that differ in the last bits (1e-14 in the plant's states)
-            # may stop one iteration apart, 1e-9 away, on an odd step (the next step agrees).
-            atol = 1e-8 if (c == 'theta' and name == 'paper_curved') else 1e-9
-            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=atol, err_msg=c)
+            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
 
 
 @pytest.mark.skipif(not compiled_fleet.available(), reason='jax is not installed')
