@@ -38,7 +38,7 @@ from ship_common.angles import wrap_to_pi
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_common.xp import Ops, register
 from ship_mission.closed_loop import control_step, ControlState, diverged_reason
-from ship_mission.fleet import (_off_path_reason, _per_run, batch_key, check_step,
+from ship_mission.fleet import (_off_path_reason, _per_run, check_fleet, check_step,
                                 CheckArrays, infeasible_reason, initial_checks, PER_RUN)
 from ship_mission.suite_config import SuiteConfig, time_limit_reason
 from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,
@@ -242,20 +242,9 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
     if not cfgs:
         return []
     base = cfgs[0]
-    key = batch_key(base)
-    for c in cfgs[1:]:
-        if batch_key(c) != key:
-            raise ValueError('run_fleet: %s differs from %s beyond the per-run fields %s'
-                             % (c.name, base.name, PER_RUN))
-    sea = [c.name for c in cfgs if c.sensors.active or c.waves.active]
-    if sea:
-        raise ValueError('run_fleet: %s has sensors or waves on, which the fleet does not '
-                         'model; use run_batch' % sea[0])
+    key = check_fleet(cfgs, columns)
     if base.autopilot.wave_filter != 'none':
         raise ValueError('compiled fleet: the wave filter is not compiled; use run_fleet')
-    bad = [c for c in columns if c not in COLUMNS]
-    if bad:
-        raise ValueError('run_fleet: unknown columns %s' % bad)
     columns = tuple(columns)
     limit = base.mission.time_limit if time_limit is None else time_limit
     fn, st = _compiled((key, base.observer, base.checks), columns, float(limit),

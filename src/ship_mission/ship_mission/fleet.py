@@ -262,6 +262,29 @@ class FleetChecks:
         return CheckState(obs, loops, float(self.since[j]))
 
 
+def check_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str]) -> tuple:
+    """
+    Refuse runs that cannot be stepped together (both fleets); return their batch key.
+
+    :raises ValueError: configurations that differ beyond :data:`PER_RUN`, sensors or waves on
+        (run_batch models them), or an unknown column
+    """
+    base = cfgs[0]
+    key = batch_key(base)
+    for c in cfgs[1:]:
+        if batch_key(c) != key:
+            raise ValueError('run_fleet: %s differs from %s beyond the per-run fields %s'
+                             % (c.name, base.name, PER_RUN))
+    sea = [c.name for c in cfgs if c.sensors.active or c.waves.active]
+    if sea:
+        raise ValueError('run_fleet: %s has sensors or waves on, which the fleet does not '
+                         'model; use run_batch' % sea[0])
+    bad = [c for c in columns if c not in COLUMNS]
+    if bad:
+        raise ValueError('run_fleet: unknown columns %s' % bad)
+    return key
+
+
 #: Runs left in a batch below which each goes on alone (floats): numpy's overhead per
 #: operation makes a step on a few runs slower than a few scalar steps.
 SCALAR_TAIL = 6
@@ -283,18 +306,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     if not cfgs:
         return []
     base = cfgs[0]
-    key = batch_key(base)
-    for c in cfgs[1:]:
-        if batch_key(c) != key:
-            raise ValueError('run_fleet: %s differs from %s beyond the per-run fields %s'
-                             % (c.name, base.name, PER_RUN))
-    sea = [c.name for c in cfgs if c.sensors.active or c.waves.active]
-    if sea:
-        raise ValueError('run_fleet: %s has sensors or waves on, which the fleet does not '
-                         'model; use run_batch' % sea[0])
-    bad = [c for c in columns if c not in COLUMNS]
-    if bad:
-        raise ValueError('run_fleet: unknown columns %s' % bad)
+    check_fleet(cfgs, columns)
     n = len(cfgs)
     per = {f: np.array([getattr(c.ship, f) for c in cfgs], dtype=float)
            for f in PER_RUN['ship']}

@@ -7,6 +7,7 @@ from ship_mission import compiled_fleet
 from ship_mission.closed_loop import run_batch
 from ship_mission.suite_config import load_config
 from ship_mission.time_series import COLUMNS
+from same_run import assert_same_run
 
 pytestmark = pytest.mark.skipif(not compiled_fleet.available(),
                                 reason='jax is not installed (requirements.txt pins it)')
@@ -45,14 +46,7 @@ def test_compiled_fleet_equals_run_batch(path_type, variant, law):
     kinds, ends = [], set()
     for cfg, got in zip(cfgs, got_all):
         want = run_batch(cfg, time_limit=LIMIT)
-        assert (len(got), got.complete, got.end_time) == (len(want), want.complete,
-                                                          want.end_time)
-        assert (got.reason, got.reason_kind) == (want.reason, want.reason_kind)
-        for c in COLUMNS:
-            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
-        assert got.meta['heading_loops'] == want.meta['heading_loops']
-        np.testing.assert_allclose(got.meta['current_estimate_ned'],
-                                   want.meta['current_estimate_ned'], rtol=0.0, atol=1e-12)
+        assert_same_run(got, want)
         kinds.append(got.reason_kind)
         ends.add(got.end_time)
     assert kinds.count('infeasible') >= 3 and 'time_limit' in kinds and len(ends) > 1

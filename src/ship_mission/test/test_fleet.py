@@ -7,6 +7,7 @@ from ship_mission.closed_loop import run_batch
 from ship_mission.fleet import batch_key, run_fleet
 from ship_mission.suite_config import load_config
 from ship_mission.time_series import COLUMNS
+from same_run import assert_same_run
 
 LIMIT = 150.0  # [s] short missions keep the test fast
 
@@ -84,13 +85,6 @@ def test_fleet_runs_the_mission_checks_and_ends_runs_where_run_batch_does(path_t
     kinds = []
     for cfg, got in zip(cfgs, fleet):
         want = run_batch(cfg, time_limit=limit)
-        assert (len(got), got.complete, got.end_time) == (len(want), want.complete,
-                                                          want.end_time)
-        assert (got.reason, got.reason_kind) == (want.reason, want.reason_kind)
-        for c in COLUMNS:
-            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
-        assert got.meta['heading_loops'] == want.meta['heading_loops']
-        np.testing.assert_allclose(got.meta['current_estimate_ned'],
-                                   want.meta['current_estimate_ned'], rtol=0.0, atol=1e-12)
+        assert_same_run(got, want)
         kinds.append(got.reason_kind)
     assert kinds.count('infeasible') >= 3 and 'time_limit' in kinds
