@@ -55,7 +55,9 @@ for i in $(seq 1 "$n"); do
   summary="$(grep -E '^[0-9]+ passed, [0-9]+ failed' "$base/run-$i.log" | tail -n 1)"
   timing="$(grep -E '^ci: set-up ' "$base/run-$i.log" | tail -n 1 | sed 's/^ci: //; s/, exit [0-9]*$//')"
   [ -z "$timing" ] || summary="$summary; $timing"
-  if [ "$rc" -eq 0 ]; then
+  # A run passes when .ci/run exits 0 AND its closing line counts no failure (either alone
+  # could hide a bug in the test script).
+  if [ "$rc" -eq 0 ] && [ -n "$summary" ] && ! grep -qE ', [1-9][0-9]* failed' <<<"$summary"; then
     pass=$((pass + 1))
     echo "run $i/$n: pass in ${secs} s (${summary:-no summary})"
     [ "$keep" -eq 1 ] || rm -rf "$dir"

@@ -40,6 +40,7 @@ fi
 
 wait "$sys_pid"
 rc=$?
+[ "$rc" -eq 0 ] || status=1
 cat "$sys_log"
 last="$(grep -E '[0-9]+ (passed|failed)' "$sys_log" | tail -n 1)"
 sys_pass=$(grep -oE '[0-9]+ passed' <<<"$last" | grep -oE '[0-9]+' || echo 0)
@@ -50,6 +51,7 @@ if [ "${sys_pass:-0}" -eq 0 ]; then
   echo "test.sh: the system tests ran no test" >&2
   status=1
 fi
+[ "${sys_fail:-0}" -eq 0 ] && [ "${sys_err:-0}" -eq 0 ] || status=1
 passed=$(( pkg_total - pkg_bad + sys_pass ))
 failed=$(( pkg_bad + sys_fail + sys_err ))
 echo "package tests: $pkg_total run, $pkg_bad failed; system tests: $sys_pass passed, $((sys_fail + sys_err)) failed"

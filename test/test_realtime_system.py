@@ -50,10 +50,12 @@ def test_whole_suite_in_realtime_at_10x_to_completion_with_the_bag(tmp_path):
     # but not to the bit, and the counts are checked for what holds under any load.
     assert ts.complete and ref.complete
     assert ts.end_time == pytest.approx(ref.end_time, rel=0.25)
-    assert counts['/odom'] == pytest.approx(len(ts), abs=1)
-    # Every command and estimate answers one state: never more of them than states.
-    assert 0 < counts['/rudder_cmd'] <= counts['/odom']
-    assert 0 < counts['/current_estimate'] <= counts['/odom']
+    # Every state of the series is an /odom of the bag (the bag may hold more: the initial
+    # state repeated for late joiners, the states stepped before the halt).
+    assert counts['/odom'] >= len(ts)
+    # Commands and estimates were recorded (how many answer a state depends on the load; a
+    # stale input makes the autopilot send amidships commands of its own besides).
+    assert counts['/rudder_cmd'] > 0 and counts['/current_estimate'] > 0
     print('commands in time: %d of %d states' % (counts['/rudder_cmd'], counts['/odom']))
     assert counts['/mission_failed'] == 1
     # Completed by the leg-end rule at the last state (the circle, or passed the end on the path).
