@@ -18,16 +18,17 @@ State = Any
 _STAGES = ((0.0, 1.0), (0.5, 2.0), (0.5, 2.0), (1.0, 1.0))
 
 
-def rk4_step(f: Callable[[State], State], y: State, h: float) -> State:
+def rk4_step(f: Callable[[State], State], y: State, h: float, xp: Ops | None = None) -> State:
     """
     Advance y' = f(y) by one classical Runge-Kutta step of length h [s].
 
     :param f: right-hand side, state to derivative (autonomous: inputs held over the step)
     :param y: state components
     :param h: step length [s]
+    :param xp: the op namespace of ``y`` when the caller has it (:func:`ship_common.xp.ops`)
     :returns: the state after h
     """
-    xp = ops(y)
+    xp = xp or ops(y)
     if xp.traced:     # JAX (compiled fleet): the four stages as one loop, the same sums
         return _rk4_traced(f, y, h, xp)
     if isinstance(y, np.ndarray):     # one array for the whole state: the same sums

@@ -9,7 +9,7 @@ one saturation: :func:`saturate` clips to a limit, :func:`is_saturated` tells a 
 import math
 from typing import Any
 
-from ship_common.xp import ops
+from ship_common.xp import ops, Ops
 
 #: The rudder stop: the paper's saturation |delta| <= 35 deg (section 6) and the Esso Osaka's
 #: rudder limit [rad]. The autopilot's ``delta_max`` may not exceed it.
@@ -19,9 +19,13 @@ RUDDER_STOP_RAD = math.radians(35.0)
 SATURATION_TOLERANCE_RAD = 1e-9
 
 
-def saturate(value: Any, limit: Any) -> Any:
-    """Clip ``value`` to [-limit, limit] (a float, or a numpy array elementwise)."""
-    return ops(value).clip(value, -limit, limit)
+def saturate(value: Any, limit: Any, xp: Ops | None = None) -> Any:
+    """
+    Clip ``value`` to [-limit, limit] (a float, or a numpy array elementwise).
+
+    ``xp``: the op namespace of ``value`` when the caller has it (no look-up per call).
+    """
+    return (xp or ops(value)).clip(value, -limit, limit)
 
 
 def is_saturated(command: Any, limit: Any) -> Any:

@@ -299,13 +299,22 @@ class EssoOsaka:
     def rhs(self, t: float, x: tuple[Any, ...], delta_c: Any, n: Any) -> tuple[Any, ...]:
         """State derivative of ``x`` (see module docstring) for inputs delta_c [rad], n [rev/s]."""
         del t
+        return self.derivative(ops(x[0]), saturate(delta_c, self.p.rudder_limit), n, x)
+
+    def derivative(self, xp: Ops, target: Any, n: Any, x: tuple[Any, ...]) -> tuple[Any, ...]:
+        """
+        :meth:`rhs` with its inputs prepared once per step (the one home of the equations).
+
+        :param xp: the op namespace of the state's components
+        :param target: the rudder command clipped to the rudder limit [rad]
+        :param n: shaft speed [rev/s]
+        :param x: state (see module docstring)
+        """
         u, v, r, _xn, _ye, psi, delta = x
-        xp = ops(u)
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
         i11, i12, i21, i22 = self.inv
         p = self.p
-        target = saturate(delta_c, p.rudder_limit)
-        ddelta = saturate((target - delta) / p.rudder_time_constant, p.rudder_rate_limit)
+        ddelta = saturate((target - delta) / p.rudder_time_constant, p.rudder_rate_limit, xp)
         vn, ve = body_to_ned(u, v, psi, xp)
         cn, ce = self.current_ned
         if self.wind_ned is not None:
@@ -327,21 +336,23 @@ class EssoOsaka:
         xp = ops(x.u_r)
         # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
         s = xp.stack(x)
-        rhs = self.rhs
+        lim = self.p.rudder_limit
+        target = saturate(delta_c, lim)     # the command is held over the step: clipped once
+        deriv = self.derivative
         if xp is SCALAR:
-            f = functools.partial(rhs, 0.0, delta_c=delta_c, n=n)   # no Python frame per call
+            f = functools.partial(deriv, xp, target, n)   # no Python frame per call
         else:
             stack = xp.stack
 
             def f(y: Any) -> Any:
-                return stack(rhs(0.0, y, delta_c, n))
+                return stack(deriv(xp, target, n, y))
         if xp.traced:       # JAX: the substeps as one loop (the right-hand side traced once)
-            s = xp.repeat(lambda y: rk4_step(f, y, h), steps, s)
+            s = xp.repeat(lambda y: rk4_step(f, y, h, xp), steps, s)
         else:
             for _ in range(steps):
-                s = rk4_step(f, s, h)
+                s = rk4_step(f, s, h, xp)
         return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
-                         saturate(s[6], self.p.rudder_limit))
+                         saturate(s[6], lim, xp))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
