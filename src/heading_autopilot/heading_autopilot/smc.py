@@ -37,7 +37,7 @@ op namespace of :mod:`ship_common.xp`; branches on the state are written with ``
 """
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from heading_autopilot.wave_filter import notch_step, NotchState
@@ -170,7 +170,7 @@ def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: Autopil
 
     def f(y: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
         psi, r, a = y
-        r = saturate(r, rmax)
+        r = saturate(r, rmax, xp)
         return r, a, w3 * xp.wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
 
     psi, r, a = rk4_step(f, y, h)
@@ -212,7 +212,7 @@ def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
     r_r = r - s
     r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
-    delta_c = saturate(delta_u, p.delta_max)
+    delta_c = saturate(delta_u, p.delta_max, xp)
     return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
 
 
@@ -255,6 +255,6 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
         # likewise the other way round.
         windup = ((out.delta_u > p.delta_max) & (dz < 0.0)) | (
             (out.delta_u < -p.delta_max) & (dz > 0.0))
-        z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit))
+        z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit, xp))
         z = xp.where(dt > 0.0, z_new, z) if traced else z_new
-    return out, replace(state, z=z, ref=ref, wave=wave)
+    return out, AutopilotState(z, ref, wave)     # every field (cheaper than replace)

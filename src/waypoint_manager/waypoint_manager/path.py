@@ -264,6 +264,12 @@ class StraightPath:
         self.cum = np.concatenate(([0.0], np.cumsum(self.leg_len)))
         self.length = float(self.cum[-1])
         self.n_legs = len(self.leg_len)
+        # The same numbers as Python floats for :meth:`query` (one ship): a float's arithmetic
+        # is that of a numpy scalar, without the cost of indexing arrays element by element.
+        self._legs = [(float(w[0]), float(w[1]), float(e[0]), float(e[1]), float(u[0]),
+                       float(u[1]), float(c), float(g))
+                      for w, e, u, c, g in zip(self.wps[:-1], self.wps[1:], self.unit,
+                                               self.cum[:-1], self.gamma)]
 
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """Project onto the active leg, switching legs by :func:`leg_end_rule`."""
@@ -271,10 +277,10 @@ class StraightPath:
         complete = state.complete
         failure = state.failure
         switched = ''
+        legs = self._legs
         while not (complete or failure):
-            ex, ey = self.wps[k + 1]
-            rule, off = leg_end_rule(x - ex, y - ey, self.unit[k, 0], self.unit[k, 1],
-                                     self.radius, self.bound)
+            _, _, ex, ey, ux, uy, _, _ = legs[k]
+            rule, off = leg_end_rule(x - ex, y - ey, ux, uy, self.radius, self.bound)
             if not rule:
                 break
             if rule == 'off':
@@ -286,13 +292,13 @@ class StraightPath:
                 break
             k += 1
             switched = rule
-        s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
-        x_p = float(self.wps[k, 0] + s * self.unit[k, 0])
-        y_p = float(self.wps[k, 1] + s * self.unit[k, 1])
-        theta = float(self.cum[k] + s)
+        wx, wy, _, _, ux, uy, cum, gamma = legs[k]
+        s = (x - wx) * ux + (y - wy) * uy
+        x_p = float(wx + s * ux)
+        y_p = float(wy + s * uy)
+        theta = float(cum + s)
         progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
-        ref = PathReference(x_p, y_p, float(self.gamma[k]), k, theta, progress, complete,
-                            switched, failure)
+        ref = PathReference(x_p, y_p, gamma, k, theta, progress, complete, switched, failure)
         return ref, PathState(k, theta, complete, failure)
 
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
