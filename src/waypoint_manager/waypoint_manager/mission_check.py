@@ -45,7 +45,7 @@ import numpy.typing as npt
 
 from ship_common.angles import TWO_PI, wrap_to_pi
 from ship_common.params import ParameterError, param, validate_fields
-from ship_common.xp import ops
+from ship_common.xp import ops, Ops, SCALAR
 from waypoint_manager.current_observer import (observe_current, ObserverParams,
                                                ObserverState)
 
@@ -105,8 +105,8 @@ class LegFeasibility(NamedTuple):
         return where + 'along-track speed over ground %.3f m/s (%s)' % (self.speed_along, cur)
 
 
-def along_track_speed(u_water: float, v_n: float, v_e: float, gamma_p: float
-                      ) -> tuple[float, float, float]:
+def along_track_speed(u_water: float, v_n: float, v_e: float, gamma_p: float,
+                      xp: Ops | None = None) -> tuple[float, float, float]:
     """
     Along-track speed over ground on a leg of direction gamma_p (velocity triangle).
 
@@ -114,10 +114,11 @@ def along_track_speed(u_water: float, v_n: float, v_e: float, gamma_p: float
     :param v_n: current toward north [m/s]
     :param v_e: current toward east [m/s]
     :param gamma_p: leg direction, eq. (2), clockwise from North [rad]
+    :param xp: the op namespace of the values when the caller has it
     :returns: (V_c cos a + sqrt(U^2 - (V_c sin a)^2), V_c cos a, V_c sin a) [m/s], the first
         NaN when U < |V_c sin a|
     """
-    xp = ops(v_n + gamma_p)
+    xp = xp or ops(v_n + gamma_p)
     c, s = xp.cos(gamma_p), xp.sin(gamma_p)
     along = v_n * c + v_e * s
     cross = -v_n * s + v_e * c
@@ -135,25 +136,26 @@ def upstream_distance(gamma_p: Any, v_n: Any, v_e: Any) -> Any:
     return xp.abs(wrap_to_pi(gamma_p - (xp.atan2(v_e, v_n) + math.pi)))
 
 
-def confirm_infeasible(since: Any, t: float, infeasible_now: Any, confirm_time: float
-                       ) -> tuple[Any, Any]:
+def confirm_infeasible(since: Any, t: float, infeasible_now: Any, confirm_time: float,
+                       xp: Ops | None = None) -> tuple[Any, Any]:
     """
     Confirm an infeasible verdict over a window: (new ``since``, confirmed).
 
     :param since: time the verdict became infeasible and stayed so [s], NaN if it is not
     :param t: time of this check [s]
     :param infeasible_now: this check's verdict is infeasible (bool, or a mask over runs)
+    :param xp: the op namespace of ``since`` when the caller has it
     :returns: ``since`` after this check, and whether it has held for ``confirm_time``
     """
-    xp = ops(since)
+    xp = xp or ops(since)
     since = xp.where(infeasible_now, xp.where(xp.isnan(since), t, since), math.nan)
     return since, infeasible_now & (t - since >= confirm_time)
 
 
 def judge_leg(leg: int, gamma_p: float, u_water: float, v_n: float, v_e: float,
-              p: CheckParams) -> LegFeasibility:
+              p: CheckParams, xp: Ops | None = None) -> LegFeasibility:
     """Judge one leg: 'infeasible', 'slow' or 'ok' (see the module docstring)."""
-    speed, along, cross = along_track_speed(u_water, v_n, v_e, gamma_p)
+    speed, along, cross = along_track_speed(u_water, v_n, v_e, gamma_p, xp)
     if not speed >= p.min_progress_speed:       # NaN (imaginary root) is infeasible too
         verdict = INFEASIBLE
     elif speed < p.slow_progress_speed:
@@ -334,17 +336,19 @@ def mission_check(state: CheckState, t: float, leg: int, u: float, v: float, psi
     if not cp.check_feasibility:
         return CheckReport(obs, 'off', None, 'feasibility check off', loops.loops,
                            loops.leg_loops), CheckState(obs, loops)
-    if obs.age() < cp.feasibility_settle_time:
+    age = obs.age()
+    if age < cp.feasibility_settle_time:
         return CheckReport(obs, SETTLING, None, 'current estimate settling (%.0f of %.0f s)'
-                           % (obs.age(), cp.feasibility_settle_time), loops.loops,
+                           % (age, cp.feasibility_settle_time), loops.loops,
                            loops.leg_loops), CheckState(obs, loops)
     if not isinstance(gammas, LegDirections):
         gammas = LegDirections(gammas)
+    # One ship: floats throughout (the scalar namespace, no look-up per call).
     worst_k = gammas.worst(min(max(leg, 0), len(gammas) - 1), obs.v_n, obs.v_e)
-    worst = judge_leg(worst_k, gammas[worst_k], obs.u_w, obs.v_n, obs.v_e, cp)
+    worst = judge_leg(worst_k, gammas[worst_k], obs.u_w, obs.v_n, obs.v_e, cp, SCALAR)
     since, confirmed = confirm_infeasible(state.infeasible_since, t,
                                           worst.verdict == INFEASIBLE,
-                                          cp.feasibility_confirm_time)
+                                          cp.feasibility_confirm_time, SCALAR)
     verdict = worst.verdict
     if verdict == INFEASIBLE and not confirmed:
         verdict = SUSPECT
