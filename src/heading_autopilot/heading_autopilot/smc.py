@@ -44,7 +44,7 @@ from heading_autopilot.wave_filter import notch_step, NotchState
 from ship_common.integrate import rk4_step
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops, Ops
+from ship_common.xp import ops, Ops, SCALAR
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
 #: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
@@ -165,15 +165,17 @@ def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: Autopil
                        xp: Ops) -> tuple[Any, Any, Any]:
     """One RK4 substep of length h [s] of the reference filter, with the rate limit."""
     w, z2 = p.ref_omega, 2.0 * p.ref_zeta + 1.0
-    w3, w2 = w ** 3, w * w
+    # w^3, (2 zeta + 1) w^2 and (2 zeta + 1) w: the products the derivative starts with
+    w3, z2w2, z2w = w ** 3, z2 * (w * w), z2 * w
     rmax = p.ref_max_rate
+    clip, wrap, lo = xp.clip, xp.wrap_to_pi, -rmax
 
     def f(y: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
         psi, r, a = y
-        r = saturate(r, rmax, xp)
-        return r, a, w3 * xp.wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
+        r = clip(r, lo, rmax)       # saturate(r, rmax), without a frame per call
+        return r, a, w3 * wrap(psi_ref - psi) - z2w2 * r - z2w * a
 
-    psi, r, a = rk4_step(f, y, h)
+    psi, r, a = rk4_step(f, y, h, SCALAR)     # y is a tuple: RK4's sequence form
     limited = xp.abs(r) >= rmax
     r = xp.where(limited, xp.copysign(rmax, r), r)
     a = xp.where(limited & (a * r > 0.0), 0.0, a)

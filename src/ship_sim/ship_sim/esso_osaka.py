@@ -314,7 +314,8 @@ class EssoOsaka:
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
         i11, i12, i21, i22 = self.inv
         p = self.p
-        ddelta = saturate((target - delta) / p.rudder_time_constant, p.rudder_rate_limit, xp)
+        rate = p.rudder_rate_limit      # saturate(., rate) without a frame per call
+        ddelta = xp.clip((target - delta) / p.rudder_time_constant, -rate, rate)
         vn, ve = body_to_ned(u, v, psi, xp)
         cn, ce = self.current_ned
         if self.wind_ned is not None:
