@@ -38,7 +38,7 @@ op namespace of :mod:`ship_common.xp`; branches on the state are written with ``
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 from heading_autopilot.wave_filter import notch_step, NotchState
 from ship_common.integrate import rk4_step
@@ -120,9 +120,8 @@ class AutopilotState:
     wave: NotchState | None = None   #: the wave filter's (``wave_filter: notch``)
 
 
-@dataclass(frozen=True)
-class AutopilotOutput:
-    """One controller step."""
+class AutopilotOutput(NamedTuple):
+    """One controller step (a named tuple: cheap to make, once per step)."""
 
     delta_c: Any        #: rudder command, limited [rad]
     delta_u: Any        #: rudder command before the limit [rad]

@@ -189,16 +189,19 @@ class EssoOsaka:
     # --- auxiliaries --------------------------------------------------------------------------
     def induced_velocity(self, u: float, n: float, xp: Ops | None = None) -> float:
         """Induced axial velocity uA behind the propeller disk [m/s] (``xp``: ops of u)."""
-        w1, w1sq, kt8, _, _, _ = self._inflow
-        root = (xp or ops(u)).sqrt
-        # -(1 - w) u + sqrt((1 - w)^2 u^2 + (8 / pi) K_T f_T (n D)^2), f_T = thrust_factor
-        return -w1 * u + root(w1sq * u * u + kt8 * (n * self.D) ** 2)
+        return self.rudder_inflow(u, n, xp)[1]
 
     def rudder_inflow(self, u: float, n: float, xp: Ops | None = None) -> tuple[float, float]:
-        """Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity."""
+        """
+        Return (c, uA): rudder inflow speed [m/s] (variant rule) and induced velocity [m/s].
+
+        The one home of both (:meth:`induced_velocity` reads uA here, :meth:`forces` both,
+        without a second frame per call).
+        """
         xp = xp or ops(u)
-        w1, _, _, k, ratio, rest = self._inflow
-        uA = self.induced_velocity(u, n, xp)
+        w1, w1sq, kt8, k, ratio, rest = self._inflow
+        # uA = -(1 - w) u + sqrt((1 - w)^2 u^2 + (8 / pi) K_T f_T (n D)^2), f_T = thrust_factor
+        uA = -w1 * u + xp.sqrt(w1sq * u * u + kt8 * (n * self.D) ** 2)
         # rest = (1 - A_P / A_R) (1 - w)^2
         if self.literal:
             c2 = (ratio * (w1 * u + k * uA)) ** 2 + rest * u * u

@@ -377,9 +377,8 @@ def crab_from_source(u: Value, v: Value, u_f: Value, v_f: Value, params: Guidanc
     return crab_angle(u_f, v_f, params.min_speed_for_crab), u_f, v_f
 
 
-@dataclass(frozen=True)
-class GuidanceOutput:
-    """One evaluation of the guidance (floats, or arrays of shape (N,))."""
+class GuidanceOutput(NamedTuple):
+    """One evaluation of the guidance (floats, or arrays of shape (N,)); a named tuple."""
 
     y_e: Value     #: cross-track error, eq. (6) [m]
     theta: Value   #: exponent theta(t, y_e) [-] (1 for the LOS laws, NaN for nelson)

@@ -26,7 +26,7 @@ array element per ship (each ship on its own leg); ``switched`` is not reported 
 import bisect
 import math
 from dataclasses import dataclass, replace
-from typing import Any, Protocol, Sequence
+from typing import Any, NamedTuple, Protocol, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -159,9 +159,8 @@ class PathState:
     failure: str = ''       #: '' or why the mission failed (latched), see leg_end_rule
 
 
-@dataclass(frozen=True)
-class PathReference:
-    """Answer to one query: the path-tangential frame for the ship's position."""
+class PathReference(NamedTuple):
+    """Answer to one query: the path-tangential frame for the ship's position (named tuple)."""
 
     x_p: float          #: origin of the path-tangential frame, north [m]
     y_p: float          #: origin of the path-tangential frame, east [m]
