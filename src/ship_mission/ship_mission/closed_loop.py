@@ -37,7 +37,7 @@ from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, 
                                       TIME_LIMIT, TimeSeries)
 from ship_sim.esso_osaka import advance, EssoOsaka, GovernorState, initial_state, ShipState
 from ship_sim.plants import make_plant
-from ship_sim.sensors import Measured, Motion, SeaModel, SeaSampler
+from ship_sim.sensors import Measured, SeaModel, SeaSampler
 from vf_guidance.guidance import (cross_track_error, guidance, GuidanceOutput,
                                   GuidanceParams, GuidanceState, initial_guidance_state)
 from waypoint_manager import mission_check as checks
@@ -103,20 +103,23 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     :returns: (the row of :data:`COLUMNS` at t, mission complete, the plant state at t + dt,
         the new controller states)
     """
+    # The true and the measured motion (x, y, psi, u, v, r) as locals: exact sensors
+    # measure the truth.
     if obs is None:
         u, v = plant.over_ground(x)
-        true = meas = Motion(x.x, x.y, x.psi, u, v, x.r)
+        tx, ty, tpsi, tu, tv, tr = mx, my, mpsi, mu, mv, mr = x.x, x.y, x.psi, u, v, x.r
     else:
-        true, meas = obs.truth, obs.meas
-    ref, g, pstate, lstate = guide_step(meas.x, meas.y, meas.u, meas.v, dt_k, cs.path,
-                                        cs.guidance, query, gparams)
-    out, astate = autopilot_step(cs.autopilot, meas.psi, meas.r, g.psi_d, dt_k, aparams)
+        tx, ty, tpsi, tu, tv, tr = obs.truth
+        mx, my, mpsi, mu, mv, mr = obs.meas
+    ref, g, pstate, lstate = guide_step(mx, my, mu, mv, dt_k, cs.path, cs.guidance, query,
+                                        gparams)
+    out, astate = autopilot_step(cs.autopilot, mpsi, mr, g.psi_d, dt_k, aparams)
     x_next, gstate, n = advance(plant, x, cs.governor, out.delta_c, dt)
     y_e_true = (g.y_e if obs is None
-                else cross_track_error(true.x, true.y, ref.x_p, ref.y_p, ref.gamma_p))
-    row = (t, true.x, true.y, true.psi, true.u, true.v, true.r, out.delta_c, x.delta, g.y_e,
-           g.chi_d, g.psi_d, g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s,
-           out.saturated, meas.x, meas.y, meas.psi, meas.u, meas.v, meas.r, y_e_true)
+                else cross_track_error(tx, ty, ref.x_p, ref.y_p, ref.gamma_p))
+    row = (t, tx, ty, tpsi, tu, tv, tr, out.delta_c, x.delta, g.y_e, g.chi_d, g.psi_d,
+           g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s, out.saturated, mx, my,
+           mpsi, mu, mv, mr, y_e_true)
     return row, ref.complete, x_next, ControlState(pstate, lstate, astate, gstate)
 
 
