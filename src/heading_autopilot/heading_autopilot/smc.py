@@ -37,14 +37,14 @@ op namespace of :mod:`ship_common.xp`; branches on the state are written with ``
 """
 
 import math
-from dataclasses import dataclass, replace
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 from heading_autopilot.wave_filter import notch_step, NotchState
 from ship_common.integrate import rk4_step
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops, Ops
+from ship_common.xp import ops, Ops, SCALAR
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
 #: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
@@ -120,9 +120,8 @@ class AutopilotState:
     wave: NotchState | None = None   #: the wave filter's (``wave_filter: notch``)
 
 
-@dataclass(frozen=True)
-class AutopilotOutput:
-    """One controller step."""
+class AutopilotOutput(NamedTuple):
+    """One controller step (a named tuple: cheap to make, once per step)."""
 
     delta_c: Any        #: rudder command, limited [rad]
     delta_u: Any        #: rudder command before the limit [rad]
@@ -165,15 +164,17 @@ def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: Autopil
                        xp: Ops) -> tuple[Any, Any, Any]:
     """One RK4 substep of length h [s] of the reference filter, with the rate limit."""
     w, z2 = p.ref_omega, 2.0 * p.ref_zeta + 1.0
-    w3, w2 = w ** 3, w * w
+    # w^3, (2 zeta + 1) w^2 and (2 zeta + 1) w: the products the derivative starts with
+    w3, z2w2, z2w = w ** 3, z2 * (w * w), z2 * w
     rmax = p.ref_max_rate
+    clip, wrap, lo = xp.clip, xp.wrap_to_pi, -rmax
 
     def f(y: tuple[Any, Any, Any]) -> tuple[Any, Any, Any]:
         psi, r, a = y
-        r = saturate(r, rmax)
-        return r, a, w3 * xp.wrap_to_pi(psi_ref - psi) - z2 * w2 * r - z2 * w * a
+        r = clip(r, lo, rmax)       # saturate(r, rmax), without a frame per call
+        return r, a, w3 * wrap(psi_ref - psi) - z2w2 * r - z2w * a
 
-    psi, r, a = rk4_step(f, y, h)
+    psi, r, a = rk4_step(f, y, h, SCALAR)     # y is a tuple: RK4's sequence form
     limited = xp.abs(r) >= rmax
     r = xp.where(limited, xp.copysign(rmax, r), r)
     a = xp.where(limited & (a * r > 0.0), 0.0, a)
@@ -212,7 +213,7 @@ def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
     r_r = r - s
     r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
-    delta_c = saturate(delta_u, p.delta_max)
+    delta_c = saturate(delta_u, p.delta_max, xp)
     return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
 
 
@@ -255,6 +256,6 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
         # likewise the other way round.
         windup = ((out.delta_u > p.delta_max) & (dz < 0.0)) | (
             (out.delta_u < -p.delta_max) & (dz > 0.0))
-        z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit))
+        z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit, xp))
         z = xp.where(dt > 0.0, z_new, z) if traced else z_new
-    return out, replace(state, z=z, ref=ref, wave=wave)
+    return out, AutopilotState(z, ref, wave)     # every field (cheaper than replace)

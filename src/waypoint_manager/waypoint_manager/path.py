@@ -26,7 +26,7 @@ array element per ship (each ship on its own leg); ``switched`` is not reported 
 import bisect
 import math
 from dataclasses import dataclass, replace
-from typing import Any, Protocol, Sequence
+from typing import Any, NamedTuple, Protocol, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -159,9 +159,8 @@ class PathState:
     failure: str = ''       #: '' or why the mission failed (latched), see leg_end_rule
 
 
-@dataclass(frozen=True)
-class PathReference:
-    """Answer to one query: the path-tangential frame for the ship's position."""
+class PathReference(NamedTuple):
+    """Answer to one query: the path-tangential frame for the ship's position (named tuple)."""
 
     x_p: float          #: origin of the path-tangential frame, north [m]
     y_p: float          #: origin of the path-tangential frame, east [m]
@@ -264,6 +263,12 @@ class StraightPath:
         self.cum = np.concatenate(([0.0], np.cumsum(self.leg_len)))
         self.length = float(self.cum[-1])
         self.n_legs = len(self.leg_len)
+        # The same numbers as Python floats for :meth:`query` (one ship): a float's arithmetic
+        # is that of a numpy scalar, without the cost of indexing arrays element by element.
+        self._legs = [(float(w[0]), float(w[1]), float(e[0]), float(e[1]), float(u[0]),
+                       float(u[1]), float(c), float(g))
+                      for w, e, u, c, g in zip(self.wps[:-1], self.wps[1:], self.unit,
+                                               self.cum[:-1], self.gamma)]
 
     def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
         """Project onto the active leg, switching legs by :func:`leg_end_rule`."""
@@ -271,10 +276,10 @@ class StraightPath:
         complete = state.complete
         failure = state.failure
         switched = ''
+        legs = self._legs
         while not (complete or failure):
-            ex, ey = self.wps[k + 1]
-            rule, off = leg_end_rule(x - ex, y - ey, self.unit[k, 0], self.unit[k, 1],
-                                     self.radius, self.bound)
+            _, _, ex, ey, ux, uy, _, _ = legs[k]
+            rule, off = leg_end_rule(x - ex, y - ey, ux, uy, self.radius, self.bound)
             if not rule:
                 break
             if rule == 'off':
@@ -286,13 +291,13 @@ class StraightPath:
                 break
             k += 1
             switched = rule
-        s = (x - self.wps[k, 0]) * self.unit[k, 0] + (y - self.wps[k, 1]) * self.unit[k, 1]
-        x_p = float(self.wps[k, 0] + s * self.unit[k, 0])
-        y_p = float(self.wps[k, 1] + s * self.unit[k, 1])
-        theta = float(self.cum[k] + s)
+        wx, wy, _, _, ux, uy, cum, gamma = legs[k]
+        s = (x - wx) * ux + (y - wy) * uy
+        x_p = float(wx + s * ux)
+        y_p = float(wy + s * uy)
+        theta = float(cum + s)
         progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
-        ref = PathReference(x_p, y_p, float(self.gamma[k]), k, theta, progress, complete,
-                            switched, failure)
+        ref = PathReference(x_p, y_p, gamma, k, theta, progress, complete, switched, failure)
         return ref, PathState(k, theta, complete, failure)
 
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
