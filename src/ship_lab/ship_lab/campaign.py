@@ -47,7 +47,7 @@ import numpy as np
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import resolve_scenario, ScenarioError
-from ship_mission.metrics import compute_metrics, SCALAR_METRICS
+from ship_mission.metrics import compute_metrics, SCALAR_METRICS, scalar_metrics_batch
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                        NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
 from ship_mission.time_series import COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH, TIME_LIMIT
@@ -280,11 +280,12 @@ def _check_axis_is_a_parameter(cfg: SuiteConfig, names: Sequence[str]) -> None:
 
 # --- outcome and row -----------------------------------------------------------------------
 def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
-             progress_share: float = PROGRESS_SHARE) -> str:
+             progress_share: float = PROGRESS_SHARE, loops: int | None = None) -> str:
     """
     Classify a run's outcome (module docstring) from its ``reason_kind`` and its series.
 
     :param desired_speed: surge speed through the water the governor holds [m/s]
+    :param loops: the series' heading loops when already counted (``heading_loops``)
     """
     t, psi, theta = ts['t'], ts['psi'], ts['theta']
     kind = ts.reason_kind
@@ -292,7 +293,8 @@ def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
                                 and np.all(np.isfinite(psi))):
         return 'diverged'
     if kind == COMPLETED:
-        loops = heading_loops(psi, ts['leg'])
+        if loops is None:
+            loops = heading_loops(psi, ts['leg'])
         return 'completed_with_loops' if loops else 'completed_on_path'
     if kind in (OFF_PATH, INFEASIBLE):
         return kind
@@ -308,17 +310,25 @@ def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
     return 'time_limit'
 
 
-def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[str, Any]:
+def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any,
+         metrics: dict | None = None, loops: int | None = None) -> dict[str, Any]:
+    """
+    One run's row: its axis values, outcome, reason and scalar KPIs.
+
+    :param metrics: its :func:`ship_mission.metrics.scalar_metrics`, when already computed
+        (default: :func:`ship_mission.metrics.compute_metrics` here)
+    :param loops: its heading loops, when already counted
+    """
     row: dict[str, Any] = {'run': run_id}
     for name, (section, key, _) in AXES.items():
         params = _section_params(cfg, section, key)
         if params is not None:
             row[name] = getattr(params, key)
     row['guidance_law'] = cfg.guidance.guidance_law
-    row['outcome'] = classify(ts, cfg.ship.desired_speed)
+    row['outcome'] = classify(ts, cfg.ship.desired_speed, loops=loops)
     row['reason_kind'] = ts.reason_kind
     row['reason'] = ts.reason
-    m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max)
+    m = compute_metrics(ts, delta_max=cfg.autopilot.delta_max) if metrics is None else metrics
     missing = m.get('missing', {})
     for key, value in m.items():
         if isinstance(value, (bool, int, float)):   # the per-leg dicts stay out
@@ -329,6 +339,28 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any) -> dict[st
     row['missing'] = '; '.join('%s: %s' % kv for kv in sorted(missing.items()))
     row['end_time_s'] = float(ts.end_time)
     return row
+
+
+def _rows_batch(runs: Sequence[tuple[int, dict[str, Any]]], cfgs: Sequence[SuiteConfig],
+                series: Sequence[Any]) -> list[dict[str, Any]]:
+    """
+    Return the rows of a batch: :func:`_row`'s, the KPIs computed over the runs together.
+
+    :func:`ship_mission.metrics.scalar_metrics_batch` per rudder limit (one in a fleet's
+    batch); its heading loops serve :func:`classify` too.
+    """
+    metrics: list[dict] = [{} for _ in cfgs]
+    loops: list[int | None] = [None] * len(cfgs)
+    by_limit: dict[float, list[int]] = {}
+    for i, cfg in enumerate(cfgs):
+        by_limit.setdefault(cfg.autopilot.delta_max, []).append(i)
+    for delta_max, idx in by_limit.items():
+        counted: list[int | None] = []
+        for i, m, n in zip(idx, scalar_metrics_batch([series[i] for i in idx], delta_max,
+                                                     loops=counted), counted):
+            metrics[i], loops[i] = m, n
+    return [_row(i, run, cfg, ts, m, n) for (i, run), cfg, ts, m, n
+            in zip(runs, cfgs, series, metrics, loops)]
 
 
 #: Fleets a campaign may run its batches with: ``auto`` is the compiled one when JAX is
@@ -370,7 +402,10 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
     :param engine: 'compiled' (:func:`ship_mission.compiled_fleet.run_fleet_compiled`) or
         'numpy' (:func:`ship_mission.fleet.run_fleet`); runs with sensors or waves, or an
         autopilot wave filter on the compiled path, go through the fleet that models them,
-        and a worker without JAX runs the numpy fleet
+        and a worker without JAX runs the numpy fleet. The compiled fleet's rows take their
+        KPIs from :func:`ship_mission.metrics.scalar_metrics_batch` (all runs of the chunk
+        together); the others' from ``compute_metrics`` run by run, the reference that
+        test_campaign compares the two with.
     """
     from ship_mission.closed_loop import run_batch
     from ship_mission.fleet import run_fleet
@@ -381,6 +416,7 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
     elif engine == 'compiled' and cfgs[0].autopilot.wave_filter == 'none' and _compiled_here():
         from ship_mission.compiled_fleet import run_fleet_compiled
         series = run_fleet_compiled(cfgs, RECORD)
+        return _rows_batch(runs, cfgs, series), time.process_time() - cpu0
     else:
         series = run_fleet(cfgs, RECORD)
     rows = [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
@@ -468,10 +504,15 @@ def start_local_cluster(workers: int | None = None) -> Any:
 
 
 def warm_up_workers(client: Any, engine: str) -> None:
-    """Import and set up JAX in every worker once (part of the cluster's start, not a run)."""
+    """
+    Import and set up JAX in every worker once (part of the cluster's start, not a run).
+
+    Each worker's XLA runs one thread (``compiled_fleet.single_threaded``): the cluster
+    already has a worker process per core.
+    """
     if engine == 'compiled':
         from ship_mission.compiled_fleet import warm_up
-        client.run(warm_up)
+        client.run(warm_up, True)
 
 
 def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[str, Any],

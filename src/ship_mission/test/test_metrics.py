@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from ship_common.angles import wrap_to_pi
 from ship_mission.metrics import compute_metrics, format_metrics, mark_missing, SCALAR_METRICS
 from ship_mission.time_series import TimeSeries
 
@@ -202,3 +203,57 @@ def test_scalar_metrics_lists_every_number():
     assert sorted(scalars) == sorted(k for k in SCALAR_METRICS if k in m)
     assert set(SCALAR_METRICS) - set(m) == {'surge_through_water_mean_m_s',
                                             'surge_through_water_std_m_s'}   # no u_r in SYNTH
+
+
+def _batch_series(rng: np.random.Generator, n: int, kind: str) -> TimeSeries:
+    """A series with every batch column: legs that switch, a rudder that swings."""
+    t = np.arange(n) * 0.1
+    leg = np.minimum(np.arange(n) * 4 // max(n, 1), 3).astype(float)
+    y_e = 3.0 * np.exp(-t / 20.0) * np.cos(t / 3.0) + rng.normal(0.0, 0.3, n)
+    psi = wrap_to_pi(0.4 * np.sin(t / 7.0) + rng.normal(0.0, 0.01, n))
+    if kind == 'loops':             # turning 720 deg on one leg, then back
+        psi = wrap_to_pi(np.linspace(0.0, 4.5 * math.pi, n))
+        leg = np.where(np.arange(n) < n - 5, 0.0, 1.0)
+    if kind == 'far':               # never within the approach band
+        y_e = y_e + 50.0
+    if kind == 'unsettled':         # outside the settle band at every switch
+        y_e = np.where(np.abs(y_e) > 1.0, y_e, 1.5)
+    delta = np.clip(0.3 * np.sin(t / 2.0) + rng.normal(0.0, 0.01, n), -0.61, 0.61)
+    data = {'t': t, 'y_e': y_e, 'psi': psi, 'psi_d': psi + rng.normal(0.0, 0.05, n),
+            'delta': delta, 'delta_c': delta * 1.2, 'leg': leg,
+            'u': 7.0 + rng.normal(0.0, 0.1, n), 'v': rng.normal(0.0, 0.2, n),
+            'u_r': 7.0 + rng.normal(0.0, 0.05, n)}
+    if kind == 'nan':               # goes through compute_metrics alone
+        data['y_e'][n // 2] = math.nan
+    complete = kind in ('plain', 'loops')
+    return TimeSeries(data, complete, float(t[-1]) if n else 0.0, {'guidance_law': 'ilos'},
+                      '' if complete else 'sim-time limit 1500 s reached before completion')
+
+
+def test_the_batch_metrics_are_compute_metrics_without_the_per_leg_dicts():
+    from ship_mission.metrics import scalar_metrics, scalar_metrics_batch
+    rng = np.random.default_rng(7)
+    kinds = ['plain', 'loops', 'far', 'unsettled', 'nan', 'incomplete']
+    series = [_batch_series(rng, n, kinds[i % len(kinds)])
+              for i, n in enumerate([400, 1, 2, 37, 1200, 900, 401, 650, 3, 1000, 64, 800])]
+    series.append(TimeSeries({'t': np.arange(5.0), 'y_e': np.zeros(5), 'psi': np.zeros(5),
+                              'delta': np.zeros(5), 'leg': np.zeros(5)}, True, 4.0))
+    loops: list = []
+    fast = scalar_metrics_batch(series, 0.6, loops=loops)
+    seen = set()
+    for ts, a, n_loops in zip(series, fast, loops):
+        b = scalar_metrics(ts, 0.6)
+        assert a.keys() == b.keys()
+        assert list(a) == list(b)           # the same order: the rows' columns
+        assert a.get('missing') == b.get('missing')
+        assert n_loops == b.get('heading_loops')
+        for key, value in a.items():
+            if isinstance(value, float):
+                assert abs(value - b[key]) <= 1e-9 * max(1.0, abs(b[key])), key
+                assert type(value) is type(b[key]), key
+            else:
+                assert value == b[key], key
+        seen.update(b.get('missing', {}))
+    # The cases above are there: loops counted, no approach, unsettled switches, NaN.
+    assert any(n for n in loops)
+    assert {'approach_time_s', 'settling_after_switch_s.1', 'time_to_complete_s'} <= seen
