@@ -226,7 +226,7 @@ def _compiled(key: tuple, columns: tuple[str, ...], limit: float, steps: int,
         def run(params: tuple, carry: tuple, xs: tuple) -> tuple[tuple, Any]:
             carry, rec = lax.scan(functools.partial(_step, st, params), carry, xs,
                                   length=steps)
-            return carry, jnp.transpose(rec, (1, 2, 0))    # (columns, runs, steps)
+            return carry, jnp.transpose(rec, (2, 0, 1))    # (runs, steps, columns)
 
         _CACHE[full] = (jax.jit(run), st)
     return _CACHE[full]
@@ -303,22 +303,25 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
     runs = np.arange(n)                 # run of each batch element (padding: a copy, frozen)
     size = _bucket(n)
     carry, runs, params = _pack(carry_np, runs, (vc, beta_c, delta), np.arange(n), size)
-    # Each column of every run in one array (columns, runs, steps): a call's samples are
-    # copied in with one assignment, and a run's column is a contiguous row of it.
-    record = np.empty((len(columns), n, calls * steps_per_call))
-    final: dict[int, tuple[tuple, int]] = {}     # run -> (host copy of its last carry, lane)
+    blocks: list[list[np.ndarray]] = [[] for _ in range(n)]
+    final: dict[int, tuple] = {}
     for call in range(calls):
         sl = slice(call * steps_per_call, (call + 1) * steps_per_call)
         xs = tuple(jnp.asarray(a[sl]) for a in clock)
         alive_before = np.asarray(carry[3])
         carry, rec = fn(params, carry, xs)
-        rec = np.asarray(rec)                       # (columns, batch, steps)
+        rec = np.asarray(rec)                       # (batch, steps, columns)
         host = jax.tree.map(np.asarray, carry)
-        alive = host[3]
-        lanes = np.flatnonzero(alive_before)
-        record[:, runs[lanes], sl] = rec[:, lanes, :]
-        for j in lanes[~alive[lanes]]:
-            final[int(runs[j])] = (host, int(j))
+        alive, end = host[3], host[4]
+        k0 = call * steps_per_call
+        for j in np.flatnonzero(alive_before):
+            i = int(runs[j])
+            if i in final:
+                continue
+            m = steps_per_call if alive[j] else int(end[j]) - k0 + 1
+            blocks[i].append(rec[j, :m])
+            if not alive[j]:
+                final[i] = _pick(host, j)
         if not alive.any():
             break
         going = np.flatnonzero(alive)
@@ -329,32 +332,33 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
     period = st.dt
     out = []
     for i, cfg in enumerate(cfgs):
-        host, j = final[i]
-        xf, csf, chk, _, ends, codes = host
-        end_k = int(ends[j])
-        kind = KINDS[int(codes[j])]
+        xf, csf, chk, _, end_k, code = final[i]
+        kind = KINDS[int(code)]
         reason = ''
         if kind == OFF_PATH:
-            reason = _off_path_reason(st.path, int(csf.path.leg[j]), float(xf.x[j]),
-                                      float(xf.y[j]))
+            reason = _off_path_reason(st.path, int(csf.path.leg), float(xf.x), float(xf.y))
         elif kind == INFEASIBLE:
-            reason = infeasible_reason(st.gammas, base.checks, int(chk.worst[j]),
-                                       float(chk.v_n[j]), float(chk.v_e[j]),
-                                       float(chk.u_w[j]))
+            reason = infeasible_reason(st.gammas, base.checks, int(chk.worst),
+                                       float(chk.v_n), float(chk.v_e), float(chk.u_w))
         elif kind == DIVERGED:
-            reason = diverged_reason(to_seconds(*split_ns(end_k * st.period_ns)))
+            reason = diverged_reason(to_seconds(*split_ns(int(end_k) * st.period_ns)))
         elif kind == TIME_LIMIT:
             reason = time_limit_reason(limit)
-        length = end_k + 1
+        data = np.concatenate(blocks[i]) if blocks[i] else np.zeros((0, len(columns)))
         out.append(TimeSeries(
-            {c: record[m, i, :length] for m, c in enumerate(columns)}, kind == COMPLETED,
-            to_seconds(*split_ns(end_k * st.period_ns)),
+            {c: data[:, m] for m, c in enumerate(columns)}, kind == COMPLETED,
+            to_seconds(*split_ns(int(end_k) * st.period_ns)),
             {'scenario': cfg.name, 'title': cfg.mission.title,
              'guidance_law': cfg.guidance.guidance_law, 'control_period': period,
-             'heading_loops': int(chk.loops[j]),
-             'current_estimate_ned': (float(chk.v_n[j]), float(chk.v_e[j]))},
+             'heading_loops': int(chk.loops),
+             'current_estimate_ned': (float(chk.v_n), float(chk.v_e))},
             reason, kind))
     return out
+
+
+def _pick(host: tuple, j: int) -> tuple:
+    """Return element j of every per-run array of a host copy of the carry."""
+    return jax.tree.map(lambda a: a[j], host)
 
 
 def _pack(carry: tuple, runs: np.ndarray, params: tuple, keep: np.ndarray, size: int
