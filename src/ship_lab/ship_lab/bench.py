@@ -19,6 +19,8 @@ speed and direction) on a local Dask cluster, one worker per core; the cluster's
 timed apart from the runs, with the compiled fleet when JAX is installed (``campaign_*``) and
 with the numpy fleet (``campaign_numpy_*``); beside them the same campaign of 250f29d.
 ``campaign_large``: a 4096-run grid (8 x 8 x 8 x 8) with a 300 s time limit.
+``campaign_against`` (not in the default parts): both grids here and at 125f8f9 (before the
+batched KPIs and single-threaded XLA workers), alternated, best of 2 rounds, with the load.
 wake: the cost of one rclpy publish of a Float64 (no subscriber) in a tight loop and after the
 process slept 0.1 ms and 1 ms, as each lockstep node does between two messages: on a virtual
 machine whose idle vCPUs halt, the cold call costs many times the hot one, and that, once per
@@ -58,7 +60,8 @@ def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str,
 
 #: The commits the figures are compared with: the release before the single ship slowed down,
 #: and the code before this laboratory work (issue 17).
-PREVIOUS = {'batch': 'c47665b', 'fleet': '250f29d', 'campaign': '250f29d'}
+PREVIOUS = {'batch': 'c47665b', 'fleet': '250f29d', 'campaign': '250f29d',
+            'campaign_against': '125f8f9'}
 
 #: Measurements run in a subprocess on the tree under test (the same code for both trees).
 _BATCH_CODE = """
@@ -219,6 +222,43 @@ def bench_compiled_fleet(sizes: tuple[int, ...] = FLEET_SIZES) -> dict[str, floa
         out['compiled_fleet_%d_first_call_s' % int(n)] = first
     cold = _run_in(None, _COMPILED_FLEET_CODE, '256', 'cold')['256']
     out['compiled_fleet_256_compile_s'] = cold[2]
+    return out
+
+
+_CAMPAIGN_SPEC_CODE = """
+import json, sys
+from ship_lab import bench
+spec = bench.LARGE_CAMPAIGN if sys.argv[1] == 'large' else bench.BENCH_CAMPAIGN
+print(json.dumps(bench.bench_campaign(spec)))
+"""
+
+
+def bench_campaign_against(commit: str = PREVIOUS['campaign_against'],
+                           rounds: int = 2) -> dict[str, float]:
+    """
+    Both bench campaigns here and at ``commit``, alternated, each in a process of its own.
+
+    Per grid (``campaign_against`` for the 256-run grid, ``campaign_large_against`` for the
+    4096-run one) and code (``here`` or the commit): the best of ``rounds`` wall rates and
+    CPU rates [ship steps/s], and the 1-minute load average before each first round.
+    Nothing for the commit without the git history.
+    """
+    tree = previous_tree(commit)
+    out: dict[str, float] = {}
+    try:
+        for grid, name in (('small', 'campaign_against'), ('large', 'campaign_large_against')):
+            for _ in range(rounds):
+                for code, where in (('here', None), (commit, tree)):
+                    if code == commit and tree is None:
+                        continue
+                    key = '%s_%s' % (name, code)
+                    out.setdefault(key + '_load', os.getloadavg()[0])
+                    r = _run_in(where, _CAMPAIGN_SPEC_CODE, grid)
+                    for k in ('steps_per_s', 'steps_per_cpu_s'):
+                        out['%s_%s' % (key, k)] = max(out.get('%s_%s' % (key, k), 0.0),
+                                                      r['campaign_' + k])
+    finally:
+        _remove(tree)
     return out
 
 
@@ -542,6 +582,10 @@ def main(argv: list[str] | None = None) -> int:
             print('%s: %.1f %s' % (name, value, _unit(name)))
         for name, value in bench_campaign_previous().items():
             print('%s: %.1f %s' % (name, value, _unit(name.rsplit('_', 1)[0])))
+    if 'campaign_against' in args.parts:
+        for name, value in bench_campaign_against().items():
+            unit = '' if name.endswith('_load') else _unit(name)
+            print('%s: %.1f %s' % (name, value, unit))
     if 'campaign_large' in args.parts:
         for name, value in bench_campaign(LARGE_CAMPAIGN).items():
             name = name.replace('campaign_', 'campaign_large_', 1)
