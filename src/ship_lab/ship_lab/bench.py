@@ -20,7 +20,7 @@ timed apart from the runs, with the compiled fleet when JAX is installed (``camp
 with the numpy fleet (``campaign_numpy_*``); beside them the same campaign of 250f29d.
 ``campaign_large``: a 4096-run grid (8 x 8 x 8 x 8) with a 300 s time limit.
 ``campaign_against`` (not in the default parts): both grids here and at 125f8f9 (before the
-batched KPIs and single-threaded XLA workers), alternated, best of 2 rounds, with the load.
+batched KPIs), alternated, best of 2 rounds, with the load.
 wake: the cost of one rclpy publish of a Float64 (no subscriber) in a tight loop and after the
 process slept 0.1 ms and 1 ms, as each lockstep node does between two messages: on a virtual
 machine whose idle vCPUs halt, the cold call costs many times the hot one, and that, once per

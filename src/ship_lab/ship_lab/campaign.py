@@ -504,15 +504,10 @@ def start_local_cluster(workers: int | None = None) -> Any:
 
 
 def warm_up_workers(client: Any, engine: str) -> None:
-    """
-    Import and set up JAX in every worker once (part of the cluster's start, not a run).
-
-    Each worker's XLA runs one thread (``compiled_fleet.single_threaded``): the cluster
-    already has a worker process per core.
-    """
+    """Import and set up JAX in every worker once (part of the cluster's start, not a run)."""
     if engine == 'compiled':
         from ship_mission.compiled_fleet import warm_up
-        client.run(warm_up, True)
+        client.run(warm_up)
 
 
 def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[str, Any],

@@ -66,34 +66,10 @@ def available() -> bool:
     return jax is not None
 
 
-#: XLA's flags for one thread per process: a campaign's Dask workers are one process per
-#: core, and XLA's own thread pool then only costs CPU (measured, docs/fast_lab.md: 5-15 %
-#: fewer CPU seconds per ship step on 1024 runs).
-SINGLE_THREAD_FLAGS = '--xla_cpu_multi_thread_eigen=false intra_op_parallelism_threads=1'
-
-
-def single_threaded() -> None:
-    """
-    Ask XLA for one thread in this process (:data:`SINGLE_THREAD_FLAGS`, added to XLA_FLAGS).
-
-    Effective only before JAX's CPU backend starts (the first array), as in
-    :func:`warm_up`; a process whose XLA_FLAGS already set intra-op threads keeps its own.
-    """
-    flags = os.environ.get('XLA_FLAGS', '')
-    if 'intra_op_parallelism_threads' not in flags:
-        os.environ['XLA_FLAGS'] = (flags + ' ' + SINGLE_THREAD_FLAGS).strip()
-
-
-def warm_up(one_thread: bool = False) -> bool:
-    """
-    Import and set up JAX in this process (e.g. each Dask worker at the cluster's start).
-
-    :param one_thread: ask XLA for one thread first (:func:`single_threaded`)
-    """
+def warm_up() -> bool:
+    """Import and set up JAX in this process (e.g. each Dask worker at the cluster's start)."""
     if jax is None:
         return False
-    if one_thread:
-        single_threaded()
     _setup()
     jnp.zeros(1).block_until_ready()      # the backend's start
     return True
