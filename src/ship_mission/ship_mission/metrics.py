@@ -359,7 +359,8 @@ def _metrics_block(out: list[dict], fast: list[int], sel: list[Any], delta_max: 
               'no two consecutive finite rudder samples with dt > 0 (of %d)' % n)
         span = float(t_end[j] - t0[j])
         m.put('rudder_reversals_per_min',
-              60.0 * rudder_reversals(d['delta']) / span if t_end[j] > t0[j] else None,
+              60.0 * rudder_reversals(turning_points(d['delta'])) / span
+              if t_end[j] > t0[j] else None,
               needs_samples(2, n))
         m['rudder_saturated_share'] = float(saturated[j])
         m['speed_over_ground_mean_m_s'] = float(sog[j])
@@ -426,6 +427,22 @@ def rudder_reversals(delta: np.ndarray, band: float = REVERSAL_BAND_RAD) -> int:
             count += 1
             direction, ext = 1, d
     return count
+
+
+def turning_points(delta: np.ndarray) -> np.ndarray:
+    """
+    Return the samples of a finite series where its direction of motion changes, and its ends.
+
+    :func:`rudder_reversals` counts the same on them: inside a strictly monotone stretch
+    only its end can move the last extreme or cause the one reversal the stretch may hold,
+    and a repeated value changes nothing (tested).
+    """
+    x = np.asarray(delta, dtype=float)
+    if len(x) < 3:
+        return x
+    s = np.sign(np.diff(x))
+    keep = np.concatenate(([True], s[:-1] != s[1:], [True]))
+    return x[keep]
 
 
 def jsonable(v: Any) -> Any:

@@ -257,3 +257,19 @@ def test_the_batch_metrics_are_compute_metrics_without_the_per_leg_dicts():
     # The cases above are there: loops counted, no approach, unsettled switches, NaN.
     assert any(n for n in loops)
     assert {'approach_time_s', 'settling_after_switch_s.1', 'time_to_complete_s'} <= seen
+
+
+def test_rudder_reversals_on_the_turning_points_alone():
+    from ship_mission.metrics import REVERSAL_BAND_RAD, rudder_reversals, turning_points
+    rng = np.random.default_rng(3)
+    counted = 0
+    for k in range(300):
+        n = int(rng.integers(0, 400))
+        steps = rng.normal(0.0, REVERSAL_BAND_RAD * rng.choice([0.3, 1.0, 3.0]), n)
+        steps[rng.random(n) < 0.2] = 0.0                # plateaus
+        x = np.cumsum(steps) if k % 3 else np.round(np.cumsum(steps), 4)
+        assert rudder_reversals(turning_points(x)) == rudder_reversals(x)
+        counted += rudder_reversals(x)
+    assert counted > 1000
+    x = np.array([0.0, 1.0, 2.0, 2.0, 1.0, 0.0, 0.0, 3.0])
+    assert list(turning_points(x)) == [0.0, 2.0, 2.0, 0.0, 0.0, 3.0]
