@@ -39,7 +39,7 @@ from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_common.xp import Ops, register
 from ship_mission.closed_loop import control_step, ControlState, diverged_reason
 from ship_mission.fleet import (_off_path_reason, _per_run, check_fleet, check_step,
-                                CheckArrays, infeasible_reason, initial_checks, PER_RUN)
+                                CheckArrays, infeasible_reason, initial_checks, per_run_arrays)
 from ship_mission.suite_config import SuiteConfig, time_limit_reason
 from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,
                                       TIME_LIMIT, TimeSeries)
@@ -259,10 +259,7 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
                    base.checks.feasibility_settle_time, base.checks.check_feasibility)
 
     n = len(cfgs)
-    per = {f: np.array([getattr(c.ship, f) for c in cfgs], dtype=float)
-           for f in PER_RUN['ship']}
-    delta = np.array([c.guidance.delta for c in cfgs], dtype=float)
-    vc, beta_c = per['current_speed'], np.radians(per['current_direction_deg'])
+    per, delta, vc, beta_c = per_run_arrays(cfgs)
     u0 = base.ship.u0
     zeros = np.zeros(n)
     psi0 = wrap_to_pi(np.radians(per['psi0_deg']))

@@ -285,6 +285,20 @@ def check_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str]) -> tuple:
     return key
 
 
+def per_run_arrays(cfgs: Sequence[SuiteConfig]) -> tuple[dict[str, np.ndarray], np.ndarray,
+                                                         np.ndarray, np.ndarray]:
+    """
+    Return the runs' :data:`PER_RUN` values as arrays (both fleets).
+
+    :returns: ({ship field: values}, Delta [m], current speed [m/s], current direction
+        (toward) [rad])
+    """
+    per = {f: np.array([getattr(c.ship, f) for c in cfgs], dtype=float)
+           for f in PER_RUN['ship']}
+    delta = np.array([c.guidance.delta for c in cfgs], dtype=float)
+    return per, delta, per['current_speed'], np.radians(per['current_direction_deg'])
+
+
 #: Runs left in a batch below which each goes on alone (floats): numpy's overhead per
 #: operation makes a step on a few runs slower than a few scalar steps.
 SCALAR_TAIL = 6
@@ -308,10 +322,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     base = cfgs[0]
     check_fleet(cfgs, columns)
     n = len(cfgs)
-    per = {f: np.array([getattr(c.ship, f) for c in cfgs], dtype=float)
-           for f in PER_RUN['ship']}
-    delta = np.array([c.guidance.delta for c in cfgs], dtype=float)
-    vc, beta_c = per['current_speed'], np.radians(per['current_direction_deg'])
+    per, delta, vc, beta_c = per_run_arrays(cfgs)
     u0 = base.ship.u0
     period_ns = seconds_to_ns(base.mission.control_period)
     dt = period_ns * 1e-9
