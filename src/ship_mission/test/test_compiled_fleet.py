@@ -1,12 +1,10 @@
 """The compiled fleet (JAX) equals the scalar in-process runner, run by run, with the checks on."""
 
-import numpy as np
 import pytest
 
 from ship_mission import compiled_fleet
 from ship_mission.closed_loop import run_batch
 from ship_mission.suite_config import load_config
-from ship_mission.time_series import COLUMNS
 from same_run import assert_same_run
 
 pytestmark = pytest.mark.skipif(not compiled_fleet.available(),
@@ -61,10 +59,7 @@ def test_compiled_fleet_re_packs_the_runs_still_going():
     got_all = compiled_fleet.run_fleet_compiled(cfgs, time_limit=LIMIT, steps_per_call=64)
     for cfg, got in zip(cfgs, got_all):
         want = run_batch(cfg, time_limit=LIMIT)
-        assert (len(got), got.reason, got.reason_kind) == (len(want), want.reason,
-                                                           want.reason_kind)
-        for c in COLUMNS:
-            np.testing.assert_allclose(got[c], want[c], rtol=0.0, atol=1e-9, err_msg=c)
+        assert_same_run(got, want)
 
 
 def test_compiled_fleet_refuses_what_it_does_not_model():
