@@ -39,7 +39,6 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
-from scipy.linalg import expm, solve_continuous_lyapunov
 
 from ship_common.params import param, validate_fields
 
@@ -95,6 +94,9 @@ def second_order_wave(sigma: float, w0: float, lam: float, dt: float
         with x2_dot = c x): transition, process noise and stationary covariance factors (zeros
         for sigma = 0)
     """
+    # scipy only here, where a sea is set up: every node and tool imports this module, and
+    # scipy.linalg costs them 0.1-0.2 s of CPU at each start.
+    from scipy.linalg import expm, solve_continuous_lyapunov
     wc = NOISE_CORNER * w0
     a = np.array([[0.0, 1.0, 0.0], [-w0 * w0, -2.0 * lam * w0, 1.0], [0.0, 0.0, -wc]])
     b = np.array([[0.0], [0.0], [wc]])
