@@ -7,6 +7,13 @@ autopilot) means another mission or a stray node shares the ROS_DOMAIN_ID, and t
 mix silently. In a namespace (run_mission --namespace) it watches that namespace's topics and
 nodes only, so two missions share a domain. It also drives the nodes' lifecycle transitions
 (:meth:`Monitor.transition`) for a managed start.
+
+The per-step topics it watches (/odom for the sim time, /cross_track_error for the progress
+line) are taken serialized and only the fields it shows are read out of the bytes
+(:mod:`ship_common.cdr_peek`), and it spins in the nodes' executor
+(:class:`ship_common.executor.LeanExecutor`): the supervisor costs a mission a small share of
+what a node costs, not the most CPU of its processes (measured: 1.6 ms per state with
+rclpy's executor and whole messages, docs/benchmarks.md).
 """
 
 import time
@@ -22,6 +29,8 @@ from rclpy.qos import qos_profile_sensor_data
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Bool, Float64, String
 
+from ship_common.cdr_peek import float64_value, header_stamp, NotCdr
+from ship_common.executor import LeanExecutor
 from ship_common.node_support import LATCHED
 from ship_common.service_call import call_service
 from ship_common.timeutil import to_seconds
@@ -46,7 +55,7 @@ class Monitor:
                    signal_handler_options=SignalHandlerOptions.NO)
         self.namespace = '/' + namespace.strip('/') if namespace.strip('/') else '/'
         self.node = Node('mission_monitor', namespace=self.namespace, context=self.context)
-        self.executor = rclpy.executors.SingleThreadedExecutor(context=self.context)
+        self.executor = LeanExecutor(context=self.context)
         self.executor.add_node(self.node)
         self.sim_time = 0.0
         self.y_e = float('nan')
@@ -54,8 +63,9 @@ class Monitor:
         self.complete = False
         self.failure = ''   # why the mission failed: /mission_failed, or an infeasible leg
         # Best effort: it matches a reliable and a best-effort odometry source alike.
-        self.node.create_subscription(Odometry, 'odom', self._odom, qos_profile_sensor_data)
-        self.node.create_subscription(Float64, 'cross_track_error', self._cte, 10)
+        self.node.create_subscription(Odometry, 'odom', self._odom, qos_profile_sensor_data,
+                                      raw=True)
+        self.node.create_subscription(Float64, 'cross_track_error', self._cte, 10, raw=True)
         self.node.create_subscription(Bool, 'mission_complete', self._done, LATCHED)
         # Deep: a loaded machine can starve this process for seconds, and the waypoint
         # manager's verdict (an infeasible leg) is one message among every node's statuses.
@@ -67,11 +77,17 @@ class Monitor:
         self.sim_halted = False
         self.halt_time: float | None = None    # the sim's time at its halt [s], from its status
 
-    def _odom(self, msg: Odometry) -> None:
-        self.sim_time = to_seconds(msg.header.stamp.sec, msg.header.stamp.nanosec)
+    def _odom(self, data: bytes) -> None:
+        try:
+            self.sim_time = to_seconds(*header_stamp(data))
+        except NotCdr:
+            pass        # not a state this node can read: the time stays where it was
 
-    def _cte(self, msg: Float64) -> None:
-        self.y_e = msg.data
+    def _cte(self, data: bytes) -> None:
+        try:
+            self.y_e = float64_value(data)
+        except NotCdr:
+            pass
 
     def _recorded(self, msg: Float64) -> None:
         self.recorder_complete = max(self.recorder_complete, float(msg.data))

@@ -30,21 +30,47 @@ class NotCdr(ValueError):
     """The bytes are not a CDR message with a header and a sequence."""
 
 
+def _byte_order(data: bytes, size: int) -> str:
+    """
+    Return the struct byte order ('<' or '>') of a CDR message of ``size`` payload bytes.
+
+    :raises NotCdr: too short, or an unknown encapsulation
+    """
+    if len(data) < 4 + size:
+        raise NotCdr('%d bytes: too short for %d bytes of payload' % (len(data), size))
+    kind = data[0:2]
+    if kind == b'\x00\x01':
+        return '<'
+    if kind == b'\x00\x00':
+        return '>'
+    raise NotCdr('unknown CDR encapsulation %s' % kind.hex())
+
+
+def header_stamp(data: bytes) -> tuple[int, int]:
+    """
+    Return header.stamp (sec, nanosec) of a serialized message that starts with a Header.
+
+    :raises NotCdr: the bytes are too short or of an unknown encapsulation
+    """
+    return struct.unpack_from(_byte_order(data, 8) + 'iI', data, 4)
+
+
+def float64_value(data: bytes) -> float:
+    """
+    Return the value of a serialized std_msgs/Float64.
+
+    :raises NotCdr: the bytes are too short or of an unknown encapsulation
+    """
+    return struct.unpack_from(_byte_order(data, 8) + 'd', data, 4)[0]
+
+
 def header_and_sequence_length(data: bytes) -> HeaderAndCount:
     """
     Return (stamp, frame_id, sequence length) of a serialized Header-then-sequence message.
 
     :raises NotCdr: the bytes are too short, of an unknown encapsulation, or inconsistent
     """
-    if len(data) < 4 + 12:
-        raise NotCdr('%d bytes: too short for a header' % len(data))
-    kind = data[0:2]
-    if kind == b'\x00\x01':
-        end = '<'
-    elif kind == b'\x00\x00':
-        end = '>'
-    else:
-        raise NotCdr('unknown CDR encapsulation %s' % kind.hex())
+    end = _byte_order(data, 12)
     body = memoryview(data)[4:]
     sec, nanosec, n_str = struct.unpack_from(end + 'iII', body, 0)
     off = 12 + n_str
