@@ -36,11 +36,22 @@ else
 fi
 # The minimal `ros2` front end (ros2 run); it defers to a real ros2cli when one is installed.
 install -m 0755 tools/ros2 "$venv/bin/ros2"
+# The build is skipped when nothing under src/ or config/ changed since the last one (a file's or a
+# folder's mtime: an edit, a new or a removed file), so that `make test` on a built tree starts
+# its tests at once; VF_FORCE_BUILD=1 builds anyway.
+build_stamp="install/.vf-build-stamp"
 if [ "${1:-}" != "--no-build" ]; then
-  mkdir -p log
-  # shellcheck disable=SC1091
-  source "$venv/bin/activate"
-  colcon --log-base log build --base-paths src --event-handlers console_cohesion- summary- \
-    > log/colcon-build.txt 2>&1 || { mkdir -p log; cat log/colcon-build.txt; exit 1; }
-  echo "setup: colcon build ok ($(ls install | grep -cv -E '\.(sh|bash|zsh|ps1|py|dsv)$|COLCON_IGNORE') packages in install/)"
+  if [ -z "${VF_FORCE_BUILD:-}" ] && [ -f "$build_stamp" ] \
+      && [ -z "$(find src config requirements.txt -newer "$build_stamp" -print -quit)" ]; then
+    echo "setup: install/ is up to date with src/ and config/ (colcon build skipped)"
+  else
+    mkdir -p log
+    # shellcheck disable=SC1091
+    source "$venv/bin/activate"
+    mkdir -p install && touch "$build_stamp.new"
+    colcon --log-base log build --base-paths src --event-handlers console_cohesion- summary- \
+      > log/colcon-build.txt 2>&1 || { mkdir -p log; cat log/colcon-build.txt; exit 1; }
+    mv "$build_stamp.new" "$build_stamp"     # the time the build started: a later edit counts
+    echo "setup: colcon build ok ($(ls install | grep -cv -E '\.(sh|bash|zsh|ps1|py|dsv)$|COLCON_IGNORE') packages in install/)"
+  fi
 fi
