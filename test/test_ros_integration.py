@@ -30,7 +30,7 @@ from ship_mission.suite_config import load_config
 ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'test'))
-from test_system import curved_scenario, ilos_scenario  # noqa: E402
+from test_system import ilos_scenario, one_leg_scenario  # noqa: E402
 
 #: A deadline only a hung process reaches (a mission here takes 20-90 s of wall time).
 HANG = 600
@@ -58,7 +58,8 @@ def vessels(tmp_path_factory):
     """Two missions at once in /vessel1 and /vessel2 on one claimed domain, each with a bag."""
     base = tmp_path_factory.mktemp('vessels')
     domain = domains.claim_domain_id()      # held by this process: nobody else joins it
-    runs = {'vessel1': curved_scenario(str(base)), 'vessel2': ilos_scenario(str(base))}
+    runs = {'vessel1': one_leg_scenario(str(base), 'vector_field'),
+            'vessel2': ilos_scenario(str(base))}
     procs = {}
     try:
         for ns, scenario in runs.items():
@@ -138,7 +139,7 @@ def test_ros2_bag_info_prints_what_rosbag2_would(vessels):
 def test_a_best_effort_odometry_source_drives_a_mission_to_completion(tmp_path):
     # The sim publishes /odom and /speed_through_water best effort, as an INS driver with
     # sensor-data QoS does: every subscription in auto turns best effort and says so.
-    scenario = ilos_scenario(str(tmp_path))
+    scenario = one_leg_scenario(str(tmp_path))
     with open(scenario, encoding='utf-8') as f:
         text = f.read()
     text = text.replace('ship_sim:\n  ros__parameters:\n',
@@ -156,7 +157,7 @@ def test_a_best_effort_odometry_source_drives_a_mission_to_completion(tmp_path):
         assert 'odom: best-effort publisher (/ship_sim): subscription now best effort' in log, \
             node
     series = load_series(str(tmp_path / 'bag')).series
-    assert series.complete and len(series) > 1000
+    assert series.complete and len(series) > 800        # 887 states in-process
 
 
 class LiveSuite:
@@ -338,7 +339,7 @@ def test_a_protocol_client_receives_odom_from_live_view_as_the_bag_has_it(tmp_pa
     from mcap.reader import make_reader
     from nav_msgs.msg import Odometry
     from rclpy.serialization import deserialize_message
-    scenario = ilos_scenario(str(tmp_path))
+    scenario = one_leg_scenario(str(tmp_path))      # 89 s of sim time, 18 s here
     bag = str(tmp_path / 'bag')
     logs = tmp_path / 'logs'
     # Port 0: the live view binds a free port itself and names it in its log. A port chosen

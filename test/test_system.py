@@ -1,12 +1,12 @@
 """
 System tests: real processes talking over DDS (issues 3 and 4).
 
-Three lockstep missions run once for the module: paper_straight, paper_curved over its first
-three segments and ILOS in a cross current through a leg switch, each recorded to a bag; the
-tests compare them with the in-process runner and with rosbag2's conventions (and Foxglove's
-and rosbags' readers), and check what happens to bad bags, a killed node and `ros2 run`.
-Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (scripts/with_env.sh, and
-run_mission claims its own ROS_DOMAIN_ID).
+Three lockstep missions run once for the module: paper_straight over its first three legs,
+paper_curved over its first three segments and ILOS in a cross current through a leg switch,
+each recorded to a bag; the tests compare them with the in-process runner and with rosbag2's
+conventions (and Foxglove's and rosbags' readers), and check what happens to bad bags, a
+killed node and `ros2 run`. Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+(scripts/with_env.sh, and run_mission claims its own ROS_DOMAIN_ID).
 """
 
 import json
@@ -39,8 +39,8 @@ ENV = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BAGCHECK = os.path.join(ROOT, 'tools', 'bagcheck')
 PAPER = ('straight', 'curved')     # the two paper missions of the module's fixture
-# States the missions have at least (measured 5866 and 2632).
-MIN_STATES = {'straight': 5000, 'curved': 2500}
+# States the missions have at least (measured 2813 and 2632).
+MIN_STATES = {'straight': 2700, 'curved': 2500}
 PAPER_WAYPOINTS = ('waypoints_ned: [40.0, 20.0, 120.0, 25.0, 160.0, 18.0, 200.0, 22.0, 280.0, '
                    '5.0, 360.0, 20.0, 440.0, 18.0]')
 
@@ -61,6 +61,18 @@ def _scenario(folder, name, base, *edits):
     with open(path, 'w') as f:
         f.write(text)
     return path
+
+
+def straight_scenario(folder):
+    """
+    paper_straight through its first four waypoints: three legs, two leg switches.
+
+    Measured in-process: complete at 281.2 s (2813 states instead of the whole mission's
+    5866); the whole paper mission's result is pinned in-process (ship_mission's test_batch)
+    and reproduced over DDS by ``make demo``.
+    """
+    return _scenario(folder, 'paper_straight_3legs', 'paper_straight', (
+        PAPER_WAYPOINTS, 'waypoints_ned: [40.0, 20.0, 120.0, 25.0, 160.0, 18.0, 200.0, 22.0]'))
 
 
 def curved_scenario(folder):
@@ -88,19 +100,32 @@ def ilos_scenario(folder):
                      ('    x0: 0.0 ', '    x0: 80.0 '), ('    y0: 0.0 ', '    y0: 15.0 '))
 
 
+def one_leg_scenario(folder, law='ilos'):
+    """
+    cross_current over its first leg from (80, 15) m (NED), with ``law``: a short mission.
+
+    Measured in-process with ILOS: complete at 88.6 s (887 states).
+    """
+    return _scenario(folder, 'one_leg_%s' % law, 'cross_current',
+                     ('guidance_law: vector_field', 'guidance_law: %s' % law),
+                     (PAPER_WAYPOINTS, 'waypoints_ned: [40.0, 20.0, 120.0, 25.0]'),
+                     ('    x0: 0.0 ', '    x0: 80.0 '), ('    y0: 0.0 ', '    y0: 15.0 '))
+
+
 @pytest.fixture(scope='module')
 def missions(tmp_path_factory):
     base = tmp_path_factory.mktemp('missions')
     out = {}
-    # Two paper missions: each is compared with the in-process runner to 1e-9, which also
-    # shows a lockstep run is deterministic (a second, identical run was dropped: 30 s for
-    # nothing); paper_curved over its first three segments only (curved_scenario). And ILOS
-    # over a leg switch (test_a_law_with_state_...). Each runs to completion, so that the sim
-    # halts and the bag ends cleanly (a stop at a time limit cuts the last states unevenly).
-    # One after the other: the missions are CPU-bound (1.7 cores each), so three at once
-    # saved only 9 % (72 s instead of 79 s) and loaded the end of each run, where run_mission
-    # gives the recorder 0.5 s for the last messages.
-    for key, scenario in (('straight', 'paper_straight'), ('curved', curved_scenario(str(base))),
+    # Two paper missions, over their first three legs or segments (straight_scenario,
+    # curved_scenario: the lockstep equality does not depend on the length, and the whole
+    # missions cost 60 s more): each is compared with the in-process runner to 1e-9, which
+    # also shows a lockstep run is deterministic (a second, identical run was dropped). And
+    # ILOS over a leg switch (test_a_law_with_state_...). Each runs to completion, so that
+    # the sim halts and the bag ends cleanly (a stop at a time limit cuts the last states
+    # unevenly). One after the other: the missions are CPU-bound (1.7 cores each), so three
+    # at once saved only 9 % and loaded the end of each run.
+    for key, scenario in (('straight', straight_scenario(str(base))),
+                          ('curved', curved_scenario(str(base))),
                           ('ilos', ilos_scenario(str(base)))):
         bag = str(base / key)
         t0 = time.monotonic()
@@ -173,7 +198,7 @@ def test_bag_follows_rosbag2_conventions(missions):
     assert info['version'] == 9 and info['storage_identifier'] == 'mcap'
     assert info['ros_distro'] == 'jazzy'
     assert info['custom_data']['closed_cleanly'] == 'true'
-    assert info['custom_data']['scenario_name'] == 'paper_straight'
+    assert info['custom_data']['scenario_name'] == 'paper_straight_3legs'
     mcap_path = os.path.join(folder, info['relative_file_paths'][0])
     assert os.path.basename(mcap_path) == os.path.basename(folder) + '_0.mcap'
     with open(mcap_path, 'rb') as f:
@@ -252,7 +277,7 @@ def test_every_mission_bag_decodes_with_rosbags(missions):
 
 def test_scenario_is_stored_in_the_bag(missions):
     bag = read_bag(missions['straight']['bag'])
-    assert bag.scenario['scenario_name'] == 'paper_straight'
+    assert bag.scenario['scenario_name'] == 'paper_straight_3legs'
     assert bag.scenario['model_variant'] == 'literal'
     assert bag.scenario['guidance_law'] == 'vector_field'
     assert 'beta_c = 180 deg' in bag.scenario['scenario_yaml']
@@ -269,7 +294,7 @@ def test_guidance_replay_reproduces_the_recorded_commands(missions, key):
 
 def test_bag_metrics_equal_the_in_process_metrics(missions):
     bag_m = compute_metrics(load_series(missions['straight']['bag']).series)
-    ref_m = compute_metrics(run_batch(load_config('paper_straight')))
+    ref_m = compute_metrics(run_batch(load_config(missions['straight']['scenario'])))
     for key in ('time_to_complete_s', 'cte_rms_after_approach_m', 'cte_max_after_approach_m',
                 'rudder_saturated_share', 'heading_error_rms_deg'):
         assert bag_m[key] == pytest.approx(ref_m[key], abs=1e-9), key
@@ -283,11 +308,11 @@ def test_analyze_bag_cli_writes_json_and_figures(missions, tmp_path):
     assert proc.returncode == 0, proc.stderr
     import json
     m = json.loads((out / 'm.json').read_text())
-    assert set(m) == {'paper_straight', 'paper_curved_3legs'}
-    assert m['paper_straight']['guidance_law'] == 'vector_field'
+    assert set(m) == {'paper_straight_3legs', 'paper_curved_3legs'}
+    assert m['paper_straight_3legs']['guidance_law'] == 'vector_field'
     assert 'guidance_law                     vector_field' in proc.stdout
     # The CLI's numbers are the library's, for each bag.
-    for key, name in zip(PAPER, ('paper_straight', 'paper_curved_3legs')):
+    for key, name in zip(PAPER, ('paper_straight_3legs', 'paper_curved_3legs')):
         want = compute_metrics(load_series(missions[key]['bag']).series)
         for k in ('complete', 'samples', 'time_to_complete_s', 'cte_rms_after_approach_m',
                   'rudder_saturated_share'):

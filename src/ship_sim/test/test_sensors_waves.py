@@ -82,19 +82,20 @@ def test_a_lost_gnss_sample_holds_the_last_fix_and_grows_its_covariance():
 
 
 def test_outages_are_bursts_of_the_mean_duration():
-    s = SensorParams(gnss_outage_rate=0.05, gnss_outage_mean_duration=2.0)
+    s = SensorParams(gnss_outage_rate=0.2, gnss_outage_mean_duration=2.0)
     model = SeaModel(s, CALM, DT)
     rng = make_rng(3)
     st, lost = None, []
-    for _ in range(200_000):
+    for _ in range(60_000):
         obs, st = observe(model, st, 0.0, 0.0, 0.0, 0.4, 0.0, 0.0, rng.standard_normal(
             NORMAL_DRAWS), rng.random(UNIFORM_DRAWS))
         lost.append(obs.gnss_lost)
     lost = np.array(lost)
     starts = np.count_nonzero(lost[1:] & ~lost[:-1])
-    # Seeded, so deterministic; the expected values: 0.05 outages/s over 20,000 s of which a
-    # share 0.05 * 2 / (1 + 0.05 * 2) is lost, bursts of 2 s mean.
-    assert starts / (len(lost) * DT * (1 - lost.mean())) == pytest.approx(0.05, rel=0.1)
+    # Seeded, so deterministic; the expected values: 0.2 outages/s over 6,000 s of which a
+    # share 0.2 * 2 / (1 + 0.2 * 2) is lost (about 860 bursts), bursts of 2 s mean.
+    assert 800 < starts < 920
+    assert starts / (len(lost) * DT * (1 - lost.mean())) == pytest.approx(0.2, rel=0.1)
     assert np.count_nonzero(lost) * DT / starts == pytest.approx(2.0, rel=0.1)
 
 
