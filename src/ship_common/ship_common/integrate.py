@@ -37,15 +37,51 @@ def rk4_step(f: Callable[[State], State], y: State, h: float, xp: Ops | None = N
         k3 = f(y + 0.5 * h * k2)
         k4 = f(y + h * k3)
         return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    # Lists, not tuple(generator): a list comprehension is the cheaper loop in CPython.
-    hh, h6 = 0.5 * h, h / 6.0
-    k1 = f(y)
-    k2 = f([a + hh * b for a, b in zip(y, k1)])
-    k3 = f([a + hh * b for a, b in zip(y, k2)])
-    k4 = f([a + h * b for a, b in zip(y, k3)])
-    return [a + h6 * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
-            for a, b1, b2, b3, b4 in zip(y, k1, k2, k3, k4)]
+    step = _UNROLLED.get(len(y)) or _unrolled(len(y))
+    return step(f, y, h)
 
+
+#: :func:`rk4_step`'s sequence form written out for a number of components, by that number.
+_UNROLLED: dict[int, Callable[[Callable[[State], State], State, float], list]] = {}
+
+#: The sequence form of the step for components y0..y{n-1}: stage i adds its c_i h times
+#: the previous stage's slope (the same sums as the array form, in the same order).
+_UNROLLED_SOURCE = """
+def step(f, y, h):
+    hh, h6 = 0.5 * h, h / 6.0
+    {y}, = y
+    {k1}, = f(y)
+    {k2}, = f(({s2},))
+    {k3}, = f(({s3},))
+    {k4}, = f(({s4},))
+    return [{out}]
+"""
+
+
+def _unrolled(n: int) -> Callable[[Callable[[State], State], State, float], list]:
+    """
+    Make :func:`rk4_step`'s sequence form for n components (stored in :data:`_UNROLLED`).
+
+    The step is written out component by component (one Python expression per sum, no loop
+    or list comprehension per stage: on floats the loops cost more than the sums), from the
+    one template :data:`_UNROLLED_SOURCE`; the stages take tuples, the step returns a list.
+    """
+    def names(p: str) -> list[str]:
+        return ['%s%d' % (p, i) for i in range(n)]
+
+    y, k1, k2, k3, k4 = (names(p) for p in ('y', 'a', 'b', 'c', 'd'))
+    src = _UNROLLED_SOURCE.format(
+        y=', '.join(y), k1=', '.join(k1), k2=', '.join(k2), k3=', '.join(k3),
+        k4=', '.join(k4),
+        s2=', '.join('%s + hh * %s' % v for v in zip(y, k1)),
+        s3=', '.join('%s + hh * %s' % v for v in zip(y, k2)),
+        s4=', '.join('%s + h * %s' % v for v in zip(y, k3)),
+        out=', '.join('%s + h6 * (%s + 2.0 * %s + 2.0 * %s + %s)' % v
+                      for v in zip(y, k1, k2, k3, k4)))
+    namespace: dict[str, Any] = {}
+    exec(compile(src, '<rk4_step, %d components>' % n, 'exec'), namespace)  # noqa: S102
+    _UNROLLED[n] = namespace['step']
+    return namespace['step']
 
 def _rk4_traced(f: Callable[[State], State], y: State, h: float, xp: Ops) -> State:
     """
