@@ -83,6 +83,7 @@ def _unrolled(n: int) -> Callable[[Callable[[State], State], State, float], list
     _UNROLLED[n] = namespace['step']
     return namespace['step']
 
+
 def _rk4_traced(f: Callable[[State], State], y: State, h: float, xp: Ops) -> State:
     """
     :func:`rk4_step` on one traced array: the stages as a loop (``xp.scan``), so f is traced once.
