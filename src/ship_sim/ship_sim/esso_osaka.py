@@ -185,6 +185,12 @@ class EssoOsaka:
                         p.slipstream_factor, ratio, (1 - ratio) * (1 - w) ** 2)
         #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
+        sy = 1.0 if self.literal else -1.0
+        #: the other numbers :meth:`forces` reads, the products of constants formed as it
+        #: would form them: c0, L, U_max, the sway sign, M_P x_G', sy Y'_d rho' L^2,
+        #: sy 0.5 Y'_d rho' L^3 and 0.5 N'_d rho' L^4
+        self._kf = (self.c0, L, self.U_max, sy, M_P * self.xg, sy * self._k['yd2'],
+                    sy * 0.5 * self._k['yd3'], 0.5 * self._k['nd4'])
 
     # --- auxiliaries --------------------------------------------------------------------------
     def induced_velocity(self, u: float, n: float, xp: Ops | None = None) -> float:
@@ -222,6 +228,10 @@ class EssoOsaka:
         if current is None:
             current = (p.current_speed, math.radians(p.current_direction_deg))
         self.Vc, self.beta_c = current
+        rate = p.rudder_rate_limit
+        #: what :meth:`derivative` reads of the plant: (m' - X'_udot) rho' L^3, the inverse
+        #: sway-yaw mass matrix, -+ the rudder rate limit and the servo's time constant
+        self._dk = (self.m11, *self.inv, -rate, rate, p.rudder_time_constant)
         #: the current's velocity in NED (north, east) [m/s]
         xp = ops(self.beta_c)
         self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
@@ -246,21 +256,19 @@ class EssoOsaka:
         """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
         (k_uu, k_un, k_nn, k_vv, k_ee, k_rr, k_vr, k_vvrr, k_y0, k_yv, k_yd2, k_l3, k_yd3,
          k_yvrr, k_yeee, k_n0, k_nv, k_nd3, k_l4, k_nd4, k_nvrr, k_neee) = self._kv
+        c0, L, U_max, sy, mpxg, sy_yd2, sy_yd3, nd4 = self._kf
         xp = xp or ops(u)
         uu, vv = u * u, v * v
         U = xp.maximum(xp.sqrt(uu + vv), U_EPS)
         c, uA = self.rudder_inflow(u, n, xp)
         c = xp.maximum(c, U_EPS)
-        dc = c - self.c0
-        L = self.L
-        if self.literal:
+        dc = c - c0
+        if sy > 0.0:      # literal
             e = delta * (v / c) + r * L / (2.0 * c)
-            C = u * U / self.U_max
-            sy = 1.0
+            C = u * U / U_max
         else:
             e = delta - v / c + 0.5 * L * r / c
             C = u
-            sy = -1.0
         # Products used more than once (fewer operations on arrays of runs).
         c2 = c * c
         c2e2 = c2 * (e * e)
@@ -275,11 +283,11 @@ class EssoOsaka:
         vrr_U = v * rr / U
         X = (k_uu * uu + k_un * (u * n) + k_nn * (n * n) + k_vv * vv
              + k_ee * c2e2 + k_rr * rr + k_vr * vr + k_vvrr * (vr * vr) / (U * U))
-        Y = (k_y0 * ua2 + k_yv * Uv + (sy * k_yd2) * dcv
-             + (Y_R * U - M_P * C) * (k_l3 * r) - (sy * 0.5 * k_yd3) * dcr
+        Y = (k_y0 * ua2 + k_yv * Uv + sy_yd2 * dcv
+             + (Y_R * U - M_P * C) * (k_l3 * r) - sy_yd3 * dcr
              + k_yd2 * c2d + k_yvrr * vrr_U + k_yeee * c2e3)
         N = (k_n0 * ua2 + k_nv * Uv - k_nd3 * dcv
-             + (N_R * U - M_P * self.xg * C) * (k_l4 * r) + (0.5 * k_nd4) * dcr
+             + (N_R * U - mpxg * C) * (k_l4 * r) + nd4 * dcr
              + k_nd3 * c2d + k_nvrr * vrr_U + k_neee * c2e3)
         return X, Y, N
 
@@ -315,17 +323,15 @@ class EssoOsaka:
         """
         u, v, r, _xn, _ye, psi, delta = x
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
-        i11, i12, i21, i22 = self.inv
-        p = self.p
-        rate = p.rudder_rate_limit      # saturate(., rate) without a frame per call
-        ddelta = xp.clip((target - delta) / p.rudder_time_constant, -rate, rate)
+        m11, i11, i12, i21, i22, nrate, rate, tau = self._dk
+        ddelta = xp.clip((target - delta) / tau, nrate, rate)   # saturate(., rate), no frame
         vn, ve = body_to_ned(u, v, psi, xp)
         cn, ce = self.current_ned
         if self.wind_ned is not None:
             uc, vc = self.current_body(psi)
             xw, yw, nw = wind_force(u + uc, v + vc, psi, self.wind_ned, self.L, xp)
             X, Y, N = X + xw, Y + yw, N + nw
-        return (X / self.m11,
+        return (X / m11,
                 i11 * Y + i12 * N,
                 i21 * Y + i22 * N,
                 vn + cn,
