@@ -102,8 +102,7 @@ class AutopilotParams:
         validate_fields(self)
 
 
-@dataclass(frozen=True)
-class ReferenceState:
+class ReferenceState(NamedTuple):
     """Third-order reference filter state: psi_d [rad], r_d [rad/s], a_d [rad/s^2]."""
 
     psi: Any
@@ -111,9 +110,13 @@ class ReferenceState:
     a: Any
 
 
-@dataclass(frozen=True)
-class AutopilotState:
-    """Controller state: the heading-error integral z [rad s], reference and wave filters."""
+class AutopilotState(NamedTuple):
+    """
+    Controller state: the heading-error integral z [rad s], reference and wave filters.
+
+    Named tuples, as :class:`ReferenceState`: cheap to make (once per step) and pytrees of JAX
+    as they are.
+    """
 
     z: Any = 0.0
     ref: ReferenceState | None = None

@@ -18,7 +18,6 @@ the scan, so every decision sees the same numbers. The reason sentences are form
 from the frozen state of each ended run. float64 throughout (``jax_enable_x64``).
 """
 
-import dataclasses
 import functools
 import math
 import os
@@ -48,7 +47,7 @@ from ship_sim.plants import make_plant
 from vf_guidance.guidance import initial_guidance_state
 from waypoint_manager.current_observer import observer_gain
 from waypoint_manager.mission_check import leg_directions
-from waypoint_manager.path import batch_path_state, make_path, PathState
+from waypoint_manager.path import batch_path_state, make_path
 
 #: Control steps per compiled call (lax.scan length): measured, docs/fast_lab.md (Speed).
 STEPS_PER_CALL = 256
@@ -124,11 +123,8 @@ def _setup() -> Ops:
              nan_to_num=jnp.nan_to_num, sqrt=jnp.sqrt, sin=jnp.sin, cos=jnp.cos,
              tanh=jnp.tanh, atan=jnp.arctan, atan2=jnp.arctan2, exp=jnp.exp, log=jnp.log,
              hypot=jnp.hypot, copysign=jnp.copysign)
-    for cls in (PathState, AutopilotState, ReferenceState, GovernorState):
-        names = [f.name for f in dataclasses.fields(cls)]
-        jax.tree_util.register_pytree_node(
-            cls, functools.partial(lambda n, o: ([getattr(o, a) for a in n], None), names),
-            functools.partial(lambda c, _, ch: c(*ch), cls))
+    # The controllers' states (PathState, AutopilotState, ReferenceState, GovernorState) are
+    # named tuples: pytrees of JAX as they are, no registration.
     register(ns, (jax.Array,))
     JAX = ns
     return ns

@@ -370,9 +370,8 @@ class EssoOsaka:
         return x.u_r + uc, x.v_r + vc
 
 
-@dataclass(frozen=True)
-class GovernorState:
-    """Surge-speed governor state: integral of the speed error [m]."""
+class GovernorState(NamedTuple):
+    """Surge-speed governor state: integral of the speed error [m] (a named tuple)."""
 
     integral: Any = 0.0
 

@@ -149,9 +149,8 @@ def waypoints_verdict(current: PathParams, waypoints_ned: Sequence[float],
     return replace(current, waypoints_ned=tuple(float(c) for c in waypoints_ned))
 
 
-@dataclass(frozen=True)
-class PathState:
-    """Where the ship was on the path at the previous query."""
+class PathState(NamedTuple):
+    """Where the ship was on the path at the previous query (a named tuple: cheap to make)."""
 
     leg: int = 0            #: active leg (straight) or spline segment (Hermite), 0-based
     theta: float = 0.0      #: path variable theta* [m] (arc length along the path)
