@@ -88,6 +88,8 @@ def register(namespace: Ops, types: tuple[type, ...]) -> None:
 
 def ops(value: Any) -> Ops:
     """Return :data:`ARRAY` for a numpy array, the registered namespace of its type, or SCALAR."""
+    if type(value) is float:      # the one ship's case first (no isinstance checks)
+        return SCALAR
     if isinstance(value, np.ndarray):
         return ARRAY
     if _EXTRA[0] is not None and isinstance(value, _EXTRA[1]):

@@ -223,6 +223,11 @@ class EssoOsaka:
         c = (T_UU * L * L - C_R * self.S) * u * u
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
 
+    @functools.cached_property
+    def feed_forward_shaft_speed(self) -> float:
+        """n_ss(u_d) [rev/s]: :meth:`shaft_speed_for` the governor's ``desired_speed``, once."""
+        return self.shaft_speed_for(self.p.desired_speed)
+
     def set_environment(self, p: ShipParams, current: tuple[Any, Any] | None) -> None:
         """Set the current (given, or the parameters') and the parameters' wind."""
         if current is None:
@@ -386,7 +391,7 @@ def governor_step(state: GovernorState, u_r: Any, dt: float, plant: EssoOsaka
     """
     p = plant.p
     err = p.desired_speed - u_r
-    n_ff = plant.shaft_speed_for(p.desired_speed)
+    n_ff = plant.feed_forward_shaft_speed     # shaft_speed_for(desired_speed), made once
     n_u = n_ff + p.speed_kp * err + p.speed_ki * state.integral
     xp = ops(u_r)
     n = xp.clip(n_u, 0.0, p.shaft_speed_max)
