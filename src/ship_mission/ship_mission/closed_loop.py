@@ -104,23 +104,25 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
         the new controller states)
     """
     # The true and the measured motion (x, y, psi, u, v, r) as locals: exact sensors
-    # measure the truth.
+    # measure the truth. The named tuples are unpacked (one operation, not one look-up a field).
+    u_r, _, _, xn, ye, psi, delta = x
     if obs is None:
         u, v = plant.over_ground(x)
-        tx, ty, tpsi, tu, tv, tr = mx, my, mpsi, mu, mv, mr = x.x, x.y, x.psi, u, v, x.r
+        tx, ty, tpsi, tu, tv, tr = mx, my, mpsi, mu, mv, mr = xn, ye, psi, u, v, x.r
     else:
         tx, ty, tpsi, tu, tv, tr = obs.truth
         mx, my, mpsi, mu, mv, mr = obs.meas
-    ref, g, pstate, lstate = guide_step(mx, my, mu, mv, dt_k, cs.path, cs.guidance, query,
-                                        gparams)
-    out, astate = autopilot_step(cs.autopilot, mpsi, mr, g.psi_d, dt_k, aparams)
-    x_next, gstate, n = advance(plant, x, cs.governor, out.delta_c, dt)
-    y_e_true = (g.y_e if obs is None
-                else cross_track_error(tx, ty, ref.x_p, ref.y_p, ref.gamma_p))
-    row = (t, tx, ty, tpsi, tu, tv, tr, out.delta_c, x.delta, g.y_e, g.chi_d, g.psi_d,
-           g.beta, ref.leg, ref.theta, ref.progress, x.u_r, n, out.s, out.saturated, mx, my,
-           mpsi, mu, mv, mr, y_e_true)
-    return row, ref.complete, x_next, ControlState(pstate, lstate, astate, gstate)
+    p_path, p_guid, p_auto, p_gov = cs
+    ref, g, pstate, lstate = guide_step(mx, my, mu, mv, dt_k, p_path, p_guid, query, gparams)
+    y_e, _, chi_d, beta, psi_d = g
+    out, astate = autopilot_step(p_auto, mpsi, mr, psi_d, dt_k, aparams)
+    delta_c, _, s, _, _, _, saturated = out
+    x_next, gstate, n = advance(plant, x, p_gov, delta_c, dt)
+    x_p, y_p, gamma_p, leg, theta, progress, complete, _, _ = ref
+    y_e_true = y_e if obs is None else cross_track_error(tx, ty, x_p, y_p, gamma_p)
+    row = (t, tx, ty, tpsi, tu, tv, tr, delta_c, delta, y_e, chi_d, psi_d, beta, leg, theta,
+           progress, u_r, n, s, saturated, mx, my, mpsi, mu, mv, mr, y_e_true)
+    return row, complete, x_next, ControlState(pstate, lstate, astate, gstate)
 
 
 def sea_run(cfg: SuiteConfig) -> SeaSampler | None:
@@ -187,8 +189,8 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
                     check)
         if infeasible:
             return rows, INFEASIBLE, 'infeasible %s' % report.message, check
-        if not isfinite(x_next.u_r + x_next.v_r + x_next.r + x_next.x + x_next.y
-                        + x_next.psi + x_next.delta):
+        u_r, v_r, r, xn, ye, psi, delta = x_next
+        if not isfinite(u_r + v_r + r + xn + ye + psi + delta):
             return rows, DIVERGED, diverged_reason(t), check
         if t >= limit:
             return rows, TIME_LIMIT, time_limit_reason(limit), check

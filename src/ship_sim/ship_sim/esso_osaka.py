@@ -349,14 +349,15 @@ class EssoOsaka:
         steps = max(int(math.ceil(dt / self.p.integration_step - 1e-9)), 1)
         h = dt / steps
         xp = ops(x.u_r)
-        # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
-        s = xp.stack(x)
         lim = self.p.rudder_limit
         target = saturate(delta_c, lim)     # the command is held over the step: clipped once
         deriv = self.derivative
-        if xp is SCALAR:
+        if xp is SCALAR:    # one ship: the state tuple as it is, RK4's sequence form
+            s = x
             f = functools.partial(deriv, xp, target, n)   # no Python frame per call
         else:
+            # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
+            s = xp.stack(x)
             stack = xp.stack
 
             def f(y: Any) -> Any:
