@@ -10,20 +10,23 @@ import math
 from typing import Any
 
 TWO_PI = 2.0 * math.pi
+_PI = math.pi
 
 
 def wrap_to_pi(angle: Any) -> Any:
     """
     Wrap an angle to [-pi, pi).
 
-    Works elementwise on numpy arrays too (no branch on the value).
+    Works elementwise on numpy arrays too (no branch on the value there).
 
     :param angle: angle [rad], any finite value (a float or a numpy array)
     :returns: the equivalent angle in [-pi, pi) [rad]; NaN and inf give NaN
     """
-    wrapped = (angle + math.pi) % TWO_PI - math.pi
+    wrapped = (angle + _PI) % TWO_PI - _PI
     # Floating point: (x % 2pi) can round to exactly 2pi for tiny negative x, giving +pi.
-    return wrapped - TWO_PI * (wrapped >= math.pi)
+    if type(wrapped) is float:      # one angle: the same difference, without float * bool
+        return wrapped - TWO_PI if wrapped >= _PI else wrapped - 0.0
+    return wrapped - TWO_PI * (wrapped >= _PI)
 
 
 def angle_diff(a: Any, b: Any) -> Any:
