@@ -233,10 +233,6 @@ class EssoOsaka:
         if current is None:
             current = (p.current_speed, math.radians(p.current_direction_deg))
         self.Vc, self.beta_c = current
-        rate = p.rudder_rate_limit
-        #: what :meth:`derivative` reads of the plant: (m' - X'_udot) rho' L^3, the inverse
-        #: sway-yaw mass matrix, -+ the rudder rate limit and the servo's time constant
-        self._dk = (self.m11, *self.inv, -rate, rate, p.rudder_time_constant)
         #: the current's velocity in NED (north, east) [m/s]
         xp = ops(self.beta_c)
         self.current_ned = (self.Vc * xp.cos(self.beta_c), self.Vc * xp.sin(self.beta_c))
@@ -250,6 +246,12 @@ class EssoOsaka:
         with it on, a calm (speed 0) still leaves the air drag of the ship's own motion.
         """
         self.wind_ned = wind_velocity_ned(speed, from_rad) if on else None
+        rate = self.p.rudder_rate_limit
+        #: what :meth:`derivative` reads of the plant (set with the environment): (m' -
+        #: X'_udot) rho' L^3, the inverse sway-yaw mass matrix, -+ the rudder rate limit, the
+        #: servo's time constant, the current in NED and whether there is wind
+        self._dk = (self.m11, *self.inv, -rate, rate, self.p.rudder_time_constant,
+                    *self.current_ned, self.wind_ned is not None)
 
     def current_body(self, psi: float) -> tuple[float, float]:
         """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
@@ -328,11 +330,10 @@ class EssoOsaka:
         """
         u, v, r, _xn, _ye, psi, delta = x
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
-        m11, i11, i12, i21, i22, nrate, rate, tau = self._dk
+        m11, i11, i12, i21, i22, nrate, rate, tau, cn, ce, wind = self._dk
         ddelta = xp.clip((target - delta) / tau, nrate, rate)   # saturate(., rate), no frame
         vn, ve = body_to_ned(u, v, psi, xp)
-        cn, ce = self.current_ned
-        if self.wind_ned is not None:
+        if wind:
             uc, vc = self.current_body(psi)
             xw, yw, nw = wind_force(u + uc, v + vc, psi, self.wind_ned, self.L, xp)
             X, Y, N = X + xw, Y + yw, N + nw
@@ -367,8 +368,8 @@ class EssoOsaka:
         else:
             for _ in range(steps):
                 s = rk4_step(f, s, h, xp)
-        return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
-                         saturate(s[6], lim, xp))
+        u_r, v_r, r, xn, ye, psi, delta = s
+        return ShipState(u_r, v_r, r, xn, ye, xp.wrap_to_pi(psi), saturate(delta, lim, xp))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
