@@ -41,10 +41,10 @@ from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 from heading_autopilot.wave_filter import notch_step, NotchState
-from ship_common.integrate import rk4_step
+from ship_common.integrate import sequence_rk4
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops, Ops, SCALAR
+from ship_common.xp import ops, Ops
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
 #: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
@@ -177,7 +177,7 @@ def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: Autopil
         r = clip(r, lo, rmax)       # saturate(r, rmax), without a frame per call
         return r, a, w3 * wrap(psi_ref - psi) - z2w2 * r - z2w * a
 
-    psi, r, a = rk4_step(f, y, h, SCALAR)     # y is a tuple: RK4's sequence form
+    psi, r, a = sequence_rk4(3)(f, y, h)     # y is a tuple: RK4's sequence form
     limited = xp.abs(r) >= rmax
     r = xp.where(limited, xp.copysign(rmax, r), r)
     a = xp.where(limited & (a * r > 0.0), 0.0, a)

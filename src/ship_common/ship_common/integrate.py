@@ -37,8 +37,17 @@ def rk4_step(f: Callable[[State], State], y: State, h: float, xp: Ops | None = N
         k3 = f(y + 0.5 * h * k2)
         k4 = f(y + h * k3)
         return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    step = _UNROLLED.get(len(y)) or _unrolled(len(y))
-    return step(f, y, h)
+    return sequence_rk4(len(y))(f, y, h)
+
+
+def sequence_rk4(n: int) -> Callable[[Callable[[State], State], State, float], list]:
+    """
+    Return :func:`rk4_step`'s sequence form for n components: ``step(f, y, h)``.
+
+    For a caller that steps floats many times (the plant, the reference filter): the same
+    step without the dispatch on the type of ``y`` at each call.
+    """
+    return _UNROLLED.get(n) or _unrolled(n)
 
 
 #: :func:`rk4_step`'s sequence form written out for a number of components, by that number.

@@ -27,7 +27,7 @@ from typing import Any, NamedTuple
 
 from ship_common.angles import wrap_to_pi
 from ship_common.frames import body_to_ned, current_body, rudder_to_sname
-from ship_common.integrate import rk4_step
+from ship_common.integrate import rk4_step, sequence_rk4
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops, Ops, SCALAR
@@ -363,7 +363,11 @@ class EssoOsaka:
 
             def f(y: Any) -> Any:
                 return stack(deriv(xp, target, n, y))
-        if xp.traced:       # JAX: the substeps as one loop (the right-hand side traced once)
+        if xp is SCALAR:
+            rk4 = sequence_rk4(7)       # rk4_step's sequence form, without its dispatch
+            for _ in range(steps):
+                s = rk4(f, s, h)
+        elif xp.traced:     # JAX: the substeps as one loop (the right-hand side traced once)
             s = xp.repeat(lambda y: rk4_step(f, y, h, xp), steps, s)
         else:
             for _ in range(steps):
