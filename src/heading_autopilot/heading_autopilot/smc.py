@@ -136,16 +136,17 @@ class AutopilotOutput(NamedTuple):
 
 
 def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
-                          p: AutopilotParams) -> ReferenceState:
+                          p: AutopilotParams, xp: Ops | None = None) -> ReferenceState:
     """
     Advance the third-order reference filter by dt [s].
 
     RK4 in substeps of at most 0.5 / ref_omega, so a fast filter stays stable at any control
     period; r_d is limited to +-ref_max_rate.
 
+    :param xp: the op namespace of ``psi_ref`` when the caller has it
     :raises ValueError: dt is not finite, or needs more than MAX_FILTER_SUBSTEPS substeps
     """
-    xp = ops(psi_ref)
+    xp = xp or ops(psi_ref)
     w = p.ref_omega
     if ops(dt).traced:     # a traced step (compiled fleet): the same substeps, masked
         return _reference_filter_traced(ref, psi_ref, dt, p, xp)
@@ -157,7 +158,7 @@ def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
         raise ValueError('reference filter: dt = %.6g s needs more than %d substeps at '
                          'ref_omega = %g rad/s; refused' % (dt, MAX_FILTER_SUBSTEPS, w))
     n = max(int(math.ceil(dt * w / 0.5)), 1)
-    y = (ref.psi, ref.r, ref.a)
+    y = ref      # (psi_d, r_d, a_d): a named tuple is RK4's sequence form as it is
     for _ in range(n):
         y = _reference_substep(y, psi_ref, dt / n, p, xp)
     return ReferenceState(xp.wrap_to_pi(y[0]), y[1], y[2])
@@ -206,18 +207,23 @@ def _reference_filter_traced(ref: ReferenceState, psi_ref: Any, dt: Any, p: Auto
 
 
 def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
-            p: AutopilotParams) -> AutopilotOutput:
-    """Evaluate eqs. (21)-(24) for a given reference and integral state (no state update)."""
-    xp = ops(psi)
-    psi_t = xp.wrap_to_pi(psi - ref.psi)
-    r_t = r - ref.r
+            p: AutopilotParams, xp: Ops | None = None) -> AutopilotOutput:
+    """
+    Evaluate eqs. (21)-(24) for a given reference and integral state (no state update).
+
+    ``xp``: the op namespace of ``psi`` when the caller has it.
+    """
+    xp = xp or ops(psi)
+    psi_d, r_d, a_d = ref
+    psi_t = xp.wrap_to_pi(psi - psi_d)
+    r_t = r - r_d
     lam = p.lam
     s = r_t + 2.0 * lam * psi_t + lam * lam * z
     r_r = r - s
-    r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
+    r_r_dot = a_d - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
     delta_c = saturate(delta_u, p.delta_max, xp)
-    return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
+    return AutopilotOutput(delta_c, delta_u, s, psi_t, psi_d, r_d, delta_c != delta_u)
 
 
 def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: float,
@@ -250,8 +256,8 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
                                   p.wave_filter_cutoff if p.wave_filter == 'notch_lowpass'
                                   else 0.0)
     ref = state.ref if state.ref is not None else ReferenceState(xp.wrap_to_pi(psi), r, 0.0)
-    ref = reference_filter_step(ref, psi_ref, dt, p)
-    out = smc_law(psi, r, ref, state.z, p)
+    ref = reference_filter_step(ref, psi_ref, dt, p, xp)
+    out = smc_law(psi, r, ref, state.z, p, xp)
     z = state.z
     if traced or dt > 0.0:
         dz = out.psi_tilde * dt
