@@ -102,6 +102,11 @@ class AutopilotParams:
         validate_fields(self)
 
 
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
+
 class ReferenceState(NamedTuple):
     """Third-order reference filter state: psi_d [rad], r_d [rad/s], a_d [rad/s^2]."""
 
@@ -161,7 +166,7 @@ def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
     y = ref      # (psi_d, r_d, a_d): a named tuple is RK4's sequence form as it is
     for _ in range(n):
         y = _reference_substep(y, psi_ref, dt / n, p, xp)
-    return ReferenceState(xp.wrap_to_pi(y[0]), y[1], y[2])
+    return _new(ReferenceState, (xp.wrap_to_pi(y[0]), y[1], y[2]))
 
 
 def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: AutopilotParams,
@@ -223,7 +228,7 @@ def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
     r_r_dot = a_d - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
     delta_c = saturate(delta_u, p.delta_max, xp)
-    return AutopilotOutput(delta_c, delta_u, s, psi_t, psi_d, r_d, delta_c != delta_u)
+    return _new(AutopilotOutput, (delta_c, delta_u, s, psi_t, psi_d, r_d, delta_c != delta_u))
 
 
 def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: float,
@@ -267,4 +272,4 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
             (out.delta_u < -p.delta_max) & (dz > 0.0))
         z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit, xp))
         z = xp.where(dt > 0.0, z_new, z) if traced else z_new
-    return out, AutopilotState(z, ref, wave)     # every field (cheaper than replace)
+    return out, _new(AutopilotState, (z, ref, wave))     # every field

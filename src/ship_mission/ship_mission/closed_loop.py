@@ -48,6 +48,10 @@ from waypoint_manager.path import make_path, PathReference, PathState
 #: Columns of the measured surge, sway and heading in a row (what the checks read).
 U_M, V_M, PSI_M = (COLUMNS.index(c) for c in ('u_m', 'v_m', 'psi_m'))
 
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
 #: A path's query: (north [m], east [m], state) -> (reference, new state); floats or arrays.
 PathQuery = Callable[[Any, Any, PathState], tuple[PathReference, PathState]]
 
@@ -122,7 +126,7 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     y_e_true = y_e if obs is None else cross_track_error(tx, ty, x_p, y_p, gamma_p)
     row = (t, tx, ty, tpsi, tu, tv, tr, delta_c, delta, y_e, chi_d, psi_d, beta, leg, theta,
            progress, u_r, n, s, saturated, mx, my, mpsi, mu, mv, mr, y_e_true)
-    return row, complete, x_next, ControlState(pstate, lstate, astate, gstate)
+    return row, complete, x_next, _new(ControlState, (pstate, lstate, astate, gstate))
 
 
 def sea_run(cfg: SuiteConfig) -> SeaSampler | None:

@@ -35,6 +35,10 @@ from ship_sim.wind import wind_force, wind_velocity_ned
 
 KNOT = 0.5144  # [m/s]
 
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
 
 class ShipState(NamedTuple):
     """Plant state; velocities relative to the water, pose in NED, rudder in the suite's sign."""
@@ -373,7 +377,7 @@ class EssoOsaka:
             for _ in range(steps):
                 s = rk4_step(f, s, h, xp)
         u_r, v_r, r, xn, ye, psi, delta = s
-        return ShipState(u_r, v_r, r, xn, ye, xp.wrap_to_pi(psi), saturate(delta, lim, xp))
+        return _new(ShipState, (u_r, v_r, r, xn, ye, xp.wrap_to_pi(psi), saturate(delta, lim, xp)))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
@@ -405,7 +409,7 @@ def governor_step(state: GovernorState, u_r: Any, dt: float, plant: EssoOsaka
     if dt > 0.0:
         windup = ((n_u > p.shaft_speed_max) & (err > 0)) | ((n_u < 0.0) & (err < 0))
         integral = xp.where(windup, integral, integral + err * dt)
-    return n, GovernorState(integral)
+    return n, _new(GovernorState, (integral,))
 
 
 def advance(plant: EssoOsaka, x: ShipState, gov: GovernorState, delta_c: Any, dt: float

@@ -163,6 +163,11 @@ class GuidanceParams:
         return theta
 
 
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
+
 class GuidanceState(NamedTuple):
     """
     State of the guidance between evaluations (floats, or arrays of shape (N,)); immutable.
@@ -277,7 +282,8 @@ def law_vector_field(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceS
     """
     del dt
     th = vector_field_theta(y_e, params.theta_0, params.theta_gain)
-    return LawResult(gamma_p - vector_field_angle(y_e, params.delta, th), beta_c, th, state)
+    return _new(LawResult, (gamma_p - vector_field_angle(y_e, params.delta, th), beta_c, th,
+                            state))
 
 
 def law_los(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
@@ -412,10 +418,11 @@ def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gam
         y_int, beta_hat = y_int * keep, beta_hat * keep
     beta_c, u_f, v_f = crab_from_source(u, v, state.u_f, state.v_f, params, dt)
     res = LAWS[params.guidance_law](y_e, gamma_p, beta_c,
-                                    GuidanceState(y_int, beta_hat, u_f, v_f, gamma_p), params,
+                                    _new(GuidanceState, (y_int, beta_hat, u_f, v_f, gamma_p)),
+                                    params,
                                     dt)
     chi_d = wrap_to_pi(res.chi_d)
-    out = GuidanceOutput(y_e, res.theta, chi_d, res.beta, wrap_to_pi(chi_d - res.beta))
+    out = _new(GuidanceOutput, (y_e, res.theta, chi_d, res.beta, wrap_to_pi(chi_d - res.beta)))
     return out, res.state
 
 

@@ -42,6 +42,11 @@ class ObserverParams:
         validate_fields(self)
 
 
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
+
 class ObserverState(NamedTuple):
     """Current estimate and the filtered speed through the water (a named tuple: cheap)."""
 
@@ -104,9 +109,9 @@ def observe_current(state: ObserverState, t: float, u: float, v: float, psi: flo
         return ObserverState(0.0, 0.0, uw, t, t)
     rn, re = current_residual(u, v, psi, uw)
     alpha = observer_gain(t - state.t, p.current_time_constant)
-    return ObserverState(state.v_n + alpha * (rn - state.v_n),
-                         state.v_e + alpha * (re - state.v_e),
-                         state.u_w + alpha * (uw - state.u_w), t, state.t_first)
+    return _new(ObserverState, (state.v_n + alpha * (rn - state.v_n),
+                                state.v_e + alpha * (re - state.v_e),
+                                state.u_w + alpha * (uw - state.u_w), t, state.t_first))
 
 
 __all__ = ['ObserverParams', 'ObserverState', 'current_residual', 'observe_current',

@@ -80,6 +80,11 @@ class CheckParams:
                                  % self.min_progress_speed)
 
 
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
+
 class LegFeasibility(NamedTuple):
     """The velocity triangle of one leg (a named tuple: cheap to make)."""
 
@@ -162,7 +167,7 @@ def judge_leg(leg: int, gamma_p: float, u_water: float, v_n: float, v_e: float,
         verdict = SLOW
     else:
         verdict = OK
-    return LegFeasibility(leg, gamma_p, speed, along, cross, u_water, verdict)
+    return _new(LegFeasibility, (leg, gamma_p, speed, along, cross, u_water, verdict))
 
 
 class LegDirections(tuple):
@@ -244,7 +249,7 @@ def count_heading_loops(state: LoopState, leg: int, psi: float) -> LoopState:
     if abs(turned) >= TWO_PI:
         turned -= math.copysign(TWO_PI, turned)
         loops, leg_loops = loops + 1, leg_loops + 1
-    return LoopState(leg, psi, turned, loops, leg_loops)
+    return _new(LoopState, (leg, psi, turned, loops, leg_loops))
 
 
 def heading_loops_per_leg(psi: npt.ArrayLike, leg: npt.ArrayLike) -> dict[str, int]:
@@ -352,8 +357,9 @@ def mission_check(state: CheckState, t: float, leg: int, u: float, v: float, psi
     verdict = worst.verdict
     if verdict == INFEASIBLE and not confirmed:
         verdict = SUSPECT
-    return (CheckReport(obs, verdict, worst, '', loops.loops, loops.leg_loops,
-                        cp.min_progress_speed, since), CheckState(obs, loops, since))
+    return (_new(CheckReport, (obs, verdict, worst, '', loops.loops, loops.leg_loops,
+                               cp.min_progress_speed, since)),
+            _new(CheckState, (obs, loops, since)))
 
 
 __all__ = ['CheckParams', 'CheckReport', 'CheckState', 'INFEASIBLE', 'LegDirections',

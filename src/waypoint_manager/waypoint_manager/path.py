@@ -149,6 +149,11 @@ def waypoints_verdict(current: PathParams, waypoints_ned: Sequence[float],
     return replace(current, waypoints_ned=tuple(float(c) for c in waypoints_ned))
 
 
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
+
 class PathState(NamedTuple):
     """Where the ship was on the path at the previous query (a named tuple: cheap to make)."""
 
@@ -296,8 +301,9 @@ class StraightPath:
         y_p = float(wy + s * uy)
         theta = float(cum + s)
         progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
-        ref = PathReference(x_p, y_p, gamma, k, theta, progress, complete, switched, failure)
-        return ref, PathState(k, theta, complete, failure)
+        ref = _new(PathReference, (x_p, y_p, gamma, k, theta, progress, complete, switched,
+                                   failure))
+        return ref, _new(PathState, (k, theta, complete, failure))
 
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
                     state: PathState) -> tuple[PathReference, PathState]:
@@ -666,9 +672,9 @@ class HermitePath:
         px, py, dx, dy, _, _ = self.eval_scalar(theta)
         seg = self.segment_of(theta)
         progress = 1.0 if complete else theta / self.length
-        ref = PathReference(px, py, math.atan2(dy, dx), seg, float(theta),
-                            float(progress), complete, switched, failure)
-        return ref, PathState(seg, float(theta), complete, failure)
+        ref = _new(PathReference, (px, py, math.atan2(dy, dx), seg, float(theta),
+                                   float(progress), complete, switched, failure))
+        return ref, _new(PathState, (seg, float(theta), complete, failure))
 
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
                     state: PathState) -> tuple[PathReference, PathState]:
