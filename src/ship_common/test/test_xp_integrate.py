@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ship_common.angles import wrap_to_pi
-from ship_common.integrate import rk4_step
+from ship_common.integrate import rk4_step, sequence_rk4
 from ship_common.xp import ARRAY, ops, SCALAR
 
 
@@ -57,3 +57,32 @@ def test_rk4_on_one_state_array_equals_the_tuple_of_components():
     got = rk4_step(f, y, 0.1)
     want = rk4_step(lambda s: (s[1], -np.sin(s[0])), (y[0], y[1]), 0.1)
     assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+
+
+@pytest.mark.parametrize('n', [1, 3, 7])
+def test_written_out_sequence_form_equals_the_array_form_bit_for_bit(n):
+    # The sequence form is generated per component count (integrate.sequence_rk4); its sums
+    # must be those of the array form, in the same order, to the last bit.
+    def f(s):
+        xp = ops(s[0])
+        return tuple(xp.sin(s[(i + 1) % n]) - 0.3 * s[i] * s[i] for i in range(n))
+    rng = np.random.default_rng(7)
+    step = sequence_rk4(n)
+    for _ in range(200):
+        y0 = [float(v) for v in rng.uniform(-3.0, 3.0, n)]
+        h = float(rng.uniform(0.01, 0.5))
+        want = rk4_step(lambda s: np.array(f(tuple(s))), np.array(y0), h)
+        got = step(f, tuple(y0), h)
+        assert isinstance(got, list) and len(got) == n
+        assert got == want.tolist()
+        assert rk4_step(f, tuple(y0), h) == got
+
+
+@pytest.mark.parametrize('a', [math.pi, -math.pi, 3 * math.pi, -1e-17, -0.0, 0.0, 7.5,
+                               math.nan])
+def test_float_wrap_branch_equals_the_array_branch(a):
+    got = wrap_to_pi(a)
+    want = float(wrap_to_pi(np.array([a]))[0])
+    assert type(got) is float
+    assert (math.isnan(got) and math.isnan(want)) or (got == want and math.copysign(
+        1.0, got) == math.copysign(1.0, want))
