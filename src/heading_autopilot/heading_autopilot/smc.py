@@ -41,10 +41,10 @@ from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 from heading_autopilot.wave_filter import notch_step, NotchState
-from ship_common.integrate import rk4_step
+from ship_common.integrate import sequence_rk4
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops, Ops, SCALAR
+from ship_common.xp import ops, Ops
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
 #: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
@@ -102,8 +102,12 @@ class AutopilotParams:
         validate_fields(self)
 
 
-@dataclass(frozen=True)
-class ReferenceState:
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
+
+
+class ReferenceState(NamedTuple):
     """Third-order reference filter state: psi_d [rad], r_d [rad/s], a_d [rad/s^2]."""
 
     psi: Any
@@ -111,9 +115,13 @@ class ReferenceState:
     a: Any
 
 
-@dataclass(frozen=True)
-class AutopilotState:
-    """Controller state: the heading-error integral z [rad s], reference and wave filters."""
+class AutopilotState(NamedTuple):
+    """
+    Controller state: the heading-error integral z [rad s], reference and wave filters.
+
+    Named tuples, as :class:`ReferenceState`: cheap to make (once per step) and pytrees of JAX
+    as they are.
+    """
 
     z: Any = 0.0
     ref: ReferenceState | None = None
@@ -133,16 +141,17 @@ class AutopilotOutput(NamedTuple):
 
 
 def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
-                          p: AutopilotParams) -> ReferenceState:
+                          p: AutopilotParams, xp: Ops | None = None) -> ReferenceState:
     """
     Advance the third-order reference filter by dt [s].
 
     RK4 in substeps of at most 0.5 / ref_omega, so a fast filter stays stable at any control
     period; r_d is limited to +-ref_max_rate.
 
+    :param xp: the op namespace of ``psi_ref`` when the caller has it
     :raises ValueError: dt is not finite, or needs more than MAX_FILTER_SUBSTEPS substeps
     """
-    xp = ops(psi_ref)
+    xp = xp or ops(psi_ref)
     w = p.ref_omega
     if ops(dt).traced:     # a traced step (compiled fleet): the same substeps, masked
         return _reference_filter_traced(ref, psi_ref, dt, p, xp)
@@ -154,10 +163,10 @@ def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
         raise ValueError('reference filter: dt = %.6g s needs more than %d substeps at '
                          'ref_omega = %g rad/s; refused' % (dt, MAX_FILTER_SUBSTEPS, w))
     n = max(int(math.ceil(dt * w / 0.5)), 1)
-    y = (ref.psi, ref.r, ref.a)
+    y = ref      # (psi_d, r_d, a_d): a named tuple is RK4's sequence form as it is
     for _ in range(n):
         y = _reference_substep(y, psi_ref, dt / n, p, xp)
-    return ReferenceState(xp.wrap_to_pi(y[0]), y[1], y[2])
+    return _new(ReferenceState, (xp.wrap_to_pi(y[0]), y[1], y[2]))
 
 
 def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: AutopilotParams,
@@ -174,7 +183,7 @@ def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: Autopil
         r = clip(r, lo, rmax)       # saturate(r, rmax), without a frame per call
         return r, a, w3 * wrap(psi_ref - psi) - z2w2 * r - z2w * a
 
-    psi, r, a = rk4_step(f, y, h, SCALAR)     # y is a tuple: RK4's sequence form
+    psi, r, a = sequence_rk4(3)(f, y, h)     # y is a tuple: RK4's sequence form
     limited = xp.abs(r) >= rmax
     r = xp.where(limited, xp.copysign(rmax, r), r)
     a = xp.where(limited & (a * r > 0.0), 0.0, a)
@@ -203,18 +212,23 @@ def _reference_filter_traced(ref: ReferenceState, psi_ref: Any, dt: Any, p: Auto
 
 
 def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
-            p: AutopilotParams) -> AutopilotOutput:
-    """Evaluate eqs. (21)-(24) for a given reference and integral state (no state update)."""
-    xp = ops(psi)
-    psi_t = xp.wrap_to_pi(psi - ref.psi)
-    r_t = r - ref.r
+            p: AutopilotParams, xp: Ops | None = None) -> AutopilotOutput:
+    """
+    Evaluate eqs. (21)-(24) for a given reference and integral state (no state update).
+
+    ``xp``: the op namespace of ``psi`` when the caller has it.
+    """
+    xp = xp or ops(psi)
+    psi_d, r_d, a_d = ref
+    psi_t = xp.wrap_to_pi(psi - psi_d)
+    r_t = r - r_d
     lam = p.lam
     s = r_t + 2.0 * lam * psi_t + lam * lam * z
     r_r = r - s
-    r_r_dot = ref.a - 2.0 * lam * r_t - lam * lam * psi_t
+    r_r_dot = a_d - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
     delta_c = saturate(delta_u, p.delta_max, xp)
-    return AutopilotOutput(delta_c, delta_u, s, psi_t, ref.psi, ref.r, delta_c != delta_u)
+    return _new(AutopilotOutput, (delta_c, delta_u, s, psi_t, psi_d, r_d, delta_c != delta_u))
 
 
 def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: float,
@@ -247,8 +261,8 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
                                   p.wave_filter_cutoff if p.wave_filter == 'notch_lowpass'
                                   else 0.0)
     ref = state.ref if state.ref is not None else ReferenceState(xp.wrap_to_pi(psi), r, 0.0)
-    ref = reference_filter_step(ref, psi_ref, dt, p)
-    out = smc_law(psi, r, ref, state.z, p)
+    ref = reference_filter_step(ref, psi_ref, dt, p, xp)
+    out = smc_law(psi, r, ref, state.z, p, xp)
     z = state.z
     if traced or dt > 0.0:
         dz = out.psi_tilde * dt
@@ -258,4 +272,4 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
             (out.delta_u < -p.delta_max) & (dz > 0.0))
         z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit, xp))
         z = xp.where(dt > 0.0, z_new, z) if traced else z_new
-    return out, AutopilotState(z, ref, wave)     # every field (cheaper than replace)
+    return out, _new(AutopilotState, (z, ref, wave))     # every field

@@ -27,13 +27,17 @@ from typing import Any, NamedTuple
 
 from ship_common.angles import wrap_to_pi
 from ship_common.frames import body_to_ned, current_body, rudder_to_sname
-from ship_common.integrate import rk4_step
+from ship_common.integrate import rk4_step, sequence_rk4
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
 from ship_common.xp import ops, Ops, SCALAR
 from ship_sim.wind import wind_force, wind_velocity_ned
 
 KNOT = 0.5144  # [m/s]
+
+#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
+#: (about half the cost, in the per-step code).
+_new = tuple.__new__
 
 
 class ShipState(NamedTuple):
@@ -185,6 +189,12 @@ class EssoOsaka:
                         p.slipstream_factor, ratio, (1 - ratio) * (1 - w) ** 2)
         #: rudder inflow at the initial straight-ahead equilibrium (u0, n0)
         self.c0 = self.rudder_inflow(u_equilibrium, self.shaft_speed_for(u_equilibrium))[0]
+        sy = 1.0 if self.literal else -1.0
+        #: the other numbers :meth:`forces` reads, the products of constants formed as it
+        #: would form them: c0, L, U_max, the sway sign, M_P x_G', sy Y'_d rho' L^2,
+        #: sy 0.5 Y'_d rho' L^3 and 0.5 N'_d rho' L^4
+        self._kf = (self.c0, L, self.U_max, sy, M_P * self.xg, sy * self._k['yd2'],
+                    sy * 0.5 * self._k['yd3'], 0.5 * self._k['nd4'])
 
     # --- auxiliaries --------------------------------------------------------------------------
     def induced_velocity(self, u: float, n: float, xp: Ops | None = None) -> float:
@@ -217,6 +227,11 @@ class EssoOsaka:
         c = (T_UU * L * L - C_R * self.S) * u * u
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
 
+    @functools.cached_property
+    def feed_forward_shaft_speed(self) -> float:
+        """n_ss(u_d) [rev/s]: :meth:`shaft_speed_for` the governor's ``desired_speed``, once."""
+        return self.shaft_speed_for(self.p.desired_speed)
+
     def set_environment(self, p: ShipParams, current: tuple[Any, Any] | None) -> None:
         """Set the current (given, or the parameters') and the parameters' wind."""
         if current is None:
@@ -235,6 +250,12 @@ class EssoOsaka:
         with it on, a calm (speed 0) still leaves the air drag of the ship's own motion.
         """
         self.wind_ned = wind_velocity_ned(speed, from_rad) if on else None
+        rate = self.p.rudder_rate_limit
+        #: what :meth:`derivative` reads of the plant (set with the environment): (m' -
+        #: X'_udot) rho' L^3, the inverse sway-yaw mass matrix, -+ the rudder rate limit, the
+        #: servo's time constant, the current in NED and whether there is wind
+        self._dk = (self.m11, *self.inv, -rate, rate, self.p.rudder_time_constant,
+                    *self.current_ned, self.wind_ned is not None)
 
     def current_body(self, psi: float) -> tuple[float, float]:
         """Return the current in body axes (u_c, v_c) [m/s] at heading psi [rad]."""
@@ -246,21 +267,19 @@ class EssoOsaka:
         """Hydrodynamic, propeller and rudder forces X, Y [N] and moment N [N m], SNAME delta."""
         (k_uu, k_un, k_nn, k_vv, k_ee, k_rr, k_vr, k_vvrr, k_y0, k_yv, k_yd2, k_l3, k_yd3,
          k_yvrr, k_yeee, k_n0, k_nv, k_nd3, k_l4, k_nd4, k_nvrr, k_neee) = self._kv
+        c0, L, U_max, sy, mpxg, sy_yd2, sy_yd3, nd4 = self._kf
         xp = xp or ops(u)
         uu, vv = u * u, v * v
         U = xp.maximum(xp.sqrt(uu + vv), U_EPS)
         c, uA = self.rudder_inflow(u, n, xp)
         c = xp.maximum(c, U_EPS)
-        dc = c - self.c0
-        L = self.L
-        if self.literal:
+        dc = c - c0
+        if sy > 0.0:      # literal
             e = delta * (v / c) + r * L / (2.0 * c)
-            C = u * U / self.U_max
-            sy = 1.0
+            C = u * U / U_max
         else:
             e = delta - v / c + 0.5 * L * r / c
             C = u
-            sy = -1.0
         # Products used more than once (fewer operations on arrays of runs).
         c2 = c * c
         c2e2 = c2 * (e * e)
@@ -275,11 +294,11 @@ class EssoOsaka:
         vrr_U = v * rr / U
         X = (k_uu * uu + k_un * (u * n) + k_nn * (n * n) + k_vv * vv
              + k_ee * c2e2 + k_rr * rr + k_vr * vr + k_vvrr * (vr * vr) / (U * U))
-        Y = (k_y0 * ua2 + k_yv * Uv + (sy * k_yd2) * dcv
-             + (Y_R * U - M_P * C) * (k_l3 * r) - (sy * 0.5 * k_yd3) * dcr
+        Y = (k_y0 * ua2 + k_yv * Uv + sy_yd2 * dcv
+             + (Y_R * U - M_P * C) * (k_l3 * r) - sy_yd3 * dcr
              + k_yd2 * c2d + k_yvrr * vrr_U + k_yeee * c2e3)
         N = (k_n0 * ua2 + k_nv * Uv - k_nd3 * dcv
-             + (N_R * U - M_P * self.xg * C) * (k_l4 * r) + (0.5 * k_nd4) * dcr
+             + (N_R * U - mpxg * C) * (k_l4 * r) + nd4 * dcr
              + k_nd3 * c2d + k_nvrr * vrr_U + k_neee * c2e3)
         return X, Y, N
 
@@ -315,17 +334,14 @@ class EssoOsaka:
         """
         u, v, r, _xn, _ye, psi, delta = x
         X, Y, N = self.forces(u, v, r, rudder_to_sname(delta), n, xp)
-        i11, i12, i21, i22 = self.inv
-        p = self.p
-        rate = p.rudder_rate_limit      # saturate(., rate) without a frame per call
-        ddelta = xp.clip((target - delta) / p.rudder_time_constant, -rate, rate)
+        m11, i11, i12, i21, i22, nrate, rate, tau, cn, ce, wind = self._dk
+        ddelta = xp.clip((target - delta) / tau, nrate, rate)   # saturate(., rate), no frame
         vn, ve = body_to_ned(u, v, psi, xp)
-        cn, ce = self.current_ned
-        if self.wind_ned is not None:
+        if wind:
             uc, vc = self.current_body(psi)
             xw, yw, nw = wind_force(u + uc, v + vc, psi, self.wind_ned, self.L, xp)
             X, Y, N = X + xw, Y + yw, N + nw
-        return (X / self.m11,
+        return (X / m11,
                 i11 * Y + i12 * N,
                 i21 * Y + i22 * N,
                 vn + cn,
@@ -338,25 +354,30 @@ class EssoOsaka:
         steps = max(int(math.ceil(dt / self.p.integration_step - 1e-9)), 1)
         h = dt / steps
         xp = ops(x.u_r)
-        # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
-        s = xp.stack(x)
         lim = self.p.rudder_limit
         target = saturate(delta_c, lim)     # the command is held over the step: clipped once
         deriv = self.derivative
-        if xp is SCALAR:
+        if xp is SCALAR:    # one ship: the state tuple as it is, RK4's sequence form
+            s = x
             f = functools.partial(deriv, xp, target, n)   # no Python frame per call
         else:
+            # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
+            s = xp.stack(x)
             stack = xp.stack
 
             def f(y: Any) -> Any:
                 return stack(deriv(xp, target, n, y))
-        if xp.traced:       # JAX: the substeps as one loop (the right-hand side traced once)
+        if xp is SCALAR:
+            rk4 = sequence_rk4(7)       # rk4_step's sequence form, without its dispatch
+            for _ in range(steps):
+                s = rk4(f, s, h)
+        elif xp.traced:     # JAX: the substeps as one loop (the right-hand side traced once)
             s = xp.repeat(lambda y: rk4_step(f, y, h, xp), steps, s)
         else:
             for _ in range(steps):
                 s = rk4_step(f, s, h, xp)
-        return ShipState(s[0], s[1], s[2], s[3], s[4], xp.wrap_to_pi(s[5]),
-                         saturate(s[6], lim, xp))
+        u_r, v_r, r, xn, ye, psi, delta = s
+        return _new(ShipState, (u_r, v_r, r, xn, ye, xp.wrap_to_pi(psi), saturate(delta, lim, xp)))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
@@ -364,9 +385,8 @@ class EssoOsaka:
         return x.u_r + uc, x.v_r + vc
 
 
-@dataclass(frozen=True)
-class GovernorState:
-    """Surge-speed governor state: integral of the speed error [m]."""
+class GovernorState(NamedTuple):
+    """Surge-speed governor state: integral of the speed error [m] (a named tuple)."""
 
     integral: Any = 0.0
 
@@ -381,7 +401,7 @@ def governor_step(state: GovernorState, u_r: Any, dt: float, plant: EssoOsaka
     """
     p = plant.p
     err = p.desired_speed - u_r
-    n_ff = plant.shaft_speed_for(p.desired_speed)
+    n_ff = plant.feed_forward_shaft_speed     # shaft_speed_for(desired_speed), made once
     n_u = n_ff + p.speed_kp * err + p.speed_ki * state.integral
     xp = ops(u_r)
     n = xp.clip(n_u, 0.0, p.shaft_speed_max)
@@ -389,7 +409,7 @@ def governor_step(state: GovernorState, u_r: Any, dt: float, plant: EssoOsaka
     if dt > 0.0:
         windup = ((n_u > p.shaft_speed_max) & (err > 0)) | ((n_u < 0.0) & (err < 0))
         integral = xp.where(windup, integral, integral + err * dt)
-    return n, GovernorState(integral)
+    return n, _new(GovernorState, (integral,))
 
 
 def advance(plant: EssoOsaka, x: ShipState, gov: GovernorState, delta_c: Any, dt: float
