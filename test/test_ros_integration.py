@@ -94,6 +94,24 @@ def test_two_namespaced_missions_share_a_domain_and_equal_the_in_process_runner(
         assert bag.scenario['namespace'] == '/' + ns
 
 
+def test_a_law_with_state_matches_the_in_process_runner(vessels):
+    # ILOS (integral state, dt from the stamps, restarted at each leg switch) over DDS in a
+    # cross current through a leg switch (ilos_scenario, vessel2), against the in-process
+    # runner: the node and the runner pass the same state through the same function.
+    m = vessels[1]['vessel2']
+    ros = load_series(m['bag']).series
+    ref = run_batch(load_config(m['scenario']))
+    assert ros.meta['guidance_law'] == 'ilos'
+    assert len(ros) == len(ref) and ros.complete and ref.complete
+    assert ref['leg'][-1] >= 1                          # a leg switch happened
+    for col in ('x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
+        assert np.max(np.abs(ros[col] - ref[col])) < 1e-9, col
+    # The mission shows the restart: without it psi_d differs (measured up to 0.13 rad).
+    kept = run_batch(load_config(m['scenario'], {'vf_guidance': {'reset_on_leg_switch': False}}))
+    k = min(len(ros), len(kept))
+    assert np.max(np.abs(ros['psi_d'][:k] - kept['psi_d'][:k])) > 0.05
+
+
 def test_the_same_namespace_twice_on_one_domain_is_refused():
     domain = domains.claim_domain_id()
     try:

@@ -1,9 +1,10 @@
 """
 System tests: real processes talking over DDS (issues 3 and 4).
 
-Three lockstep missions run once for the module: paper_straight over its first three legs,
-paper_curved over its first three segments and ILOS in a cross current through a leg switch,
-each recorded to a bag; the tests compare them with the in-process runner and with rosbag2's
+Two lockstep missions run once for the module: paper_straight over its first three legs and
+paper_curved over its first three segments, each recorded to a bag (ILOS in a cross current
+through a leg switch runs in test_ros_integration, as one of two namespaced vessels); the
+tests compare them with the in-process runner and with rosbag2's
 conventions (and Foxglove's and rosbags' readers), and check what happens to bad bags, a
 killed node and `ros2 run`. Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 (scripts/with_env.sh, and run_mission claims its own ROS_DOMAIN_ID).
@@ -119,14 +120,12 @@ def missions(tmp_path_factory):
     # Two paper missions, over their first three legs or segments (straight_scenario,
     # curved_scenario: the lockstep equality does not depend on the length, and the whole
     # missions cost 60 s more): each is compared with the in-process runner to 1e-9, which
-    # also shows a lockstep run is deterministic (a second, identical run was dropped). And
-    # ILOS over a leg switch (test_a_law_with_state_...). Each runs to completion, so that
-    # the sim halts and the bag ends cleanly (a stop at a time limit cuts the last states
-    # unevenly). One after the other: the missions are CPU-bound (1.7 cores each), so three
-    # at once saved only 9 % and loaded the end of each run.
+    # also shows a lockstep run is deterministic (a second, identical run was dropped). Each
+    # runs to completion, so that the sim halts and the bag ends cleanly (a stop at a time
+    # limit cuts the last states unevenly). One after the other: the missions are CPU-bound
+    # (1.7 cores each), so three at once saved only 9 % and loaded the end of each run.
     for key, scenario in (('straight', straight_scenario(str(base))),
-                          ('curved', curved_scenario(str(base))),
-                          ('ilos', ilos_scenario(str(base)))):
+                          ('curved', curved_scenario(str(base)))):
         bag = str(base / key)
         t0 = time.monotonic()
         proc = run(['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario', scenario,
@@ -155,25 +154,6 @@ def test_trajectory_matches_the_in_process_runner(missions, key):
     for col in ('x', 'y', 'psi', 'r', 'delta', 'delta_c', 'y_e', 'psi_d'):
         assert np.max(np.abs(ros[col] - ref[col])) < 1e-9, col
     assert ros.complete and ref.complete
-
-
-def test_a_law_with_state_matches_the_in_process_runner(missions):
-    # ILOS (integral state, dt from the stamps, restarted at each leg switch) over DDS in a
-    # cross current through a leg switch (ilos_scenario), against the in-process runner: the
-    # node and the runner pass the same state through the same function.
-    m = missions['ilos']
-    assert m['proc'].returncode == 0, (m['proc'].stdout, m['proc'].stderr)
-    ros = load_series(m['bag']).series
-    ref = run_batch(load_config(m['scenario']))
-    assert ros.meta['guidance_law'] == 'ilos'
-    assert len(ros) == len(ref) and ros.complete and ref.complete
-    assert ref['leg'][-1] >= 1                          # a leg switch happened
-    for col in ('x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
-        assert np.max(np.abs(ros[col] - ref[col])) < 1e-9, col
-    # The mission shows the restart: without it psi_d differs (measured up to 0.13 rad).
-    kept = run_batch(load_config(m['scenario'], {'vf_guidance': {'reset_on_leg_switch': False}}))
-    k = min(len(ros), len(kept))
-    assert np.max(np.abs(ros['psi_d'][:k] - kept['psi_d'][:k])) > 0.05
 
 
 def test_no_message_lost_in_lockstep(missions):
