@@ -12,9 +12,13 @@ status=0
 # module's mission kept on one worker: test/conftest.py), the mission, bag and laboratory
 # packages (the longest package tests), and the other packages. Each colcon run has its own
 # log base; the results go to build/<pkg>/ as usual.
+# The system tests run niced (SYS_NICE, default 5): they are many processes that wait much of
+# the time, the package runs two single processes that compute; at equal priority the
+# scheduler's per-process shares starved the package runs (the mission package took 190 s
+# beside them for 42 s of CPU alone) and they ended last. Niced, the three end together.
 sys_log="$(mktemp)"
-"$env" python -m pytest -q -p no:cacheprovider -n "${SYS_WORKERS:-3}" --dist loadgroup test \
-  >"$sys_log" 2>&1 &
+nice -n "${SYS_NICE:-5}" "$env" python -m pytest -q -p no:cacheprovider -n "${SYS_WORKERS:-3}" \
+  --dist loadgroup test >"$sys_log" 2>&1 &
 sys_pid=$!
 heavy_pid=''
 trap 'kill $sys_pid $heavy_pid 2>/dev/null; exit 130' INT TERM
