@@ -6,15 +6,18 @@ recorder logs states at their own sim time); :func:`message_class` imports the P
 a type name (the recorder's raw subscriptions, the player's publishers).
 """
 
-import struct
 from typing import Any
 
-_STAMP = struct.Struct('<iI')
+from ship_common.cdr_peek import header_stamp
 
 
 def decode_stamp_ns(data: bytes) -> int:
-    """Return the leading builtin_interfaces/Time [ns] of a CDR message (a header or Clock)."""
-    sec, nsec = _STAMP.unpack_from(data, 4)    # after the 4-byte encapsulation header
+    """
+    Return the leading builtin_interfaces/Time [ns] of a CDR message (a header or Clock).
+
+    :raises ship_common.cdr_peek.NotCdr: too short, or an unknown encapsulation
+    """
+    sec, nsec = header_stamp(data)      # after the 4-byte encapsulation header
     return sec * 1_000_000_000 + nsec
 
 
