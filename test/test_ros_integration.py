@@ -106,7 +106,7 @@ def test_a_law_with_state_matches_the_in_process_runner(vessels):
     assert ref['leg'][-1] >= 1                          # a leg switch happened
     for col in ('x', 'y', 'psi', 'delta_c', 'y_e', 'psi_d'):
         assert np.max(np.abs(ros[col] - ref[col])) < 1e-9, col
-    # The mission shows the restart: without it psi_d differs (measured up to 0.13 rad).
+    # The mission shows the restart: without it psi_d differs (measured up to 0.072 rad).
     kept = run_batch(load_config(m['scenario'], {'vf_guidance': {'reset_on_leg_switch': False}}))
     k = min(len(ros), len(kept))
     assert np.max(np.abs(ros['psi_d'][:k] - kept['psi_d'][:k])) > 0.05

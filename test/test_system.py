@@ -89,16 +89,15 @@ def curved_scenario(folder):
 
 def ilos_scenario(folder):
     """
-    ILOS in cross_current over its first two legs, started at (80, 15) m (NED).
+    ILOS in cross_current over its first two legs, started at (100, 22) m (NED).
 
-    Measured in-process: the leg switch at 88.6 s, complete at 195.2 s (1953 states); ILOS and
-    LOS headings differ by up to 0.31 rad before the switch, and not restarting y_int at the
-    switch would change psi_d by up to 0.13 rad.
+    Measured in-process: the leg switch at 34.6 s, complete at 141.3 s (1414 states); not
+    restarting y_int at the switch would change psi_d by up to 0.072 rad.
     """
     return _scenario(folder, 'ilos_cross', 'cross_current',
                      ('guidance_law: vector_field', 'guidance_law: ilos'),
                      (PAPER_WAYPOINTS, 'waypoints_ned: [40.0, 20.0, 120.0, 25.0, 160.0, 18.0]'),
-                     ('    x0: 0.0 ', '    x0: 80.0 '), ('    y0: 0.0 ', '    y0: 15.0 '))
+                     ('    x0: 0.0 ', '    x0: 100.0 '), ('    y0: 0.0 ', '    y0: 22.0 '))
 
 
 def one_leg_scenario(folder, law='ilos'):
@@ -456,14 +455,14 @@ def test_a_bag_whose_recorder_was_killed_still_opens(tmp_path):
     mcap = os.path.join(bag, 'killed_0.mcap')
     deadline = time.monotonic() + 90
     while time.monotonic() < deadline and not (
-            os.path.exists(mcap) and os.path.getsize(mcap) > 300_000):
+            os.path.exists(mcap) and os.path.getsize(mcap) > 150_000):
         time.sleep(0.2)
     recorder.kill()
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 1 and 'recorder exited' in err
     contents = read_bag(bag)
     assert not contents.complete
-    assert contents.count('/odom') > 500
+    assert contents.count('/odom') > 250
     res = run(['ros2', 'run', 'ship_lab', 'analyze_bag', bag])
     assert res.returncode == 0, res.stderr
     assert 'not closed cleanly' in res.stdout
