@@ -169,11 +169,16 @@ def test_a_best_effort_odometry_source_drives_a_mission_to_completion(tmp_path):
     proc = run(mission_cmd(path, '--bag', str(tmp_path / 'bag'), '--log-dir', str(logs)))
     assert proc.returncode == 0, (proc.stdout, proc.stderr)
     assert 'mission complete' in proc.stdout
+    # The publisher is named when its node is known by then; under load the endpoint can be
+    # discovered before its node's name (seen in a soak: rmw's _NODE_NAME_UNKNOWN_).
+    said = ('odom: best-effort publisher (/ship_sim): subscription now best effort',
+            'odom: best-effort publisher (a node not yet discovered): subscription now best '
+            'effort')
     for node in ('waypoint_manager', 'vf_guidance', 'heading_autopilot', 'bag_recorder'):
         with open(logs / ('%s.log' % node), encoding='utf-8') as f:
             log = f.read()
-        assert 'odom: best-effort publisher (/ship_sim): subscription now best effort' in log, \
-            node
+        assert any(line in log for line in said), (node, log)
+        assert '_UNKNOWN_' not in log, (node, log)
     series = load_series(str(tmp_path / 'bag')).series
     assert series.complete and len(series) > 800        # 887 states in-process
 

@@ -36,7 +36,18 @@ def policies(qos: Any) -> tuple[str, str]:
     return qos.reliability.name.lower(), qos.durability.name.lower()
 
 
+#: What rmw reports as the node of an endpoint whose participant's node names have not been
+#: discovered yet (they come in a message of their own, after the endpoint: seen under load).
+UNKNOWN_NODE = '_NODE_NAME_UNKNOWN_'
+
+#: How such an endpoint is named in a log line or a status.
+UNDISCOVERED = 'a node not yet discovered'
+
+
 def _endpoint(info: Any) -> str:
+    """Name the node of a graph endpoint: /namespace/name, or :data:`UNDISCOVERED`."""
+    if info.node_name == UNKNOWN_NODE:
+        return UNDISCOVERED
     ns = info.node_namespace.rstrip('/')
     return '%s/%s' % (ns, info.node_name)
 
