@@ -44,7 +44,7 @@ from heading_autopilot.wave_filter import notch_step, NotchState
 from ship_common.integrate import sequence_rk4
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops, Ops
+from ship_common.xp import new_tuple, ops, Ops
 
 #: Most RK4 substeps one reference-filter step may take. The node bounds dt (its ``max_step``)
 #: well below this; the core refuses a longer step instead of spinning for hours (a stamp far
@@ -100,11 +100,6 @@ class AutopilotParams:
     def __post_init__(self) -> None:
         """Validate every field (finite, in range)."""
         validate_fields(self)
-
-
-#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
-#: (about half the cost, in the per-step code).
-_new = tuple.__new__
 
 
 class ReferenceState(NamedTuple):
@@ -166,7 +161,7 @@ def reference_filter_step(ref: ReferenceState, psi_ref: Any, dt: float,
     y = ref      # (psi_d, r_d, a_d): a named tuple is RK4's sequence form as it is
     for _ in range(n):
         y = _reference_substep(y, psi_ref, dt / n, p, xp)
-    return _new(ReferenceState, (xp.wrap_to_pi(y[0]), y[1], y[2]))
+    return new_tuple(ReferenceState, (xp.wrap_to_pi(y[0]), y[1], y[2]))
 
 
 def _reference_substep(y: tuple[Any, Any, Any], psi_ref: Any, h: Any, p: AutopilotParams,
@@ -228,7 +223,7 @@ def smc_law(psi: Any, r: Any, ref: ReferenceState, z: Any,
     r_r_dot = a_d - 2.0 * lam * r_t - lam * lam * psi_t
     delta_u = (p.nomoto_t * r_r_dot + r_r - p.k_d * s - p.eta * xp.tanh(s / p.phi)) / p.nomoto_k
     delta_c = saturate(delta_u, p.delta_max, xp)
-    return _new(AutopilotOutput, (delta_c, delta_u, s, psi_t, psi_d, r_d, delta_c != delta_u))
+    return new_tuple(AutopilotOutput, (delta_c, delta_u, s, psi_t, psi_d, r_d, delta_c != delta_u))
 
 
 def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: float,
@@ -272,4 +267,4 @@ def autopilot_step(state: AutopilotState, psi: Any, r: Any, psi_ref: Any, dt: fl
             (out.delta_u < -p.delta_max) & (dz > 0.0))
         z_new = xp.where(windup, z, saturate(z + dz, p.integral_limit, xp))
         z = xp.where(dt > 0.0, z_new, z) if traced else z_new
-    return out, _new(AutopilotState, (z, ref, wave))     # every field
+    return out, new_tuple(AutopilotState, (z, ref, wave))     # every field

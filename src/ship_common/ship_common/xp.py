@@ -77,6 +77,13 @@ ARRAY = Ops('array', traced=False, take=_take, while_loop=_while_loop,
                for n in _NAMES})
 
 
+#: Makes a named tuple from a tuple of all its fields without the Python ``__new__`` frame of
+#: its class (about half the cost, in the cores' per-step code):
+#: ``new_tuple(ShipState, (u_r, v_r, ...))``. It checks nothing: only where every field is
+#: passed, in order.
+new_tuple = tuple.__new__
+
+
 #: The registered namespace of a third array type (JAX), and that type; see :func:`register`.
 _EXTRA: list[Any] = [None, ()]
 

@@ -31,6 +31,7 @@ import numpy as np
 from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_step
 from ship_common.interrupts import interruptible
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
+from ship_common.xp import new_tuple
 from ship_mission.suite_config import (load_config, OFF_PATH_REASON, SuiteConfig,
                                        time_limit_reason)
 from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,
@@ -47,10 +48,6 @@ from waypoint_manager.path import make_path, PathReference, PathState
 
 #: Columns of the measured surge, sway and heading in a row (what the checks read).
 U_M, V_M, PSI_M = (COLUMNS.index(c) for c in ('u_m', 'v_m', 'psi_m'))
-
-#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
-#: (about half the cost, in the per-step code).
-_new = tuple.__new__
 
 #: A path's query: (north [m], east [m], state) -> (reference, new state); floats or arrays.
 PathQuery = Callable[[Any, Any, PathState], tuple[PathReference, PathState]]
@@ -126,7 +123,7 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     y_e_true = y_e if obs is None else cross_track_error(tx, ty, x_p, y_p, gamma_p)
     row = (t, tx, ty, tpsi, tu, tv, tr, delta_c, delta, y_e, chi_d, psi_d, beta, leg, theta,
            progress, u_r, n, s, saturated, mx, my, mpsi, mu, mv, mr, y_e_true)
-    return row, complete, x_next, _new(ControlState, (pstate, lstate, astate, gstate))
+    return row, complete, x_next, new_tuple(ControlState, (pstate, lstate, astate, gstate))
 
 
 def sea_run(cfg: SuiteConfig) -> SeaSampler | None:

@@ -30,14 +30,10 @@ from ship_common.frames import body_to_ned, current_body, rudder_to_sname
 from ship_common.integrate import rk4_step, sequence_rk4
 from ship_common.limits import RUDDER_STOP_RAD, saturate
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops, Ops, SCALAR
+from ship_common.xp import new_tuple, ops, Ops, SCALAR
 from ship_sim.wind import wind_force, wind_velocity_ned
 
 KNOT = 0.5144  # [m/s]
-
-#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
-#: (about half the cost, in the per-step code).
-_new = tuple.__new__
 
 
 class ShipState(NamedTuple):
@@ -360,6 +356,9 @@ class EssoOsaka:
         if xp is SCALAR:    # one ship: the state tuple as it is, RK4's sequence form
             s = x
             f = functools.partial(deriv, xp, target, n)   # no Python frame per call
+            rk4 = sequence_rk4(7)       # rk4_step's sequence form, without its dispatch
+            for _ in range(steps):
+                s = rk4(f, s, h)
         else:
             # Many ships: the state as one (7, runs) array, so that RK4 adds whole states.
             s = xp.stack(x)
@@ -367,17 +366,14 @@ class EssoOsaka:
 
             def f(y: Any) -> Any:
                 return stack(deriv(xp, target, n, y))
-        if xp is SCALAR:
-            rk4 = sequence_rk4(7)       # rk4_step's sequence form, without its dispatch
-            for _ in range(steps):
-                s = rk4(f, s, h)
-        elif xp.traced:     # JAX: the substeps as one loop (the right-hand side traced once)
-            s = xp.repeat(lambda y: rk4_step(f, y, h, xp), steps, s)
-        else:
-            for _ in range(steps):
-                s = rk4_step(f, s, h, xp)
+            if xp.traced:   # JAX: the substeps as one loop (the right-hand side traced once)
+                s = xp.repeat(lambda y: rk4_step(f, y, h, xp), steps, s)
+            else:
+                for _ in range(steps):
+                    s = rk4_step(f, s, h, xp)
         u_r, v_r, r, xn, ye, psi, delta = s
-        return _new(ShipState, (u_r, v_r, r, xn, ye, xp.wrap_to_pi(psi), saturate(delta, lim, xp)))
+        return new_tuple(ShipState, (u_r, v_r, r, xn, ye, xp.wrap_to_pi(psi),
+                                     saturate(delta, lim, xp)))
 
     def over_ground(self, x: ShipState) -> tuple[float, float]:
         """Body velocity over ground (u, v) [m/s] = relative velocity + current."""
@@ -409,7 +405,7 @@ def governor_step(state: GovernorState, u_r: Any, dt: float, plant: EssoOsaka
     if dt > 0.0:
         windup = ((n_u > p.shaft_speed_max) & (err > 0)) | ((n_u < 0.0) & (err < 0))
         integral = xp.where(windup, integral, integral + err * dt)
-    return n, _new(GovernorState, (integral,))
+    return n, new_tuple(GovernorState, (integral,))
 
 
 def advance(plant: EssoOsaka, x: ShipState, gov: GovernorState, delta_c: Any, dt: float

@@ -81,7 +81,7 @@ import numpy as np
 
 from ship_common.angles import wrap_to_pi
 from ship_common.params import ParameterError, param, validate_fields
-from ship_common.xp import ops
+from ship_common.xp import new_tuple, ops
 
 #: The guidance laws, by ``guidance_law`` name (the first is the default).
 LAW_NAMES = ('vector_field', 'los', 'ilos', 'alos', 'nelson')
@@ -161,11 +161,6 @@ class GuidanceParams:
         def theta(y_e: float) -> float:
             return vector_field_theta(y_e, th0, k)
         return theta
-
-
-#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
-#: (about half the cost, in the per-step code).
-_new = tuple.__new__
 
 
 class GuidanceState(NamedTuple):
@@ -282,8 +277,8 @@ def law_vector_field(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceS
     """
     del dt
     th = vector_field_theta(y_e, params.theta_0, params.theta_gain)
-    return _new(LawResult, (gamma_p - vector_field_angle(y_e, params.delta, th), beta_c, th,
-                            state))
+    return new_tuple(LawResult, (gamma_p - vector_field_angle(y_e, params.delta, th), beta_c,
+                                 th, state))
 
 
 def law_los(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
@@ -418,11 +413,12 @@ def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gam
         y_int, beta_hat = y_int * keep, beta_hat * keep
     beta_c, u_f, v_f = crab_from_source(u, v, state.u_f, state.v_f, params, dt)
     res = LAWS[params.guidance_law](y_e, gamma_p, beta_c,
-                                    _new(GuidanceState, (y_int, beta_hat, u_f, v_f, gamma_p)),
+                                    new_tuple(GuidanceState, (y_int, beta_hat, u_f, v_f, gamma_p)),
                                     params,
                                     dt)
     chi_d = wrap_to_pi(res.chi_d)
-    out = _new(GuidanceOutput, (y_e, res.theta, chi_d, res.beta, wrap_to_pi(chi_d - res.beta)))
+    out = new_tuple(GuidanceOutput, (y_e, res.theta, chi_d, res.beta,
+                                     wrap_to_pi(chi_d - res.beta)))
     return out, res.state
 
 

@@ -23,7 +23,7 @@ from typing import Any, NamedTuple
 
 from ship_common.frames import body_to_ned
 from ship_common.params import param, validate_fields
-from ship_common.xp import ops
+from ship_common.xp import new_tuple, ops
 
 
 @dataclass(frozen=True)
@@ -40,11 +40,6 @@ class ObserverParams:
     def __post_init__(self) -> None:
         """Validate every field."""
         validate_fields(self)
-
-
-#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
-#: (about half the cost, in the per-step code).
-_new = tuple.__new__
 
 
 class ObserverState(NamedTuple):
@@ -109,9 +104,9 @@ def observe_current(state: ObserverState, t: float, u: float, v: float, psi: flo
         return ObserverState(0.0, 0.0, uw, t, t)
     rn, re = current_residual(u, v, psi, uw)
     alpha = observer_gain(t - state.t, p.current_time_constant)
-    return _new(ObserverState, (state.v_n + alpha * (rn - state.v_n),
-                                state.v_e + alpha * (re - state.v_e),
-                                state.u_w + alpha * (uw - state.u_w), t, state.t_first))
+    return new_tuple(ObserverState, (state.v_n + alpha * (rn - state.v_n),
+                                     state.v_e + alpha * (re - state.v_e),
+                                     state.u_w + alpha * (uw - state.u_w), t, state.t_first))
 
 
 __all__ = ['ObserverParams', 'ObserverState', 'current_residual', 'observe_current',

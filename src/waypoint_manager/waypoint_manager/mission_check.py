@@ -45,7 +45,7 @@ import numpy.typing as npt
 
 from ship_common.angles import TWO_PI, wrap_to_pi
 from ship_common.params import ParameterError, param, validate_fields
-from ship_common.xp import ops, Ops, SCALAR
+from ship_common.xp import new_tuple, ops, Ops, SCALAR
 from waypoint_manager.current_observer import (observe_current, ObserverParams,
                                                ObserverState)
 
@@ -78,11 +78,6 @@ class CheckParams:
         if self.slow_progress_speed < self.min_progress_speed:
             raise ParameterError('slow_progress_speed', 'must be >= min_progress_speed (%g)'
                                  % self.min_progress_speed)
-
-
-#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
-#: (about half the cost, in the per-step code).
-_new = tuple.__new__
 
 
 class LegFeasibility(NamedTuple):
@@ -167,7 +162,7 @@ def judge_leg(leg: int, gamma_p: float, u_water: float, v_n: float, v_e: float,
         verdict = SLOW
     else:
         verdict = OK
-    return _new(LegFeasibility, (leg, gamma_p, speed, along, cross, u_water, verdict))
+    return new_tuple(LegFeasibility, (leg, gamma_p, speed, along, cross, u_water, verdict))
 
 
 class LegDirections(tuple):
@@ -249,7 +244,7 @@ def count_heading_loops(state: LoopState, leg: int, psi: float) -> LoopState:
     if abs(turned) >= TWO_PI:
         turned -= math.copysign(TWO_PI, turned)
         loops, leg_loops = loops + 1, leg_loops + 1
-    return _new(LoopState, (leg, psi, turned, loops, leg_loops))
+    return new_tuple(LoopState, (leg, psi, turned, loops, leg_loops))
 
 
 def heading_loops_per_leg(psi: npt.ArrayLike, leg: npt.ArrayLike) -> dict[str, int]:
@@ -357,9 +352,9 @@ def mission_check(state: CheckState, t: float, leg: int, u: float, v: float, psi
     verdict = worst.verdict
     if verdict == INFEASIBLE and not confirmed:
         verdict = SUSPECT
-    return (_new(CheckReport, (obs, verdict, worst, '', loops.loops, loops.leg_loops,
-                               cp.min_progress_speed, since)),
-            _new(CheckState, (obs, loops, since)))
+    return (new_tuple(CheckReport, (obs, verdict, worst, '', loops.loops, loops.leg_loops,
+                                    cp.min_progress_speed, since)),
+            new_tuple(CheckState, (obs, loops, since)))
 
 
 __all__ = ['CheckParams', 'CheckReport', 'CheckState', 'INFEASIBLE', 'LegDirections',

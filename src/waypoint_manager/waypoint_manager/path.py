@@ -32,7 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ship_common.params import ParameterError, param, validate_fields
-from ship_common.xp import ops, SCALAR
+from ship_common.xp import new_tuple, ops, SCALAR
 
 #: The paper's waypoints (section 6), (north, east) [m].
 PAPER_WAYPOINTS: tuple[tuple[float, float], ...] = (
@@ -147,11 +147,6 @@ def waypoints_verdict(current: PathParams, waypoints_ned: Sequence[float],
     """
     check_waypoint_count(len(waypoints_ned), max_waypoints)
     return replace(current, waypoints_ned=tuple(float(c) for c in waypoints_ned))
-
-
-#: Makes a named tuple from a tuple of all its fields without its Python ``__new__`` frame
-#: (about half the cost, in the per-step code).
-_new = tuple.__new__
 
 
 class PathState(NamedTuple):
@@ -301,9 +296,9 @@ class StraightPath:
         y_p = float(wy + s * uy)
         theta = float(cum + s)
         progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
-        ref = _new(PathReference, (x_p, y_p, gamma, k, theta, progress, complete, switched,
-                                   failure))
-        return ref, _new(PathState, (k, theta, complete, failure))
+        ref = new_tuple(PathReference, (x_p, y_p, gamma, k, theta, progress, complete,
+                                        switched, failure))
+        return ref, new_tuple(PathState, (k, theta, complete, failure))
 
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
                     state: PathState) -> tuple[PathReference, PathState]:
@@ -672,9 +667,9 @@ class HermitePath:
         px, py, dx, dy, _, _ = self.eval_scalar(theta)
         seg = self.segment_of(theta)
         progress = 1.0 if complete else theta / self.length
-        ref = _new(PathReference, (px, py, math.atan2(dy, dx), seg, float(theta),
-                                   float(progress), complete, switched, failure))
-        return ref, _new(PathState, (seg, float(theta), complete, failure))
+        ref = new_tuple(PathReference, (px, py, math.atan2(dy, dx), seg, float(theta),
+                                        float(progress), complete, switched, failure))
+        return ref, new_tuple(PathState, (seg, float(theta), complete, failure))
 
     def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
                     state: PathState) -> tuple[PathReference, PathState]:
