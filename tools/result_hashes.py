@@ -31,8 +31,8 @@ def digest(a) -> str:
 def lines(runner: str, name: str, ts) -> list[str]:
     """Return one line a column and one for the end of a run."""
     out = ['%s %s %s %s' % (runner, name, c, digest(ts.data[c])) for c in sorted(ts.data)]
-    out.append('%s %s end %r %s %s %r' % (runner, name, float(ts.end_time), ts.complete,
-                                            ts.reason_kind, ts.reason))
+    out.append('%s %s end %r %s %s %r'
+               % (runner, name, float(ts.end_time), ts.complete, ts.reason_kind, ts.reason))
     return out
 
 
@@ -53,7 +53,7 @@ def main(argv=None) -> int:
     """Print the hashes."""
     p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     p.add_argument('--time-limit', type=float, default=None,
-                   help='sim-time limit of every run [s] (default: the scenario\'s own)')
+                   help="sim-time limit of every run [s] (default: the scenario's own)")
     p.add_argument('--no-compiled', action='store_true', help='leave out the compiled fleet')
     args = p.parse_args(argv)
     from ship_mission.closed_loop import run_batch
