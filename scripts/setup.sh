@@ -49,6 +49,17 @@ if [ "${1:-}" != "--no-build" ]; then
     # shellcheck disable=SC1091
     source "$venv/bin/activate"
     mkdir -p install && touch "$build_stamp.new"
+    # colcon copies modules into build/ and install/ but never deletes one: a module moved or
+    # removed under src/ would stay importable there. The Python package folders are built
+    # afresh, and a package no longer under src/ leaves install/.
+    for dir in install/*/; do
+      pkg="$(basename "$dir")"
+      [ -f "src/$pkg/package.xml" ] || rm -rf "install/$pkg" "build/$pkg"
+    done
+    for xml in src/*/package.xml; do
+      pkg="$(basename "$(dirname "$xml")")"
+      rm -rf "build/$pkg/build" install/"$pkg"/lib/python3*/site-packages/"$pkg"
+    done
     colcon --log-base log build --base-paths src --event-handlers console_cohesion- summary- \
       > log/colcon-build.txt 2>&1 || { mkdir -p log; cat log/colcon-build.txt; exit 1; }
     mv "$build_stamp.new" "$build_stamp"     # the time the build started: a later edit counts

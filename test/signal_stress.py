@@ -19,7 +19,7 @@ import time
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 
-from ship_common.ros_conversions import fill_odometry, fill_path_reference
+from ship_ros.ros_conversions import fill_odometry, fill_path_reference
 from ship_testing.node_harness import RosHarness
 
 

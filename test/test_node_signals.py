@@ -20,7 +20,7 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 
-from ship_common.ros_conversions import fill_odometry, fill_path_reference
+from ship_ros.ros_conversions import fill_odometry, fill_path_reference
 from ship_testing.node_harness import RosHarness
 
 DEADLINE = 120.0     # [s] only a hang reaches it
@@ -79,15 +79,26 @@ def _ignore_sigint():
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # as a non-interactive shell's background job
 
 
-@pytest.mark.parametrize('package', ['ship_bringup', 'ship_lab', 'ship_bags', 'ship_mission',
-                                     'vf_guidance', 'waypoint_manager', 'heading_autopilot',
-                                     'ship_sim'])
-def test_an_inherited_ignored_sigint_gets_its_default_back_on_import(package):
-    out = subprocess.run([sys.executable, '-c', 'import signal, %s; print(signal.getsignal('
-                          'signal.SIGINT) == signal.SIG_DFL)' % package],
+def _packages() -> list[str]:
+    """Every package of src/ (each folder with a package.xml)."""
+    src = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'src')
+    return sorted(p for p in os.listdir(src)
+                  if os.path.isfile(os.path.join(src, p, 'package.xml')))
+
+
+def test_importing_a_package_leaves_an_ignored_sigint_ignored():
+    """Imports have no side effects: the executables' mains set signal handling."""
+    code = ('import importlib, pkgutil, signal, sys\n'
+            'for p in sys.argv[1:]:\n'
+            '    pkg = importlib.import_module(p)\n'
+            '    for m in pkgutil.iter_modules(pkg.__path__, p + "."):\n'
+            '        importlib.import_module(m.name)\n'
+            '        assert signal.getsignal(signal.SIGINT) == signal.SIG_IGN, m.name\n'
+            'print("ignored")')
+    out = subprocess.run([sys.executable, '-c', code] + _packages(),
                          preexec_fn=_ignore_sigint, capture_output=True, text=True,
                          timeout=DEADLINE)
-    assert out.stdout.strip() == 'True', out.stderr
+    assert out.stdout.strip() == 'ignored', out.stderr
 
 
 def test_a_node_started_with_sigint_ignored_still_stops_on_sigint():

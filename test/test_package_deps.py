@@ -84,3 +84,38 @@ def test_the_vessel_packages_do_not_pull_in_the_laboratory():
               'ship_mission', 'ship_bags', 'ship_bringup']
     for pkg in vessel:
         assert declared(pkg, ('exec_depend', 'depend')) & lab_only == set(), pkg
+
+
+#: The pure packages (no rclpy, no message types) and the pure modules of the others: their
+#: import closure must not hold rclpy (a Dask worker of a campaign loads no DDS).
+PURE_PACKAGES = ('ship_common', 'ship_mission')
+#: Modules of other packages that are pure: every module of the node packages but the node,
+#: and the laboratory's studies.
+PURE_MODULES = ('ship_lab.compare_laws', 'ship_lab.convergence', 'ship_lab.campaign')
+NODE_PACKAGES = ('ship_sim', 'waypoint_manager', 'vf_guidance', 'heading_autopilot')
+
+
+def test_the_pure_import_closure_holds_no_rclpy():
+    """Import every pure module, load a scenario and run a short mission: no rclpy."""
+    code = '\n'.join([
+        'import importlib, pkgutil, sys',
+        'names = []',
+        'for p in %r:' % (PURE_PACKAGES + NODE_PACKAGES,),
+        '    pkg = importlib.import_module(p)',
+        '    names += [m.name for m in pkgutil.iter_modules(pkg.__path__, p + ".")',
+        '              if p in %r or m.name != p + ".node"]' % (PURE_PACKAGES,),
+        'names += %r' % (PURE_MODULES,),
+        'for n in names:',
+        '    importlib.import_module(n)',
+        'from ship_mission.closed_loop import run_batch',
+        'from ship_mission.suite_config import load_config',
+        'run_batch(load_config("paper_straight"), time_limit=5.0)',
+        'print(len(names), sorted(m for m in sys.modules if m.split(".")[0] == "rclpy"))',
+    ])
+    import subprocess
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    count, loaded = out.stdout.split(' ', 1)
+    assert int(count) > 30, out.stdout
+    assert loaded.strip() == '[]', out.stdout

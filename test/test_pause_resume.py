@@ -12,8 +12,8 @@ from std_srvs.srv import Trigger
 
 from heading_autopilot.node import AutopilotNode
 from ship_common.angles import wrap_to_pi
-from ship_common.node_support import LATCHED, SERVICE_QOS
-from ship_common.ros_conversions import fill_odometry, fill_path_reference
+from ship_ros.node_support import LATCHED, SERVICE_QOS
+from ship_ros.ros_conversions import fill_odometry, fill_path_reference
 from ship_testing.node_harness import RosHarness
 from vf_guidance.node import GuidanceNode
 

@@ -10,6 +10,7 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ship_common</exec_depend>
+  <exec_depend>ship_ros</exec_depend>
   <exec_depend>std_msgs</exec_depend>
 
   <test_depend>rosgraph_msgs</test_depend>

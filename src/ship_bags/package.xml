@@ -11,6 +11,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ship_common</exec_depend>
+  <exec_depend>ship_ros</exec_depend>
   <exec_depend>ship_mission</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>vf_guidance</exec_depend>

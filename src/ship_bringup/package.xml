@@ -16,6 +16,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ship_bags</exec_depend>
   <exec_depend>ship_common</exec_depend>
+  <exec_depend>ship_ros</exec_depend>
   <exec_depend>ship_mission</exec_depend>
   <exec_depend>ship_sim</exec_depend>
   <exec_depend>std_msgs</exec_depend>

@@ -3,21 +3,16 @@
 <package format="3">
   <name>ship_common</name>
   <version>0.1.0</version>
-  <description>Cross-cutting code of the suite: the one angle-wrap helper, the one REP 103 / NED frames module, parameter specs and node helpers.</description>
+  <description>Cross-cutting pure code of the suite (no rclpy): the one angle-wrap helper, the one REP 103 / NED frames module, parameter specs, scenario files, the registry, the RK4 step.</description>
   <maintainer email="maintainers@vf-path-following.invalid">vf-path-following maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>diagnostic_msgs</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
-  <exec_depend>nav_msgs</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
-  <test_depend>rosgraph_msgs</test_depend>
-  <test_depend>std_srvs</test_depend>
+  <test_depend>nav_msgs</test_depend>
+  <test_depend>rclpy</test_depend>
+  <test_depend>std_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -15,8 +15,8 @@ setup(
     maintainer='vf-path-following maintainers',
     maintainer_email='maintainers@vf-path-following.invalid',
     description=(
-        'Cross-cutting code of the suite: the one angle-wrap helper, the one '
-        'REP 103 / NED frames module, parameter specs and node helpers.'),
+        'Cross-cutting pure code of the suite (no rclpy): the one angle-wrap helper, '
+        'the one REP 103 / NED frames module, parameter specs, scenario files, the registry.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     entry_points={

@@ -9,6 +9,7 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ship_common</exec_depend>
+  <exec_depend>ship_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -3,7 +3,7 @@ heading_autopilot node: the sliding-mode heading autopilot, eqs. (21)-(24).
 
 Subscribes (relative names: ``-r __ns:=/NS`` moves them to ``/NS/...``)
     ``/odom`` (nav_msgs/Odometry): heading and yaw rate (ENU yaw, FLU angular z); reliable or
-    best effort as ``odom_reliability`` says (``auto``: ship_common.qos_watch).
+    best effort as ``odom_reliability`` says (``auto``: ship_ros.qos_watch).
     ``/heading_ref`` (std_msgs/Float64): desired heading, ENU yaw [rad].
 Publishes
     ``/rudder_cmd`` (std_msgs/Float64): commanded rudder angle [rad], positive turns the ship to
@@ -20,7 +20,7 @@ amidships), says so on /diagnostics, and restarts the controller from the measur
 inputs return.
 While ``/guidance_paused`` (std_msgs/Bool, transient local, from vf_guidance) is true it does
 the same at once: rudder amidships for each odometry, 'safe output: guidance paused'. It is a
-managed node (ship_common.lifecycle): deactivated, it publishes rudder amidships at once and for
+managed node (ship_ros.lifecycle): deactivated, it publishes rudder amidships at once and for
 every odometry message until activated again.
 Likewise for an odometry stamp that goes backwards or jumps more than ``max_step`` ahead
 (:mod:`ship_common.stamp_guard`): the reference filter integrates over the step, so a bad
@@ -30,49 +30,25 @@ the controller from the measured heading; the core's own gap rule (``max_integra
 """
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
 from std_msgs.msg import Bool, Float64
 
+from heading_autopilot.settings import AutopilotNodeSettings
 from heading_autopilot.smc import autopilot_step, AutopilotParams, AutopilotState
 from ship_common.inputs import DataClock, FreshPair, InputWatchdog
-from ship_common.lifecycle import ManagedNode
-from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
-                                      LATCHED, OK, ParamBinding, run_node, STEADY, WARN)
-from ship_common.params import param, validate_fields
-from ship_common.qos import RELIABILITY_CHOICES
-from ship_common.qos_watch import QosWatch
-from ship_common.ros_conversions import (float64_msg, heading_from_topic, Measurement,
-                                         MessageRefused, odometry_to_measurement)
+from ship_ros.lifecycle import ManagedNode
+from ship_ros.node_support import (Diagnostics, ERROR, fast_publisher, fast_subscription,
+                                   LATCHED, OK, ParamBinding, run_node, STEADY, WARN)
+from ship_ros.qos_watch import QosWatch
+from ship_ros.ros_conversions import (float64_msg, heading_from_topic, Measurement,
+                                      MessageRefused, odometry_to_measurement)
 from ship_common.stamp_guard import StampGuard, step_since
 
 
 ODOM, HEADING = 'odometry', 'heading reference'    # the inputs, as /diagnostics names them
-
-
-@dataclass(frozen=True)
-class AutopilotNodeSettings:
-    """Node-level settings of heading_autopilot."""
-
-    input_timeout: float = param(1.0, 'Inputs older than this (sim time) are stale', 's',
-                                 0.0, 3600.0, low_open=True)
-    safe_output_period: float = param(0.1, 'Wall-clock period of the safe-output check', 's',
-                                      0.0, 10.0, low_open=True, read_only=True)
-    max_step: float = param(0.5, 'Longest accepted step between odometry stamps (5 control '
-                            'periods of 0.1 s); a longer step or a stamp going backwards '
-                            'restarts the controller and holds the rudder amidships', 's',
-                            0.0, 3600.0, low_open=True)
-    odom_reliability: str = param('auto', 'Reliability of the odometry subscription: auto '
-                                  '(reliable, best effort once a best-effort publisher '
-                                  'appears), reliable or best_effort', choices=RELIABILITY_CHOICES,
-                                  read_only=True)
-
-    def __post_init__(self) -> None:
-        """Validate every field."""
-        validate_fields(self)
 
 
 class AutopilotNode(ManagedNode):

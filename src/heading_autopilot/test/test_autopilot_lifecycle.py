@@ -9,7 +9,7 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Float64
 
 from heading_autopilot.node import AutopilotNode
-from ship_common.ros_conversions import fill_odometry, heading_to_topic
+from ship_ros.ros_conversions import fill_odometry, heading_to_topic
 from ship_testing.node_harness import RosHarness
 
 

@@ -1,5 +1,1 @@
 """Mission bags: writer, reader, recorder node, player."""
-
-from ship_common.interrupts import restore_ignored_sigint
-
-restore_ignored_sigint()     # first: a SIGINT inherited as ignored is not lost during imports

@@ -6,7 +6,7 @@ bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
 keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched; the
 sensor topics (/odom, /speed_through_water) turn best effort when their publisher is
-(ship_common.qos_watch). Names are relative: under ``-r __ns:=/NS`` it records ``/NS/odom``
+(ship_ros.qos_watch). Names are relative: under ``-r __ns:=/NS`` it records ``/NS/odom``
 ... and stores them under the suite's names (``/odom``), with the namespace in the bag's
 metadata and custom_data (``namespace``), so that the bag tools read it as any other bag. A
 topic's channel is registered at its first message with the QoS its publishers offer.
@@ -25,7 +25,7 @@ Readiness is proven from the publishers' side: DDS discovery is asymmetric (this
 subscription may see a publisher before that publisher has matched it), so the recorder says
 ``/recorder_ready`` (which a sim started with ``wait_for_recorder`` waits for before its
 first state) only once every publisher of every per-step topic reports on ``/step_matched``
-(:class:`ship_common.node_support.MatchedReport`) as many matched subscriptions as the topic
+(:class:`ship_ros.node_support.MatchedReport`) as many matched subscriptions as the topic
 has in the graph, this node's included. The data then prove it: a writer's first sequence
 number must be 1, every state must have its answers (``--lockstep``), or the report says
 what is lacking. A repeated first state (the sim republishes it while no command came) goes
@@ -60,9 +60,9 @@ from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_bags.cdr import decode_stamp_ns, message_class
 from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
 from ship_common import __version__
-from ship_common.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
+from ship_ros.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
 from ship_common.params import ParameterError
-from ship_common.qos_watch import QosWatch
+from ship_ros.qos_watch import QosWatch
 from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
                                   repeated_topics, step_topics)
 from ship_common.scenario import ScenarioError
@@ -70,7 +70,7 @@ from ship_mission.suite_config import load_config
 
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
-#: the sensor topics (their publishers may be best effort: ship_common.qos_watch)
+#: the sensor topics (their publishers may be best effort: ship_ros.qos_watch)
 SENSOR = {t.name for t in recorded_topics() if t.sensor}
 PER_STEP = per_step_topics()
 #: Passes over the subscriptions at the stop (each takes what is queued; publishers still

@@ -35,8 +35,8 @@ from ship_common.angles import wrap_to_pi
 from ship_common.frames import current_body, pose_ned_from_enu, PoseENU
 from ship_common.limits import is_saturated, RUDDER_STOP_RAD
 from ship_common.registry import float_columns
-from ship_common.ros_conversions import (heading_from_topic, heading_to_topic,
-                                         odometry_to_measurement, path_reference_to_ned)
+from ship_ros.ros_conversions import (heading_from_topic, heading_to_topic,
+                                      odometry_to_measurement, path_reference_to_ned)
 from ship_mission.closed_loop import guide_step
 from ship_mission.suite_config import load_config, SuiteConfig
 from ship_mission.time_series import COLUMNS, TimeSeries

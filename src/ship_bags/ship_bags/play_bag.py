@@ -69,7 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
 
-    from ship_common.ros_conversions import fill_clock
+    from ship_ros.ros_conversions import fill_clock
 
     rclpy.init()
     node = rclpy.create_node('bag_player')

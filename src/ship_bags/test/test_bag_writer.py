@@ -12,7 +12,7 @@ from ship_bags.bag_format import BagError, MCAP_MAGIC
 from ship_bags.bag_reader import FALLBACK, read_bag, ROSBAGS
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_bags.msg_schema import _interface_file, message_definition, type_hash
-from ship_common.ros_conversions import fill_odometry
+from ship_ros.ros_conversions import fill_odometry
 
 
 def _odom(k):

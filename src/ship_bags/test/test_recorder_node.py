@@ -9,7 +9,7 @@ from rosgraph_msgs.msg import Clock
 
 from ship_bags.bag_reader import read_bag
 from ship_bags.bag_recorder import BagRecorder
-from ship_common.ros_conversions import fill_odometry
+from ship_ros.ros_conversions import fill_odometry
 from ship_common.timeutil import split_ns
 from ship_testing.node_harness import RosHarness
 

@@ -12,7 +12,7 @@ from std_msgs.msg import Bool, String
 
 from ship_bags.bag_recorder import BagRecorder, PER_STEP, TOPICS
 from ship_bags.cdr import message_class
-from ship_common.node_support import fast_publisher, LATCHED, MATCHED_TOPIC
+from ship_ros.node_support import fast_publisher, LATCHED, MATCHED_TOPIC
 from ship_testing.node_harness import RosHarness
 
 

@@ -41,9 +41,9 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ship_bags.cdr import decode_stamp_ns, message_class
 from ship_bags.msg_schema import message_definition
-from ship_common.node_support import LATCHED, ParamBinding, run_node
+from ship_ros.node_support import LATCHED, ParamBinding, run_node
 from ship_common.params import param, ParameterError, validate_fields
-from ship_common.qos_watch import QosWatch
+from ship_ros.qos_watch import QosWatch
 from ship_common.registry import recorded_topics
 from ship_common.scenario import ScenarioError
 from ship_mission.suite_config import load_config

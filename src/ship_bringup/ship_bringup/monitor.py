@@ -11,7 +11,7 @@ nodes only, so two missions share a domain. It also drives the nodes' lifecycle 
 The per-step topics it watches (/odom for the sim time, /cross_track_error for the progress
 line) are taken serialized and only the fields it shows are read out of the bytes
 (:mod:`ship_common.cdr_peek`), and it spins in the nodes' executor
-(:class:`ship_common.executor.LeanExecutor`): the supervisor costs a mission a small share of
+(:class:`ship_ros.executor.LeanExecutor`): the supervisor costs a mission a small share of
 what a node costs, not the most CPU of its processes (measured: 1.6 ms per state with
 rclpy's executor and whole messages, docs/benchmarks.md).
 """
@@ -30,9 +30,9 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Bool, Float64, String
 
 from ship_common.cdr_peek import float64_value, header_stamp, NotCdr
-from ship_common.executor import LeanExecutor
-from ship_common.node_support import LATCHED
-from ship_common.service_call import call_service
+from ship_ros.executor import LeanExecutor
+from ship_ros.node_support import LATCHED
+from ship_ros.service_call import call_service
 from ship_common.timeutil import to_seconds
 from waypoint_manager import diag_keys as K
 
@@ -167,7 +167,7 @@ class Monitor:
 
         Return None on success, else why not (no service, refused, the state it is in). A
         request whose answer was lost took effect when the node is in the goal state: it is
-        not sent again then (:mod:`ship_common.service_call`).
+        not sent again then (:mod:`ship_ros.service_call`).
         """
         ids = {'configure': Transition.TRANSITION_CONFIGURE,
                'activate': Transition.TRANSITION_ACTIVATE,

@@ -36,7 +36,7 @@ from typing import Any
 
 import yaml
 
-from ship_common.service_call import call_service
+from ship_ros.service_call import call_service
 
 #: rcl_interfaces ParameterType -> (ros2 param get label, ParameterValue field)
 PARAM_LABELS = {
@@ -152,7 +152,7 @@ class Graph:
         Call a service; VerbError when it is not there or does not answer.
 
         The request is sent again while no answer comes (a lost answer,
-        :mod:`ship_common.service_call`), unless ``resend`` is False.
+        :mod:`ship_ros.service_call`), unless ``resend`` is False.
         """
         if not self._wait_for(srv_type, name, timeout):
             raise VerbError('Waiting for service %s timed out' % name)

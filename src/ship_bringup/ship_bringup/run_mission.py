@@ -14,7 +14,7 @@ sim time stops advancing, a second /clock, /odom (or control-chain) publisher ap
 Ctrl-C. Exit status: 0 only on completion; 1 on failure; 2 for a bad scenario or arguments
 (one line, before anything starts); 130 on Ctrl-C. No process outlives it.
 
-The nodes are managed (ship_common.lifecycle): started with ``autostart:=false``, they are
+The nodes are managed (ship_ros.lifecycle): started with ``autostart:=false``, they are
 configured (each validates its parameters) and then activated, the sim last, through their
 ``change_state`` services; ``--unmanaged`` starts them active instead. ``--namespace NAME``
 puts the whole suite (nodes, topics, services, the recorder and the monitor) under ``/NAME``,
@@ -42,7 +42,7 @@ from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
 from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
                                        write_params_file)
-from ship_sim.node import SimNodeSettings
+from ship_sim.settings import SimNodeSettings
 
 
 def namespace_args(namespace: str) -> list[str]:

@@ -154,7 +154,7 @@ def _manager_values(node: Any, manager: str, end: float) -> dict[str, Any] | Non
     import rclpy
     from rcl_interfaces.srv import GetParameters
     from rclpy.parameter import parameter_value_to_python
-    from ship_common.service_call import call_service
+    from ship_ros.service_call import call_service
     out: dict[str, Any] = {}
     for n in MANAGER_PARAMETERS:
         res = call_service(node, lambda s: rclpy.spin_once(node, timeout_sec=s), GetParameters,
@@ -178,8 +178,8 @@ def main(argv: list[str] | None = None) -> int:
     import rclpy
     from diagnostic_msgs.msg import DiagnosticStatus
     from nav_msgs.msg import Path
-    from ship_common.node_support import LATCHED
-    from ship_common.ros_conversions import fill_path
+    from ship_ros.node_support import LATCHED
+    from ship_ros.ros_conversions import fill_path
     rclpy.init(args=[])
     node = rclpy.create_node('send_waypoints', namespace='/' + args.namespace.strip('/'))
     try:

@@ -8,8 +8,8 @@ from rclpy.parameter import Parameter
 from visualization_msgs.msg import Marker, MarkerArray
 
 from ship_bringup.live_view import circle, hull_outline, LiveView, waypoints_enu
-from ship_common.node_support import LATCHED
-from ship_common.ros_conversions import fill_path
+from ship_ros.node_support import LATCHED
+from ship_ros.ros_conversions import fill_path
 from ship_mission.suite_config import load_config
 from ship_testing.node_harness import RosHarness
 

@@ -13,7 +13,7 @@ from nav_msgs.msg import Path
 from rclpy.parameter import Parameter
 
 from ship_bringup.send_waypoints import InputError, main, parse_waypoints
-from ship_common.node_support import LATCHED
+from ship_ros.node_support import LATCHED
 from ship_testing.node_harness import RosHarness
 from waypoint_manager.node import WaypointManagerNode
 

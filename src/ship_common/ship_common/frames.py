@@ -16,7 +16,7 @@ Rudder
 All functions are pure and work on floats; the planar rotations (:func:`body_to_ned`,
 :func:`current_body`) and the axis swap (:func:`enu_from_ned`) also work elementwise on numpy
 arrays, through the op namespace of :mod:`ship_common.xp`. Message conversion lives in
-:mod:`ship_common.ros_conversions`, which calls these.
+:mod:`ship_ros.ros_conversions`, which calls these.
 """
 
 import math

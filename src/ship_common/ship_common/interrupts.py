@@ -15,11 +15,13 @@ ends with the signal's status and one line on stderr.
   that Ctrl-C works and the children a tool starts (run_mission) get SIGINT back: an ignored
   disposition survives exec, a handled one is reset to the default.
   Install it before ``rclpy.init``: rclpy's own C handler (which wakes the executors) calls
-  the handler that was there before it, this one.
+  the handler that was there before it, this one. Every executable installs it first thing in
+  its ``main`` (through :func:`interruptible`, or ``ship_ros.node_support.run_node``);
+  importing a package of the suite changes no signal disposition.
 * :func:`interruptible` wraps a tool's ``main``: after a signal it prints ``PROG: interrupted
   (SIGINT)`` and returns 130 (SIGINT) or 143 (SIGTERM), the shell's 128 + signal number.
 * :func:`signal_seen` says whether (and which) signal arrived, for node mains that end with
-  their own status (``ship_common.node_support.run_node``: 0).
+  their own status (``ship_ros.node_support.run_node``: 0).
 """
 
 import functools
@@ -42,21 +44,6 @@ def _on_signal(signum: int, frame: Any) -> None:
     _seen.append(signum)
     if first:
         raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
-
-
-def restore_ignored_sigint() -> None:
-    """
-    Give an inherited ignored SIGINT its default action back (until :func:`install`).
-
-    Called from the ``__init__`` of every package with a tool or a node, the first code of
-    ours a program runs: a background job of a non-interactive shell starts with SIGINT
-    ignored, and Python keeps it ignored, so a SIGINT during the imports (up to 2 s on a busy
-    machine) was lost. With the default action it ends the program at once, killed by SIGINT
-    (shell status 130), nothing having started. A SIGINT that is not ignored is left alone
-    (Python's handler; a test runner's).
-    """
-    if signal.getsignal(signal.SIGINT) == signal.SIG_IGN:
-        signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def install() -> dict[int, Any]:

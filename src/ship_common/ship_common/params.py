@@ -6,7 +6,7 @@ metadata (description, unit, range, choices) is the single source from which
 
 * the core validates itself (:func:`validate_fields`, called from ``__post_init__``), and
 * the node declares its ROS parameters with descriptors and refuses bad values
-  (:mod:`ship_common.node_support`).
+  (:mod:`ship_ros.node_support`).
 
 Ranges are inclusive unless ``low_open``/``high_open`` is set. NaN and inf are always refused.
 A whole number is taken for a float parameter (and a whole float for an integer one), so

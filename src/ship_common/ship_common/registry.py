@@ -106,7 +106,7 @@ TOPICS: tuple[TopicSpec, ...] = (
               '(/step_matched), the recorder included', latched=True, recorded=False),
     TopicSpec('/step_matched', 'std_msgs/msg/String', '',
               'every node: how many subscriptions each of its per-step publishers has matched '
-              '(JSON, latched; ship_common.node_support.MatchedReport)', latched=True,
+              '(JSON, latched; ship_ros.node_support.MatchedReport)', latched=True,
               recorded=False),
     TopicSpec('/recorder_complete', 'std_msgs/msg/Float64', 'bag_recorder',
               'sim time [s] of the latest state whose per-step answers have all reached the '

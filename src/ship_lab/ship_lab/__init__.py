@@ -1,5 +1,1 @@
 """Lab tools: bag analysis, law comparison, convergence, campaigns, benchmarks."""
-
-from ship_common.interrupts import restore_ignored_sigint
-
-restore_ignored_sigint()     # first: a SIGINT inherited as ignored is not lost during imports

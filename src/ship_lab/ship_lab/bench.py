@@ -348,7 +348,7 @@ def bench_suite(scenario: str = 'paper_straight', time_limit: float = 2000.0,
     from ship_mission.suite_config import SUITE_NODES
     from ship_bringup.run_mission import node_command
     from ship_common.registry import STOP_ORDER
-    from ship_common.node_support import LATCHED
+    from ship_ros.node_support import LATCHED
 
     cfg = load_config(scenario)
     env, log_dir, ctx, node = _probe_node('bench_probe')

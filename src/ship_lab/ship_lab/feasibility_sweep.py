@@ -23,6 +23,7 @@ import time
 from dataclasses import dataclass
 from typing import Sequence
 
+from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import ScenarioError
 from ship_mission.fleet import batch_key, run_fleet
@@ -138,6 +139,7 @@ def _floats(text: str) -> list[float]:
     return vals
 
 
+@interruptible('feasibility_sweep')
 def main(argv: list[str] | None = None) -> int:
     """Command line (module docstring)."""
     ap = argparse.ArgumentParser(prog='feasibility_sweep', description=__doc__.splitlines()[1])

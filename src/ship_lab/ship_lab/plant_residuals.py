@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from ship_common.frames import rudder_to_sname
+from ship_common.interrupts import interruptible
 from ship_lab.validate_plant import (find_manoeuvre, froude_scale, MODEL_LENGTH, read_record,
                                      RecordError)
 from ship_sim.esso_osaka import ShipParams, U_EPS
@@ -119,6 +120,7 @@ def table(results: list[dict[str, Any]]) -> str:
     return '\n'.join(lines)
 
 
+@interruptible('plant_residuals')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``plant_residuals``."""
     ap = argparse.ArgumentParser(prog='plant_residuals', description=__doc__.splitlines()[1])

@@ -13,8 +13,8 @@ with our writer; the tests write them with another (rosbags) to check the reader
 from typing import Any, Iterator
 
 from ship_common.registry import topic as topic_spec
-from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_path_reference,
-                                         heading_to_topic)
+from ship_ros.ros_conversions import (fill_clock, fill_odometry, fill_path_reference,
+                                      heading_to_topic)
 from ship_common.timeutil import seconds_to_ns
 from ship_mission.suite_config import SuiteConfig
 from ship_mission.time_series import TimeSeries

@@ -41,6 +41,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from ship_common.interrupts import interruptible
 from ship_sim.esso_osaka import ShipParams, ShipState
 from ship_sim.plants import make_plant
 
@@ -547,6 +548,7 @@ def validate(paths: list[str], variants: list[str], model_length: float = MODEL_
     return results
 
 
+@interruptible('validate_plant')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``validate_plant``."""
     ap = argparse.ArgumentParser(prog='validate_plant', description=__doc__.splitlines()[1])

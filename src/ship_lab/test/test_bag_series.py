@@ -10,7 +10,7 @@ from std_msgs.msg import Bool, Float64
 
 from ship_bags.bag_to_series import load_series
 from ship_bags.bag_writer import BagWriter, qos_dict
-from ship_common.ros_conversions import fill_odometry, heading_to_topic
+from ship_ros.ros_conversions import fill_odometry, heading_to_topic
 from ship_lab import analyze_bag
 from ship_mission.metrics import compute_metrics
 

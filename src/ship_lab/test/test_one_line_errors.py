@@ -10,7 +10,7 @@ from std_msgs.msg import Float64
 
 from ship_bags import play_bag
 from ship_bags.bag_writer import BagWriter, qos_dict
-from ship_common.ros_conversions import fill_odometry
+from ship_ros.ros_conversions import fill_odometry
 from ship_lab import analyze_bag, campaign, compare_laws, convergence
 
 

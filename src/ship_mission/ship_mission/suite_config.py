@@ -10,13 +10,13 @@ strictly, get exactly what was checked here (:func:`write_params_file`).
 """
 
 import dataclasses
-import functools
-import importlib
 import os
 from dataclasses import dataclass
 from typing import Any
 
+from heading_autopilot.settings import AutopilotNodeSettings
 from heading_autopilot.smc import AutopilotParams
+from ship_common.node_settings import LifecycleSettings
 from ship_common.params import coerce, from_mapping, param, ParameterError, validate_fields
 from ship_common.registry import NODES
 from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
@@ -24,11 +24,14 @@ from ship_common.scenario import (check_keys, load_scenario, node_parameters, re
 from ship_common.timeutil import seconds_to_ns
 from ship_sim.esso_osaka import ShipParams
 from ship_sim.sensors import SeaModel, SensorParams
+from ship_sim.settings import SimNodeSettings
 from ship_sim.waves import WaveParams
 from vf_guidance.guidance import GuidanceParams
+from vf_guidance.settings import GuidanceNodeSettings
 from waypoint_manager.current_observer import ObserverParams
 from waypoint_manager.mission_check import CheckParams
 from waypoint_manager.path import PathParams
+from waypoint_manager.settings import WaypointNodeSettings
 
 NODE_SHIP = 'ship_sim'
 NODE_WAYPOINTS = 'waypoint_manager'
@@ -37,27 +40,6 @@ NODE_AUTOPILOT = 'heading_autopilot'
 NODE_MISSION = 'mission'
 SUITE_NODES = tuple(n.name for n in NODES)   # start order (ship_common.registry)
 
-#: The parameter classes each scenario section configures ('module:Class'), i.e. every
-#: ParamBinding of that node (test/test_scenarios.py checks this against the running nodes).
-#: The node settings live in the node modules, which import rclpy: they are imported on first
-#: use only (:func:`section_classes`).
-SECTION_CLASSES = {
-    NODE_MISSION: ('ship_mission.suite_config:MissionParams',),
-    NODE_SHIP: ('ship_sim.esso_osaka:ShipParams', 'ship_sim.node:SimNodeSettings',
-                'ship_sim.sensors:SensorParams', 'ship_sim.waves:WaveParams',
-                'ship_common.lifecycle:LifecycleSettings'),
-    NODE_WAYPOINTS: ('waypoint_manager.path:PathParams',
-                     'waypoint_manager.node:WaypointNodeSettings',
-                     'waypoint_manager.current_observer:ObserverParams',
-                     'waypoint_manager.mission_check:CheckParams',
-                     'ship_common.lifecycle:LifecycleSettings'),
-    NODE_GUIDANCE: ('vf_guidance.guidance:GuidanceParams',
-                    'vf_guidance.node:GuidanceNodeSettings',
-                    'ship_common.lifecycle:LifecycleSettings'),
-    NODE_AUTOPILOT: ('heading_autopilot.smc:AutopilotParams',
-                     'heading_autopilot.node:AutopilotNodeSettings',
-                     'ship_common.lifecycle:LifecycleSettings'),
-}
 #: Parameters rclpy declares on every node itself; allowed in any node's section and in /**.
 ROS_BUILTIN = ('use_sim_time',)
 
@@ -86,6 +68,19 @@ class MissionParams:
         validate_fields(self)
 
 
+#: The parameter classes each scenario section configures, i.e. every ParamBinding of that
+#: node (test/test_scenarios.py checks this against the running nodes). All pure: the node
+#: settings live beside the cores (``*.settings``), so loading a scenario imports no rclpy.
+SECTION_CLASSES: dict[str, tuple[type, ...]] = {
+    NODE_MISSION: (MissionParams,),
+    NODE_SHIP: (ShipParams, SimNodeSettings, SensorParams, WaveParams, LifecycleSettings),
+    NODE_WAYPOINTS: (PathParams, WaypointNodeSettings, ObserverParams, CheckParams,
+                     LifecycleSettings),
+    NODE_GUIDANCE: (GuidanceParams, GuidanceNodeSettings, LifecycleSettings),
+    NODE_AUTOPILOT: (AutopilotParams, AutopilotNodeSettings, LifecycleSettings),
+}
+
+
 @dataclass(frozen=True)
 class SuiteConfig:
     """Everything one mission needs, validated."""
@@ -104,14 +99,9 @@ class SuiteConfig:
     waves: WaveParams = WaveParams()              #: the sim's sea state (ship_sim.waves)
 
 
-@functools.cache
 def section_classes(section: str) -> tuple[type, ...]:
     """Return the parameter classes of a scenario section (see :data:`SECTION_CLASSES`)."""
-    out = []
-    for ref in SECTION_CLASSES[section]:
-        module, name = ref.split(':')
-        out.append(getattr(importlib.import_module(module), name))
-    return tuple(out)
+    return SECTION_CLASSES[section]
 
 
 def section_defaults(section: str) -> dict[str, Any]:

@@ -50,12 +50,11 @@ nodes' sim-time subscription is remapped with ``-r /clock:=/NS/clock``, as run_m
 --namespace does). ``sensor_reliability: best_effort`` publishes /odom and /speed_through_water
 best effort, as a sensor driver with sensor-data QoS does (/ground_truth stays reliable: it is
 the record of the truth, not a sensor). It is a managed node
-(ship_common.lifecycle): inactive, it does not step (the state holds) and its start gate waits.
+(ship_ros.lifecycle): inactive, it does not step (the state holds) and its start gate waits.
 """
 
 import math
 import time
-from dataclasses import dataclass
 from typing import Any
 
 from nav_msgs.msg import Odometry
@@ -65,65 +64,24 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Bool, Float64, String
 
-from ship_common.lifecycle import ManagedNode
-from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
-                                      ParamBinding, run_node, STEADY, STEP_DEPTH, WARN)
-from ship_common.params import param, ParameterError, validate_fields
-from ship_common.qos_watch import QosWatch
-from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_odometry_covariance,
-                                         float64_msg)
+from ship_ros.lifecycle import ManagedNode
+from ship_ros.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
+                                   ParamBinding, run_node, STEADY, STEP_DEPTH, WARN)
+from ship_common.params import ParameterError
+from ship_ros.qos_watch import QosWatch
+from ship_ros.ros_conversions import (fill_clock, fill_odometry, fill_odometry_covariance,
+                                      float64_msg)
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import advance, GovernorState, initial_state, ShipParams
 from ship_sim.plants import make_plant
 from ship_sim.sensors import Measured, SeaModel, SeaSampler, SensorParams
+from ship_sim.settings import SimNodeSettings
 from ship_sim.start_gate import (gate_step, GateInputs, GateSettings, GateState, RUNNING,
                                  WAITING, waiting_for)
 from ship_sim.waves import WaveParams
 
 #: Wall seconds between two log lines of a sim whose start gate is still waiting.
 GATE_LOG_PERIOD = 5.0
-
-
-@dataclass(frozen=True)
-class SimNodeSettings:
-    """Node-level settings of ship_sim."""
-
-    # mode, real_time_factor and control_period set the stepping timer and the time base at
-    # start-up: read-only (a run-time change would be accepted and ignored, or stall the run).
-    mode: str = param('lockstep', 'Time mode: lockstep or realtime',
-                      choices=('lockstep', 'realtime'), read_only=True)
-    real_time_factor: float = param(1.0, 'Realtime mode: sim seconds per wall second', '1',
-                                    0.0, 1000.0, low_open=True, read_only=True)
-    control_period: float = param(0.1, 'Control period: the sim publishes a state each period',
-                                  's', 0.0, 10.0, low_open=True, read_only=True)
-    clock_publish_period: float = param(
-        1.0, 'Sim time between two /clock messages (0: with every state); message stamps '
-        'carry the time of the data', 's', 0.0, 3600.0)
-    lockstep_timeout: float = param(2.0, 'Lockstep: wall time to wait for /rudder_cmd', 's',
-                                    0.0, 3600.0, low_open=True)
-    lockstep_min_subscribers: int = param(3, 'Lockstep: /odom subscribers to wait for before '
-                                          'the first state', '1', 0, 100)
-    start_delay: float = param(0.5, 'Wall time between the graph being ready and the first '
-                               'state (lets the rest of the chain connect)', 's', 0.0, 60.0)
-    wait_for_recorder: bool = param(False, 'Lockstep: also wait for /recorder_ready before '
-                                    'the first state (run_mission sets it when recording)')
-    time_limit: float = param(
-        0.0, 'Sim time at which the sim halts, at the first state published at or after it '
-        '(0: never); run_mission sets the mission time limit, so that the run ends at the '
-        'state the in-process runner ends at', 's', 0.0, 1e9)
-    halt_on_mission_complete: bool = param(True, 'Stop stepping once /mission_complete is '
-                                           'true or /mission_failed not empty, so a recording '
-                                           'ends at the final state')
-    frame_id: str = param('map', 'World frame of /odom (ENU)')
-    child_frame_id: str = param('base_link', 'Body frame of /odom twist (FLU)')
-    sensor_reliability: str = param(
-        'reliable', 'Reliability of the /odom and /speed_through_water publishers: reliable, or '
-        'best_effort as a sensor driver with sensor-data QoS publishes (REP 2003)',
-        choices=('reliable', 'best_effort'), read_only=True)
-
-    def __post_init__(self) -> None:
-        """Validate every field."""
-        validate_fields(self)
 
 
 class ShipSimNode(ManagedNode):

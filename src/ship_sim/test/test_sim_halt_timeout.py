@@ -9,7 +9,7 @@ from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, Float64, String
 
-from ship_common.node_support import LATCHED, WARN
+from ship_ros.node_support import LATCHED, WARN
 from ship_sim.node import ShipSimNode
 from ship_testing.node_harness import RosHarness
 

@@ -11,7 +11,7 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, Float64
 
 from ship_common.frames import yaw_from_quaternion
-from ship_common.node_support import LATCHED
+from ship_ros.node_support import LATCHED
 from ship_sim.node import ShipSimNode
 from ship_testing.node_harness import RosHarness
 

@@ -17,8 +17,8 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
 from ship_common.domains import claim_domain_id, release_domain_id
-from ship_common.node_support import make_executor
-from ship_common.service_call import call_service
+from ship_ros.node_support import make_executor
+from ship_ros.service_call import call_service
 
 #: The default deadline of every wait [s]: one only a hung node reaches.
 HANG_S = 60.0
@@ -91,7 +91,7 @@ class RosHarness:
         """
         Call a service from the probe, resent while no answer comes; None past ``timeout``.
 
-        :func:`ship_common.service_call.call_service`: a first answer can be lost while the
+        :func:`ship_ros.service_call.call_service`: a first answer can be lost while the
         server has not yet discovered the probe; ``settled`` says whether a request whose
         answer was lost took effect (then its return value is the response).
         """

@@ -8,7 +8,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from ship_common import domains
-from ship_common.node_support import ParamBinding
+from ship_ros.node_support import ParamBinding
 from ship_common.params import param, ParameterError, validate_fields
 from ship_testing.node_harness import RosHarness
 

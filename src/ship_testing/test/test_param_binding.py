@@ -6,7 +6,7 @@ import pytest
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from ship_common.node_support import ParamBinding
+from ship_ros.node_support import ParamBinding
 from ship_common.params import param, ParameterError, validate_fields
 from ship_testing.node_harness import RosHarness
 

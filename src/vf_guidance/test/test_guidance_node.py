@@ -9,7 +9,7 @@ from nav_msgs.msg import Odometry
 from rclpy.parameter import Parameter
 from std_msgs.msg import Float64
 
-from ship_common.ros_conversions import fill_odometry, fill_path_reference
+from ship_ros.ros_conversions import fill_odometry, fill_path_reference
 from ship_testing.node_harness import RosHarness
 from vf_guidance.node import GuidanceNode
 

@@ -11,7 +11,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Float64
 
 from ship_common.qos import incompatibility, wants_best_effort
-from ship_common.ros_conversions import fill_odometry, fill_path_reference
+from ship_ros.ros_conversions import fill_odometry, fill_path_reference
 from ship_testing.node_harness import RosHarness
 from vf_guidance.node import GuidanceNode
 

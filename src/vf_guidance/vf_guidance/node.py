@@ -3,7 +3,7 @@ vf_guidance node: the time-varying vector-field law, eqs. (6), (13) and (43), or
 
 Subscribes (relative names: ``-r __ns:=/NS`` moves them to ``/NS/...``)
     ``/odom`` (nav_msgs/Odometry): pose in ``map`` (ENU), velocity over ground in ``base_link``;
-    reliable or best effort as ``odom_reliability`` says (``auto``: ship_common.qos_watch).
+    reliable or best effort as ``odom_reliability`` says (``auto``: ship_ros.qos_watch).
     ``/path_reference`` (geometry_msgs/PoseStamped): path-tangential frame, same stamp.
 Publishes
     ``/heading_ref`` (std_msgs/Float64): desired heading psi_d of eq. (43) as an ENU yaw
@@ -15,7 +15,7 @@ Publishes
 
 Each path reference is paired with the odometry of the same stamp, whatever order they arrive
 in, so that the law uses one consistent instant. Inputs that no core can use are dropped and
-counted on /diagnostics with the reason (:mod:`ship_common.ros_conversions`: NaN, a zero
+counted on /diagnostics with the reason (:mod:`ship_ros.ros_conversions`: NaN, a zero
 quaternion, a position beyond 1e7 m; a non-unit quaternion is normalised and counted), and so
 is odometry whose stamp goes backwards or jumps more than ``max_step`` ahead
 (:mod:`ship_common.stamp_guard`); a non-finite result of the law is never published. When
@@ -36,12 +36,11 @@ Services (std_srvs/Trigger) ``~/pause`` and ``~/resume`` (``/vf_guidance/pause``
 ``/vf_guidance/resume``): paused, no heading reference is published, the latched
 ``/guidance_paused`` (std_msgs/Bool) is true, and the autopilot holds the rudder amidships at
 once (it listens to /guidance_paused, so it need not wait for its input timeout). The services
-keep 1000 requests (``ship_common.node_support.SERVICE_QOS``), so each request of a burst is
-answered. It is a managed node (ship_common.lifecycle): inactive, it behaves as paused.
+keep 1000 requests (``ship_ros.node_support.SERVICE_QOS``), so each request of a burst is
+answered. It is a managed node (ship_ros.lifecycle): inactive, it behaves as paused.
 """
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 from geometry_msgs.msg import PoseStamped
@@ -51,40 +50,18 @@ from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger
 
 from ship_common.inputs import DataClock, is_stale, StampPairer
-from ship_common.lifecycle import ManagedNode
-from ship_common.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED,
-                                      OK, ParamBinding, run_node, SERVICE_QOS, STEADY, WARN)
-from ship_common.params import param, validate_fields
-from ship_common.qos import RELIABILITY_CHOICES
-from ship_common.qos_watch import QosWatch
-from ship_common.ros_conversions import (float64_msg, heading_to_topic, Measurement,
-                                         MessageRefused, odometry_to_measurement,
-                                         path_reference_to_ned, PathPose,
-                                         quaternion_normalised)
+from ship_ros.lifecycle import ManagedNode
+from ship_ros.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED,
+                                   OK, ParamBinding, run_node, SERVICE_QOS, STEADY, WARN)
+from ship_ros.qos_watch import QosWatch
+from ship_ros.ros_conversions import (float64_msg, heading_to_topic, Measurement,
+                                      MessageRefused, odometry_to_measurement,
+                                      path_reference_to_ned, PathPose,
+                                      quaternion_normalised)
 from ship_common.stamp_guard import StampGuard
 from vf_guidance.guidance import (check_theta, guidance, GuidanceParams,
                                   initial_guidance_state)
-
-
-@dataclass(frozen=True)
-class GuidanceNodeSettings:
-    """Node-level settings of vf_guidance."""
-
-    odom_timeout: float = param(1.0, 'Odometry older than this (sim time) is stale', 's',
-                                0.0, 3600.0, low_open=True)
-    max_step: float = param(1.0, 'Longest accepted step between odometry stamps (10 control '
-                            'periods of 0.1 s, the default odom_timeout: a longer gap means '
-                            'the odometry went stale in between); odometry stamped further '
-                            'ahead, or going backwards, is dropped', 's', 0.0, 3600.0,
-                            low_open=True)
-    odom_reliability: str = param('auto', 'Reliability of the odometry subscription: auto '
-                                  '(reliable, best effort once a best-effort publisher '
-                                  'appears), reliable or best_effort', choices=RELIABILITY_CHOICES,
-                                  read_only=True)
-
-    def __post_init__(self) -> None:
-        """Validate every field."""
-        validate_fields(self)
+from vf_guidance.settings import GuidanceNodeSettings
 
 
 class GuidanceNode(ManagedNode):

@@ -17,9 +17,9 @@ from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message, serialize_message
 
 from ship_common.cdr_peek import header_and_sequence_length, NotCdr
-from ship_common.node_support import LATCHED
+from ship_ros.node_support import LATCHED
 from ship_common.params import ParameterError
-from ship_common.ros_conversions import fill_path
+from ship_ros.ros_conversions import fill_path
 from waypoint_manager import diag_keys as K
 from waypoint_manager.path import PathParams, waypoints_verdict
 

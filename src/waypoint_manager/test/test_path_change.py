@@ -10,8 +10,8 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Bool
 
 from ship_common.frames import yaw_from_quaternion
-from ship_common.node_support import LATCHED
-from ship_common.ros_conversions import fill_odometry, fill_path
+from ship_ros.node_support import LATCHED
+from ship_ros.ros_conversions import fill_odometry, fill_path
 from waypoint_manager import diag_keys as K
 
 #: (0, 0) -> (0 N, 50 E) -> (40 N, 50 E): east 50 m, then north 40 m.

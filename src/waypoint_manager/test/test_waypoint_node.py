@@ -9,8 +9,8 @@ from rclpy.parameter import Parameter
 from std_msgs.msg import Bool
 
 from ship_common.frames import yaw_from_quaternion
-from ship_common.node_support import LATCHED
-from ship_common.ros_conversions import fill_odometry
+from ship_ros.node_support import LATCHED
+from ship_ros.ros_conversions import fill_odometry
 
 
 def test_latched_path_in_map_frame(h):

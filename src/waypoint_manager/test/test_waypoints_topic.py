@@ -9,8 +9,8 @@ from nav_msgs.msg import Odometry, Path
 from std_msgs.msg import Bool, Float64, String
 
 from ship_common.angles import wrap_to_pi
-from ship_common.node_support import LATCHED
-from ship_common.ros_conversions import fill_odometry, fill_path
+from ship_ros.node_support import LATCHED
+from ship_ros.ros_conversions import fill_odometry, fill_path
 from waypoint_manager import diag_keys as K
 
 

@@ -1,5 +1,1 @@
 """Waypoint manager: the path and the ship's place on it."""
-
-from ship_common.interrupts import restore_ignored_sigint
-
-restore_ignored_sigint()     # first: a SIGINT inherited as ignored is not lost during imports

@@ -39,17 +39,16 @@ Publishes
 
 Topic names are relative: ``-r __ns:=/NS`` moves them to ``/NS/...``. /odom and
 /speed_through_water are subscribed reliable or best effort as ``odom_reliability`` and
-``speed_through_water_reliability`` say (``auto``: ship_common.qos_watch). It is a managed node
-(ship_common.lifecycle): inactive, it publishes no path reference (the guidance then publishes no
+``speed_through_water_reliability`` say (``auto``: ship_ros.qos_watch). It is a managed node
+(ship_ros.lifecycle): inactive, it publishes no path reference (the guidance then publishes no
 heading reference and the autopilot holds the rudder amidships once its input goes stale).
 
 Odometry no core can use (NaN or inf, a zero quaternion, a position beyond 1e7 m; see
-:mod:`ship_common.ros_conversions`) is dropped (no reference is published for it) and counted
+:mod:`ship_ros.ros_conversions`) is dropped (no reference is published for it) and counted
 on /diagnostics with the reason.
 """
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
@@ -62,54 +61,24 @@ from std_msgs.msg import Bool, Float64, String
 
 from ship_common.cdr_peek import header_and_sequence_length, NotCdr
 from ship_common.inputs import DataClock, is_stale
-from ship_common.lifecycle import ManagedNode
-from ship_common.node_support import (Diagnostics, ERROR, fast_publisher, LATCHED, OK,
-                                      ParamBinding, run_node, WARN)
-from ship_common.params import param, validate_fields
-from ship_common.qos import RELIABILITY_CHOICES
-from ship_common.qos_watch import QosWatch
-from ship_common.ros_conversions import (fill_path, fill_path_reference, fill_vector_ned,
-                                         MessageRefused, odometry_to_measurement,
-                                         path_to_points_ned)
+from ship_ros.lifecycle import ManagedNode
+from ship_ros.node_support import (Diagnostics, ERROR, fast_publisher, LATCHED, OK,
+                                   ParamBinding, run_node, WARN)
+from ship_ros.qos_watch import QosWatch
+from ship_ros.ros_conversions import (fill_path, fill_path_reference, fill_vector_ned,
+                                      MessageRefused, odometry_to_measurement,
+                                      path_to_points_ned)
 from waypoint_manager import diag_keys as K
 from waypoint_manager.current_observer import ObserverParams
 from waypoint_manager.mission_check import (CheckParams, CheckState, INFEASIBLE,
                                             leg_directions, LoopState, mission_check, SLOW)
-from waypoint_manager.path import (check_waypoint_count, make_path, MAX_WAYPOINTS_LIMIT,
-                                   PathParams, PathState, sample_step_within)
+from waypoint_manager.path import (check_waypoint_count, make_path, PathParams, PathState,
+                                   sample_step_within)
+from waypoint_manager.settings import WaypointNodeSettings
 
 #: /waypoints: reliable and volatile, so both volatile and transient-local publishers match.
 WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                            durability=DurabilityPolicy.VOLATILE)
-
-
-@dataclass(frozen=True)
-class WaypointNodeSettings:
-    """Node-level settings of waypoint_manager."""
-
-    path_sample_step: float = param(0.5, 'Spacing of the points published on /path', 'm',
-                                    0.0, 100.0, low_open=True)
-    path_max_points: int = param(20000, 'Most points on /path (1.4 MB; about 1 s to build and '
-                                 'serialize on a busy 2-core machine); a finer '
-                                 'path_sample_step is coarsened to fit', '1', 100, 20000)
-    max_waypoints: int = param(1000, 'Most waypoints taken from /waypoints or waypoints_ned; a '
-                               'longer /waypoints is refused before it is deserialized', '1',
-                               2, MAX_WAYPOINTS_LIMIT)
-    frame_id: str = param('map', 'World frame of /path and /path_reference (ENU)')
-    speed_through_water_timeout: float = param(
-        1.0, 'A /speed_through_water older than this (sim time) is not used: the observer '
-        'assumes assumed_speed_through_water', 's', 0.0, 3600.0, low_open=True)
-    odom_reliability: str = param('auto', 'Reliability of the odometry subscription: auto '
-                                  '(reliable, best effort once a best-effort publisher '
-                                  'appears), reliable or best_effort', choices=RELIABILITY_CHOICES,
-                                  read_only=True)
-    speed_through_water_reliability: str = param(
-        'auto', 'Reliability of the /speed_through_water subscription (as odom_reliability)',
-        choices=RELIABILITY_CHOICES, read_only=True)
-
-    def __post_init__(self) -> None:
-        """Validate every field."""
-        validate_fields(self)
 
 
 class WaypointManagerNode(ManagedNode):

@@ -34,7 +34,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
 from ship_common import interrupts
-from ship_common.executor import LeanExecutor
+from ship_ros.executor import LeanExecutor
 from ship_common.params import check_value, coerce, ParameterError, Spec
 
 T = TypeVar('T')
@@ -338,7 +338,7 @@ class Diagnostics:
 
 def make_executor(context: Any = None) -> Any:
     """
-    Return the executor the nodes spin in: :class:`ship_common.executor.LeanExecutor`.
+    Return the executor the nodes spin in: :class:`ship_ros.executor.LeanExecutor`.
 
     ``VF_EXECUTOR=rclpy`` picks rclpy's SingleThreadedExecutor instead (to compare). rclpy
     7.1.6's experimental EventsExecutor was measured and rejected: our nodes spun at 100 % CPU

@@ -2,7 +2,7 @@
 
 from types import SimpleNamespace
 
-from ship_common.qos_watch import _endpoint, UNDISCOVERED
+from ship_ros.qos_watch import _endpoint, UNDISCOVERED
 
 
 def test_a_known_node_is_named_with_its_namespace():

@@ -20,34 +20,22 @@ publishers, subscriptions and timers) and looks at ``self.active`` before it out
 
 ``autostart`` (default true) configures and activates in the constructor, so a node started by
 hand with ``ros2 run`` comes up active, and a refused parameter still ends it with exit code 2
-(ship_common.node_support.run_node). ``-p autostart:=false`` leaves it unconfigured for a
+(ship_ros.node_support.run_node). ``-p autostart:=false`` leaves it unconfigured for a
 supervisor (run_mission drives the transitions).
 """
 
-from dataclasses import dataclass
 from typing import Any
 
 from rclpy.exceptions import ParameterException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
 
-from ship_common.params import param, ParameterError, validate_fields
+from ship_common.node_settings import LifecycleSettings
+from ship_common.params import ParameterError
 
 RCLError = _rclpy.RCLError
 SUCCESS = TransitionCallbackReturn.SUCCESS
 FAILURE = TransitionCallbackReturn.FAILURE
-
-
-@dataclass(frozen=True)
-class LifecycleSettings:
-    """Start-up of a managed node."""
-
-    autostart: bool = param(True, 'Configure and activate at start-up (false: wait for a '
-                            'supervisor to drive the lifecycle transitions)', read_only=True)
-
-    def __post_init__(self) -> None:
-        """Validate every field."""
-        validate_fields(self)
 
 
 class ManagedNode(LifecycleNode):
@@ -56,7 +44,7 @@ class ManagedNode(LifecycleNode):
     def __init__(self, node_name: str, **kwargs: Any) -> None:
         """Create the node; configure and activate it now unless ``autostart`` is false."""
         super().__init__(node_name, **kwargs)
-        from ship_common.node_support import ParamBinding
+        from ship_ros.node_support import ParamBinding
         for srv in self.services:
             if srv.srv_name.endswith('/change_state'):
                 srv.callback = self._guarded(srv.callback)
@@ -95,7 +83,7 @@ class ManagedNode(LifecycleNode):
         """Run :meth:`setup`; a refused parameter fails the transition with the reason."""
         if self.configured:
             return SUCCESS
-        from ship_common.node_support import binding_count, drop_bindings
+        from ship_ros.node_support import binding_count, drop_bindings
         mark = binding_count(self)
         try:
             self.setup()

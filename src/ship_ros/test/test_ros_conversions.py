@@ -1,4 +1,4 @@
-"""Unit tests of ship_common.ros_conversions: refusals, normalisation, float casts on the wire."""
+"""Unit tests of ship_ros.ros_conversions: refusals, normalisation, float casts on the wire."""
 
 import math
 
@@ -9,10 +9,10 @@ from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import Float64
 
 from ship_common.frames import yaw_from_quaternion
-from ship_common.ros_conversions import (fill_clock, fill_odometry, fill_path, fill_path_reference,
-                                         float64_msg, MAX_POSITION_M, MessageRefused,
-                                         odometry_to_measurement, path_reference_to_ned,
-                                         quaternion_normalised)
+from ship_ros.ros_conversions import (fill_clock, fill_odometry, fill_path, fill_path_reference,
+                                      float64_msg, MAX_POSITION_M, MessageRefused,
+                                      odometry_to_measurement, path_reference_to_ned,
+                                      quaternion_normalised)
 
 
 def _wire(msg):

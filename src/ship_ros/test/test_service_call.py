@@ -4,7 +4,7 @@ import itertools
 
 from std_srvs.srv import Trigger
 
-from ship_common.service_call import call_service
+from ship_ros.service_call import call_service
 
 
 class FakeFuture:
@@ -63,7 +63,7 @@ class FakeClock:
 
 def run(monkeypatch, client, timeout, **kw):
     clock = FakeClock()
-    monkeypatch.setattr('ship_common.service_call.time.monotonic', lambda: clock.now)
+    monkeypatch.setattr('ship_ros.service_call.time.monotonic', lambda: clock.now)
     node = FakeNode(client)
     res = call_service(node, clock.spin, Trigger, 'x', Trigger.Request(), timeout, **kw)
     assert node.destroyed == 1

@@ -12,8 +12,8 @@ from rcl_interfaces.srv import SetParameters
 from std_msgs.msg import Float64
 from std_srvs.srv import Trigger
 
-from ship_common.executor import LeanExecutor
-from ship_common.node_support import make_executor
+from ship_ros.executor import LeanExecutor
+from ship_ros.node_support import make_executor
 
 
 @pytest.fixture

@@ -7,7 +7,7 @@ offered and requested policies, :func:`ship_common.qos.incompatibility`). An inc
 never matches and DDS says nothing; the watch says it: a WARN status ``<node>: qos`` on
 /diagnostics naming both endpoints and both sides' policies, and a log line. It reads the graph
 instead of registering rclpy's incompatible-QoS event handlers, which cost a waitable per
-entity on every spin of the per-step chain (ship_common.node_support, fast_publisher).
+entity on every spin of the per-step chain (ship_ros.node_support, fast_publisher).
 
 :meth:`QosWatch.sensor_subscription` makes a subscription for a sensor-like input (/odom,
 /speed_through_water) whose reliability a node parameter chooses (``auto``, ``reliable``,
