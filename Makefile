@@ -18,7 +18,7 @@ lint: build
 	scripts/with_env.sh python -m pytest -q test/test_style.py
 
 docs: build
-	scripts/with_env.sh python -m ship_lab.doc_tables --write
+	scripts/with_env.sh python tools/doc_tables.py --write
 
 clean:
 	rm -rf build install log out

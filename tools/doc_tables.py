@@ -7,9 +7,10 @@ A generated table sits between two markers in a Markdown file::
     ...
     <!-- END GENERATED: topics -->
 
-``doc_tables --write`` (``python -m ship_lab.doc_tables --write``) rewrites every such block
-from its source; ``--check`` (what ``test/test_docs.py`` runs) exits 1 and names the blocks
-that differ, so a table cannot drift from the code. The sources:
+``python tools/doc_tables.py --write`` (``make docs``) rewrites every such block from its
+source; ``--check`` (what ``test/test_docs.py`` runs) exits 1 and names the blocks that differ,
+so a table cannot drift from the code. A developer tool, not part of any package: it imports
+the installed packages, so run it through ``scripts/with_env.sh``. The sources:
 
 * ``topics``, ``nodes``: :mod:`ship_common.registry`, the one list of topics and nodes;
 * ``qos``: the QoS of each topic, from the same registry (``TopicSpec.qos``);
@@ -144,8 +145,8 @@ def generator(name: str) -> Callable[[], str] | None:
 
 
 def markdown_files(root: str) -> list[str]:
-    """Return README.md and every docs/*.md below ``root``."""
-    files = [os.path.join(root, 'README.md')]
+    """Return README.md, CHANGELOG.md and every docs/*.md below ``root``."""
+    files = [os.path.join(root, 'README.md'), os.path.join(root, 'CHANGELOG.md')]
     files += sorted(glob.glob(os.path.join(root, 'docs', '*.md')))
     return [f for f in files if os.path.isfile(f)]
 
@@ -184,14 +185,8 @@ def stale_blocks(root: str) -> list[str]:
 
 
 def default_root() -> str:
-    """Return the source checkout this module is in (README.md beside src/), or the cwd."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    for up in range(2, 7):
-        cand = os.path.normpath(os.path.join(here, *(['..'] * up)))
-        if os.path.isfile(os.path.join(cand, 'README.md')) and os.path.isdir(
-                os.path.join(cand, 'src')):
-            return cand
-    return os.getcwd()
+    """Return the checkout this tool is in (the folder above tools/)."""
+    return os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -206,7 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.check:
         stale = stale_blocks(root)
         for s in stale:
-            print('doc_tables: stale %s (run: python -m ship_lab.doc_tables --write)' % s,
+            print('doc_tables: stale %s (run: python tools/doc_tables.py --write)' % s,
                   file=sys.stderr)
         return 1 if stale else 0
     cache: dict[str, str] = {}
