@@ -149,8 +149,8 @@ def test_the_notebook_rules_catch_what_they_are_for():
     lines = ['see issue 15', 'Issues #3', 'Done when it passes', 'the Done-when item',
              'at 08:47 UTC', '05:08-05:12 UTC']
     assert all(NOTEBOOK.search(s) for s in lines)
-    assert not any(NOTEBOOK.search(s) for s in ['the issue of speed', '08:47 sim time',
-                                                 'a 1:100 model'])
+    prose = ['the issue of speed', '08:47 sim time', 'a 1:100 model']
+    assert not any(NOTEBOOK.search(s) for s in prose)
     commits = {'abc1234', 'abc1234' + '0' * 33}
     assert names_a_commit('abc1234', commits) and names_a_commit('abc12340', commits)
     assert not names_a_commit('deadbee', commits)
