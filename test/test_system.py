@@ -1,10 +1,11 @@
 """
-System tests: real processes talking over DDS (issues 3 and 4).
+System tests: real processes talking over DDS.
 
 Two lockstep missions run once for the module: paper_straight over its first three legs and
 paper_curved over its first three segments, each recorded to a bag (ILOS in a cross current
 through a leg switch runs in test_ros_integration, as one of two namespaced vessels); the
-tests compare them with the in-process runner and with rosbag2's
+tests compare them with the in-process runner (the straight one with a node stalled in it:
+test/stall.py) and with rosbag2's
 conventions (and Foxglove's and rosbags' readers), and check what happens to bad bags, a
 killed node and `ros2 run`. Every process runs with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 (scripts/with_env.sh, and run_mission claims its own ROS_DOMAIN_ID).
@@ -33,6 +34,7 @@ from ship_mission.metrics import compute_metrics
 from ship_mission.suite_config import load_config
 
 from ship_common.registry import every_step_topics
+from stall import run_with_a_stall
 
 # One message per state; /shaft_speed is published per step between two states (one fewer).
 PER_STEP = tuple(t for t in every_step_topics() if t != '/shaft_speed')
@@ -123,16 +125,27 @@ def missions(tmp_path_factory):
     # runs to completion, so that the sim halts and the bag ends cleanly (a stop at a time
     # limit cuts the last states unevenly). One after the other: the missions are CPU-bound
     # (1.7 cores each), so three at once saved only 9 % and loaded the end of each run.
+    # The straight one has vf_guidance stopped in it for longer than the sim's lockstep timeout
+    # (test/stall.py): its equality with the in-process runner also shows that the sim waits
+    # for the command of each state.
     for key, scenario in (('straight', straight_scenario(str(base))),
                           ('curved', curved_scenario(str(base)))):
         bag = str(base / key)
         t0 = time.monotonic()
-        proc = run(['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario', scenario,
-                    '--bag', bag, '--quiet'])
+        cmd = ['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario', scenario, '--bag',
+               bag, '--quiet']
+        proc = run_with_a_stall(cmd, ENV) if key == 'straight' else run(cmd)
         out[key] = {'bag': bag, 'proc': proc, 'wall': time.monotonic() - t0,
                     'scenario': scenario}
         print(key, '%.1f s' % out[key]['wall'], proc.stdout, proc.stderr)
     return out
+
+
+def test_the_straight_mission_had_a_node_stalled_in_it(missions):
+    proc = missions['straight']['proc']
+    assert proc.waited, (proc.stopped_at, proc.stdout, proc.stderr)
+    # Well before its end (2813 states in-process), so that states followed the stall.
+    assert 1.0 < proc.stopped_at < 250.0, proc.stopped_at
 
 
 def test_missions_complete_over_dds(missions):

@@ -229,9 +229,9 @@ def default_stall_timeout(mode: str, real_time_factor: float, control_period: fl
     """
     Wall time [s] without sim-time progress that ends a mission, when none is given.
 
-    A lockstep sim steps on its own after ``lockstep_timeout`` (2 s) without a command once it
-    has one, so only a frozen chain stops sim time: 30 s. Realtime: 30 s or 10 control periods
-    of wall time, whichever is longer.
+    A lockstep sim waits for the command of each state (a node that stalls for a moment is
+    waited for, and the run stays exact); a chain frozen for 30 s ends the mission. Realtime:
+    30 s or 10 control periods of wall time, whichever is longer.
     """
     if mode == 'realtime':
         return max(30.0, 10.0 * control_period / real_time_factor)

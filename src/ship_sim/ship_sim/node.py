@@ -40,8 +40,13 @@ Modes
     every per-step publisher, this node's included, has matched every subscription of its
     topic, as each reports on ``/step_matched``; so no first message is lost).
     Until the first command arrives it republishes the initial state every
-    ``lockstep_timeout`` (wall) seconds; afterwards a missing command makes it warn and step
-    with the last command, so a dead controller cannot freeze a run silently.
+    ``lockstep_timeout`` (wall) seconds. Afterwards a state is only ever stepped with its
+    own command: a command missing for ``lockstep_timeout`` means a stalled node, so the
+    sim warns, counts it (``lockstep_timeouts`` on /diagnostics) and goes on waiting.
+    Stepping on with the last command would leave the chain one state behind for good (the
+    late answer to state k would step state k+1), and republishing the state would make the
+    chain answer it twice. A node that never answers ends the mission at run_mission's
+    ``--stall-timeout``.
     ``realtime``: step on a wall-clock timer at ``control_period / real_time_factor`` with the
     latest command, as a real ship would.
 
@@ -304,12 +309,13 @@ class ShipSimNode(ManagedNode):
             self.clock_sent_ns = None     # and its /clock, for whoever joined late
             self.publish_state()
             return
-        self.get_logger().warn('no /rudder_cmd within %.1f s at t = %.1f s: stepping with the '
-                               'last command (%.3f rad)'
-                               % (s.lockstep_timeout, self.t_ns * 1e-9, self.cmd),
+        self.get_logger().warn('no /rudder_cmd within %.1f s at t = %.1f s: waiting for the '
+                               'command of this state (a node stalled?)'
+                               % (s.lockstep_timeout, self.t_ns * 1e-9),
                                throttle_duration_sec=5.0)
-        self.step()
-        self.publish_state()
+        self.diag.set(WARN, 'waiting for /rudder_cmd', sim_time_s=self.t_ns * 1e-9,
+                      steps=self.k, lockstep_timeouts=self.timeouts)
+        self.sent_at = now        # the next count a timeout later
 
     def realtime_tick(self) -> None:
         """Realtime mode: one step per tick with the latest command."""

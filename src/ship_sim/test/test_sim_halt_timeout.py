@@ -87,13 +87,15 @@ class Sim:
 
 
 def _goes_on(sim):
-    """One more state per command, a period on; and the watchdog steps without commands."""
+    """One more state per command, a period on; without a command the watchdog waits."""
     for _ in range(3):
         before = sim.last
         assert sim.command() == pytest.approx(before + PERIOD)
-    n, c = len(sim.odoms), len(sim.clocks)
-    # Three watchdog steps (one per timeout); the deadline only a hang reaches.
-    assert sim.h.spin_until(lambda: len(sim.odoms) >= n + 3 and len(sim.clocks) >= c + 3, 30.0)
+    node = sim.h.node
+    k, fired = node.k, node.timeouts
+    # Three watchdog firings (one per timeout; the deadline only a hang reaches), no step.
+    assert sim.h.spin_until(lambda: node.timeouts >= fired + 3, 30.0)
+    assert node.k == k
 
 
 def test_mission_complete_halts_the_sim_at_the_final_state():
@@ -156,27 +158,21 @@ def test_before_any_command_the_watchdog_republishes_the_initial_state():
         assert node.k == 0 and again <= node.timeouts
 
 
-def test_after_a_command_a_missing_one_steps_with_the_last_and_is_counted():
+def test_after_a_command_a_missing_one_is_waited_for_and_counted():
     with Sim() as sim:
-        republished = len(sim.odoms) - 1       # before the command (usually none)
         assert sim.command(0.1) == pytest.approx(PERIOD)
-        n = len(sim.odoms)                    # the commanded state is odoms[n - 1]
-        assert sim.h.spin_until(lambda: len(sim.odoms) >= n + 4, 30.0)
-        # Four states without a command, each a control period on and a timeout later.
-        got = sim.odoms[n - 1:n + 4]
-        assert [_stamp(o) for _, o in got] == pytest.approx([0.1, 0.2, 0.3, 0.4, 0.5])
-        # Never more often than once a timeout since the start (a loaded machine: fewer).
         node = sim.h.node
+        n, k, fired = len(sim.odoms), node.k, node.timeouts
+        assert sim.h.spin_until(lambda: node.timeouts >= fired + 3, 30.0)
+        # A state is only stepped with its own command: three timeouts, no step, no state
+        # published (stepping with the last command left the chain one state behind).
+        assert node.k == k == 1 and len(sim.odoms) == n
+        # Never more often than once a timeout since the start (a loaded machine: fewer).
         assert node.timeouts <= (time.monotonic() - node.wall_start) / TIMEOUT + 1
-        # Stepped with the last command (0.1 rad): the servo moves the rudder toward it at
-        # 23.3 deg/s (0.41 rad/s) after its 0.1 s lag, well off amidships by now.
-        assert 0.05 < sim.angles[-1].data <= 0.1 + 1e-9
-        # /diagnostics counts them: every step but the commanded one, plus any republishing
-        # of the initial state before the command; WARN once there are any.
-        assert sim.h.spin_until(lambda: any(int(v.get('lockstep_timeouts', 0)) >= 3
-                                            for _, _, v in sim.status()), 3.0)
-        running = [(lv, v) for lv, m, v in sim.status() if m == 'running']
-        for _, v in running:
-            assert int(v['lockstep_timeouts']) == int(v['steps']) - 1 + republished
-            assert float(v['rudder_cmd_rad']) == pytest.approx(0.1)
-        assert running[-1][0] == WARN
+        # /diagnostics says so, at WARN, with the count.
+        assert sim.h.spin_until(lambda: any(
+            lv == WARN and m == 'waiting for /rudder_cmd' and int(v['lockstep_timeouts']) >= 3
+            for lv, m, v in sim.status()), 30.0)
+        # The late command steps that state, one period on, with its own value.
+        assert sim.command(0.2) == pytest.approx(2 * PERIOD)
+        assert node.cmd == pytest.approx(0.2) and node.k == 2
