@@ -186,11 +186,13 @@ def test_a_best_effort_odometry_source_drives_a_mission_to_completion(tmp_path):
 class LiveSuite:
     """A realtime mission in the background, on the domain it claimed (read from its output)."""
 
-    def __init__(self, tmp_path):
+    def __init__(self, tmp_path, *extra):
         self.proc = subprocess.Popen(
             mission_cmd('paper_straight', '--mode', 'realtime', '--real-time-factor', '1',
-                        '--no-bag', '--log-dir', str(tmp_path)),
+                        '--log-dir', str(tmp_path), *(extra or ('--no-bag',))),
             env=ENV, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.out = self.err = ''
+        self.returncode = None
         first = self.proc.stdout.readline()
         assert 'ROS_DOMAIN_ID=' in first, (first, self.proc.stderr.read())
         self.domain = int(first.split('ROS_DOMAIN_ID=')[1].split(',')[0])
@@ -213,26 +215,34 @@ class LiveSuite:
             assert time.monotonic() < end and self.proc.poll() is None, (args, got)
 
     def close(self):
+        """Stop the mission (SIGINT); keep its exit status and output."""
+        if self.returncode is not None:
+            return
         if self.proc.poll() is None:
             self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.communicate(timeout=60)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.communicate()
+        try:
+            self.out, self.err = self.proc.communicate(timeout=60)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.out, self.err = self.proc.communicate()
+        self.returncode = self.proc.returncode
+
+
+def _suite_running(suite):
+    """Wait for evidence that the suite runs: the sim is active and stepping."""
+    end = time.monotonic() + HANG
+    while True:
+        got = suite.ros2('lifecycle', 'get', '/ship_sim')
+        if got.stdout.strip() == 'active [3]':
+            return
+        assert time.monotonic() < end and suite.proc.poll() is None, got
 
 
 @pytest.fixture
 def live(tmp_path):
     suite = LiveSuite(tmp_path)
     try:
-        # Evidence that the suite runs: the sim is active and stepping.
-        end = time.monotonic() + HANG
-        while True:
-            got = suite.ros2('lifecycle', 'get', '/ship_sim')
-            if got.stdout.strip() == 'active [3]':
-                break
-            assert time.monotonic() < end and suite.proc.poll() is None, got
+        _suite_running(suite)
         yield suite
     finally:
         suite.close()
@@ -306,6 +316,38 @@ def test_lifecycle_set_deactivates_the_autopilot_and_the_rudder_goes_amidships(l
     on = live.verb('lifecycle', 'set', '/heading_autopilot', 'activate')
     assert on.returncode == 0 and on.stdout == 'Transitioning successful\n'
     assert live.verb('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
+    # A parameter set from outside is taken (steering all but off), and like the
+    # transitions it is in run_mission's output.
+    low = live.verb('param', 'set', '/heading_autopilot', 'delta_max', '0.001')
+    assert low.returncode == 0, low.stderr
+    live.close()
+    said = [line for line in live.err.split('\n') if 'changed from outside' in line]
+    assert any('/heading_autopilot lifecycle: deactivating -> inactive' in line
+               for line in said), live.err
+    assert any('/heading_autopilot lifecycle: activating -> active' in line
+               for line in said), live.err
+    assert any('/heading_autopilot parameter: delta_max = 0.001' in line
+               for line in said), live.err
+    assert '3 changes from outside during the mission' in live.err
+
+
+def test_a_locked_suite_refuses_every_change_from_outside(tmp_path):
+    suite = LiveSuite(tmp_path, '--no-bag', '--locked')
+    try:
+        _suite_running(suite)
+        low = suite.verb('param', 'set', '/heading_autopilot', 'delta_max', '0.001')
+        assert low.returncode == 1 and 'locked' in low.stderr, (low.stdout, low.stderr)
+        off = suite.verb('lifecycle', 'set', '/heading_autopilot', 'deactivate')
+        assert off.returncode == 1, (off.stdout, off.stderr)
+        assert suite.verb('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
+        pause = suite.verb('service', 'call', '/vf_guidance/pause', 'std_srvs/srv/Trigger')
+        assert 'success=False' in pause.stdout and 'locked' in pause.stdout, pause.stdout
+        got = suite.verb('param', 'get', '/heading_autopilot', 'delta_max')
+        assert got.stdout == 'Double value is: %r\n' % load_config(
+            'paper_straight').autopilot.delta_max, got.stderr
+    finally:
+        suite.close()
+    assert 'changed from outside' not in suite.err, suite.err
 
 
 def _live_view_port(log_path, proc):

@@ -8,6 +8,16 @@ mix silently. In a namespace (run_mission --namespace) it watches that namespace
 nodes only, so two missions share a domain. It also drives the nodes' lifecycle transitions
 (:meth:`Monitor.transition`) for a managed start.
 
+Changes from outside. Once the mission is under way (the first state after the start, sim
+time > 0: the supervisor changes nothing after that), every change made to the suite by
+another process is a change from outside, and it is kept in :attr:`Monitor.changes` (as
+:class:`Change`) and published on ``outside_changes`` (std_msgs/String, JSON, transient
+local: the bag records it): a parameter set (``/parameter_events``, which rclpy publishes for
+every node), a lifecycle transition (each node's ``transition_event``), a pause or a resume of
+the guidance (``guidance_paused``), and a route on /waypoints (the waypoint manager's
+``waypoints_verdict``, accepted or refused). A locked suite (run_mission --locked) refuses
+them; what a node refuses changes nothing and is not listed.
+
 The per-step topics it watches (/odom for the sim time, /cross_track_error for the progress
 line) are taken serialized and only the fields it shows are read out of the bytes
 (:mod:`ship_common.cdr_peek`), and it spins in the nodes' executor
@@ -16,20 +26,23 @@ what a node costs, not the most CPU of its processes (measured: 1.6 ms per state
 rclpy's executor and whole messages, docs/benchmarks.md).
 """
 
+import json
 import time
-from typing import Any, Callable
+from typing import Any, Callable, NamedTuple
 
 import rclpy
-from diagnostic_msgs.msg import DiagnosticArray
-from lifecycle_msgs.msg import State, Transition
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from lifecycle_msgs.msg import State, Transition, TransitionEvent
 from lifecycle_msgs.srv import ChangeState, GetState
 from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import ParameterEvent, ParameterType
 from rclpy.node import Node
-from rclpy.qos import qos_profile_sensor_data
+from rclpy.qos import DurabilityPolicy, qos_profile_sensor_data, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import Bool, Float64, String
 
 from ship_common.cdr_peek import float64_value, header_stamp, NotCdr
+from ship_common.registry import NODES
 from ship_ros.executor import LeanExecutor
 from ship_ros.node_support import LATCHED
 from ship_ros.service_call import call_service
@@ -46,10 +59,48 @@ GOAL_STATE = {'configure': State.PRIMARY_STATE_INACTIVE, 'activate': State.PRIMA
               'shutdown': State.PRIMARY_STATE_FINALIZED}
 
 
+#: The primary lifecycle states (the others are transition states).
+PRIMARY_STATES = (State.PRIMARY_STATE_UNCONFIGURED, State.PRIMARY_STATE_INACTIVE,
+                  State.PRIMARY_STATE_ACTIVE, State.PRIMARY_STATE_FINALIZED)
+#: QoS of ``outside_changes``: every change kept for a late subscriber (the recorder).
+CHANGES_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class Change(NamedTuple):
+    """One change made to the suite from outside during a mission."""
+
+    t: float        #: sim time the supervisor had reached [s]
+    node: str       #: the node changed (fully qualified)
+    kind: str       #: parameter, lifecycle, pause or route
+    detail: str     #: what changed, for people
+
+    def line(self) -> str:
+        """One line for run_mission's output."""
+        return ('changed from outside at t = %.1f s: %s %s: %s'
+                % (self.t, self.node, self.kind, self.detail))
+
+
+def parameter_text(p: Any) -> str:
+    """``name = value`` of an rcl_interfaces/Parameter (arrays by their length)."""
+    v = p.value
+    simple = {ParameterType.PARAMETER_BOOL: 'bool_value',
+              ParameterType.PARAMETER_INTEGER: 'integer_value',
+              ParameterType.PARAMETER_DOUBLE: 'double_value',
+              ParameterType.PARAMETER_STRING: 'string_value'}
+    if v.type in simple:
+        return '%s = %r' % (p.name, getattr(v, simple[v.type]))
+    arrays = ('byte_array_value', 'bool_array_value', 'integer_array_value',
+              'double_array_value', 'string_array_value')
+    n = max(len(getattr(v, a)) for a in arrays)
+    return '%s = [%d values]' % (p.name, n)
+
+
 class Monitor:
     """A small rclpy node in the supervisor process (its own context)."""
 
-    def __init__(self, namespace: str = '') -> None:
+    def __init__(self, namespace: str = '',
+                 nodes: tuple[str, ...] = tuple(n.name for n in NODES)) -> None:
         self.context = rclpy.Context()
         rclpy.init(args=[], context=self.context,
                    signal_handler_options=SignalHandlerOptions.NO)
@@ -76,12 +127,58 @@ class Monitor:
         self.node.create_subscription(Float64, 'recorder_complete', self._recorded, LATCHED)
         self.sim_halted = False
         self.halt_time: float | None = None    # the sim's time at its halt [s], from its status
+        # Changes from outside (module docstring), from the first state past the start on.
+        self.changes: list[Change] = []
+        self.armed = False
+        prefix = self.namespace.rstrip('/') + '/'
+        self._suite = {prefix + n: n for n in nodes}
+        self.pub_changes = self.node.create_publisher(String, 'outside_changes', CHANGES_QOS)
+        self.node.create_subscription(ParameterEvent, '/parameter_events', self._param_event,
+                                      1000)
+        for n in nodes:
+            self.node.create_subscription(
+                TransitionEvent, '%s/transition_event' % n,
+                lambda msg, n=n: self._transition(prefix + n, msg), 100)
+        self.paused: bool | None = None
+        self.node.create_subscription(Bool, 'guidance_paused', self._paused, LATCHED)
+        self.node.create_subscription(DiagnosticStatus, 'waypoints_verdict', self._route,
+                                      LATCHED)
 
     def _odom(self, data: bytes) -> None:
         try:
             self.sim_time = to_seconds(*header_stamp(data))
         except NotCdr:
             pass        # not a state this node can read: the time stays where it was
+        self.armed = self.armed or self.sim_time > 0.0
+
+    def _change(self, node: str, kind: str, detail: str) -> None:
+        if not self.armed:
+            return
+        c = Change(self.sim_time, node, kind, detail)
+        self.changes.append(c)
+        self.pub_changes.publish(String(data=json.dumps(c._asdict())))
+
+    def _param_event(self, msg: ParameterEvent) -> None:
+        # Only values changed: declarations (new_parameters) come with a node's start.
+        if msg.node in self._suite and msg.changed_parameters:
+            self._change(msg.node, 'parameter',
+                         ', '.join(parameter_text(p) for p in msg.changed_parameters))
+
+    def _transition(self, node: str, msg: TransitionEvent) -> None:
+        # One per transition: the event that ends in a primary state (lifecycle_msgs/State).
+        if msg.goal_state.id in PRIMARY_STATES:
+            self._change(node, 'lifecycle', '%s -> %s' % (msg.start_state.label,
+                                                          msg.goal_state.label))
+
+    def _paused(self, msg: Bool) -> None:
+        was, self.paused = self.paused, bool(msg.data)
+        if was is not None and was != self.paused:
+            self._change(self.namespace.rstrip('/') + '/vf_guidance', 'pause',
+                         'guidance paused' if self.paused else 'guidance resumed')
+
+    def _route(self, msg: DiagnosticStatus) -> None:
+        self._change(msg.hardware_id or 'waypoint_manager', 'route',
+                     'a route on /waypoints: %s' % msg.message)
 
     def _cte(self, data: bytes) -> None:
         try:

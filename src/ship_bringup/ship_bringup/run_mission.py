@@ -59,13 +59,16 @@ def namespace_args(namespace: str) -> list[str]:
 
 
 def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | None = None,
-                 namespace: str = '', managed: bool = False) -> list[str]:
+                 namespace: str = '', managed: bool = False, locked: bool = False
+                 ) -> list[str]:
     """Command line of one suite node with the scenario file (and ship_sim's overrides)."""
     spec = node_spec(node)
     cmd = [processes.executable(spec.package, spec.executable), '--ros-args', '--params-file',
            scenario_path] + namespace_args(namespace)
     if managed:
         cmd += ['-p', 'autostart:=false']
+    if locked:
+        cmd += ['-p', 'locked:=true']
     if node == 'ship_sim':
         for key, value in (sim_params or {}).items():
             cmd += ['-p', '%s:=%s' % (key, value)]
@@ -340,6 +343,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument('--unmanaged', action='store_true',
                     help='start the nodes active (autostart), as ros2 run does, instead of '
                     'driving their lifecycle transitions (configure, then activate)')
+    ap.add_argument('--locked', action='store_true',
+                    help='the nodes refuse every change from outside while the mission runs '
+                    '(parameter sets, lifecycle transitions, pause and resume, new routes); '
+                    'without it such changes are taken, and reported')
     ap.add_argument('--quiet', action='store_true', help='no progress line')
     return ap.parse_args(argv)
 
@@ -402,7 +409,8 @@ def main(argv: list[str] | None = None) -> int:
         params_file = namespace_params_file(
             write_params_file(cfg, os.path.join(log_dir, 'params.yaml')), args.namespace)
         commands = [(node, node_command(node, params_file, sim_params, args.namespace,
-                                        managed=not args.unmanaged)) for node in SUITE_NODES]
+                                        managed=not args.unmanaged, locked=args.locked))
+                    for node in SUITE_NODES]
         if bag:
             recorder = recorder_command(bag, cfg.path, args.mode == 'lockstep', args.namespace)
             commands.insert(0, ('bag_recorder', recorder))
@@ -472,6 +480,11 @@ def main(argv: list[str] | None = None) -> int:
             monitor.close()
         for s, h in old.items():
             signal.signal(s, h)
+    if monitor is not None and monitor.changes:
+        print('run_mission: %d change%s from outside during the mission (listed above): '
+              'its results are not those of the scenario alone'
+              % (len(monitor.changes), '' if len(monitor.changes) == 1 else 's'),
+              file=sys.stderr)
     if bag and status in (0, 1) and os.path.isdir(bag):
         problem = bag_problem(bag)
         if problem:
@@ -514,6 +527,7 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
                     return report_dead(dead) if dead else stop(why)
     last_print = -1e9
     last_graph = -1e9
+    reported = 0        # changes from outside printed so far
     while True:
         monitor.spin(0.05)
         dead = [c for c in children if c.proc.poll() is not None]
@@ -527,6 +541,11 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             reason = publisher_fault(monitor.publisher_counts(), domain, args.namespace)
             if reason:
                 return stop(reason)
+        for change in monitor.changes[reported:]:
+            if tty:
+                print()
+            print('run_mission: %s' % change.line(), file=sys.stderr, flush=True)
+        reported = len(monitor.changes)
         line = monitor.progress_line()
         if tty:
             sys.stdout.write('\r' + line.ljust(100)[:100])

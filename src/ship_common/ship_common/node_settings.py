@@ -1,7 +1,8 @@
 """
 Settings every suite node shares (pure: no rclpy), beside each node's own settings module.
 
-* :class:`LifecycleSettings`: the start-up of a managed node (``ship_ros.lifecycle``);
+* :class:`LifecycleSettings`: the start-up of a managed node and its lock
+  (``ship_ros.lifecycle``);
 * :func:`reliability_param`: the one spec of a sensor subscription's reliability parameter
   (``odom_reliability`` and the like; the choices and their meaning: ``ship_common.qos``).
 """
@@ -22,10 +23,13 @@ def reliability_param(subscription: str = 'the odometry subscription') -> Any:
 
 @dataclass(frozen=True)
 class LifecycleSettings:
-    """Start-up of a managed node."""
+    """Start-up of a managed node, and whether it takes changes while active."""
 
     autostart: bool = param(True, 'Configure and activate at start-up (false: wait for a '
                             'supervisor to drive the lifecycle transitions)', read_only=True)
+    locked: bool = param(False, 'While active, refuse every change from outside: parameter '
+                         'sets, lifecycle transitions, pause and resume, new routes '
+                         '(run_mission --locked sets it)', read_only=True)
 
     def __post_init__(self) -> None:
         """Validate every field."""

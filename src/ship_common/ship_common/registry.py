@@ -108,6 +108,9 @@ TOPICS: tuple[TopicSpec, ...] = (
               'every node: how many subscriptions each of its per-step publishers has matched '
               '(JSON, latched; ship_ros.node_support.MatchedReport)', latched=True,
               recorded=False),
+    TopicSpec('/outside_changes', 'std_msgs/msg/String', '',
+              'run_mission: each change made to the suite from outside during a mission '
+              '(JSON: t, node, kind, detail; parameter, lifecycle, pause, route)', latched=True),
     TopicSpec('/recorder_complete', 'std_msgs/msg/Float64', 'bag_recorder',
               'sim time [s] of the latest state whose per-step answers have all reached the '
               'recorder (-1 before the first)', latched=True, recorded=False),

@@ -22,10 +22,20 @@ publishers, subscriptions and timers) and looks at ``self.active`` before it out
 hand with ``ros2 run`` comes up active, and a refused parameter still ends it with exit code 2
 (ship_ros.node_support.run_node). ``-p autostart:=false`` leaves it unconfigured for a
 supervisor (run_mission drives the transitions).
+
+``locked`` (default false, read-only; ``run_mission --locked`` sets it): while the node is
+active it refuses every change from outside, each with the reason ``locked: ...`` in the
+answer and in its log: a parameter set (``ros2 param set``, and so a new route on
+/waypoints, which the waypoint manager takes through its ``waypoints_ned`` parameter), a
+lifecycle transition (``ros2 lifecycle set``), and the guidance's ``~/pause`` and
+``~/resume`` (:meth:`ManagedNode.refuse_if_locked`). Stopping the process (SIGINT) still
+works: the lock guards the mission, not the machine. It is no access control: anyone on the
+domain can still publish on the nodes' topics (docs/ros_integration.md, DDS security).
 """
 
 from typing import Any
 
+from rcl_interfaces.msg import SetParametersResult
 from rclpy.exceptions import ParameterException
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.lifecycle import LifecycleNode, LifecycleState, TransitionCallbackReturn
@@ -52,15 +62,41 @@ class ManagedNode(LifecycleNode):
         self.configured = False
         self.configure_error: Exception | None = None
         self.lifecycle = ParamBinding(self, LifecycleSettings)
+        self.add_on_set_parameters_callback(self._refuse_locked_parameters)
         if self.lifecycle.value.autostart:
             self.trigger_configure()
             if not self.configured:
                 raise self.configure_error or ParameterError('', 'configure failed')
             self.trigger_activate()
 
+    @property
+    def locked(self) -> bool:
+        """True while the node is active with ``locked`` set: it refuses changes from outside."""
+        return self.active and self.lifecycle.value.locked
+
+    def refuse_if_locked(self, what: str) -> str:
+        """Return why ``what`` is refused while locked (and log it), or '' when it may go on."""
+        if not self.locked:
+            return ''
+        reason = ('locked: %s refuses %s while active (locked is set: run_mission --locked)'
+                  % (self.get_fully_qualified_name(), what))
+        self.get_logger().warn(reason)
+        return reason
+
+    def _refuse_locked_parameters(self, params: list) -> SetParametersResult:
+        names = ', '.join(p.name for p in params)
+        reason = self.refuse_if_locked('a change of %s' % (names or 'parameters'))
+        return SetParametersResult(successful=not reason, reason=reason)
+
     def _guarded(self, change_state: Any) -> Any:
         """Wrap ~/change_state: a transition not valid in the current state answers false."""
         def call(request: Any, response: Any) -> Any:
+            reason = self.refuse_if_locked('the lifecycle transition %s'
+                                           % (request.transition.label
+                                              or request.transition.id))
+            if reason:
+                response.success = False
+                return response
             try:
                 return change_state(request, response)
             except RCLError as exc:      # rclpy lets it out, which would end the node

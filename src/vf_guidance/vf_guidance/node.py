@@ -110,6 +110,10 @@ class GuidanceNode(ManagedNode):
 
     def _set_paused(self, paused: bool, res: Trigger.Response) -> Trigger.Response:
         """Pause or resume the heading reference; answer the Trigger service."""
+        reason = self.refuse_if_locked('~/pause' if paused else '~/resume')
+        if reason:
+            res.success, res.message = False, reason
+            return res
         was, self.paused = self.paused, paused
         self._publish_paused(paused or not self.active)
         res.success = True
