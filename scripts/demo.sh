@@ -11,5 +11,5 @@ for scenario in paper_straight paper_curved; do
     --bag "$out/bags/$scenario" --log-dir "$out/logs/$scenario"
 done
 "$env" ros2 run ship_lab analyze_bag "$out/bags/paper_straight" "$out/bags/paper_curved" \
-  --replay --json "$out/metrics.json" --plot "$out/figures" | tee "$out/metrics.txt"
+  --replay --json "$out/metrics.json" --out "$out/figures" | tee "$out/metrics.txt"
 echo "demo: output in $out (bags/, figures/, metrics.json, metrics.txt, logs/)"

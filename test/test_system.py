@@ -282,7 +282,7 @@ def test_bag_metrics_equal_the_in_process_metrics(missions):
 def test_analyze_bag_cli_writes_json_and_figures(missions, tmp_path):
     out = tmp_path / 'report'
     proc = run(['ros2', 'run', 'ship_lab', 'analyze_bag', missions['straight']['bag'],
-                missions['curved']['bag'], '--json', str(out / 'm.json'), '--plot',
+                missions['curved']['bag'], '--json', str(out / 'm.json'), '--out',
                 str(out)])
     assert proc.returncode == 0, proc.stderr
     import json

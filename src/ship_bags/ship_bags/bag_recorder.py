@@ -1,7 +1,7 @@
 """
 bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 
-``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--lockstep] [--ros-args ...]``
+``ros2 run ship_bags bag_recorder --out DIR [--scenario FILE] [--lockstep] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
 keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched; the
@@ -59,13 +59,13 @@ from ship_bags.bag_format import BagError
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_bags.cdr import decode_stamp_ns, message_class
 from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
-from ship_common import __version__
+from ship_common import __version__, cli
 from ship_ros.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
 from ship_common.params import ParameterError
 from ship_ros.qos_watch import QosWatch
 from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
                                   repeated_topics, step_topics)
-from ship_common.scenario import ScenarioError
+from ship_common.scenario import resolve_scenario, ScenarioError
 from ship_mission.suite_config import load_config
 
 #: topic -> (type, latched), from ship_common.registry
@@ -381,19 +381,32 @@ class BagRecorder(Node):
         super().destroy_node()
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser (the ROS arguments are removed before it)."""
+    ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
+    cli.add_out(ap, 'the bag, a folder to create', required=True, aliases=('--output',))
+    cli.add_scenario(ap, what='stored in the bag')
+    ap.add_argument('--lockstep', action='store_true', help='the sim runs in lockstep: every '
+                    'state must have every per-step answer for placement: exact')
+    return ap
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``ros2 run ship_bags bag_recorder``."""
     argv = sys.argv if argv is None else argv
-    ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
-    ap.add_argument('--output', required=True, help='bag folder to create')
-    ap.add_argument('--scenario', default=None, help='scenario file to store in the bag')
-    ap.add_argument('--lockstep', action='store_true', help='the sim runs in lockstep: every '
-                    'state must have every per-step answer for placement: exact')
+    ap = build_parser()
     args = ap.parse_args(remove_ros_args(argv)[1:])
+    cli.check_required(ap, args)
+    scenario = args.scenario
+    if scenario and not os.path.isfile(scenario):
+        try:
+            scenario = resolve_scenario(scenario)      # a name: its file
+        except ScenarioError:
+            pass                                       # refused below, as a missing file
     try:
-        return run_node(lambda: BagRecorder(args.output, args.scenario, args.lockstep), argv)
+        return run_node(lambda: BagRecorder(args.out, scenario, args.lockstep), argv)
     except (BagError, OSError) as exc:      # the bag folder cannot be created or written
-        print('bag_recorder: cannot record to %s: %s' % (args.output, exc), file=sys.stderr)
+        print('bag_recorder: cannot record to %s: %s' % (args.out, exc), file=sys.stderr)
         return 2
 
 

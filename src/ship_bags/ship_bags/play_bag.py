@@ -27,19 +27,25 @@ MIN_RATE = 1e-3
 MAX_RATE = 1e6
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of play_bag."""
+    ap = argparse.ArgumentParser(prog='play_bag', description=__doc__.splitlines()[1])
+    ap.add_argument('bag', metavar='BAG', help='the bag to play: a bag folder or an .mcap file')
+    ap.add_argument('--rate', type=float, default=1.0, metavar='R',
+                    help='playback rate (sim seconds per wall second); 0 = as fast as possible')
+    ap.add_argument('--topics', nargs='*', default=None, metavar='TOPIC',
+                    help='only these topics')
+    ap.add_argument('--no-clock', action='store_true', help='do not synthesise /clock')
+    ap.add_argument('--wait-subscribers', type=float, default=1.0, metavar='S',
+                    help='wall seconds at most to wait for a subscriber on every topic '
+                    'before playing')
+    return ap
+
+
 @interruptible('play_bag')
 def main(argv: list[str] | None = None) -> int:
     """Command line of play_bag."""
-    ap = argparse.ArgumentParser(prog='play_bag', description=__doc__.splitlines()[1])
-    ap.add_argument('bag')
-    ap.add_argument('--rate', type=float, default=1.0,
-                    help='playback rate (sim seconds per wall second); 0 = as fast as possible')
-    ap.add_argument('--topics', nargs='*', default=None, help='only these topics')
-    ap.add_argument('--no-clock', action='store_true', help='do not synthesise /clock')
-    ap.add_argument('--wait-subscribers', type=float, default=1.0,
-                    help='wall seconds at most to wait for a subscriber on every topic '
-                    'before playing')
-    args = ap.parse_args(argv)
+    args = build_parser().parse_args(argv)
     if not (args.rate == 0.0 or MIN_RATE <= args.rate <= MAX_RATE):
         print('play_bag: --rate must be 0 (as fast as possible) or in [%g, %g], got %r'
               % (MIN_RATE, MAX_RATE, args.rate), file=sys.stderr)

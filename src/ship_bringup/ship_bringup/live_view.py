@@ -1,7 +1,7 @@
 """
 live_view node: the running mission served to Foxglove over its WebSocket protocol.
 
-``ros2 run ship_bringup live_view --scenario FILE [--ros-args -p port:=8765]``, or
+``ros2 run ship_bringup live_view --scenario FILE [--port 8765]``, or
 ``run_mission --live``. It serves on ws://127.0.0.1:PORT (``foxglove-sdk``, subprotocol
 ``foxglove.sdk.v1``); in Foxglove: *Open connection*, *Foxglove WebSocket*, that URL.
 
@@ -35,6 +35,7 @@ from foxglove.messages import (ArrowPrimitive, Color, LinePrimitive, LinePrimiti
 from geometry_msgs.msg import Point
 from nav_msgs.msg import Path as PathMsg
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 from rclpy.utilities import remove_ros_args
 from visualization_msgs.msg import Marker, MarkerArray
@@ -42,7 +43,8 @@ from visualization_msgs.msg import Marker, MarkerArray
 from ship_bags.cdr import decode_stamp_ns, message_class
 from ship_bags.msg_schema import message_definition
 from ship_ros.node_support import LATCHED, ParamBinding, run_node
-from ship_common.params import param, ParameterError, validate_fields
+from ship_common import cli
+from ship_common.params import param, ParameterError, spec_of, validate_fields
 from ship_ros.qos_watch import QosWatch
 from ship_common.registry import recorded_topics
 from ship_common.scenario import ScenarioError
@@ -227,20 +229,32 @@ class LiveView(Node):
         super().destroy_node()
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser (the ROS arguments are removed before it)."""
+    ap = argparse.ArgumentParser(prog='live_view', description=__doc__.splitlines()[1])
+    cli.add_scenario(ap, default='paper_straight',
+                     what='its waypoints, acceptance radius and hull are drawn')
+    port = spec_of(LiveViewSettings, 'port')
+    ap.add_argument('--port', type=cli.number(port, integer=True), default=None, metavar='PORT',
+                    help='%s, %g-%g (default: the port parameter, %d)'
+                    % (port.description, port.low, port.high, LiveViewSettings.port))
+    return ap
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``ros2 run ship_bringup live_view``."""
     argv = sys.argv if argv is None else argv
-    ap = argparse.ArgumentParser(prog='live_view', description=__doc__.splitlines()[1])
-    ap.add_argument('--scenario', default='paper_straight',
-                    help='scenario name or file (waypoints, acceptance radius, hull)')
-    args = ap.parse_args(remove_ros_args(argv)[1:])
+    args = build_parser().parse_args(remove_ros_args(argv)[1:])
+    # --port wins over ``--ros-args -p port:=N`` (a constructor override wins in rclpy)
+    kwargs = ({} if args.port is None
+              else {'parameter_overrides': [Parameter('port', value=args.port)]})
     try:
         load_config(args.scenario)
     except (ScenarioError, ParameterError, OSError) as exc:
         print('live_view: %s' % ' '.join(str(exc).split()), file=sys.stderr)
         return 2
     try:
-        return run_node(lambda: LiveView(args.scenario), argv)
+        return run_node(lambda: LiveView(args.scenario, **kwargs), argv)
     except RuntimeError as exc:      # the port is taken
         print('live_view: cannot serve: %s' % exc, file=sys.stderr)
         return 2

@@ -35,9 +35,9 @@ from dataclasses import dataclass
 import yaml
 
 from ship_bringup import processes
-from ship_common import domains
+from ship_common import cli, domains
 from ship_common.interrupts import interruptible, note, signal_name, signal_seen
-from ship_common.params import number_from_text, ParameterError, Spec, spec_of
+from ship_common.params import ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
 from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
@@ -88,7 +88,7 @@ DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 def recorder_command(bag: str, scenario_path: str, lockstep: bool = False,
                      namespace: str = '') -> list[str]:
     """Command line of the bag recorder writing ``bag`` for the scenario file."""
-    return ([processes.executable('ship_bags', 'bag_recorder'), '--output', bag,
+    return ([processes.executable('ship_bags', 'bag_recorder'), '--out', bag,
              '--scenario', scenario_path] + (['--lockstep'] if lockstep else [])
             + ['--ros-args', '-p', 'use_sim_time:=true'] + namespace_args(namespace))
 
@@ -135,8 +135,8 @@ def drain_recorder(monitor: 'object', deadline: float, children: list) -> bool:
 def live_view_command(scenario_path: str, port: int, namespace: str = '') -> list[str]:
     """Command line of the live view (Foxglove WebSocket on 127.0.0.1:``port``)."""
     return [processes.executable('ship_bringup', 'live_view'), '--scenario', scenario_path,
-            '--ros-args', '-p', 'use_sim_time:=true', '-p',
-            'port:=%d' % port] + namespace_args(namespace)
+            '--port', str(port), '--ros-args', '-p', 'use_sim_time:=true'
+            ] + namespace_args(namespace)
 
 
 #: A namespace: ROS name tokens (a letter or _, then letters, digits, _) joined by '/'.
@@ -194,22 +194,6 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> None:   # one line instead of usage + message + exit
         raise UsageError(message)
-
-
-def _number(spec: Spec, integer: bool = False):
-    """Argparse type: a number checked against ``spec`` (finite, in range)."""
-    def parse(text: str) -> float:
-        try:
-            if integer:
-                try:
-                    value = int(text)
-                except ValueError:
-                    raise ParameterError('', 'must be a whole number, got %r' % text) from None
-                return int(number_from_text('', str(value), spec))
-            return number_from_text('', text, spec)
-        except ParameterError as exc:
-            raise argparse.ArgumentTypeError(exc.reason) from None
-    return parse
 
 
 def default_wall_limit(time_limit: float, mode: str, real_time_factor: float,
@@ -297,51 +281,60 @@ def _raise_interrupt(signum: int, frame: object) -> None:
     raise Interrupted(signal.Signals(signum).name)
 
 
-def parse_args(argv: list[str] | None) -> argparse.Namespace:
-    """Command-line interface; a refused value raises UsageError (one line)."""
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser; a refused value raises UsageError (one line)."""
     ap = _Parser(prog='run_mission', description=__doc__.splitlines()[1])
-    ap.add_argument('--scenario', default='paper_straight',
-                    help='scenario name (config/scenarios/NAME.yaml) or a YAML path')
-    ap.add_argument('--mode', choices=spec_of(SimNodeSettings, 'mode').choices,
-                    default='lockstep')
+    cli.add_scenario(ap, default='paper_straight')
+    mode = spec_of(SimNodeSettings, 'mode')
+    ap.add_argument('--mode', choices=mode.choices, default='lockstep',
+                    help="ship_sim's mode: lockstep (each step waits for the rudder command) "
+                    'or realtime (a wall-clock timer at --real-time-factor) (default: '
+                    '%(default)s)')
     rtf = spec_of(SimNodeSettings, 'real_time_factor')
-    ap.add_argument('--real-time-factor', default=1.0, type=_number(rtf),
+    ap.add_argument('--real-time-factor', default=1.0, type=cli.number(rtf), metavar='X',
                     help="ship_sim's real_time_factor: %s" % rtf.text())
     limit = spec_of(MissionParams, 'time_limit')
-    ap.add_argument('--time-limit', default=None, type=_number(limit),
+    ap.add_argument('--time-limit', default=None, type=cli.number(limit), metavar='S',
                     help="%s (default: the scenario's mission.time_limit)" % limit.text())
-    ap.add_argument('--wall-limit', default=None, type=_number(WALL_LIMIT),
+    ap.add_argument('--wall-limit', default=None, type=cli.number(WALL_LIMIT), metavar='S',
                     help='wall-clock limit [s] (default: the sim-time limit at real time in '
                     'lockstep, 1.5 x its wall time at the real-time factor in realtime, plus '
                     'the start-up timeout and 30 s)')
-    ap.add_argument('--stall-timeout', default=None, type=_number(STALL_TIMEOUT),
+    ap.add_argument('--stall-timeout', default=None, type=cli.number(STALL_TIMEOUT), metavar='S',
                     help='end the mission when sim time has not advanced for this many wall '
                     'seconds (default: 30, realtime: at least 10 control periods)')
-    ap.add_argument('--bag', default=None, help='bag folder to record to (default: '
+    ap.add_argument('--bag', default=None, metavar='DIR', help='bag folder to record to (default: '
                     'bags/<scenario>-<time>)')
     ap.add_argument('--no-bag', action='store_true', help='do not record a bag')
-    ap.add_argument('--log-dir', default=None, help="folder for the nodes' logs")
-    ap.add_argument('--domain-id', default=None, type=_number(DOMAIN_ID, integer=True),
+    ap.add_argument('--log-dir', default=None, metavar='DIR', help="folder for the nodes' logs")
+    ap.add_argument('--domain-id', default=None, type=cli.number(DOMAIN_ID, integer=True),
+                    metavar='ID',
                     help='ROS_DOMAIN_ID 0-232 (default: a free one in 10-101); locked like '
                     'an automatic one, so two missions never share it')
     ap.add_argument('--discovery-range', choices=DISCOVERY_RANGES, default='LOCALHOST',
                     help='ROS_AUTOMATIC_DISCOVERY_RANGE for the nodes (default LOCALHOST; '
                     'ROS_STATIC_PEERS passes through)')
-    ap.add_argument('--startup-timeout', default=30.0, type=_number(STARTUP_TIMEOUT),
+    ap.add_argument('--startup-timeout', default=30.0, type=cli.number(STARTUP_TIMEOUT),
+                    metavar='S',
                     help='wall seconds to wait for the graph')
-    ap.add_argument('--namespace', default='', type=namespace_arg,
+    ap.add_argument('--namespace', default='', type=namespace_arg, metavar='NS',
                     help='ROS namespace of the suite (every topic, node and service under '
                     '/NAME); two missions in two namespaces may share a --domain-id')
     ap.add_argument('--live', action='store_true',
                     help='serve the mission to Foxglove (live_view) on ws://127.0.0.1:PORT')
-    ap.add_argument('--live-port', default=8765, type=_number(LIVE_PORT, integer=True),
-                    help='port of the live view (default 8765; 0: any free port, named in '
-                    'LOG_DIR/live_view.log)')
+    ap.add_argument('--live-port', default=8765, type=cli.number(LIVE_PORT, integer=True),
+                    metavar='PORT', help="with --live: the live view's --port (default 8765; "
+                    '0: any free port, named in LOG_DIR/live_view.log)')
     ap.add_argument('--unmanaged', action='store_true',
                     help='start the nodes active (autostart), as ros2 run does, instead of '
                     'driving their lifecycle transitions (configure, then activate)')
-    ap.add_argument('--quiet', action='store_true', help='no progress line')
-    return ap.parse_args(argv)
+    cli.add_quiet(ap, 'progress line')
+    return ap
+
+
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
+    """Command-line interface; a refused value raises UsageError (one line)."""
+    return build_parser().parse_args(argv)
 
 
 def preflight(args: argparse.Namespace) -> tuple:

@@ -87,24 +87,32 @@ def waypoints_from_file(path: str) -> list[tuple[float, float]]:
     raise InputError('%s: no waypoints_ned or waypoints_enu' % path)
 
 
-def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], Any]:
-    """Parse the command line; return the waypoints as (north, east) pairs [m] and the args."""
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of send_waypoints."""
     ap = argparse.ArgumentParser(prog='send_waypoints', description=__doc__.splitlines()[1])
-    ap.add_argument('values', nargs='*', help='waypoint pairs: ENU (x east, y north) [m], or '
-                    'NED (north, east) with --ned')
+    ap.add_argument('values', nargs='*', metavar='VALUE',
+                    help='waypoint pairs: ENU (x east, y north) [m], or NED (north, east) '
+                    'with --ned')
     ap.add_argument('--ned', action='store_true', help='the pairs are (north, east), as '
                     'waypoints_ned in the scenario files')
-    ap.add_argument('--file', help='YAML file with waypoints_ned / waypoints_enu, or a '
-                    'scenario file')
-    ap.add_argument('--frame-id', default='map', help='frame of the Path (default: map)')
-    ap.add_argument('--namespace', default='', help='namespace of the suite (run_mission '
-                    '--namespace): publish on /NAME/waypoints')
-    ap.add_argument('--manager', default='waypoint_manager',
+    ap.add_argument('--file', metavar='FILE',
+                    help='YAML file with waypoints_ned / waypoints_enu, or a scenario file')
+    ap.add_argument('--frame-id', default='map', metavar='FRAME',
+                    help='frame of the Path (default: map)')
+    ap.add_argument('--namespace', default='', metavar='NS',
+                    help='namespace of the suite (run_mission --namespace): publish on '
+                    '/NAME/waypoints')
+    ap.add_argument('--manager', default='waypoint_manager', metavar='NODE',
                     help='name of the waypoint manager node, whose parameters the list is '
                     'checked with; relative names are in --namespace (default: %(default)s)')
-    ap.add_argument('--timeout', type=float, default=10.0,
+    ap.add_argument('--timeout', type=float, default=10.0, metavar='S',
                     help='wall seconds to wait for the manager and its verdict')
-    args = ap.parse_args(argv)
+    return ap
+
+
+def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], Any]:
+    """Parse the command line; return the waypoints as (north, east) pairs [m] and the args."""
+    args = build_parser().parse_args(argv)
     if args.file and args.values:
         raise InputError('give waypoints on the command line or with --file, not both')
     if args.file:

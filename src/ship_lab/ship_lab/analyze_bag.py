@@ -2,10 +2,10 @@
 Metrics, figures and guidance replay of mission bags.
 
 ``ros2 run ship_lab analyze_bag BAG [BAG ...] [--scenario FILE] [--json FILE]
-[--plot DIR] [--replay]`` prints the metrics of each mission bag (time to complete,
+[--out DIR] [--replay]`` prints the metrics of each mission bag (time to complete,
 cross-track error overall, per leg and after the first approach, settling after switches,
 heading error, rudder effort, speed, crab angle), writes them as JSON with ``--json``, draws
-the paper's figures (overlaid when several bags are given) with ``--plot``, and with
+the paper's figures (overlaid when several bags are given) into ``--out``, and with
 ``--replay`` re-runs the guidance and autopilot cores on the recorded odometry and reports
 the largest differences from the recorded commands.
 
@@ -24,6 +24,7 @@ import sys
 from ship_bags.bag_format import BagError
 from ship_bags.bag_reader import closed_cleanly
 from ship_bags.bag_to_series import load_series, replay_guidance
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.limits import RUDDER_STOP_RAD
 from ship_common.params import ParameterError
@@ -32,18 +33,22 @@ from ship_mission.metrics import (compute_metrics, format_metrics, jsonable as _
                                   mark_missing)
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of analyze_bag."""
+    ap = argparse.ArgumentParser(prog='analyze_bag', description=__doc__.splitlines()[1])
+    ap.add_argument('bags', nargs='+', metavar='BAG', help='bag folders (or .mcap files)')
+    cli.add_json(ap, 'the metrics')
+    cli.add_out(ap, 'the figures (PNG)', default_text='none drawn', aliases=('--plot',))
+    ap.add_argument('--replay', action='store_true',
+                    help='re-run the cores on the recorded /odom and compare the commands')
+    cli.add_scenario(ap, what='of bags that store none (it wins over a stored one)')
+    return ap
+
+
 @interruptible('analyze_bag')
 def main(argv: list[str] | None = None) -> int:
     """Command line: metrics, JSON, plots and replay of mission bags."""
-    ap = argparse.ArgumentParser(prog='analyze_bag', description=__doc__.splitlines()[1])
-    ap.add_argument('bags', nargs='+', help='bag folders (or .mcap files)')
-    ap.add_argument('--json', help='write the metrics to this file')
-    ap.add_argument('--plot', help='write the figures (PNG) into this folder')
-    ap.add_argument('--replay', action='store_true',
-                    help='re-run the cores on the recorded /odom and compare the commands')
-    ap.add_argument('--scenario', help='scenario name or file of bags that store none (it '
-                    'wins over a stored one)')
-    args = ap.parse_args(argv)
+    args = build_parser().parse_args(argv)
     results = {}
     loaded = []
     status = 0
@@ -112,9 +117,9 @@ def main(argv: list[str] | None = None) -> int:
             with open(args.json, 'w', encoding='utf-8') as f:
                 json.dump(_jsonable(results), f, indent=2, sort_keys=True)
             print('metrics written to %s' % args.json)
-        if args.plot:
+        if args.out:
             from ship_lab.plots import draw_figures
-            for p in draw_figures(loaded, args.plot):
+            for p in draw_figures(loaded, args.out):
                 print('figure written to %s' % p)
     except OSError as exc:
         print('analyze_bag: cannot write output: %s' % exc, file=sys.stderr)

@@ -44,6 +44,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import resolve_scenario, ScenarioError
@@ -641,21 +642,27 @@ def summary(rows: list[dict[str, Any]]) -> str:
     return '\n'.join(lines)
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser: campaign SPEC.yaml [--scheduler ADDRESS] [--out DIR]."""
+    ap = argparse.ArgumentParser(prog='campaign', description=__doc__.splitlines()[1])
+    ap.add_argument('spec', metavar='SPEC', help='campaign spec (YAML)')
+    ap.add_argument('--scheduler', metavar='ADDRESS',
+                    help='address of a running Dask scheduler, tcp://host:port '
+                    '(default: a local cluster, one worker process per core)')
+    cli.add_workers(ap, None, 'cores', note='of the local cluster')
+    cli.add_out(ap, 'runs.parquet and the figures', default_text='out/campaign/<spec name>')
+    cli.add_quiet(ap, 'progress bar on stderr', aliases=('--no-progress',))
+    ap.add_argument('--engine', choices=ENGINES, default='auto',
+                    help='fleet for the batches: compiled (JAX), numpy, or auto (compiled when '
+                    'JAX is installed, else numpy with a notice)')
+    return ap
+
+
 @interruptible('campaign')
 def main(argv: list[str] | None = None) -> int:
     """Command line: campaign SPEC.yaml [--scheduler ADDRESS] [--out DIR]."""
     import yaml
-    ap = argparse.ArgumentParser(prog='campaign', description=__doc__.splitlines()[1])
-    ap.add_argument('spec', help='campaign spec (YAML)')
-    ap.add_argument('--scheduler', help='address of a running Dask scheduler, tcp://host:port '
-                    '(default: a local cluster, one worker process per core)')
-    ap.add_argument('--workers', type=int, help='workers of the local cluster (default: cores)')
-    ap.add_argument('--out', help='output folder (default: out/campaign/<spec name>)')
-    ap.add_argument('--no-progress', action='store_true', help='no progress bar on stderr')
-    ap.add_argument('--engine', choices=ENGINES, default='auto',
-                    help='fleet for the batches: compiled (JAX), numpy, or auto (compiled when '
-                    'JAX is installed, else numpy with a notice)')
-    args = ap.parse_args(argv)
+    args = build_parser().parse_args(argv)
     try:
         with open(args.spec, encoding='utf-8') as f:
             spec = yaml.safe_load(f)
@@ -697,9 +704,9 @@ def main(argv: list[str] | None = None) -> int:
         with client:
             workers = len(client.scheduler_info()['workers'])
             warm_up_workers(client, engine)
-            if notice and args.no_progress:
+            if notice and args.quiet:
                 print(notice, file=sys.stderr)
-            rows, stats = run_campaign(client, base, runs, opts, not args.no_progress)
+            rows, stats = run_campaign(client, base, runs, opts, not args.quiet)
     finally:
         if cluster is not None:
             cluster.close()

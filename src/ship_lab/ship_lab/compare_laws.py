@@ -2,10 +2,10 @@
 Every guidance law on every scenario, in-process: a KPI table and overlaid figures.
 
 ``ros2 run ship_lab compare_laws [--scenarios ...] [--laws ...] [--set NODE.KEY=VALUE ...]
-[--variant literal|consistent|mmg] [--out DIR]`` runs :func:`ship_mission.closed_loop.run_batch`
+[--plant literal|consistent|mmg] [--out DIR]`` runs :func:`ship_mission.closed_loop.run_batch`
 for each (scenario, law) with the law as an override of the scenario
 (``vf_guidance.guidance_law``; ``--set`` adds overrides for every run, e.g.
-``ship_sim.model_variant=consistent``, which ``--variant consistent`` is short for), prints the
+``ship_sim.model_variant=consistent``, which ``--plant consistent`` is short for), prints the
 KPI table as Markdown and writes ``kpi.md``, ``kpi.csv``, ``kpi.json`` and, per scenario,
 ``<scenario>_trajectory.png`` and ``<scenario>_cte_rudder.png`` (the laws overlaid) into DIR
 (default ``out/compare-<time>``).
@@ -33,6 +33,7 @@ from typing import Any, Iterator
 
 import yaml
 
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError, spec_of
 from ship_common.scenario import ScenarioError
@@ -46,7 +47,7 @@ from ship_sim.esso_osaka import ShipParams
 from ship_sim.sensors import MAX_SEED
 from vf_guidance.guidance import LAW_NAMES
 
-#: The plant variants ``--variant`` accepts.
+#: The plant variants ``--plant`` accepts.
 PLANT_VARIANTS = spec_of(ShipParams, 'model_variant').choices
 #: Most seeds of one comparison (--seeds).
 MAX_SEEDS = 1000
@@ -301,43 +302,39 @@ def seed_summary(runs: list[Run], seeds_of: dict[str, list[int]]) -> tuple[str, 
     return '\n'.join(lines).lstrip('\n'), out
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of ``compare_laws``."""
+    ap = argparse.ArgumentParser(prog='compare_laws', description=__doc__.splitlines()[1])
+    cli.add_scenarios(ap, default=DEFAULT_SCENARIOS)
+    cli.add_laws(ap, LAW_NAMES, default=LAW_NAMES)
+    ap.add_argument('--set', dest='overrides', action='append', default=[],
+                    metavar='NODE.KEY=VALUE', help='override a parameter in every run')
+    cli.add_plant(ap, PLANT_VARIANTS, default_text="each scenario's", aliases=('--variant',))
+    cli.add_out(ap, 'the KPI tables and figures', default_text='out/compare-<time>')
+    cli.add_seeds(ap, "every law on every scenario, and report each KPI's mean with a 95 %% "
+                  'interval and the significant differences between laws')
+    cli.add_workers(ap, 1, '1', note='the results do not depend on it', aliases=('--jobs',))
+    return ap
+
+
 @interruptible('compare_laws')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``compare_laws``."""
-    ap = argparse.ArgumentParser(prog='compare_laws', description=__doc__.splitlines()[1])
-    ap.add_argument('--scenarios', nargs='+', default=list(DEFAULT_SCENARIOS),
-                    help='scenario names or YAML paths (default: %(default)s)')
-    ap.add_argument('--laws', nargs='+', default=list(LAW_NAMES), choices=LAW_NAMES,
-                    help='guidance laws (default: all)')
-    ap.add_argument('--set', dest='overrides', action='append', default=[],
-                    metavar='NODE.KEY=VALUE', help='override a parameter in every run')
-    ap.add_argument('--variant', choices=PLANT_VARIANTS, default=None,
-                    help='plant model variant of every run (ship_sim.model_variant; default: '
-                    "each scenario's)")
-    ap.add_argument('--out', default=None, help='output folder (default: out/compare-<time>)')
-    ap.add_argument('--seeds', type=int, default=0, metavar='N',
-                    help="run every law on every scenario with N seeds (the scenario's "
-                    "seed and the next N - 1, or from --first-seed) and report each KPI's "
-                    'mean with a 95 %% interval and the significant differences between laws')
-    ap.add_argument('--jobs', type=int, default=1, metavar='J',
-                    help='run J processes at once (default 1; the results do not depend on it)')
-    ap.add_argument('--first-seed', type=int, default=None, metavar='S',
-                    help="with --seeds: the first seed (default: each scenario's own)")
-    args = ap.parse_args(argv)
+    args = build_parser().parse_args(argv)
     if args.seeds < 0 or args.seeds > MAX_SEEDS:
         print('compare_laws: --seeds must be between 1 and %d, got %d' % (MAX_SEEDS, args.seeds),
               file=sys.stderr)
         return 2
-    if not 1 <= args.jobs <= 64:
-        print('compare_laws: --jobs must be between 1 and 64, got %d' % args.jobs,
+    if not 1 <= args.workers <= 64:
+        print('compare_laws: --workers must be between 1 and 64, got %d' % args.workers,
               file=sys.stderr)
         return 2
     if args.first_seed is not None and not 0 <= args.first_seed <= MAX_SEED - MAX_SEEDS:
         print('compare_laws: --first-seed must be between 0 and %d' % (MAX_SEED - MAX_SEEDS),
               file=sys.stderr)
         return 2
-    if args.variant:
-        args.overrides.append('%s.model_variant=%s' % (NODE_SHIP, args.variant))
+    if args.plant:
+        args.overrides.append('%s.model_variant=%s' % (NODE_SHIP, args.plant))
     try:
         overrides = parse_set(args.overrides)
         for s in args.scenarios:
@@ -355,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
         seeds_of[s] = list(range(first, first + args.seeds)) if args.seeds else [None]
     t_all = time.perf_counter()
     jobs = [(s, law, seed) for s in args.scenarios for law in args.laws for seed in seeds_of[s]]
-    for (s, law, seed), (run, error, wall) in zip(jobs, _run_all(jobs, overrides, args.jobs,
+    for (s, law, seed), (run, error, wall) in zip(jobs, _run_all(jobs, overrides, args.workers,
                                                                  keep_series=not args.seeds)):
         what = '%s / %s%s' % (s, law, '' if seed is None else ' / seed %d' % seed)
         if run is None:

@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError, spec_of
 from ship_common.scenario import ScenarioError
@@ -264,17 +265,24 @@ def draw(cases: dict[str, list[Case]], out_dir: str) -> list[str]:
     return paths
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of ``convergence``."""
+    ap = argparse.ArgumentParser(prog='convergence', description=__doc__.splitlines()[1])
+    cli.add_laws(ap, LAW_NAMES, default=LAW_NAMES)
+    ap.add_argument('--errors', nargs='+', type=float, default=list(ERRORS), metavar='M',
+                    help='initial cross-track errors [m] (default: %s)'
+                    % ' '.join('%g' % e for e in ERRORS))
+    cli.add_plant(ap, spec_of(ShipParams, 'model_variant').choices,
+                  default_text="the no_current scenario's", aliases=('--variant',))
+    cli.add_out(ap, 'convergence.md, convergence.json and the figures',
+                default_text='out/convergence-<time>')
+    return ap
+
+
 @interruptible('convergence')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``convergence``."""
-    ap = argparse.ArgumentParser(prog='convergence', description=__doc__.splitlines()[1])
-    ap.add_argument('--laws', nargs='+', default=list(LAW_NAMES), choices=LAW_NAMES)
-    ap.add_argument('--errors', nargs='+', type=float, default=list(ERRORS),
-                    help='initial cross-track errors [m] (default: %(default)s)')
-    ap.add_argument('--variant', choices=spec_of(ShipParams, 'model_variant').choices,
-                    default=None, help="plant model variant (default: the scenario's)")
-    ap.add_argument('--out', default=None, help='output folder (default: out/convergence-<time>)')
-    args = ap.parse_args(argv)
+    args = build_parser().parse_args(argv)
     if not all(math.isfinite(e) and e > 0.0 for e in args.errors):
         print('convergence: --errors must be finite and > 0', file=sys.stderr)
         return 2
@@ -282,12 +290,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for law in args.laws:
             for e0 in errors:
-                case_config(law, e0, variant=args.variant)
+                case_config(law, e0, variant=args.plant)
     except (ParameterError, ScenarioError) as exc:
         print('convergence: --errors %g cannot be run: %s' % (e0, exc), file=sys.stderr)
         return 2
     out = args.out or os.path.join('out', 'convergence-%s' % time.strftime('%Y%m%d-%H%M%S'))
-    case_rows, ball_rows, props, cases = analyse(args.laws, errors, args.variant)
+    case_rows, ball_rows, props, cases = analyse(args.laws, errors, args.plant)
     text = tables(case_rows, ball_rows, props)
     print(text)
     unfit = [r for r in case_rows if r['window_end_s'] is None]

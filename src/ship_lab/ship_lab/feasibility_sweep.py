@@ -1,10 +1,11 @@
 """
 Does the feasibility check tell the truth? A sweep of currents, judged against the triangle.
 
-``feasibility_sweep [--speeds ...] [--directions ...] [--paths ...] [--laws ...]
-[--time-limit S] [--deadline S]`` runs the base scenario (default ``paper_straight``) under
-every combination of current speed and direction (toward), path type and guidance law, in
-batches with :func:`ship_mission.fleet.run_fleet` (the same mission checks as ``run_batch``),
+``feasibility_sweep [--scenario NAME] [--speeds ...] [--directions ...] [--paths ...]
+[--laws ...] [--time-limit S] [--deadline S]`` runs the base scenario (``--scenario``, default
+``paper_straight``) under every combination of current speed and direction (toward), path type
+and guidance law, in batches with :func:`ship_mission.fleet.run_fleet` (the same mission checks
+as ``run_batch``),
 and compares each run's end with the truth of the velocity triangle
 (:func:`waypoint_manager.mission_check.along_track_speed` with the true current and the desired
 speed through the water, on every leg): a run is *truly infeasible* when some leg's along-track
@@ -23,12 +24,14 @@ import time
 from dataclasses import dataclass
 from typing import Sequence
 
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
 from ship_common.scenario import ScenarioError
 from ship_mission.fleet import batch_key, run_fleet
 from ship_mission.suite_config import load_config, SuiteConfig
 from ship_mission.time_series import INFEASIBLE
+from vf_guidance.guidance import LAW_NAMES
 from waypoint_manager.mission_check import along_track_speed, leg_directions
 
 SPEEDS = (0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6)                       # [m/s]
@@ -139,30 +142,37 @@ def _floats(text: str) -> list[float]:
     return vals
 
 
-@interruptible('feasibility_sweep')
-def main(argv: list[str] | None = None) -> int:
-    """Command line (module docstring)."""
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser (module docstring)."""
     ap = argparse.ArgumentParser(prog='feasibility_sweep', description=__doc__.splitlines()[1])
-    ap.add_argument('--base', default='paper_straight', help='base scenario')
+    cli.add_scenario(ap, default='paper_straight', what='the base of every run',
+                     aliases=('--base',))
     ap.add_argument('--speeds', type=_floats, default=list(SPEEDS), metavar='V,...',
                     help='current speeds [m/s] (default 0-0.6 by 0.1)')
     ap.add_argument('--directions', type=_floats, default=list(DIRECTIONS), metavar='DEG,...',
                     help='current directions, toward [deg] (default every 45)')
-    ap.add_argument('--paths', default=','.join(PATHS), help='path types (comma-separated)')
-    ap.add_argument('--laws', default=','.join(LAWS), help='guidance laws (comma-separated)')
+    ap.add_argument('--paths', nargs='+', default=list(PATHS), metavar='PATH',
+                    help='path types, space- or comma-separated (default: %s)' % ' '.join(PATHS))
+    cli.add_laws(ap, LAW_NAMES, default=LAWS)
     ap.add_argument('--time-limit', type=float, default=1500.0, metavar='S',
                     help='sim-time limit per run [s] (default 1500)')
     ap.add_argument('--deadline', type=float, default=DEADLINE_S, metavar='S',
                     help='sim time by which an infeasible run must be ended [s] (default 100)')
-    args = ap.parse_args(argv)
+    return ap
+
+
+@interruptible('feasibility_sweep')
+def main(argv: list[str] | None = None) -> int:
+    """Command line (module docstring)."""
+    args = build_parser().parse_args(argv)
     if not (math.isfinite(args.time_limit) and args.time_limit > 0):
         print('feasibility_sweep: --time-limit must be a positive number of seconds',
               file=sys.stderr)
         return 2
     try:
-        cfgs = sweep_configs(args.base, args.speeds, args.directions,
-                             [p for p in args.paths.split(',') if p],
-                             [law for law in args.laws.split(',') if law], args.time_limit)
+        cfgs = sweep_configs(args.scenario, args.speeds, args.directions,
+                             [p for text in args.paths for p in text.split(',') if p],
+                             args.laws, args.time_limit)
     except (ScenarioError, ParameterError) as exc:
         print('feasibility_sweep: %s' % str(exc).splitlines()[0], file=sys.stderr)
         return 2

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from ship_common.frames import rudder_to_sname
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_lab.validate_plant import (find_manoeuvre, froude_scale, MODEL_LENGTH, read_record,
                                      RecordError)
@@ -120,17 +121,22 @@ def table(results: list[dict[str, Any]]) -> str:
     return '\n'.join(lines)
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of ``plant_residuals``."""
+    ap = argparse.ArgumentParser(prog='plant_residuals', description=__doc__.splitlines()[1])
+    ap.add_argument('files', nargs='+', metavar='FILE', help='free-running test records (CSV)')
+    ap.add_argument('--mmg-crossflow-yaw-factor', type=float, default=1.0, metavar='F',
+                    help='mmg_crossflow_yaw_factor (default: %(default)s, as published)')
+    ap.add_argument('--model-length', type=float, default=MODEL_LENGTH, metavar='M',
+                    help='length of the tested model [m] (default: %(default)s)')
+    cli.add_json(ap, 'the per-test results')
+    return ap
+
+
 @interruptible('plant_residuals')
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``plant_residuals``."""
-    ap = argparse.ArgumentParser(prog='plant_residuals', description=__doc__.splitlines()[1])
-    ap.add_argument('files', nargs='+', metavar='FILE', help='free-running test records (CSV)')
-    ap.add_argument('--mmg-crossflow-yaw-factor', type=float, default=1.0,
-                    help='mmg_crossflow_yaw_factor (default: %(default)s, as published)')
-    ap.add_argument('--model-length', type=float, default=MODEL_LENGTH,
-                    help='length of the tested model [m] (default: %(default)s)')
-    ap.add_argument('--json', help='write the per-test results to this file')
-    args = ap.parse_args(argv)
+    args = build_parser().parse_args(argv)
     if not (math.isfinite(args.model_length) and 0.1 <= args.model_length <= 400.0):
         print('plant_residuals: --model-length must be in 0.1-400 m', file=sys.stderr)
         return 2

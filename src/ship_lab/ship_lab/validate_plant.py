@@ -1,7 +1,7 @@
 """
 The plant against free-running model tests: turning circles and zig-zags, measured vs simulated.
 
-``validate_plant FILE... [--variant literal|consistent|mmg ...] [--wind measured|none]
+``validate_plant FILE... [--plants literal|consistent|mmg ...] [--wind measured|none]
 [--thrust-factor F] [--mmg-crossflow-yaw-factor F] [--json OUT] [--out DIR]`` reads
 free-running test records in the FRT-DS-ESSO CSV layout (columns ``t [s]``,
 ``x_position_mid [m]``, ``u_velo [m/s]``, ``y_position_mid [m]``, ``vm_velo [m/s]``,
@@ -41,6 +41,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_sim.esso_osaka import ShipParams, ShipState
 from ship_sim.plants import make_plant
@@ -548,29 +549,33 @@ def validate(paths: list[str], variants: list[str], model_length: float = MODEL_
     return results
 
 
-@interruptible('validate_plant')
-def main(argv: list[str] | None = None) -> int:
-    """Command line of ``validate_plant``."""
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of ``validate_plant``."""
     ap = argparse.ArgumentParser(prog='validate_plant', description=__doc__.splitlines()[1])
     ap.add_argument('files', nargs='+', metavar='FILE', help='free-running test records (CSV)')
-    ap.add_argument('--variant', nargs='+', choices=VARIANTS, default=list(VARIANTS),
-                    help='plant variants (default: all)')
-    ap.add_argument('--model-length', type=float, default=MODEL_LENGTH,
+    cli.add_plants(ap, VARIANTS, aliases=('--variant',))
+    ap.add_argument('--model-length', type=float, default=MODEL_LENGTH, metavar='M',
                     help='length of the tested model [m] (default: %(default)s)')
     ap.add_argument('--wind', choices=WIND_CHOICES, default='none',
                     help='none: no wind force (default: the wind coefficients are a generic '
                     'loaded tanker, and with them the MMG plant fits the zig-zags worse, '
                     'docs/plant_validation.md); measured: the true wind of each record drives '
                     'the wind force of the plant (ship_sim.wind)')
-    ap.add_argument('--thrust-factor', type=float, default=1.0,
+    ap.add_argument('--thrust-factor', type=float, default=1.0, metavar='F',
                     help='thrust_factor of the Abkowitz variants (default: %(default)s, the '
                     'source table; 0.39 balances the straight runs)')
-    ap.add_argument('--mmg-crossflow-yaw-factor', type=float, default=1.0,
+    ap.add_argument('--mmg-crossflow-yaw-factor', type=float, default=1.0, metavar='F',
                     help='mmg_crossflow_yaw_factor of the MMG variant (default: %(default)s, '
                     'as published; 0.4 fits the speed loss in 35-deg turns)')
-    ap.add_argument('--json', help='write the per-test results to this file')
-    ap.add_argument('--out', help='folder for the figures and validation.md')
-    args = ap.parse_args(argv)
+    cli.add_json(ap, 'the per-test results')
+    cli.add_out(ap, 'the figures and validation.md', default_text='none written')
+    return ap
+
+
+@interruptible('validate_plant')
+def main(argv: list[str] | None = None) -> int:
+    """Command line of ``validate_plant``."""
+    args = build_parser().parse_args(argv)
     if not (math.isfinite(args.model_length) and 0.1 <= args.model_length <= 400.0):
         print('validate_plant: --model-length must be in 0.1-400 m', file=sys.stderr)
         return 2
@@ -589,7 +594,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     t0 = time.perf_counter()
     try:
-        results = validate(args.files, list(dict.fromkeys(args.variant)), args.model_length,
+        results = validate(args.files, list(dict.fromkeys(args.plants)), args.model_length,
                            base=base, out_dir=args.out, wind=args.wind)
     except RecordError as exc:
         print('validate_plant: %s' % exc, file=sys.stderr)
@@ -600,7 +605,7 @@ def main(argv: list[str] | None = None) -> int:
     if notes:
         print('\n' + '\n'.join(notes))
     print('\n%d test(s), %d variant(s) in %.1f s'
-          % (len({r['test'] for r in results}), len(set(args.variant)),
+          % (len({r['test'] for r in results}), len(set(args.plants)),
              time.perf_counter() - t0), file=sys.stderr)
     try:
         if args.json:

@@ -157,7 +157,7 @@ def test_campaign_on_a_local_cluster(tmp_path, capsys):
     out = str(tmp_path / 'out')
     # The numpy fleet: the cluster's mechanics are under test here; the compiled engine's rows
     # are checked against numpy's below (a JAX import and load per worker: 2-3 s of CPU).
-    assert main([str(spec), '--out', out, '--workers', '1', '--no-progress',
+    assert main([str(spec), '--out', out, '--workers', '1', '--quiet',
                  '--engine', 'numpy']) == 0
     _check_outputs(out, 8)
     assert 'steps/s' in capsys.readouterr().out
@@ -205,7 +205,7 @@ def test_campaign_on_an_external_cluster(tmp_path):
         spec = tmp_path / 'tiny.yaml'
         spec.write_text(TINY)
         out = str(tmp_path / 'out')
-        assert main([str(spec), '--scheduler', address, '--out', out, '--no-progress',
+        assert main([str(spec), '--scheduler', address, '--out', out, '--quiet',
                      '--engine', 'numpy']) == 0
         _check_outputs(out, 8)
     finally:

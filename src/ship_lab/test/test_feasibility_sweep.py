@@ -35,5 +35,5 @@ def test_the_sweep_tool_refuses_bad_arguments_with_exit_2(capsys):
         main(['--speeds', 'fast'])
     assert info.value.code == 2
     assert main(['--time-limit', '-5']) == 2
-    assert main(['--base', 'no_such_scenario']) == 2
+    assert main(['--scenario', 'no_such_scenario']) == 2
     assert 'not found' in capsys.readouterr().err

@@ -62,7 +62,7 @@ def test_the_summary_does_not_depend_on_the_number_of_processes(tmp_path):
     for jobs in (1, 2):
         d = str(tmp_path / str(jobs))
         assert main(['--scenarios', 'paper_straight_sea', '--laws', 'vector_field', 'nelson',
-                     '--seeds', '2', '--jobs', str(jobs), '--set', 'mission.time_limit=20',
+                     '--seeds', '2', '--workers', str(jobs), '--set', 'mission.time_limit=20',
                      '--out', d]) == 0
         out[jobs] = json.load(open(tmp_path / str(jobs) / 'seeds.json'))
     assert out[1] == out[2]

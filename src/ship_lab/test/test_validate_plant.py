@@ -91,7 +91,7 @@ def test_the_own_plant_s_turn_replays_exactly(tmp_path):
 def test_the_corrected_mmg_turn_replays_exactly_only_with_its_factor(tmp_path, capsys):
     path = own_record(tmp_path / 'turn_04.csv', 'mmg', crossflow_yaw_factor=0.4)
     out = tmp_path / 'o.json'
-    assert main([path, '--variant', 'mmg', '--model-length', '3.25',
+    assert main([path, '--plants', 'mmg', '--model-length', '3.25',
                  '--mmg-crossflow-yaw-factor', '0.4', '--json', str(out)]) == 0
     [res] = json.loads(out.read_text())
     for key in ('advance_L', 'tactical_diameter_L', 'steady_turn_rate_deg_s', 'speed_ratio'):
@@ -221,7 +221,7 @@ def test_json_and_exit_1_when_a_value_cannot_be_computed(tmp_path, capsys):
     # 20 s of rudder: the literal plant turns about 100 deg, short of a steady window.
     path = own_record(tmp_path / 'short.csv', 'literal', hold_s=20.0)
     out = tmp_path / 'o.json'
-    assert main([path, '--variant', 'literal', 'mmg', '--model-length', '3.25', '--wind',
+    assert main([path, '--plants', 'literal', 'mmg', '--model-length', '3.25', '--wind',
                  'none', '--json', str(out), '--out', str(tmp_path / 'figs')]) == 1
     text = capsys.readouterr().out
     assert 'short, measured, steady_turn_rate_deg_s: n/a' in text

@@ -1,5 +1,5 @@
 """
-In-process closed loop: the four cores chained without ROS (``batch_run SCENARIO``).
+In-process closed loop: the four cores chained without ROS (``batch_run --scenarios NAME``).
 
 Each control step does what the nodes do over DDS, in the same order and with the same
 functions: the plant state at t_k is measured (velocity over ground), the waypoint manager
@@ -29,6 +29,7 @@ from typing import Any, Callable, NamedTuple
 import numpy as np
 
 from heading_autopilot.smc import AutopilotParams, AutopilotState, autopilot_step
+from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_common.xp import new_tuple
@@ -217,14 +218,21 @@ def run_batch(cfg: SuiteConfig, time_limit: float | None = None) -> TimeSeries:
                       reason, kind)
 
 
+def build_parser() -> argparse.ArgumentParser:
+    """Return the command-line parser of ``batch_run``."""
+    ap = argparse.ArgumentParser(prog='batch_run', description=__doc__.splitlines()[1])
+    cli.add_scenarios(ap, required=True, positional_alias=True)
+    cli.add_json(ap, 'the metrics of all scenarios')
+    return ap
+
+
 @interruptible('batch_run')
 def main(argv: list[str] | None = None) -> int:
     """Command line: run scenarios in-process and print their metrics."""
     from ship_mission.metrics import compute_metrics, format_metrics, jsonable
-    ap = argparse.ArgumentParser(prog='batch_run', description=__doc__.splitlines()[1])
-    ap.add_argument('scenarios', nargs='+', help='scenario names or YAML paths')
-    ap.add_argument('--json', help='write the metrics of all scenarios to this file')
+    ap = build_parser()
     args = ap.parse_args(argv)
+    cli.check_required(ap, args)
     from ship_common.params import ParameterError
     from ship_common.scenario import ScenarioError
     try:

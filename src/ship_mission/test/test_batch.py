@@ -81,7 +81,7 @@ def test_batch_run_prints_why_a_metric_is_missing(tmp_path, capsys):
     text = open(resolve_scenario('short_two_legs'), encoding='utf-8').read()
     scenario.write_text(text.replace('time_limit: 400.0', 'time_limit: 0.1'))
     out = tmp_path / 'm.json'
-    assert main([str(scenario), '--json', str(out)]) == 1
+    assert main(['--scenarios', str(scenario), '--json', str(out)]) == 1
     printed = capsys.readouterr().out
     lines = {ln.split(None, 1)[0]: ln.split(None, 1)[1] for ln in printed.splitlines()
              if ln.startswith('  ') and len(ln.split(None, 1)) == 2}
@@ -99,12 +99,12 @@ def test_batch_run_prints_why_a_metric_is_missing(tmp_path, capsys):
 
 def test_batch_run_refuses_a_bad_scenario_in_one_line_with_2(tmp_path, capsys):
     from ship_mission.closed_loop import main
-    assert main(['no_such_scenario']) == 2
+    assert main(['--scenarios', 'no_such_scenario']) == 2
     err = capsys.readouterr().err
     assert err.startswith("batch_run: scenario 'no_such_scenario' not found") and (
         err.count('\n') == 1)
     bad = tmp_path / 'bad.yaml'
     bad.write_text('vf_guidance:\n  ros__parameters: {delta: -1.0}\n')
-    assert main(['short_two_legs', str(bad)]) == 2        # checked before anything runs
+    assert main(['--scenarios', 'short_two_legs', str(bad)]) == 2    # checked before any run
     out, err = capsys.readouterr()
     assert err == 'batch_run: delta: must be > 0, got -1\n' and out == ''
