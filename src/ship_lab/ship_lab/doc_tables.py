@@ -34,6 +34,9 @@ BLOCK = re.compile(r'(<!-- BEGIN GENERATED: ([\w-]+) -->\n)(.*?)(<!-- END GENERA
                    re.S)
 #: The scenarios of the results table, in its order.
 RESULT_SCENARIOS = ('paper_straight', 'paper_curved', 'no_current', 'cross_current')
+#: Blocks another generator makes: the tools' flags (tools/flag_table.py, which imports every
+#: tool; test/test_flag_table.py checks them). Left as they are here, and not unknown.
+ELSEWHERE = ('tool-list', 'vocabulary', 'flags')
 
 
 def _cell(text: str) -> str:
@@ -156,6 +159,8 @@ def regenerate(text: str, cache: dict[str, str]) -> tuple[str, list[str]]:
 
     def repl(m: re.Match) -> str:
         name = m.group(2)
+        if name in ELSEWHERE:
+            return m.group(0)
         make = generator(name)
         if make is None:
             unknown.append(name)
