@@ -23,10 +23,13 @@ the same at once: rudder amidships for each odometry, 'safe output: guidance pau
 managed node (ship_ros.lifecycle): deactivated, it publishes rudder amidships at once and for
 every odometry message until activated again.
 Likewise for an odometry stamp that goes backwards or jumps more than ``max_step`` ahead
-(:mod:`ship_common.stamp_guard`): the reference filter integrates over the step, so a bad
-stamp would ask it for an absurd number of substeps. A pause or an outage therefore restarts
-the controller from the measured heading; the core's own gap rule (``max_integration_step``,
-:mod:`heading_autopilot.smc`) freezes filter and integral over any longer step it is given.
+of the last accepted one, or lies far ahead of the node clock (:mod:`ship_common.stamp_guard`;
+a refused stamp never becomes the reference, so equal stamps after it are refused too;
+/diagnostics counts them, ``refused_stamps``, with the last reason): the reference filter
+integrates over the step, so a bad stamp would ask it for an absurd number of substeps. A
+pause or an outage therefore restarts the controller from the measured heading; the core's
+own gap rule (``max_integration_step``, :mod:`heading_autopilot.smc`) freezes filter and
+integral over any longer step it is given.
 """
 
 import math
@@ -69,6 +72,7 @@ class AutopilotNode(ManagedNode):
         self.watch = InputWatchdog((ODOM, HEADING))
         self.t_prev: float | None = None
         self.safe_reason = ''
+        self.refused_stamps = 0
         self.pub = fast_publisher(self, Float64, 'rudder_cmd')
         self.diag = Diagnostics(self, 'heading_autopilot: SMC')
         self.qos = QosWatch(self, self.diag)
@@ -88,8 +92,12 @@ class AutopilotNode(ManagedNode):
     def _new_settings(self, settings: AutopilotNodeSettings) -> None:
         self.stamps.max_step = settings.max_step
 
+    def _clock_now(self) -> float:
+        """Return the node clock [s] (sim time from /clock, or the wall clock)."""
+        return self.get_clock().now().nanoseconds * 1e-9
+
     def _now(self) -> float:
-        return self.clock.now(self.get_clock().now().nanoseconds * 1e-9)
+        return self.clock.now(self._clock_now())
 
     def on_paused(self, msg: Bool) -> None:
         """Guidance paused: hold the rudder amidships now; resumed: wait for its reference."""
@@ -111,8 +119,11 @@ class AutopilotNode(ManagedNode):
         if not (math.isfinite(m.psi) and math.isfinite(m.r)):
             self.hold_safe('non-finite odometry')
             return
-        step = self.stamps.check(m.t)
+        step = self.stamps.check(m.t, self._clock_now())
         if not step.ok:
+            self.refused_stamps += 1
+            self.diag.set(WARN, self.diag.message, refused_stamps=self.refused_stamps,
+                          last_refused_stamp=step.reason)
             self.hold_safe('odometry %s' % step.reason)
             return
         self.clock.saw(m.t)
@@ -174,8 +185,7 @@ class AutopilotNode(ManagedNode):
             self.get_logger().warn('holding rudder amidships: %s' % reason)
         self.safe_reason = reason
         self.state = AutopilotState()
-        self.t_prev = None
-        self.stamps.reset()     # the controller restarts: no step is integrated across
+        self.t_prev = None      # the controller restarts: no step is integrated across
         self.pair.clear()
         self.pub.publish(float64_msg(0.0))
         self.diag.set(level, 'safe output: %s' % reason,

@@ -60,6 +60,7 @@ from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_bags.cdr import decode_stamp_ns, message_class
 from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
 from ship_common import __version__
+from ship_common.cdr_peek import NotCdr
 from ship_ros.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
 from ship_common.params import ParameterError
 from ship_ros.qos_watch import QosWatch
@@ -150,6 +151,7 @@ class BagRecorder(Node):
         self.warned_lag = False
         self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
+        self.malformed = 0     # messages whose stamp could not be read (not recorded)
         self._qos_seen: dict[str, list] = {}     #: topic -> QoS its publishers offered
         self.qos = QosWatch(self)
         for topic, (type_name, latched) in TOPICS.items():
@@ -259,7 +261,14 @@ class BagRecorder(Node):
         if topic not in self._qos_seen:
             # Asked now, while the graph can be asked: the message may be written at the end.
             self._qos_seen[topic] = self._offered(topic)
-        stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
+        try:
+            stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
+        except NotCdr as exc:      # a malformed message: not recorded, the recorder goes on
+            self.malformed += 1
+            self.get_logger().warn('not recorded: a %s message whose stamp cannot be read (%s; '
+                                   '%d so far)' % (topic, exc, self.malformed),
+                                   throttle_duration_sec=5.0)
+            return
         # Sequence numbers count per publisher: only the per-step topics have one each.
         seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
         src = int(info.get('source_timestamp', 0))

@@ -41,6 +41,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ship_bags.cdr import decode_stamp_ns, message_class
 from ship_bags.msg_schema import message_definition
+from ship_common.cdr_peek import NotCdr
 from ship_ros.node_support import LATCHED, ParamBinding, run_node
 from ship_common.params import param, ParameterError, validate_fields
 from ship_ros.qos_watch import QosWatch
@@ -143,7 +144,12 @@ class LiveView(Node):
 
     def on_message(self, topic: str, data: bytes) -> None:
         """Forward one message (CDR as received) at sim time; update the scene."""
-        stamp = decode_stamp_ns(data) if topic in ('/odom', '/clock') else None
+        try:
+            stamp = decode_stamp_ns(data) if topic in ('/odom', '/clock') else None
+        except NotCdr as exc:      # a malformed message: not forwarded, the view goes on
+            self.get_logger().warn('%s: not forwarded, its stamp cannot be read (%s)'
+                                   % (topic, exc), throttle_duration_sec=5.0)
+            return
         if stamp is not None and stamp > self.sim_ns:
             self.sim_ns = stamp
             self.server.broadcast_time(stamp)

@@ -212,14 +212,18 @@ def test_positions_of_absurd_magnitude_publish_nothing(h, x):
 def test_odometry_stamped_far_ahead_or_backwards_is_dropped(h):
     odom, ref, heading, cte = _inputs(h)
     seen = _taken(h)
-    for k, stamp in enumerate((1_000_000_000, 2_000_000_000_000_000_000, 1_100_000_000)):
+    stamps = (1_000_000_000, 2_000_000_000_000_000_000, 1_100_000_000, 1_050_000_000)
+    for k, stamp in enumerate(stamps):
         odom.publish(fill_odometry(Odometry(), stamp, 10.0, 6.5, 0.0, 0.4, 0.0, 0.0))
         ref.publish(fill_path_reference(PoseStamped(), stamp, 10.0, 0.0, 0.0))
         _until(h, lambda: seen['ref'] == k + 1 and seen['odom'] + h.node.dropped == k + 1)
-    _until(h, lambda: len(heading) >= 1)
-    assert len(heading) == 1      # the first; 2e9 s jumped, then 1.1 s went backwards
+    _until(h, lambda: len(heading) >= 2)
+    # 1 s and 1.1 s answered: 2e9 s jumped and did not become the reference, so 1.1 s
+    # follows 1 s; 1.05 s then went backwards.
+    assert len(heading) == 2
     assert h.node.dropped == 2
     assert 'went backwards' in h.node.diag.message
+    assert h.node.refused_stamps == 2
 
 
 def _pair(odom, ref, stamp_ns):

@@ -17,9 +17,11 @@ Each path reference is paired with the odometry of the same stamp, whatever orde
 in, so that the law uses one consistent instant. Inputs that no core can use are dropped and
 counted on /diagnostics with the reason (:mod:`ship_ros.ros_conversions`: NaN, a zero
 quaternion, a position beyond 1e7 m; a non-unit quaternion is normalised and counted), and so
-is odometry whose stamp goes backwards or jumps more than ``max_step`` ahead
-(:mod:`ship_common.stamp_guard`); a non-finite result of the law is never published. When
-odometry is older than ``odom_timeout`` (sim time, judged from the odometry stamps as
+is odometry whose stamp goes backwards or jumps more than ``max_step`` ahead of the last
+accepted one, or lies far ahead of the node clock (:mod:`ship_common.stamp_guard`: a refused
+stamp never becomes the reference; ``refused_stamps`` on /diagnostics, with the last
+reason); a non-finite result of the law is never published. When odometry is older than
+``odom_timeout`` (sim time, judged from the odometry stamps as
 :class:`ship_common.inputs.DataClock` reads them, so that /clock may be sparse) no heading
 reference is published (the autopilot then holds the rudder amidships) and /diagnostics says
 so; output resumes when good input returns.
@@ -78,6 +80,7 @@ class GuidanceNode(ManagedNode):
             on_change=lambda st: setattr(self.stamps, 'max_step', st.max_step))
         self.stamps = StampGuard(self.settings.value.max_step)
         self.normalised = 0
+        self.refused_stamps = 0
         self.params = ParamBinding(self, GuidanceParams, on_change=self.on_params,
                                    check=lambda p: check_theta(p.theta()))
         self.law_state = initial_guidance_state()
@@ -161,8 +164,11 @@ class GuidanceNode(ManagedNode):
         except MessageRefused as exc:
             self._drop('odometry: %s' % exc.reason)
             return
-        step = self.stamps.check(m.t)
+        step = self.stamps.check(m.t, self.get_clock().now().nanoseconds * 1e-9)
         if not step.ok:
+            self.refused_stamps += 1
+            self.diag.set(WARN, self.diag.message, refused_stamps=self.refused_stamps,
+                          last_refused_stamp=step.reason)
             self._drop('odometry: %s' % step.reason)
             return
         self._count_normalised(m.q_norm)

@@ -12,7 +12,8 @@ Subscribes
     finite, consecutive points distinct and at least R apart, open path. The pose count and
     the frame are read from the serialized message before it is deserialized
     (:mod:`ship_common.cdr_peek`), so that an oversized message is refused in microseconds
-    instead of the 11 s rclpy needs to convert 100,000 poses. Accepted, the path is replaced,
+    instead of the 11 s rclpy needs to convert 100,000 poses; bytes that are no nav_msgs/Path
+    (truncated, random) are refused the same way. Accepted, the path is replaced,
     /path republished and the mission restarts at leg 1; refused, the old path stays and
     /diagnostics says why (``waypoints_refused``). Either way the verdict is published on
     ``/waypoints_verdict``.
@@ -44,8 +45,9 @@ Topic names are relative: ``-r __ns:=/NS`` moves them to ``/NS/...``. /odom and
 heading reference and the autopilot holds the rudder amidships once its input goes stale).
 
 Odometry no core can use (NaN or inf, a zero quaternion, a position beyond 1e7 m; see
-:mod:`ship_ros.ros_conversions`) is dropped (no reference is published for it) and counted
-on /diagnostics with the reason.
+:mod:`ship_ros.ros_conversions`), or stamped more than an hour from both the last accepted
+stamp and the node clock (:mod:`ship_common.stamp_guard`, ``MAX_CLOCK_LEAD``), is dropped (no
+reference is published for it) and counted on /diagnostics with the reason.
 """
 
 import math
@@ -61,6 +63,7 @@ from std_msgs.msg import Bool, Float64, String
 
 from ship_common.cdr_peek import header_and_sequence_length, NotCdr
 from ship_common.inputs import DataClock, is_stale
+from ship_common.stamp_guard import MAX_CLOCK_LEAD, StampGuard
 from ship_ros.lifecycle import ManagedNode
 from ship_ros.node_support import (Diagnostics, ERROR, fast_publisher, LATCHED, OK,
                                    ParamBinding, run_node, WARN)
@@ -106,6 +109,9 @@ class WaypointManagerNode(ManagedNode):
         self.loops = 0
         self.u_water: tuple[float, float] | None = None   # (value [m/s], sim time [s])
         self.clock = DataClock()
+        # Odometry stamps far from the last accepted one and from the node clock are dropped
+        # (ship_common.stamp_guard); the band is the clock's lead, as no step is integrated here.
+        self.stamps = StampGuard(MAX_CLOCK_LEAD)
         self.refused = '-'
         self.dropped = 0
         self.last_leg = -1
@@ -168,7 +174,7 @@ class WaypointManagerNode(ManagedNode):
             self.u_water = (float(msg.data), self._now())
 
     def on_waypoints_raw(self, data: bytes) -> None:
-        """Refuse an oversized or foreign /waypoints from its bytes; else deserialize it."""
+        """Refuse an oversized, foreign or malformed /waypoints (a verdict); else apply it."""
         try:
             head = header_and_sequence_length(data)
         except NotCdr as exc:
@@ -178,7 +184,13 @@ class WaypointManagerNode(ManagedNode):
         if refusal:
             self._refuse(refusal, head.stamp_ns, head.count)
             return
-        self.on_waypoints(deserialize_message(data, PathMsg))
+        try:
+            msg = deserialize_message(data, PathMsg)
+        except Exception as exc:  # noqa: B902 - rclpy raises RMWError, a RuntimeError, or more
+            self._refuse('not a nav_msgs/Path (%d bytes that do not deserialize: %s)'
+                         % (len(data), ' '.join(str(exc).split())), head.stamp_ns, head.count)
+            return
+        self.on_waypoints(msg)
 
     def _refusal(self, frame_id: str, count: int) -> str:
         frame = self.settings.value.frame_id
@@ -251,6 +263,14 @@ class WaypointManagerNode(ManagedNode):
                           dropped_messages=self.dropped)
             self.get_logger().warn('dropped odometry: %s (%d so far)'
                                    % (exc.reason, self.dropped), throttle_duration_sec=5.0)
+            return
+        step = self.stamps.check(m.t, self.get_clock().now().nanoseconds * 1e-9)
+        if not step.ok:
+            self.dropped += 1
+            self.diag.set(WARN, 'dropped odometry: %s' % step.reason,
+                          dropped_messages=self.dropped)
+            self.get_logger().warn('dropped odometry: %s (%d so far)'
+                                   % (step.reason, self.dropped), throttle_duration_sec=5.0)
             return
         self.clock.saw(m.t)
         if not self.active:
