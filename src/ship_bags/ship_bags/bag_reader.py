@@ -157,10 +157,19 @@ def _mcap_profile_and_footer(file: str) -> tuple[str | None, bool]:
 
 
 def _scenario_record(file: str) -> dict[str, str]:
-    with open(file, 'rb') as f:
-        for rec in make_reader(f).iter_metadata():
-            if rec.name == SCENARIO_RECORD:
-                return dict(rec.metadata)
+    """
+    Return the bag's scenario record ({} if it has none).
+
+    :raises BagError: the record's bytes are damaged (a flipped bit: not UTF-8)
+    """
+    try:
+        with open(file, 'rb') as f:
+            for rec in make_reader(f).iter_metadata():
+                if rec.name == SCENARIO_RECORD:
+                    return dict(rec.metadata)
+    except UnicodeDecodeError as exc:
+        raise BagError('%s: the stored metadata (scenario record) is damaged: not UTF-8 text '
+                       '(byte 0x%02x)' % (file, exc.object[exc.start])) from None
     return {}
 
 

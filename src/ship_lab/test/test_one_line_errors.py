@@ -79,3 +79,25 @@ def test_campaign_non_utf8_spec_is_one_line(tmp_path, capsys):
     spec.write_bytes(b'scenario: short_two_legs\n# \xff\xfe\n')
     assert campaign.main([str(spec)]) == 2
     assert 'not UTF-8' in _one_line(capsys, 'campaign')
+
+
+@pytest.mark.parametrize('tool', ['analyze_bag', 'play_bag'])
+def test_a_flipped_bit_in_the_scenario_record_is_one_line(tmp_path, capsys, tool):
+    """One bit flipped inside the stored scenario record: exit 2, one line naming it."""
+    folder = str(tmp_path / 'bag')
+    w = BagWriter(folder, {}, {'scenario_name': 'synthetic',
+                               'scenario_yaml': 'ship_sim:\n  ros__parameters: {}\n'})
+    q = [qos_dict('reliable', 'volatile', 10)]
+    w.add_topic('/rudder_cmd', 'std_msgs/msg/Float64', q)
+    w.write('/rudder_cmd', 0, serialize_message(Float64(data=0.1)))
+    w.close()
+    mcap = glob.glob(os.path.join(folder, '*.mcap'))[0]
+    data = bytearray(open(mcap, 'rb').read())
+    at = data.index(b'ros__parameters')      # inside the record's value (stored uncompressed)
+    data[at] ^= 0x80                          # 'r' (0x72) -> 0xf2: not UTF-8
+    with open(mcap, 'wb') as f:
+        f.write(data)
+    main = analyze_bag.main if tool == 'analyze_bag' else play_bag.main
+    assert main([folder]) == 2
+    err = _one_line(capsys, tool)
+    assert 'scenario record' in err and 'damaged' in err, err
