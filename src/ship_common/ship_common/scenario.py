@@ -42,6 +42,17 @@ _ScenarioLoader.add_implicit_resolver('tag:yaml.org,2002:float', _FLOAT_12,
                                       list('-+0123456789.'))
 
 
+def read_yaml(stream: Any) -> Any:
+    """
+    Parse YAML text or a file as scenario files are read (campaign specs too).
+
+    YAML 1.2 exponent floats (``1e7``, ``2e2``), a key given twice in a mapping refused.
+
+    :raises yaml.YAMLError: not YAML, or a duplicate key
+    """
+    return yaml.load(stream, Loader=_ScenarioLoader)
+
+
 class ScenarioError(ValueError):
     """A scenario file could not be found or read."""
 
@@ -70,7 +81,7 @@ def load_scenario(name_or_path: str) -> dict[str, dict[str, Any]]:
     path = resolve_scenario(name_or_path)
     try:
         with open(path, encoding='utf-8') as f:
-            doc = yaml.load(f, Loader=_ScenarioLoader)
+            doc = read_yaml(f)
     except UnicodeDecodeError as exc:
         raise ScenarioError('cannot read scenario %s: not UTF-8 text (byte 0x%02x at offset %d)'
                             % (path, exc.object[exc.start], exc.start)) from None

@@ -46,7 +46,7 @@ import numpy as np
 
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
-from ship_common.scenario import resolve_scenario, ScenarioError
+from ship_common.scenario import read_yaml, resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS, scalar_metrics_batch
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                        NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
@@ -658,7 +658,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         with open(args.spec, encoding='utf-8') as f:
-            spec = yaml.safe_load(f)
+            spec = read_yaml(f)     # as scenario files: 2e2 a number, a key twice refused
         base, runs, opts = expand_spec(spec)
         if not runs:
             raise SpecError('the spec gives no runs')

@@ -101,3 +101,20 @@ def test_a_flipped_bit_in_the_scenario_record_is_one_line(tmp_path, capsys, tool
     assert main([folder]) == 2
     err = _one_line(capsys, tool)
     assert 'scenario record' in err and 'damaged' in err, err
+
+
+def test_campaign_spec_with_a_duplicate_key_is_refused(tmp_path, capsys):
+    """A key given twice is refused, as in a scenario file (PyYAML kept the last silently)."""
+    spec = tmp_path / 'twice.yaml'
+    spec.write_text('base: short_two_legs\ntime_limit: 50\ntime_limit: 60\n')
+    assert campaign.main([str(spec)]) == 2
+    err = _one_line(capsys, 'campaign')
+    assert "line 3: key 'time_limit' given twice" in err, err
+
+
+def test_campaign_spec_reads_exponent_floats_as_numbers():
+    """``2e2`` is the number 200.0 in a spec, as in a scenario file (YAML 1.1 left a string)."""
+    from ship_common.scenario import read_yaml
+    assert read_yaml('time_limit: 2e2\n') == {'time_limit': 200.0}
+    _, _, opts = campaign.expand_spec(read_yaml('base: short_two_legs\ntime_limit: 2e2\n'))
+    assert opts['time_limit'] == 200.0
