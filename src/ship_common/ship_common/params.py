@@ -18,10 +18,15 @@ refused instead of being accepted and ignored.
 import array
 import dataclasses
 import math
+import re
 from dataclasses import dataclass
 from typing import Any, Sequence, TypeVar
 
 T = TypeVar('T')
+
+#: YAML 1.2 floats that YAML 1.1 (PyYAML, ros2cli's ``param set``) leaves as strings: an
+#: exponent without a dot or without a sign (``1e7``, ``1.0e7``).
+FLOAT_EXPONENT = re.compile(r"""^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$""")
 
 #: What a list parameter may arrive as: rclpy hands a double array from the parameter service
 #: (or a params file) over as ``array('d', ...)``.
@@ -102,11 +107,15 @@ def coerce(value: Any, default: Any) -> Any:
     Return ``value`` in the type of ``default`` where that loses nothing, else unchanged.
 
     An int for a float parameter becomes a float (``6`` -> ``6.0``), a whole float for an int
-    parameter an int, a list for a tuple parameter a tuple (its ints floats). Anything else is
+    parameter an int, a list for a tuple parameter a tuple (its ints floats), and a number in
+    exponent form given as a string (``'1e7'``: YAML 1.1 reads it so) a number. Anything else is
     left for :func:`check_value` to refuse with a reason.
     """
     if isinstance(value, bool) or isinstance(default, bool):
         return value
+    if (isinstance(default, (int, float)) and isinstance(value, str)
+            and FLOAT_EXPONENT.match(value.strip())):
+        return coerce(float(value.strip().replace('_', '')), default)
     if isinstance(default, float) and isinstance(value, int):
         return float(value)
     if (isinstance(default, int) and isinstance(value, float) and math.isfinite(value)

@@ -9,18 +9,14 @@ is an error, and so is a section or key that no node reads (:func:`check_keys`).
 
 import difflib
 import os
-import re
 from typing import Any, Collection, Mapping
 
 import yaml
 
+from ship_common.params import FLOAT_EXPONENT
 from ship_common.resources import config_dirs
 
 SHARED_KEY = '/**'
-
-#: YAML 1.2 floats that YAML 1.1 (PyYAML) leaves as strings: an exponent without a dot or
-#: without a sign (1e7, 1.0e7, 6.5E-3 is already a float).
-_FLOAT_12 = re.compile(r"""^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$""")
 
 
 class _ScenarioLoader(yaml.SafeLoader):
@@ -38,7 +34,7 @@ class _ScenarioLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-_ScenarioLoader.add_implicit_resolver('tag:yaml.org,2002:float', _FLOAT_12,
+_ScenarioLoader.add_implicit_resolver('tag:yaml.org,2002:float', FLOAT_EXPONENT,
                                       list('-+0123456789.'))
 
 

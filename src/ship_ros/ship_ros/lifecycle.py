@@ -6,9 +6,11 @@ Managed (lifecycle) suite nodes: configure validates, activate starts output, de
 constructor did into :meth:`ManagedNode.setup` (declare and validate the parameters, create the
 publishers, subscriptions and timers) and looks at ``self.active`` before it outputs anything:
 
-* ``configure`` runs ``setup()``. A parameter the node refuses fails the transition with the
-  reason in the log and on /diagnostics; the node stays unconfigured, and a second configure
-  (after ``param set``) tries again with the values then set;
+* ``configure`` runs ``setup()``. A parameter the node refuses, or one its command line gives
+  that it does not declare (a typo: ship_ros.node_support.refuse_unknown_parameters), fails
+  the transition with the reason in the log and on /diagnostics; the node stays
+  unconfigured, and a second configure (after ``param set``) tries again with the values
+  then set;
 * ``activate`` sets ``active``; the node's output starts (the sim's start gate may open);
 * ``deactivate`` clears ``active`` and calls :meth:`ManagedNode.on_inactive` at once, where a
   node holds its safe output (the autopilot publishes rudder amidships, the guidance stops its
@@ -70,6 +72,11 @@ class ManagedNode(LifecycleNode):
                 return response
         return call
 
+    def _check_undeclared_parameters(self, parameter_list: list) -> None:
+        """Refuse undeclared parameters naming them (rclpy's own check names none)."""
+        from ship_ros.node_support import undeclared
+        undeclared(self, parameter_list)
+
     def setup(self) -> None:
         """Declare and validate parameters, create the entities (subclasses)."""
 
@@ -83,10 +90,12 @@ class ManagedNode(LifecycleNode):
         """Run :meth:`setup`; a refused parameter fails the transition with the reason."""
         if self.configured:
             return SUCCESS
-        from ship_ros.node_support import binding_count, drop_bindings
+        from ship_ros.node_support import (binding_count, drop_bindings,
+                                           refuse_unknown_parameters)
         mark = binding_count(self)
         try:
             self.setup()
+            refuse_unknown_parameters(self)
         except (ParameterError, ParameterException, ValueError) as exc:
             self.configure_error = exc
             reason = ' '.join(str(exc).split())

@@ -14,6 +14,7 @@ alone refuses ``delta: 6`` for a double parameter).
 """
 
 import dataclasses
+import difflib
 import json
 import os
 import sys
@@ -27,6 +28,8 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.exceptions import InvalidParameterTypeException, ParameterException
+from rclpy.exceptions import ParameterNotDeclaredException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -36,6 +39,7 @@ from std_msgs.msg import String
 from ship_common import interrupts
 from ship_ros.executor import LeanExecutor
 from ship_common.params import check_value, coerce, ParameterError, Spec
+from ship_common.scenario import read_yaml, SHARED_KEY
 
 T = TypeVar('T')
 
@@ -198,6 +202,113 @@ class ParamBinding(Generic[T]):
             self.on_change(self.value)
 
 
+#: The command line the node process was started with (run_node); None in-process.
+_ARGS: list[str] | None = None
+
+
+def _ros_args(argv: list[str]) -> tuple[list[str], list[str]]:
+    """Return (``-p`` parameter names, ``--params-file`` paths) of a command line's ros-args."""
+    names: list[str] = []
+    files: list[str] = []
+    inside = False
+    it = iter(argv)
+    for tok in it:
+        if tok == '--ros-args':
+            inside = True
+        elif tok == '--':
+            inside = False
+        elif inside and tok in ('-p', '--param'):
+            names.append(next(it, '').split(':=', 1)[0])
+        elif inside and tok == '--params-file':
+            files.append(next(it, ''))
+    return names, files
+
+
+def _own_sections(node: Node, doc: Any) -> list[dict]:
+    """Return the ros__parameters of the sections of a params file that name ``node``."""
+    fqn = node.get_fully_qualified_name()
+    names = {fqn, fqn.lstrip('/'), node.get_name(), '/' + node.get_name()}
+    out = []
+    if isinstance(doc, dict):
+        for section, body in doc.items():
+            if str(section) in names and str(section) != SHARED_KEY and isinstance(body, dict):
+                params = body.get('ros__parameters')
+                if isinstance(params, dict):
+                    out.append(params)
+    return out
+
+
+def _flat(prefix: str, values: dict) -> list[str]:
+    """Return the dotted parameter names of a (nested) ros__parameters mapping."""
+    out = []
+    for k, v in values.items():
+        name = '%s%s' % (prefix, k)
+        out.extend(_flat(name + '.', v) if isinstance(v, dict) else [name])
+    return out
+
+
+def did_you_mean(name: str, candidates: list[str]) -> str:
+    """Return ' (did you mean X?)' for the closest candidate, or ''."""
+    close = difflib.get_close_matches(name, sorted(candidates), n=1)
+    return ' (did you mean %s?)' % close[0] if close else ''
+
+
+def unknown_parameters(node: Node, argv: list[str] | None = None) -> list[str]:
+    """
+    Return the parameters given to ``node`` on its command line that it does not declare.
+
+    Counted: ``-p NAME:=VALUE`` and the keys of the ``--params-file`` sections that name the
+    node (``ship_sim``, ``/ship_sim``, ``/NS/ship_sim``); the shared ``/**`` section is read by
+    every node, each taking its own keys, and is not counted. ``argv``: the process's command
+    line (default: the one :func:`run_node` was given; none in-process).
+    """
+    argv = _ARGS if argv is None else argv
+    if not argv:
+        return []
+    names, files = _ros_args(argv)
+    for path in files:
+        try:
+            with open(path, encoding='utf-8') as f:
+                doc = read_yaml(f)
+        except Exception:  # noqa: B902 - rcl has read it; what we cannot is not counted
+            continue
+        for params in _own_sections(node, doc):
+            names.extend(_flat('', params))
+    declared = set(node._parameters)
+    return [n for n in dict.fromkeys(names) if n and n not in declared
+            and not n.startswith('qos_overrides.')]
+
+
+def refuse_unknown_parameters(node: Node, argv: list[str] | None = None) -> None:
+    """
+    Raise ParameterError naming the first parameter of the command line the node lacks.
+
+    As run_mission refuses a scenario key that no node reads, with a did-you-mean.
+    """
+    unknown = unknown_parameters(node, argv)
+    if unknown:
+        name = unknown[0]
+        raise ParameterError(name, 'not a parameter of %s%s'
+                             % (node.get_fully_qualified_name(),
+                                did_you_mean(name, list(node._parameters))))
+
+
+def undeclared(node: Node, params: list[Parameter]) -> None:
+    """
+    Raise ParameterNotDeclaredException naming the parameters ``node`` does not declare.
+
+    rclpy's own check names none (``undeclared parameter(s): []``: it lists a generator it
+    has already consumed); ``ros2 param set /node nosuch 1.0`` gets this reason instead.
+    """
+    missing = [p.name for p in params if p.name not in node._parameters]
+    if missing and not node._allow_undeclared_parameters:
+        exc = ParameterNotDeclaredException(missing)
+        Exception.__init__(exc, '%s: not a parameter of %s%s' % (
+            ', '.join(missing), node.get_fully_qualified_name(),
+            did_you_mean(missing[0], list(node._parameters))))
+        raise exc
+
+
 def _fmt(v: Any) -> str:
     if isinstance(v, float):
         return '%.6g' % v
@@ -353,7 +464,9 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
     """
     Start a node, spin it until SIGINT or shutdown, and clean up (ros2/demos style).
 
-    A parameter refused at start-up ends the node with exit code 2 and the reason on stderr.
+    A parameter refused at start-up ends the node with exit code 2 and the reason on stderr,
+    and so does a parameter of its own command line that it does not declare
+    (:func:`refuse_unknown_parameters`) and a params file rcl cannot read.
     SIGINT or SIGTERM at any moment (start-up, spin, clean-up) ends it with exit code 0 and no
     traceback, whatever exception the signal raised where it landed
     (:mod:`ship_common.interrupts`; rclpy's message conversion turns it into a RuntimeError).
@@ -371,10 +484,18 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
 
 
 def _run_node(factory: Callable[[], Node], args: list[str] | None) -> int:
-    rclpy.init(args=args)
+    global _ARGS
+    _ARGS = list(sys.argv if args is None else args)
+    try:
+        rclpy.init(args=args)
+    except _rclpy.RCLError as exc:      # e.g. a params file rcl cannot parse
+        print('cannot start: %s' % ' '.join(str(exc).split()), file=sys.stderr)
+        return 2
     node = None
     try:
         node = factory()
+        if not hasattr(node, 'configured'):    # a managed node checks at its configure
+            refuse_unknown_parameters(node)
     except (ParameterError, ParameterException) as exc:
         # ours (core validation) or rclpy's (descriptor range or type) at declaration
         print('parameter refused: %s' % ' '.join(str(exc).split()), file=sys.stderr)
