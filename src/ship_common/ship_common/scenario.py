@@ -9,18 +9,14 @@ is an error, and so is a section or key that no node reads (:func:`check_keys`).
 
 import difflib
 import os
-import re
 from typing import Any, Collection, Mapping
 
 import yaml
 
+from ship_common.params import FLOAT_EXPONENT
 from ship_common.resources import config_dirs
 
 SHARED_KEY = '/**'
-
-#: YAML 1.2 floats that YAML 1.1 (PyYAML) leaves as strings: an exponent without a dot or
-#: without a sign (1e7, 1.0e7, 6.5E-3 is already a float).
-_FLOAT_12 = re.compile(r"""^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$""")
 
 
 class _ScenarioLoader(yaml.SafeLoader):
@@ -38,8 +34,19 @@ class _ScenarioLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
-_ScenarioLoader.add_implicit_resolver('tag:yaml.org,2002:float', _FLOAT_12,
+_ScenarioLoader.add_implicit_resolver('tag:yaml.org,2002:float', FLOAT_EXPONENT,
                                       list('-+0123456789.'))
+
+
+def read_yaml(stream: Any) -> Any:
+    """
+    Parse YAML text or a file as scenario files are read (campaign specs too).
+
+    YAML 1.2 exponent floats (``1e7``, ``2e2``), a key given twice in a mapping refused.
+
+    :raises yaml.YAMLError: not YAML, or a duplicate key
+    """
+    return yaml.load(stream, Loader=_ScenarioLoader)
 
 
 class ScenarioError(ValueError):
@@ -70,7 +77,7 @@ def load_scenario(name_or_path: str) -> dict[str, dict[str, Any]]:
     path = resolve_scenario(name_or_path)
     try:
         with open(path, encoding='utf-8') as f:
-            doc = yaml.load(f, Loader=_ScenarioLoader)
+            doc = read_yaml(f)
     except UnicodeDecodeError as exc:
         raise ScenarioError('cannot read scenario %s: not UTF-8 text (byte 0x%02x at offset %d)'
                             % (path, exc.object[exc.start], exc.start)) from None

@@ -79,3 +79,42 @@ def test_campaign_non_utf8_spec_is_one_line(tmp_path, capsys):
     spec.write_bytes(b'scenario: short_two_legs\n# \xff\xfe\n')
     assert campaign.main([str(spec)]) == 2
     assert 'not UTF-8' in _one_line(capsys, 'campaign')
+
+
+@pytest.mark.parametrize('tool', ['analyze_bag', 'play_bag'])
+def test_a_flipped_bit_in_the_scenario_record_is_one_line(tmp_path, capsys, tool):
+    """One bit flipped inside the stored scenario record: exit 2, one line naming it."""
+    folder = str(tmp_path / 'bag')
+    w = BagWriter(folder, {}, {'scenario_name': 'synthetic',
+                               'scenario_yaml': 'ship_sim:\n  ros__parameters: {}\n'})
+    q = [qos_dict('reliable', 'volatile', 10)]
+    w.add_topic('/rudder_cmd', 'std_msgs/msg/Float64', q)
+    w.write('/rudder_cmd', 0, serialize_message(Float64(data=0.1)))
+    w.close()
+    mcap = glob.glob(os.path.join(folder, '*.mcap'))[0]
+    data = bytearray(open(mcap, 'rb').read())
+    at = data.index(b'ros__parameters')      # inside the record's value (stored uncompressed)
+    data[at] ^= 0x80                          # 'r' (0x72) -> 0xf2: not UTF-8
+    with open(mcap, 'wb') as f:
+        f.write(data)
+    main = analyze_bag.main if tool == 'analyze_bag' else play_bag.main
+    assert main([folder]) == 2
+    err = _one_line(capsys, tool)
+    assert 'scenario record' in err and 'damaged' in err, err
+
+
+def test_campaign_spec_with_a_duplicate_key_is_refused(tmp_path, capsys):
+    """A key given twice is refused, as in a scenario file (PyYAML kept the last silently)."""
+    spec = tmp_path / 'twice.yaml'
+    spec.write_text('base: short_two_legs\ntime_limit: 50\ntime_limit: 60\n')
+    assert campaign.main([str(spec)]) == 2
+    err = _one_line(capsys, 'campaign')
+    assert "line 3: key 'time_limit' given twice" in err, err
+
+
+def test_campaign_spec_reads_exponent_floats_as_numbers():
+    """``2e2`` is the number 200.0 in a spec, as in a scenario file (YAML 1.1 left a string)."""
+    from ship_common.scenario import read_yaml
+    assert read_yaml('time_limit: 2e2\n') == {'time_limit': 200.0}
+    _, _, opts = campaign.expand_spec(read_yaml('base: short_two_legs\ntime_limit: 2e2\n'))
+    assert opts['time_limit'] == 200.0
