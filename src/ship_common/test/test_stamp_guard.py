@@ -51,7 +51,6 @@ def test_guard_forgets_a_nan_stamp():
     assert g.check(7.0, now=7.0) == (0.0, '')   # a jump the clock vouches for
 
 
-
 def test_equal_stamps_after_a_refused_one_are_refused_too():
     # The fault: /odom stamped 68 years ahead, 20 times; the first was refused, became the
     # reference, and the 19 equal ones after it passed with a step of 0.
