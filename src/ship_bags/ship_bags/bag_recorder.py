@@ -18,8 +18,15 @@ logged at the step it answers even when the executor hands this node the next /o
 the recorder lags; at the stop it takes what is still queued before it closes the bag
 (:meth:`BagRecorder.drain`). What a lagging recorder lost, and where it could not place
 messages for sure, is logged and stored in the bag (custom_data ``placement`` ``exact`` or
-``inexact``, and ``placement_report``, JSON). Chunks are flushed every half second; SIGINT
-closes the bag.
+``inexact``, and ``placement_report``, JSON). Chunks are flushed every half second.
+
+SIGINT and SIGTERM never land inside a write: the recorder takes them with a handler that
+only notes them (:func:`ship_common.interrupts.install` with ``raising=False``; rclpy's own
+handlers are off), and its loop looks between two passes of the executor, each callback
+having finished the message in hand. Then it drains what DDS still holds, places the rest,
+finishes the file, reads it back and writes metadata the file proves
+(:class:`ship_bags.recording.Recording`): ``closed_cleanly: 'true'`` and ``placement:
+exact`` only when the file holds every message handed to it; exit status 0.
 
 Readiness is proven from the publishers' side: DDS discovery is asymmetric (this node's
 subscription may see a publisher before that publisher has matched it), so the recorder says
@@ -47,24 +54,25 @@ import os
 import subprocess
 import sys
 import time
-from typing import Any
+from typing import Any, Callable
 
+import rclpy
 from rclpy.clock import Clock
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 from std_msgs.msg import Bool, Float64, String
 
 from ship_bags.bag_format import BagError
 from ship_bags.bag_writer import BagWriter, qos_dict
-from ship_bags.cdr import decode_stamp_ns, message_class
-from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
-from ship_common import __version__
-from ship_ros.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
+from ship_bags.cdr import message_class
+from ship_bags.recording import placement_summary, Recording
+from ship_common import __version__, interrupts
+from ship_ros.node_support import LATCHED, make_executor, MATCHED_TOPIC, STEADY
 from ship_common.params import ParameterError
 from ship_ros.qos_watch import QosWatch
-from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
-                                  repeated_topics, step_topics)
+from ship_common.registry import answer_topics, per_step_topics, recorded_topics
 from ship_common.scenario import ScenarioError
 from ship_mission.suite_config import load_config
 
@@ -76,6 +84,8 @@ PER_STEP = per_step_topics()
 #: Passes over the subscriptions at the stop (each takes what is queued; publishers still
 #: running, when the recorder is stopped first by hand, cannot keep it from closing).
 DRAIN_PASSES = 5
+#: Longest wait of one executor pass [s]: the loop looks for a signal at least this often.
+SPIN_PERIOD = 0.05
 
 
 def git_revision() -> str:
@@ -140,17 +150,14 @@ class BagRecorder(Node):
             custom['namespace'] = record['namespace'] = self.get_namespace()
         self.writer = BagWriter(output, custom_data=custom, scenario_record=record)
         self.lockstep = lockstep
-        self.placer = (StepPlacer(answers=answer_topics(), after_step=step_topics())
-                       if lockstep else StepPlacer())
-        self.first = FirstState(repeated_topics())
-        self.latest_src: dict[str, int] = {}     #: source time of each topic's latest placed
-        self.state_src: tuple[int, int] | None = None   #: (src, stamp) of the latest state
+        self.rec = Recording(self.writer, {t: ty for t, (ty, _l) in TOPICS.items()}, lockstep,
+                             qos_of=self._offered)
+        self.placer = self.rec.placer
+        self.counts = self.rec.written     #: per topic, the messages whose write returned
         self.complete_through = -1.0
         self.mission_done = False        #: a true /mission_complete was recorded
         self.warned_lag = False
-        self.counts = {t: 0 for t in TOPICS}
         self._subs: dict[str, Any] = {}
-        self._qos_seen: dict[str, list] = {}     #: topic -> QoS its publishers offered
         self.qos = QosWatch(self)
         for topic, (type_name, latched) in TOPICS.items():
             if topic in SENSOR:     # reliable, or best effort for a best-effort source
@@ -229,10 +236,10 @@ class BagRecorder(Node):
 
     def report_progress(self) -> None:
         """Publish /recorder_complete when a later state has all its answers (timer)."""
-        if self.state_src is None:
+        if self.rec.state_src is None:
             return
-        src, stamp = self.state_src
-        if all(self.latest_src.get(t, -1) > src for t in answer_topics()):
+        src, stamp = self.rec.state_src
+        if all(self.rec.latest_src.get(t, -1) > src for t in answer_topics()):
             t = stamp * 1e-9
             if t > self.complete_through:
                 self.complete_through = t
@@ -252,44 +259,21 @@ class BagRecorder(Node):
         return out
 
     def on_message(self, topic: str, data: Any, info: dict) -> None:
-        """Hand an arrival to the placer; write what it places."""
+        """Hand an arrival to the recording (placement, then the bag); stop on a write error."""
         data = bytes(data)
         if topic == '/mission_complete' and len(data) > 4 and data[4]:
             self.mission_done = True        # a std_msgs/Bool true (CDR: header, then the byte)
-        if topic not in self._qos_seen:
-            # Asked now, while the graph can be asked: the message may be written at the end.
-            self._qos_seen[topic] = self._offered(topic)
-        stamp = decode_stamp_ns(data) if topic in (STATE, CLOCK, *STAMPED) else None
         # Sequence numbers count per publisher: only the per-step topics have one each.
         seq = int(info.get('publication_sequence_number', 0)) if topic in PER_STEP else 0
-        src = int(info.get('source_timestamp', 0))
-        self._place(self.first.on_message(topic, src, data, stamp, seq))
-
-    def _place(self, actions: list) -> None:
-        """Carry out FirstState's actions: place a message or only take its number."""
-        for place, (topic, src, data, stamp, seq) in actions:
-            if not place:
-                self.placer.note_sequence(topic, seq)
-                continue
-            for t, log_time, raw in self.placer.on_message(topic, src, data, stamp, seq):
-                self._write(t, log_time, raw)
-            self.latest_src[topic] = max(src, self.latest_src.get(topic, src))
-            if topic == STATE:
-                self.state_src = (src, stamp)
+        try:
+            self.rec.on_message(topic, data, int(info.get('source_timestamp', 0)), seq)
+        except (BagError, OSError) as exc:
+            self.fail(exc)
         if not self.warned_lag and self.placer.lost:
             self.warned_lag = True
             self.get_logger().warn('the recorder lags: DDS dropped messages it did not take in '
                                    'time (%s so far); the bag will say so'
                                    % ', '.join('%s %d' % kv for kv in self.placer.lost.items()))
-
-    def _write(self, topic: str, log_time: int, data: bytes) -> None:
-        try:
-            if topic not in self.writer.topics:
-                self.writer.add_topic(topic, TOPICS[topic][0], self._qos_seen.get(topic, []))
-            self.writer.write(topic, log_time, data)
-        except (BagError, OSError) as exc:
-            self.fail(exc)
-        self.counts[topic] += 1
 
     def flush(self) -> None:
         """Push completed chunks to the disk (timer)."""
@@ -309,22 +293,8 @@ class BagRecorder(Node):
     def placement_summary(self) -> str:
         """Return one line on what the placer lost or could not place for sure."""
         rep = self.placer.report()
-        parts = []
-        if rep['lost']:
-            lost = sorted(rep['lost'].items())
-            parts.append('lost by DDS: %s' % ', '.join('%s %d' % kv for kv in lost))
-        if rep['recovered_from_clock_ns']:
-            parts.append('%d states placed from /clock (their /odom lost)'
-                         % len(rep['recovered_from_clock_ns']))
-        for kind, what in (('missing', 'states without'), ('extra', 'states with two of')):
-            for topic, m in sorted(rep[kind].items()):
-                parts.append('%d %s %s between t = %.1f and %.1f s' % (
-                    m['count'], what, topic, m['first_ns'] * 1e-9, m['last_ns'] * 1e-9))
-        if rep['holes_ns']:
-            parts.append('%d messages not placed for sure between %s' % (
-                sum(rep['uncertain'].values()), ', '.join(
-                    't = %.1f-%.1f s' % (a * 1e-9, b * 1e-9) for a, b in rep['holes_ns'])))
-        return '; '.join(parts)
+        rep['recovered_from_clock'] = len(rep.pop('recovered_from_clock_ns'))
+        return placement_summary(rep)
 
     def drain(self) -> int:
         """
@@ -356,29 +326,58 @@ class BagRecorder(Node):
         return total
 
     def destroy_node(self) -> None:
-        """Write what is still held, store the placement report, close the bag, then the node."""
+        """Drain, place what is held, finish the bag with metadata the file proves, then the node."""
         if not self.writer.closed:
             try:
                 drained = self.drain()
                 if drained:
                     self.get_logger().info('took %d messages still queued at the stop'
                                            % drained)
-                self._place(self.first.give_up())
-                for t, log_time, raw in self.placer.finish():
-                    self._write(t, log_time, raw)
+                try:
+                    self.rec.place_held()
+                except (BagError, OSError) as exc:
+                    self.fail(exc)
             except SystemExit:
                 pass
-        exact = self.placer.exact()
-        self.writer.custom_data['placement'] = 'exact' if exact else 'inexact'
-        if not exact:
-            rep = self.placer.report()
-            rep['recovered_from_clock'] = len(rep.pop('recovered_from_clock_ns'))
-            self.writer.custom_data['placement_report'] = json.dumps(rep, sort_keys=True)
-            self.get_logger().warn('placement inexact: %s' % self.placement_summary())
-        self.writer.close()
+            summary = self.rec.close()
+            if summary:
+                self.get_logger().warn('placement inexact: %s' % summary)
+            if self.writer.readback_error:
+                self.get_logger().error('the bag file does not prove the recording: %s'
+                                        % self.writer.readback_error)
         self.get_logger().info('bag closed: %s' % ', '.join(
             '%s %d' % (t, c) for t, c in self.counts.items() if c))
         super().destroy_node()
+
+
+def run_recorder(factory: Callable[[], Node], args: list[str]) -> int:
+    """
+    Run the recorder until SIGINT, SIGTERM or shutdown; close the bag; return 0.
+
+    The signals are only noted (no exception anywhere, rclpy's handlers off); the loop looks
+    between executor passes of at most :data:`SPIN_PERIOD`, so a signal never cuts a message
+    or the close short. A write error ends it with SystemExit(3) after the close.
+    """
+    previous = interrupts.install(raising=False)
+    try:
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        try:
+            node = factory()
+        except BaseException:  # noqa: B902 - the bag folder, or a signal: shut rclpy down
+            rclpy.try_shutdown()
+            raise
+        executor = make_executor()
+        executor.add_node(node)
+        try:
+            while interrupts.signal_seen() is None and rclpy.ok():
+                executor.spin_once(timeout_sec=SPIN_PERIOD)
+        finally:
+            executor.remove_node(node)
+            node.destroy_node()
+            rclpy.try_shutdown()
+        return 0
+    finally:
+        interrupts.restore(previous)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -391,7 +390,8 @@ def main(argv: list[str] | None = None) -> int:
                     'state must have every per-step answer for placement: exact')
     args = ap.parse_args(remove_ros_args(argv)[1:])
     try:
-        return run_node(lambda: BagRecorder(args.output, args.scenario, args.lockstep), argv)
+        return run_recorder(lambda: BagRecorder(args.output, args.scenario, args.lockstep),
+                            argv)
     except (BagError, OSError) as exc:      # the bag folder cannot be created or written
         print('bag_recorder: cannot record to %s: %s' % (args.output, exc), file=sys.stderr)
         return 2

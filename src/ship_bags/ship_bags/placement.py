@@ -27,12 +27,20 @@ publishers' history no longer holds. Then:
   topic, the count and the time range.
 
 :meth:`StepPlacer.report` says all of it; the recorder stores it in the bag.
+
+Memory is bounded: a state's answer counts are judged (missing, extra) and dropped once each
+topic has placed a message at a later state (a topic's messages are placed in order), every
+:data:`SETTLE_EVERY` states; the timeline keeps two machine integers per state, and the
+/odom stamps a late /clock is checked against are the latest :data:`KEEP_STAMPS` (an older
+/clock is not taken as a state). :func:`tail_missing` names the states at the end that a
+recording lacks, from the last state the sim produced.
 :class:`FirstState` is the recorder's start: when the sim republishes its initial state (its
 watchdog does while no command came), one copy of that state goes to the placer and the
 repeats are dropped.
 """
 
 import bisect
+from array import array
 from collections import Counter
 from dataclasses import dataclass, field
 
@@ -40,6 +48,32 @@ STATE = '/odom'
 CLOCK = '/clock'
 #: Topics whose header stamp is the stamp of the state they answer.
 STAMPED = ('/path_reference', '/ground_truth')
+#: States between two judgments of the answer counts (StepPlacer's memory bound).
+SETTLE_EVERY = 1000
+#: /odom stamps kept for the check of a late /clock (states).
+KEEP_STAMPS = 20000
+
+
+def tail_missing(last_recorded_ns: int | None, last_produced_ns: int,
+                 period_ns: int) -> dict | None:
+    """
+    Return the states after the last recorded one up to the last produced, or None.
+
+    ``{'count': n, 'first_ns': a, 'last_ns': b}``: the states the sim produced at
+    ``period_ns`` steps after ``last_recorded_ns`` (None: no state recorded, from t = 0)
+    through ``last_produced_ns``, which the recording lacks.
+    """
+    first = 0 if last_recorded_ns is None else last_recorded_ns + period_ns
+    if period_ns <= 0 or last_produced_ns < first - period_ns // 2:
+        return None
+    count = int(round((last_produced_ns - first) / period_ns)) + 1
+    if count <= 0:
+        return None
+    return {'count': count, 'first_ns': first, 'last_ns': first + (count - 1) * period_ns}
+
+
+def _ints() -> array:
+    return array('q')
 
 
 @dataclass
@@ -57,9 +91,10 @@ class _Hole:
 class StepPlacer:
     """Source-timestamp placement of per-step messages; feed arrivals, write what it returns."""
 
-    src: list[int] = field(default_factory=list)      #: states' source timestamps, sorted
-    stamp: list[int] = field(default_factory=list)    #: their stamps [ns]
-    odom_stamps: set[int] = field(default_factory=set)
+    src: array = field(default_factory=_ints)      #: states' source timestamps, sorted
+    stamp: array = field(default_factory=_ints)    #: their stamps [ns]
+    odom_stamps: set[int] = field(default_factory=set)   #: the latest KEEP_STAMPS
+    odom_kept_from: int | None = None      #: stamps before this one were dropped [ns]
     clocks: dict[int, int] = field(default_factory=dict)   #: stamp -> src, /odom not seen
     frontier: dict[str, int] = field(default_factory=dict)  #: last src of /odom and /clock
     last_seq: dict[str, int] = field(default_factory=dict)
@@ -73,6 +108,9 @@ class StepPlacer:
     after_step: tuple[str, ...] = ()   #: topics answered by every state but the last
     placed: dict[str, Counter] = field(default_factory=dict)  #: topic -> {stamp: count}
     lost_first: Counter = field(default_factory=Counter)  #: lost before a topic's first
+    last_placed: dict[str, int] = field(default_factory=dict)   #: topic -> latest stamp
+    judged_idx: dict[str, int] = field(default_factory=dict)    #: topic -> timeline index
+    judged: dict[str, dict] = field(default_factory=dict)   #: (kind, topic) -> its states
 
     def on_message(self, topic: str, src: int, data: bytes, stamp: int | None = None,
                    seq: int = 0) -> list[tuple[str, int, bytes]]:
@@ -126,18 +164,41 @@ class StepPlacer:
         Return (missing, extra): per topic, the states without its answer, and with several.
 
         Each is ``{topic: {'count': n, 'first_ns': a, 'last_ns': b}}`` over the states on the
-        timeline (``answers`` at every state, ``after_step`` at every state but the last).
+        timeline (``answers`` at every state, ``after_step`` at every state but the last):
+        the states judged already and those since.
         """
-        states = self.states()
-        missing, extra = {}, {}
+        last = max(self.stamp) if self.stamp else None
+        found: dict[tuple[str, str], dict] = {k: dict(v) for k, v in self.judged.items()}
         for topic in (*self.answers, *self.after_step):
             counts = self.placed.get(topic, Counter())
-            want = states if topic in self.answers else states[:-1]
-            for out, bad in ((missing, [s for s in want if counts[s] == 0]),
-                             (extra, [s for s in want if counts[s] > 1])):
-                if bad:
-                    out[topic] = {'count': len(bad), 'first_ns': bad[0], 'last_ns': bad[-1]}
+            start = self.judged_idx.get(topic, 0)
+            for s in sorted(set(self.stamp[start:])):
+                if topic in self.after_step and s == last:
+                    continue
+                _note(found, topic, s, counts[s])
+        missing = {t: v for (kind, t), v in sorted(found.items()) if kind == 'missing'}
+        extra = {t: v for (kind, t), v in sorted(found.items()) if kind == 'extra'}
         return missing, extra
+
+    def _settle(self) -> None:
+        """Judge and drop the answer counts of the states each topic has placed past."""
+        for topic in (*self.answers, *self.after_step):
+            limit = self.last_placed.get(topic)
+            if limit is None:
+                continue
+            counts = self.placed.get(topic, Counter())
+            i = self.judged_idx.get(topic, 0)
+            prev = None
+            while i < len(self.stamp) and self.stamp[i] < limit:
+                s = self.stamp[i]
+                i += 1
+                if s != prev:
+                    prev = s
+                    _note(self.judged, topic, s, counts.pop(s, 0))
+            self.judged_idx[topic] = i
+            if prev is not None:
+                for key in [k for k in counts if k <= prev]:
+                    del counts[key]       # placed before the first state (log time 0)
 
     # --- internals ---------------------------------------------------------------------------
     def _count(self, placed: list[tuple[str, int, bytes]]) -> list[tuple[str, int, bytes]]:
@@ -145,6 +206,7 @@ class StepPlacer:
         for topic, log_time, _ in placed:
             if topic in self.answers or topic in self.after_step:
                 self.placed.setdefault(topic, Counter())[log_time] += 1
+                self.last_placed[topic] = max(log_time, self.last_placed.get(topic, log_time))
         return placed
 
     def _sequence(self, topic: str, seq: int) -> int:
@@ -174,12 +236,18 @@ class StepPlacer:
             self.holes.append(_Hole(self.last_odom[0], src, self.last_odom[1], stamp, gap))
         self.last_odom = (src, stamp)
         self._insert(src, stamp)
+        if len(self.stamp) % SETTLE_EVERY == 0:
+            self._settle()
+        if len(self.odom_stamps) > 2 * KEEP_STAMPS:
+            self.odom_kept_from = sorted(self.odom_stamps)[-KEEP_STAMPS]
+            self.odom_stamps = {s for s in self.odom_stamps if s >= self.odom_kept_from}
         self._recover(stamp)
         self.frontier[STATE] = max(self.frontier.get(STATE, src), src)
         return self._release(self._front())
 
     def _on_clock(self, src: int, stamp: int) -> list[tuple[str, int, bytes]]:
-        if stamp not in self.odom_stamps:
+        old = self.odom_kept_from is not None and stamp < self.odom_kept_from
+        if stamp not in self.odom_stamps and not old:
             self.clocks[stamp] = src
             if self.last_odom is not None:
                 self._recover(self.last_odom[1])
@@ -216,6 +284,20 @@ class StepPlacer:
             out.append((topic, self.stamp[k] if k >= 0 else 0, data))
         self.pending = keep
         return out
+
+
+def _note(found: dict, topic: str, stamp: int, count: int) -> None:
+    """Add a state with ``count`` answers on ``topic`` to ``found`` if it is missing or extra."""
+    kind = 'missing' if count == 0 else 'extra' if count > 1 else None
+    if kind is None:
+        return
+    m = found.get((kind, topic))
+    if m is None:
+        found[(kind, topic)] = {'count': 1, 'first_ns': stamp, 'last_ns': stamp}
+    else:
+        m['count'] += 1
+        m['first_ns'] = min(m['first_ns'], stamp)
+        m['last_ns'] = max(m['last_ns'], stamp)
 
 
 #: What :class:`FirstState` is doing: holding the first state's messages, or passing all.

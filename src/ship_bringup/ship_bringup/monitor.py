@@ -76,6 +76,7 @@ class Monitor:
         self.node.create_subscription(Float64, 'recorder_complete', self._recorded, LATCHED)
         self.sim_halted = False
         self.halt_time: float | None = None    # the sim's time at its halt [s], from its status
+        self.halt_steps: int | None = None     # the index of the state it halted at
 
     def _odom(self, data: bytes) -> None:
         try:
@@ -103,9 +104,10 @@ class Monitor:
         for st in msg.status:
             if st.name == SIM_STATUS and st.message.startswith('halted'):
                 self.sim_halted = True
+                vals = {kv.key: kv.value for kv in st.values}
                 try:
-                    self.halt_time = float({kv.key: kv.value for kv in st.values}
-                                           ['sim_time_s'])
+                    self.halt_time = float(vals['sim_time_s'])
+                    self.halt_steps = int(vals['steps'])
                 except (KeyError, ValueError):
                     pass
             if st.name == K.STATUS_NAME:

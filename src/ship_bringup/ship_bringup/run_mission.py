@@ -40,6 +40,7 @@ from ship_common.interrupts import interruptible, note, signal_name, signal_seen
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
+from ship_common.timeutil import seconds_to_ns
 from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
                                        write_params_file)
 from ship_sim.settings import SimNodeSettings
@@ -424,6 +425,7 @@ def main(argv: list[str] | None = None) -> int:
     children: list[processes.Child] = []
     monitor = None
     status = 1
+    drained = True
     try:
         from ship_bringup.monitor import Monitor
         monitor = Monitor(args.namespace)
@@ -464,6 +466,7 @@ def main(argv: list[str] | None = None) -> int:
             wait = (RECORDER_DRAIN_TIMEOUT_INTERRUPTED if status == 130
                     else RECORDER_DRAIN_TIMEOUT)
             if not drain_recorder(monitor, time.monotonic() + wait, children):
+                drained = False
                 print('run_mission: the recorder did not confirm every answer to the last '
                       'state (t = %.1f s); the bag says what it lacks' % monitor.sim_time,
                       file=sys.stderr)
@@ -473,14 +476,52 @@ def main(argv: list[str] | None = None) -> int:
         for s, h in old.items():
             signal.signal(s, h)
     if bag and status in (0, 1) and os.path.isdir(bag):
-        problem = bag_problem(bag)
+        problem = bag_problem(bag) or bag_tail_problem(
+            bag, last_state_ns(monitor, cfg.mission.control_period), cfg.mission.control_period)
+        if problem is None and not drained:
+            problem = 'the recorder did not confirm every answer to the last state in time'
         if problem:
             print('run_mission: the bag %s is not complete: %s' % (bag, problem),
                   file=sys.stderr)
             status = 1
-        else:
+        elif status == 0:
             print('run_mission: bag written to %s' % bag)
+        else:
+            print('run_mission: the bag %s holds the mission up to its stop' % bag,
+                  file=sys.stderr)
     return status
+
+
+def last_state_ns(monitor: 'object', control_period: float) -> int | None:
+    """
+    Return the stamp [ns] of the last state the sim produced, as the supervisor knows it.
+
+    The sim's halt status names the state (its index times the step); a sim stopped from
+    outside, the last /odom the monitor saw (None: none seen).
+    """
+    if monitor is None:
+        return None
+    seen = seconds_to_ns(monitor.sim_time) if monitor.sim_time > 0.0 else None
+    steps = getattr(monitor, 'halt_steps', None)
+    if steps is not None:
+        halted = steps * seconds_to_ns(control_period)
+        return halted if seen is None else max(halted, seen)
+    return seen
+
+
+def bag_tail_problem(bag: str, last_ns: int | None, control_period: float) -> str | None:
+    """Name in the bag the states after its last one up to ``last_ns``; return why, or None."""
+    from ship_bags.recording import name_missing_tail
+    if last_ns is None:
+        return None
+    try:
+        tail = name_missing_tail(bag, last_ns, seconds_to_ns(control_period))
+    except (OSError, ValueError, KeyError) as exc:
+        return 'its metadata cannot be amended (%s)' % exc
+    if tail is None:
+        return None
+    return ('it lacks the last %d states the sim produced (t = %.1f-%.1f s); its metadata '
+            'names them' % (tail['count'], tail['first_ns'] * 1e-9, tail['last_ns'] * 1e-9))
 
 
 def supervise(monitor: 'object', children: list, guard: Guard, domain: int,

@@ -22,8 +22,16 @@ ends with the signal's status and one line on stderr.
   (SIGINT)`` and returns 130 (SIGINT) or 143 (SIGTERM), the shell's 128 + signal number.
 * :func:`signal_seen` says whether (and which) signal arrived, for node mains that end with
   their own status (``ship_ros.node_support.run_node``: 0).
+
+Signals never land inside a write. :func:`deferred` marks a section that must not be cut
+short (one message into a bag file, the summary at its close): a first signal inside it is
+remembered, and its exception is raised when the outermost section ends, between two
+writes. ``install(raising=False)`` takes SIGINT and SIGTERM with a handler that only
+remembers them, for a program that polls :func:`signal_seen` between messages and then
+finishes its file (the bag recorder): no exception is raised anywhere.
 """
 
+import contextlib
 import functools
 import signal
 import sys
@@ -33,27 +41,68 @@ from typing import Any, Callable
 STATUS = {signal.SIGINT: 130, signal.SIGTERM: 143}
 
 _seen: list[int] = []
+#: Depth of the :func:`deferred` sections the main thread is in.
+_depth = [0]
+#: The first signal arrived inside a deferred section: its exception is still to be raised.
+_pending: list[int] = []
 
 
 class Terminated(KeyboardInterrupt):
     """SIGTERM, raised like KeyboardInterrupt so that the same clean-up runs."""
 
 
+def _exception(signum: int) -> KeyboardInterrupt:
+    return Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+
 def _on_signal(signum: int, frame: Any) -> None:
     first = not _seen
     _seen.append(signum)
     if first:
-        raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+        if _depth[0]:
+            _pending.append(signum)      # raised where the write section ends
+            return
+        raise _exception(signum)
 
 
-def install() -> dict[int, Any]:
+def _on_signal_noted(signum: int, frame: Any) -> None:
+    _seen.append(signum)
+
+
+def install(raising: bool = True) -> dict[int, Any]:
     """
     Handle SIGINT and SIGTERM (first raises, later ones are remembered); see the module.
 
-    Forgets the signals seen before; returns the previous handlers (for :func:`restore`).
+    ``raising=False``: every signal is only remembered (poll :func:`signal_seen`). Forgets
+    the signals seen before; returns the previous handlers (for :func:`restore`).
     """
     _seen.clear()
-    return {s: signal.signal(s, _on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    _pending.clear()
+    handler = _on_signal if raising else _on_signal_noted
+    return {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+
+
+@contextlib.contextmanager
+def deferred() -> Any:
+    """
+    Run the block whole: a signal's exception is raised after it, not inside it.
+
+    With the raising handler (:func:`install`) a first SIGINT/SIGTERM that arrives inside
+    the block is remembered and raised when the outermost deferred block ends (unless the
+    block ends with an exception of its own). Outside an installed handler it only marks the
+    block.
+    """
+    _depth[0] += 1
+    try:
+        yield
+    except BaseException:  # noqa: B902 - the block's own exception goes on, the signal seen
+        _depth[0] -= 1
+        if not _depth[0]:
+            _pending.clear()
+        raise
+    _depth[0] -= 1
+    if not _depth[0] and _pending:
+        raise _exception(_pending.pop())
 
 
 def restore(previous: dict[int, Any]) -> None:

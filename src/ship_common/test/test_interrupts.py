@@ -76,3 +76,44 @@ def test_an_inherited_ignored_sigint_is_restored():
         assert signal.getsignal(signal.SIGINT) == signal.SIG_IGN
     finally:
         signal.signal(signal.SIGINT, old)
+
+
+def test_a_signal_inside_a_deferred_block_is_raised_after_it():
+    previous = interrupts.install()
+    done = []
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with interrupts.deferred():
+                with interrupts.deferred():
+                    signal.raise_signal(signal.SIGINT)
+                    done.append('inner')        # the handler ran above: nothing raised
+                done.append('outer')
+            done.append('after')                # not reached: raised at the block's end
+        assert done == ['inner', 'outer']
+        assert interrupts.signal_seen() == signal.SIGINT
+    finally:
+        interrupts.restore(previous)
+
+
+def test_a_deferred_block_ending_with_its_own_error_keeps_it():
+    previous = interrupts.install()
+    try:
+        with pytest.raises(ValueError):
+            with interrupts.deferred():
+                signal.raise_signal(signal.SIGTERM)
+                raise ValueError('the block failed')
+        with interrupts.deferred():
+            pass                                # the signal is not raised again later
+        assert interrupts.signal_seen() == signal.SIGTERM
+    finally:
+        interrupts.restore(previous)
+
+
+def test_the_noting_handler_never_raises():
+    previous = interrupts.install(raising=False)
+    try:
+        signal.raise_signal(signal.SIGINT)
+        signal.raise_signal(signal.SIGTERM)
+        assert interrupts.signal_seen() == signal.SIGINT
+    finally:
+        interrupts.restore(previous)
