@@ -326,7 +326,7 @@ class BagRecorder(Node):
         return total
 
     def destroy_node(self) -> None:
-        """Drain, place what is held, close the bag with metadata the file proves, then the node."""
+        """Drain, place what is held, close the bag as its file proves, then the node."""
         if not self.writer.closed:
             try:
                 drained = self.drain()
