@@ -466,3 +466,52 @@ def test_a_bag_whose_recorder_was_killed_still_opens(tmp_path):
     res = run(['ros2', 'run', 'ship_lab', 'analyze_bag', bag])
     assert res.returncode == 0, res.stderr
     assert 'not closed cleanly' in res.stdout
+
+
+def test_a_stalled_recorder_never_yields_bag_written_for_an_incomplete_bag(tmp_path):
+    """The recorder stopped (SIGSTOP) mid-mission and continued once the chain has exited."""
+    scenario = one_leg_scenario(str(tmp_path))
+    bag = str(tmp_path / 'stalled')
+    proc = subprocess.Popen(['ros2', 'run', 'ship_bringup', 'run_mission', '--scenario',
+                             scenario, '--bag', bag, '--quiet'], env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    sup = psutil.Process(proc.pid)
+    chain = ('ship_sim_node', 'autopilot_node', 'guidance_node', 'waypoint_manager_node')
+
+    def children(names):
+        return [c for c in sup.children(recursive=True)
+                if any(n in ' '.join(c.cmdline()) for n in names)]
+    recorder = []
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not recorder:
+        time.sleep(0.2)
+        recorder = children(('bag_recorder',))
+    assert recorder
+    # Stopped once states are being recorded (the first chunk is on the disk).
+    mcap = os.path.join(bag, 'stalled_0.mcap')
+    while time.monotonic() < deadline and not (
+            os.path.exists(mcap) and os.path.getsize(mcap) > 20_000):
+        time.sleep(0.05)
+    recorder[0].suspend()
+    try:
+        while time.monotonic() < deadline + 120 and children(chain):
+            time.sleep(0.1)
+    finally:
+        recorder[0].resume()
+    out, err = proc.communicate(timeout=120)
+    print(out, err)
+    assert proc.returncode == 1, (out, err)
+    assert 'bag written' not in out
+    assert 'is not complete' in err
+    with open(os.path.join(bag, 'metadata.yaml')) as f:
+        custom = yaml.safe_load(f)['rosbag2_bagfile_information']['custom_data']
+    if custom['closed_cleanly'] == 'true':
+        # Closed after it was continued: whatever it lacks at the end, the bag names.
+        want = [int(round(float(t) * 1e9)) for t in run_batch(load_config(scenario)).data['t']]
+        have = sorted(t for t, _d in read_bag(bag).of('/odom'))
+        after = [s for s in want if s > have[-1]]
+        if after:
+            rep = json.loads(custom['placement_report'])
+            assert custom['placement'] == 'inexact'
+            assert rep['missing_tail'] == {'count': len(after), 'first_ns': after[0],
+                                           'last_ns': after[-1]}
