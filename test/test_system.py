@@ -479,8 +479,14 @@ def test_a_stalled_recorder_never_yields_bag_written_for_an_incomplete_bag(tmp_p
     chain = ('ship_sim_node', 'autopilot_node', 'guidance_node', 'waypoint_manager_node')
 
     def children(names):
-        return [c for c in sup.children(recursive=True)
-                if any(n in ' '.join(c.cmdline()) for n in names)]
+        out = []
+        for c in sup.children(recursive=True):
+            try:
+                cmd = ' '.join(c.cmdline())
+            except psutil.Error:     # gone, or a zombie: not running
+                continue
+            out += [c] if any(n in cmd for n in names) else []
+        return out
     recorder = []
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not recorder:
@@ -513,5 +519,9 @@ def test_a_stalled_recorder_never_yields_bag_written_for_an_incomplete_bag(tmp_p
         if after:
             rep = json.loads(custom['placement_report'])
             assert custom['placement'] == 'inexact'
-            assert rep['missing_tail'] == {'count': len(after), 'first_ns': after[0],
-                                           'last_ns': after[-1]}
+            tail = rep['missing_tail']
+            # From the state after the bag's last to the sim's last (which halts at the state
+            # the completion reached it, the runner's last or the one after it).
+            assert tail['first_ns'] == after[0]
+            assert tail['last_ns'] in (after[-1], after[-1] + 100_000_000)
+            assert tail['count'] == (tail['last_ns'] - tail['first_ns']) // 100_000_000 + 1
