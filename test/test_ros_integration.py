@@ -303,7 +303,19 @@ def test_the_daily_ros2_verbs_against_live_nodes(live):
     assert missing.returncode == 1 and missing.stderr == 'Node not found\n'
 
 
-def test_lifecycle_set_deactivates_the_autopilot_and_the_rudder_goes_amidships(live):
+@pytest.fixture
+def live_with_bag(tmp_path):
+    suite = LiveSuite(tmp_path, '--bag', str(tmp_path / 'bag'))
+    suite.bag = str(tmp_path / 'bag')
+    try:
+        _suite_running(suite)
+        yield suite
+    finally:
+        suite.close()
+
+
+def test_lifecycle_set_deactivates_the_autopilot_and_the_rudder_goes_amidships(live_with_bag):
+    live = live_with_bag
     assert live.verb('lifecycle', 'get', '/heading_autopilot').stdout == 'active [3]\n'
     off = live.verb('lifecycle', 'set', '/heading_autopilot', 'deactivate')
     assert off.returncode == 0 and off.stdout == 'Transitioning successful\n', off.stderr
@@ -329,6 +341,17 @@ def test_lifecycle_set_deactivates_the_autopilot_and_the_rudder_goes_amidships(l
     assert any('/heading_autopilot parameter: delta_max = 0.001' in line
                for line in said), live.err
     assert '3 changes from outside during the mission' in live.err
+    # The bag holds them: in its metadata and as /outside_changes messages.
+    bag = read_bag(live.bag)
+    noted = json.loads(bag.metadata['custom_data']['outside_changes'])
+    assert [(c['node'], c['kind']) for c in noted] == (
+        [('/heading_autopilot', 'lifecycle')] * 2 + [('/heading_autopilot', 'parameter')])
+    assert noted[2]['detail'] == 'delta_max = 0.001' and noted[2]['t'] > 0.0
+    from rclpy.serialization import deserialize_message
+    from std_msgs.msg import String
+    topic = [json.loads(deserialize_message(data, String).data)
+             for t, _, data in bag.messages if t == '/outside_changes']
+    assert topic == noted
 
 
 def test_a_locked_suite_refuses_every_change_from_outside(tmp_path):

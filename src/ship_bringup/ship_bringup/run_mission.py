@@ -481,6 +481,8 @@ def main(argv: list[str] | None = None) -> int:
               'its results are not those of the scenario alone'
               % (len(monitor.changes), '' if len(monitor.changes) == 1 else 's'),
               file=sys.stderr)
+    if bag and monitor is not None and monitor.changes and not bag_problem(bag):
+        note_outside_changes(bag, monitor.changes)
     if bag and status in (0, 1) and os.path.isdir(bag):
         problem = bag_problem(bag) or bag_tail_problem(
             bag, last_state_ns(monitor, cfg.mission.control_period), cfg.mission.control_period)
@@ -513,6 +515,17 @@ def last_state_ns(monitor: 'object', control_period: float) -> int | None:
         halted = steps * seconds_to_ns(control_period)
         return halted if seen is None else max(halted, seen)
     return seen
+
+
+def note_outside_changes(bag: str, changes: list) -> None:
+    """Write the changes from outside into the bag's metadata (``outside_changes``, JSON)."""
+    import json
+    from ship_bags.bag_writer import amend_custom_data
+    try:
+        amend_custom_data(bag, {'outside_changes': json.dumps([c._asdict() for c in changes])})
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        print('run_mission: the changes from outside could not be written into the metadata '
+              'of the bag (%s); they are in its /outside_changes topic' % exc, file=sys.stderr)
 
 
 def bag_tail_problem(bag: str, last_ns: int | None, control_period: float) -> str | None:
