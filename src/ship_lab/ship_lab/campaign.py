@@ -564,9 +564,20 @@ def write_parquet(rows: list[dict[str, Any]], path: str) -> None:
     pq.write_table(pa.Table.from_pylist(rows), path)
 
 
+#: The failure map's colour of each outcome; :data:`OTHER_COLOUR` for a kind outside
+#: :data:`OUTCOMES` (from a newer worker or table), drawn rather than refused.
 OUTCOME_COLOURS = {'completed_on_path': 'tab:green', 'completed_with_loops': 'tab:olive',
-                   'circling': 'tab:red', 'no_progress': 'tab:purple',
-                   'time_limit': 'tab:orange', 'diverged': 'black'}
+                   'off_path': 'tab:brown', 'infeasible': 'tab:blue', 'circling': 'tab:red',
+                   'no_progress': 'tab:purple', 'time_limit': 'tab:orange',
+                   'diverged': 'black', 'unknown': 'tab:gray'}
+OTHER_COLOUR = 'tab:pink'
+
+
+def outcomes_of(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """Return :data:`OUTCOMES` and, after them, any other outcome of ``rows`` (sorted)."""
+    return list(OUTCOMES) + sorted({str(r['outcome']) for r in rows} - set(OUTCOMES))
+
+
 KPI_PLOTS = (('cte_rms_after_approach_m', 'cross-track RMS after approach [m]'),
              ('cte_max_m', 'max |y_e| [m]'), ('time_to_complete_s', 'time to complete [s]'),
              ('rudder_rate_mean_abs_deg_s', 'mean |rudder rate| [deg/s]'))
@@ -587,14 +598,14 @@ def plot_failure_map(rows: list[dict[str, Any]], path: str) -> None:
         ax.set_visible(False)
     for ax, law in zip(axes.flat, laws):
         mine = [r for r in rows if r['guidance_law'] == law]
-        for outcome in OUTCOMES:
+        for outcome in outcomes_of(rows):
             sel = [r for r in mine if r['outcome'] == outcome]
             if not sel:
                 continue
             d = np.array([r['current_direction_deg'] for r in sel], float)
             s = np.array([r['current_speed'] for r in sel], float)
             ax.scatter(d + rng.uniform(-3, 3, len(d)), s + rng.uniform(-0.01, 0.01, len(s)),
-                       s=14, alpha=0.7, color=OUTCOME_COLOURS[outcome],
+                       s=14, alpha=0.7, color=OUTCOME_COLOURS.get(outcome, OTHER_COLOUR),
                        label='%s (%d)' % (outcome, len(sel)))
         ax.set_title('%s: %d runs' % (law, len(mine)))
         ax.set_xlabel('current direction (toward, from North) [deg]')
@@ -630,13 +641,14 @@ def plot_kpis(rows: list[dict[str, Any]], path: str) -> None:
 
 
 def summary(rows: list[dict[str, Any]]) -> str:
-    """Outcome counts per law as a Markdown table."""
+    """Outcome counts per law as a Markdown table: every outcome of :func:`outcomes_of`."""
     laws = sorted({r['guidance_law'] for r in rows})
-    lines = ['| law | ' + ' | '.join(OUTCOMES) + ' |',
-             '|---|' + '---|' * len(OUTCOMES)]
+    outcomes = outcomes_of(rows)
+    lines = ['| law | ' + ' | '.join(outcomes) + ' |',
+             '|---|' + '---|' * len(outcomes)]
     for law in laws:
         counts = [sum(1 for r in rows if r['guidance_law'] == law and r['outcome'] == o)
-                  for o in OUTCOMES]
+                  for o in outcomes]
         lines.append('| %s | ' % law + ' | '.join(str(c) for c in counts) + ' |')
     return '\n'.join(lines)
 

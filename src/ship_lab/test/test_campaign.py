@@ -12,7 +12,8 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from ship_lab.campaign import classify, expand_spec, main, OUTCOMES, SpecError
+from ship_lab.campaign import (classify, expand_spec, main, OUTCOME_COLOURS, OUTCOMES,
+                               plot_failure_map, plot_kpis, SpecError, summary)
 from ship_mission.time_series import TimeSeries
 from waypoint_manager.mission_check import heading_loops_per_leg as heading_loops
 
@@ -161,6 +162,101 @@ def test_campaign_on_a_local_cluster(tmp_path, capsys):
                  '--engine', 'numpy']) == 0
     _check_outputs(out, 8)
     assert 'steps/s' in capsys.readouterr().out
+
+
+#: A base whose runs end in every way a fleet run can end: a ship started at 5 m/s, its plant
+#: integrated with 1 s RK4 steps (control period 1 s: few steps, a fast test), two legs north
+#: from waypoint (10, 5) to (70, 5), feasibility judged at 50 + 20 s, a 75 s time limit.
+EVERY_END_BASE = """mission:
+  ros__parameters:
+    time_limit: 75.0
+    control_period: 1.0
+ship_sim:
+  ros__parameters:
+    model_variant: mmg
+    control_period: 1.0
+    integration_step: 1.0
+    u0: 5.0
+    desired_speed: 5.0
+waypoint_manager:
+  ros__parameters:
+    waypoints_ned: [10.0, 5.0, 40.0, 5.0, 70.0, 5.0]
+"""
+#: (x0, current speed, direction toward) -> outcome, in the grid's order.
+EVERY_END = [
+    # Calm water: the 70 m are made good in 30 s, whatever the (null) current's direction.
+    ((0.0, 0.0, 0.0), 'completed_on_path'), ((0.0, 0.0, 60.0), 'completed_on_path'),
+    ((0.0, 0.0, 180.0), 'completed_on_path'),
+    # A following 3 m/s current: the 1 s RK4 steps are too long for the plant (NaN at 9 s).
+    ((0.0, 3.0, 0.0), 'diverged'),
+    # Across the legs: swept past waypoint 2 23 m off the path at 9 s, before any verdict.
+    ((0.0, 3.0, 60.0), 'off_path'),
+    # Against the legs: the verdict, confirmed at 70 s.
+    ((0.0, 3.0, 180.0), 'infeasible'),
+    # 1070 m from the last waypoint: more than 75 s at any speed the ship makes (<= 5 m/s).
+    ((-1000.0, 0.0, 0.0), 'time_limit'), ((-1000.0, 0.0, 60.0), 'time_limit'),
+    ((-1000.0, 0.0, 180.0), 'time_limit'),
+    ((-1000.0, 3.0, 0.0), 'diverged'),
+    # Across and far: the cross-current verdict comes first.
+    ((-1000.0, 3.0, 60.0), 'infeasible'), ((-1000.0, 3.0, 180.0), 'infeasible'),
+]
+
+
+def test_a_campaign_maps_every_way_a_run_ends(tmp_path, capsys):
+    base = tmp_path / 'every_end.yaml'
+    base.write_text(EVERY_END_BASE)
+    spec = tmp_path / 'every_end_campaign.yaml'
+    spec.write_text('base: %s\ntime_limit: 75.0\naxes:\n  x0: [0.0, -1000.0]\n'
+                    '  current_speed: [0.0, 3.0]\n  current_direction_deg: [0.0, 60.0, 180.0]\n'
+                    % base)
+    out = tmp_path / 'out'
+    assert main([str(spec), '--out', str(out), '--workers', '1', '--no-progress',
+                 '--engine', 'numpy']) == 0
+    printed = capsys.readouterr().out
+    table = pq.read_table(out / 'runs.parquet').to_pylist()
+    assert [((r['x0'], r['current_speed'], r['current_direction_deg']), r['outcome'])
+            for r in table] == EVERY_END
+    kinds = {'completed_on_path': 'completed', 'diverged': 'diverged', 'off_path': 'off_path',
+             'infeasible': 'infeasible', 'time_limit': 'time_limit'}
+    assert all(r['reason_kind'] == kinds[r['outcome']] for r in table)
+    assert all(r['complete'] == (r['outcome'] == 'completed_on_path') for r in table)
+    # The summary counts every outcome, those present and the others (0).
+    line = next(x for x in printed.splitlines() if x.startswith('| vector_field |'))
+    header = next(x for x in printed.splitlines() if x.startswith('| law |'))
+    counts = dict(zip(header.strip('| ').split(' | ')[1:], line.strip('| ').split(' | ')[1:]))
+    want = {o: sum(1 for _, got in EVERY_END if got == o) for o in OUTCOMES}
+    assert counts == {o: str(n) for o, n in want.items()}
+    for png in ('failure_map.png', 'kpis_per_law.png'):
+        assert os.path.getsize(out / png) > 10_000
+    assert 'wrote %s (runs.parquet, failure_map.png, kpis_per_law.png)' % out in printed
+
+
+def _row_of(outcome, law, i):
+    complete = outcome.startswith('completed')
+    return {'run': i, 'guidance_law': law, 'outcome': outcome, 'complete': complete,
+            'current_speed': 0.1 * (i % 4), 'current_direction_deg': 45.0 * i,
+            'cte_rms_after_approach_m': 1.0 + i if complete else None,
+            'cte_max_m': float('nan') if outcome == 'diverged' else 2.0 + i,
+            'time_to_complete_s': 100.0 + i if complete else None,
+            'rudder_rate_mean_abs_deg_s': 0.5}
+
+
+def test_every_figure_and_table_takes_every_outcome_and_an_unknown_one(tmp_path):
+    assert set(OUTCOME_COLOURS) == set(OUTCOMES)
+    kinds = list(OUTCOMES) + ['from_a_newer_worker']
+    rows = [_row_of(o, law, i) for i, (o, law) in enumerate(
+        (o, law) for o in kinds for law in ('los', 'vector_field'))]
+    plot_failure_map(rows, str(tmp_path / 'map.png'))
+    plot_kpis(rows, str(tmp_path / 'kpis.png'))
+    assert os.path.getsize(tmp_path / 'map.png') > 10_000
+    assert os.path.getsize(tmp_path / 'kpis.png') > 10_000
+    lines = summary(rows).splitlines()
+    assert lines[0] == '| law | ' + ' | '.join(kinds) + ' |'
+    assert lines[2:] == ['| los | ' + ' | '.join(['1'] * len(kinds)) + ' |',
+                         '| vector_field | ' + ' | '.join(['1'] * len(kinds)) + ' |']
+    # Only completed runs of one law: the other law's box plots are empty, not an error.
+    plot_kpis([_row_of('off_path', 'los', 0), _row_of('completed_on_path', 'ilos', 1)],
+              str(tmp_path / 'kpis_one.png'))
 
 
 def _free_port():
