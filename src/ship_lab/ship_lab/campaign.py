@@ -50,7 +50,8 @@ from ship_common.scenario import resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS, scalar_metrics_batch
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                        NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
-from ship_mission.time_series import COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH, TIME_LIMIT
+from ship_mission.time_series import (COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH, REASON_KINDS,
+                                      TIME_LIMIT, UNKNOWN)
 from waypoint_manager.mission_check import heading_loops
 
 #: Axes a spec may vary: name -> (scenario section, parameter, kind).
@@ -80,8 +81,30 @@ AXES: dict[str, tuple[str, str, type]] = {
 }
 SPEC_KEYS = ('base', 'sampling', 'samples', 'seed', 'time_limit', 'chunk_size', 'max_runs',
              'axes')
-OUTCOMES = ('completed_on_path', 'completed_with_loops', 'off_path', 'infeasible', 'circling',
-            'no_progress', 'time_limit', 'diverged', 'unknown')
+#: The one home of the outcome vocabulary: the outcomes :func:`classify` gives for each
+#: reason kind of a mission (:data:`ship_mission.time_series.REASON_KINDS`, what ended it),
+#: each with its colour on the failure map. A reason kind without an entry (or an entry that
+#: is no reason kind) stops the import, so the two cannot drift apart.
+OUTCOMES_OF: dict[str, tuple[tuple[str, str], ...]] = {
+    COMPLETED: (('completed_on_path', 'tab:green'), ('completed_with_loops', 'tab:olive')),
+    OFF_PATH: ((OFF_PATH, 'tab:brown'),),
+    INFEASIBLE: ((INFEASIBLE, 'tab:blue'),),
+    TIME_LIMIT: (('circling', 'tab:red'), ('no_progress', 'tab:purple'),
+                 (TIME_LIMIT, 'tab:orange')),
+    DIVERGED: ((DIVERGED, 'black'),),
+    UNKNOWN: ((UNKNOWN, 'tab:gray'),),
+}
+if set(OUTCOMES_OF) != set(REASON_KINDS):
+    raise ImportError('campaign.OUTCOMES_OF maps %s, the reason kinds are %s'
+                      % (sorted(OUTCOMES_OF), sorted(REASON_KINDS)))
+#: Every outcome, in the order of the reason kinds.
+OUTCOMES = tuple(o for kind in REASON_KINDS for o, _ in OUTCOMES_OF[kind])
+#: The reason kind of each outcome.
+KIND_OF = {o: kind for kind in REASON_KINDS for o, _ in OUTCOMES_OF[kind]}
+#: The failure map's colour of each outcome; :data:`OTHER_COLOUR` for a kind outside
+#: :data:`OUTCOMES` (from a newer worker or table), drawn rather than refused.
+OUTCOME_COLOURS = {o: c for kind in REASON_KINDS for o, c in OUTCOMES_OF[kind]}
+OTHER_COLOUR = 'tab:pink'
 WINDOW_S = 300.0        # [s] final window judged for circling and progress
 PROGRESS_SHARE = 0.1    # [-] share of the desired speed that counts as progress
 #: Columns run_fleet records for the KPIs and the outcome.
@@ -291,15 +314,13 @@ def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
     kind = ts.reason_kind
     if kind == DIVERGED or not (np.all(np.isfinite(ts['x'])) and np.all(np.isfinite(ts['y']))
                                 and np.all(np.isfinite(psi))):
-        return 'diverged'
+        return DIVERGED
     if kind == COMPLETED:
         if loops is None:
             loops = heading_loops(psi, ts['leg'])
         return 'completed_with_loops' if loops else 'completed_on_path'
-    if kind in (OFF_PATH, INFEASIBLE):
-        return kind
-    if kind != TIME_LIMIT:
-        return 'unknown'
+    if kind != TIME_LIMIT:      # off_path, infeasible, unknown: the kind's one outcome
+        return OUTCOMES_OF.get(kind, OUTCOMES_OF[UNKNOWN])[0][0]
     last = t >= t[-1] - window_s
     turned = np.unwrap(psi[last])
     if float(np.max(turned) - np.min(turned)) > 2.0 * math.pi:
@@ -562,15 +583,6 @@ def write_parquet(rows: list[dict[str, Any]], path: str) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
     pq.write_table(pa.Table.from_pylist(rows), path)
-
-
-#: The failure map's colour of each outcome; :data:`OTHER_COLOUR` for a kind outside
-#: :data:`OUTCOMES` (from a newer worker or table), drawn rather than refused.
-OUTCOME_COLOURS = {'completed_on_path': 'tab:green', 'completed_with_loops': 'tab:olive',
-                   'off_path': 'tab:brown', 'infeasible': 'tab:blue', 'circling': 'tab:red',
-                   'no_progress': 'tab:purple', 'time_limit': 'tab:orange',
-                   'diverged': 'black', 'unknown': 'tab:gray'}
-OTHER_COLOUR = 'tab:pink'
 
 
 def outcomes_of(rows: Sequence[dict[str, Any]]) -> list[str]:

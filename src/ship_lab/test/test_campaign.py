@@ -12,9 +12,9 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from ship_lab.campaign import (classify, expand_spec, main, OUTCOME_COLOURS, OUTCOMES,
-                               plot_failure_map, plot_kpis, SpecError, summary)
-from ship_mission.time_series import TimeSeries
+from ship_lab.campaign import (classify, expand_spec, KIND_OF, main, OUTCOME_COLOURS, OUTCOMES,
+                               OUTCOMES_OF, plot_failure_map, plot_kpis, SpecError, summary)
+from ship_mission.time_series import REASON_KINDS, TimeSeries
 from waypoint_manager.mission_check import heading_loops_per_leg as heading_loops
 
 TINY = """base: paper_straight
@@ -101,6 +101,15 @@ def test_outcome_classes_by_hand():
     assert classify(_series(t, spin, legs, 0.03 * t, False, 'off_path'), 0.41) == 'off_path'
     assert classify(_series(t, straight, legs, moving, False, 'diverged'), 0.41) == 'diverged'
     assert classify(_series(t, straight, legs, moving, False, 'unknown'), 0.41) == 'unknown'
+
+
+def test_every_reason_kind_has_its_outcomes_in_one_table():
+    assert list(OUTCOMES_OF) == list(REASON_KINDS)
+    assert OUTCOMES == ('completed_on_path', 'completed_with_loops', 'off_path', 'infeasible',
+                        'circling', 'no_progress', 'time_limit', 'diverged', 'unknown')
+    assert [KIND_OF[o] for o in OUTCOMES] == ['completed', 'completed', 'off_path',
+                                              'infeasible', 'time_limit', 'time_limit',
+                                              'time_limit', 'diverged', 'unknown']
 
 
 def test_max_runs_refuses_a_large_grid_with_its_count_before_building_it():
@@ -216,9 +225,7 @@ def test_a_campaign_maps_every_way_a_run_ends(tmp_path, capsys):
     table = pq.read_table(out / 'runs.parquet').to_pylist()
     assert [((r['x0'], r['current_speed'], r['current_direction_deg']), r['outcome'])
             for r in table] == EVERY_END
-    kinds = {'completed_on_path': 'completed', 'diverged': 'diverged', 'off_path': 'off_path',
-             'infeasible': 'infeasible', 'time_limit': 'time_limit'}
-    assert all(r['reason_kind'] == kinds[r['outcome']] for r in table)
+    assert all(r['reason_kind'] == KIND_OF[r['outcome']] for r in table)
     assert all(r['complete'] == (r['outcome'] == 'completed_on_path') for r in table)
     # The summary counts every outcome, those present and the others (0).
     line = next(x for x in printed.splitlines() if x.startswith('| vector_field |'))
