@@ -37,8 +37,8 @@ from ship_common.angles import wrap_to_pi
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_common.xp import Ops, register
 from ship_mission.closed_loop import control_step, ControlState, diverged_reason
-from ship_mission.fleet import (_off_path_reason, _per_run, check_fleet, check_step,
-                                CheckArrays, infeasible_reason, initial_checks, per_run_arrays)
+from ship_mission.fleet import (check_fleet, check_step, CheckArrays, infeasible_reason,
+                                initial_checks, per_run_arrays, PerRunParams)
 from ship_mission.suite_config import SuiteConfig, time_limit_reason
 from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,
                                       TIME_LIMIT, TimeSeries)
@@ -152,7 +152,7 @@ def _step(st: _Static, params: tuple, carry: tuple, xs: tuple) -> tuple[tuple, A
     x, cs, chk, alive, end, kind = carry
     k, t, dt_k, alpha, first, judge = xs
     plant = make_plant(base.ship, base.ship.u0, current=(vc, beta_c))
-    gparams = _per_run(base.guidance, {'delta': delta})
+    gparams = PerRunParams(base.guidance, delta=delta)
     row, reached, x_next, cs_new = control_step(t, dt_k, st.dt, x, cs, plant,
                                                 st.path.query_batch, gparams, base.autopilot)
     chk_new, infeasible = check_step(chk, first, alpha, judge, t, cs_new.path.leg, row[4],
@@ -305,7 +305,7 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
         kind = KINDS[int(code)]
         reason = ''
         if kind == OFF_PATH:
-            reason = _off_path_reason(st.path, int(csf.path.leg), float(xf.x), float(xf.y))
+            reason = st.path.off_path_reason(int(csf.path.leg), float(xf.x), float(xf.y))
         elif kind == INFEASIBLE:
             reason = infeasible_reason(st.gammas, base.checks, int(chk.worst),
                                        float(chk.v_n), float(chk.v_e), float(chk.u_w))

@@ -20,7 +20,6 @@ The result is one :class:`ship_mission.closed_loop.TimeSeries` per run, equal to
 rounding (tested to 1e-9 on the paper scenarios).
 """
 
-import copy
 import dataclasses
 from typing import Any, Callable, NamedTuple, Sequence
 
@@ -41,8 +40,7 @@ from waypoint_manager.current_observer import current_residual, observer_gain, O
 from waypoint_manager.mission_check import (along_track_speed, CheckParams, CheckState,
                                             confirm_infeasible, judge_leg, leg_directions,
                                             loop_step, LoopState, upstream_distance)
-from waypoint_manager.path import (batch_path_state, leg_end_masks, make_path, passed_off_reason,
-                                   Path)
+from waypoint_manager.path import batch_path_state, make_path
 
 #: Fields that may differ between the runs of one batch, by SuiteConfig section.
 PER_RUN: dict[str, tuple[str, ...]] = {
@@ -51,18 +49,11 @@ PER_RUN: dict[str, tuple[str, ...]] = {
 }
 
 
-def _blank(params: Any, names: Sequence[str]) -> Any:
-    """
-    Return ``params`` with the fields ``names`` set to their defaults.
-
-    A copy without the dataclass's validation (the defaults are valid): a key is built for
-    every run of a batch.
-    """
-    out = copy.copy(params)
-    for f in dataclasses.fields(params):
-        if f.name in names:
-            object.__setattr__(out, f.name, f.default)
-    return out
+def _shared(params: Any, names: Sequence[str]) -> tuple:
+    """Return the type of ``params`` and its fields but ``names``, as (name, value) pairs."""
+    return (type(params).__name__,) + tuple(
+        (f.name, getattr(params, f.name)) for f in dataclasses.fields(params)
+        if f.name not in names)
 
 
 def batch_key(cfg: SuiteConfig) -> tuple:
@@ -71,21 +62,28 @@ def batch_key(cfg: SuiteConfig) -> tuple:
 
     Two configurations with equal keys can be stepped together by :func:`run_fleet`.
     """
-    return (_blank(cfg.mission, ('title',)), _blank(cfg.ship, PER_RUN['ship']),
-            cfg.waypoints, _blank(cfg.guidance, PER_RUN['guidance']), cfg.autopilot)
+    return (_shared(cfg.mission, ('title',)), _shared(cfg.ship, PER_RUN['ship']),
+            cfg.waypoints, _shared(cfg.guidance, PER_RUN['guidance']), cfg.autopilot)
 
 
-def _per_run(params: Any, values: dict[str, np.ndarray]) -> Any:
+class PerRunParams:
     """
-    Return a copy of validated ``params`` whose fields ``values`` hold one element per run.
+    A batch's parameters: a validated parameter set, with some fields one value per run.
 
-    Each element was validated when its run's configuration was built; the copy skips the
-    dataclass's scalar validation on purpose.
+    Reads as the dataclass it holds, attribute by attribute, except the per-run fields, which
+    are arrays (numpy or JAX, each element validated when its run's configuration was built).
+    The dataclass stays as its types say (floats): the arrays live here.
     """
-    out = copy.copy(params)
-    for name, value in values.items():
-        object.__setattr__(out, name, value)
-    return out
+
+    def __init__(self, shared: Any, **per_run: Any) -> None:
+        self.shared = shared
+        self.__dict__.update(per_run)
+
+    def __getattr__(self, name: str) -> Any:
+        """Return a shared field (the per-run ones are this object's own attributes)."""
+        if name == 'shared':        # not set yet (e.g. a copy being built)
+            raise AttributeError(name)
+        return getattr(self.shared, name)
 
 
 def _map_arrays(obj: Any, fn: Callable[[np.ndarray], Any]) -> Any:
@@ -122,16 +120,6 @@ def _gather(segments: list[tuple[np.ndarray, list[list[np.ndarray]]]],
     for i, rows in tails.items():
         parts[i].append(rows)
     return [np.concatenate(p) if p else np.zeros((0, n_cols)) for p in parts]
-
-
-def _off_path_reason(path: Path, leg: int, x: float, y: float) -> str:
-    """Return the single-ship query's failure sentence for a batch run that failed on ``leg``."""
-    if hasattr(path, 'unit'):        # straight legs: the end of the leg it failed on
-        (ex, ey), (ux, uy), waypoint = path.wps[leg + 1], path.unit[leg], leg + 2
-    else:                            # the spline: its last waypoint
-        (ex, ey), (ux, uy), waypoint = path.wps[-1], path.end_unit, len(path.wps)
-    off = leg_end_masks(x - float(ex), y - float(ey), float(ux), float(uy), path.radius)[2]
-    return passed_off_reason(waypoint, off)
 
 
 class CheckArrays(NamedTuple):
@@ -349,7 +337,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     k = 0
     t_prev = None
     plant = make_plant(base.ship, u0, current=(vc, beta_c))
-    gparams = _per_run(base.guidance, {'delta': delta})
+    gparams = PerRunParams(base.guidance, delta=delta)
     while True:
         if len(idx) <= scalar_tail:
             for j, i in enumerate(idx):
@@ -387,8 +375,8 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
                     kind[i] = COMPLETED
                 elif failed[j]:
                     kind[i] = OFF_PATH
-                    reason[i] = _off_path_reason(path, int(cs.path.leg[j]), float(x.x[j]),
-                                                 float(x.y[j]))
+                    reason[i] = path.off_path_reason(int(cs.path.leg[j]), float(x.x[j]),
+                                                     float(x.y[j]))
                 elif infeasible[j]:
                     kind[i], reason[i] = INFEASIBLE, checks.reason(j)
                 elif diverged[j]:
@@ -405,7 +393,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
             checks.take(keep)
             idx, vc, beta_c, delta = idx[keep], vc[keep], beta_c[keep], delta[keep]
             plant = make_plant(base.ship, u0, current=(vc, beta_c))
-            gparams = _per_run(base.guidance, {'delta': delta})
+            gparams = PerRunParams(base.guidance, delta=delta)
         x = x_next
         k += 1
     if seg[0]:

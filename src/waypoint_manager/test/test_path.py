@@ -95,6 +95,35 @@ def test_pchip_slopes_by_hand():
     assert m[1] == 0.0
 
 
+@pytest.mark.parametrize('wps', [PAPER_WAYPOINTS, ((10.0, 5.0), (40.0, 5.0), (70.0, 5.0)),
+                                 ((0.0, 0.0), (50.0, 0.0), (50.0, 20.0), (0.0, 20.0)),
+                                 ((0.0, 0.0), (10.0, 30.0), (15.0, -5.0), (40.0, 40.0))])
+def test_pchip_slopes_are_scipys_to_rounding(wps):
+    interpolate = pytest.importorskip('scipy.interpolate')
+    wps = np.array(wps)
+    chord = np.hypot(*np.diff(wps, axis=0).T)
+    knots = np.concatenate(([0.0], np.cumsum(chord)))
+    ours = np.column_stack([pchip_slopes(chord, wps[:, i]) for i in range(2)])
+    theirs = interpolate.PchipInterpolator(knots, wps, axis=0).derivative()(knots)
+    assert np.max(np.abs(ours - theirs)) <= 1e-12
+
+
+def test_the_off_path_sentence_is_the_querys():
+    for path in (StraightPath(np.array(PAPER_WAYPOINTS), 6.5),
+                 HermitePath(np.array(PAPER_WAYPOINTS))):
+        state = batch_path_state(1)._replace(leg=np.array([path_legs(path) - 1]),
+                                             theta=np.array([path.length - 1.0]))
+        x, y = 445.0, 60.0       # past the last waypoint, 42 m east of it
+        ref, _ = path.query(x, y, PathState(leg=path_legs(path) - 1, theta=path.length - 1.0))
+        assert ref.failure == path.off_path_reason(path_legs(path) - 1, x, y)
+        assert ref.failure == 'passed waypoint 7 at 42 m off the path'
+        assert bool(path.query_batch(np.array([x]), np.array([y]), state)[0].failure[0])
+
+
+def path_legs(path):
+    return getattr(path, 'n_legs', None) or path.n_seg
+
+
 def test_hermite_cusp_gets_a_chord_tangent():
     # Both coordinates have extrema at the middle knots: PCHIP would give p' = 0 there.
     wps = np.array([[0.0, 0.0], [50.0, 0.0], [50.0, 20.0], [0.0, 20.0]])

@@ -226,6 +226,9 @@ class Path(Protocol):
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points (north, east) [m] along the path, about ``step`` apart."""
 
+    def off_path_reason(self, leg: int, x: float, y: float) -> str:
+        """Return :meth:`query`'s failure sentence for a ship at (x, y) that failed on ``leg``."""
+
 
 def batch_path_state(n: int) -> PathState:
     """
@@ -340,6 +343,12 @@ class StraightPath:
                             failed)
         return ref, PathState(k, theta, complete, failed)
 
+    def off_path_reason(self, leg: int, x: float, y: float) -> str:
+        """Return :meth:`query`'s failure sentence for a ship at (x, y) that failed on ``leg``."""
+        _, _, ex, ey, ux, uy, _, _ = self._legs[leg]
+        off = leg_end_masks(x - ex, y - ey, ux, uy, self.radius)[2]
+        return passed_off_reason(leg + 2, off)
+
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return the waypoints and points about ``step`` apart on each leg."""
         pts = [self.wps[:1]]
@@ -354,6 +363,13 @@ def pchip_slopes(h: npt.NDArray[np.float64],
                  y: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
     """
     Shape-preserving (PCHIP, Fritsch-Carlson / Fritsch-Butland) slopes of one coordinate.
+
+    The rule of scipy's ``PchipInterpolator`` (weighted harmonic mean inside, the
+    three-point end rule), kept here because scipy rounds one step differently: it takes
+    1 / ((w1 / d0 + w2 / d1) / (w1 + w2)), this (w1 + w2) / (w1 / d0 + w2 / d1). On the
+    paper's paths the slopes agree to 3.3e-16 (test_path), but not to the last bit, and a
+    last bit of a tangent moves the Hermite runs' results (tools/result_hashes.py: every
+    column of paper_curved changes), which must stay as they are.
 
     :param h: knot spacings, length N-1 (> 0)
     :param y: knot values, length N
@@ -698,6 +714,13 @@ class HermitePath:
         ref = PathReference(px, py, xp.atan2(dy, dx), seg, theta, progress, complete, '',
                             failed)
         return ref, PathState(seg, theta, complete, failed)
+
+    def off_path_reason(self, leg: int, x: float, y: float) -> str:
+        """Return :meth:`query`'s failure sentence for a ship at (x, y) that failed (any leg)."""
+        ex, ey = self.wps[-1]
+        off = leg_end_masks(x - float(ex), y - float(ey), float(self.end_unit[0]),
+                            float(self.end_unit[1]), self.radius)[2]
+        return passed_off_reason(len(self.wps), off)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points about ``step`` apart in theta, waypoints included."""
