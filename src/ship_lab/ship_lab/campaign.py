@@ -365,10 +365,10 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any,
 def _rows_batch(runs: Sequence[tuple[int, dict[str, Any]]], cfgs: Sequence[SuiteConfig],
                 series: Sequence[Any]) -> list[dict[str, Any]]:
     """
-    Return the rows of a batch: :func:`_row`'s, the KPIs computed over the runs together.
+    Return the rows of a batch: :func:`_row`'s, with the KPIs of the runs given to it.
 
     :func:`ship_mission.metrics.scalar_metrics_batch` per rudder limit (one in a fleet's
-    batch); its heading loops serve :func:`classify` too.
+    batch); its heading loops serve :func:`classify` too (not counted twice).
     """
     metrics: list[dict] = [{} for _ in cfgs]
     loops: list[int | None] = [None] * len(cfgs)
@@ -423,10 +423,9 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
     :param engine: 'compiled' (:func:`ship_mission.compiled_fleet.run_fleet_compiled`) or
         'numpy' (:func:`ship_mission.fleet.run_fleet`); runs with sensors or waves, or an
         autopilot wave filter on the compiled path, go through the fleet that models them,
-        and a worker without JAX runs the numpy fleet. The compiled fleet's rows take their
-        KPIs from :func:`ship_mission.metrics.scalar_metrics_batch` (all runs of the chunk
-        together); the others' from ``compute_metrics`` run by run, the reference that
-        test_campaign compares the two with.
+        and a worker without JAX runs the numpy fleet. Every row's KPIs are
+        :func:`ship_mission.metrics.compute_metrics`' (the compiled fleet's through
+        ``scalar_metrics_batch``, which also gives the heading loops).
     """
     from ship_mission.closed_loop import run_batch
     from ship_mission.fleet import run_fleet

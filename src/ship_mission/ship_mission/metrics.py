@@ -32,7 +32,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from ship_common.angles import TWO_PI, wrap_to_pi
+from ship_common.angles import wrap_to_pi
 from ship_common.limits import RUDDER_STOP_RAD, SATURATION_TOLERANCE_RAD
 from vf_guidance.guidance import crab_angle
 from waypoint_manager.mission_check import heading_loops_per_leg
@@ -177,7 +177,8 @@ def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
               'no two consecutive finite rudder samples with dt > 0 (of %d)' % n)
     f = _finite(delta)
     m.put('rudder_reversals_per_min',
-          60.0 * rudder_reversals(f) / float(t[-1] - t[0]) if n > 1 and t[-1] > t[0]
+          60.0 * rudder_reversals(turning_points(f)) / float(t[-1] - t[0])
+          if n > 1 and t[-1] > t[0]
           and len(f) > 1 else None, needs_samples(2, len(f)))
     sat_src = _finite(np.asarray(data.get('delta_c', delta), dtype=float))
     m.put('rudder_saturated_share',
@@ -200,14 +201,6 @@ def compute_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
     return dict(m)
 
 
-#: Runs whose metrics :func:`scalar_metrics_batch` computes together: (runs x samples) arrays
-#: that stay in the caches (measured: 2048 runs at once took 2.5 times
-#: run-by-run's CPU time; 4-16 a block, 0.75-0.85 times).
-BATCH_BLOCK = 8
-#: The columns :func:`scalar_metrics_batch` computes from on arrays of many runs.
-BATCH_COLUMNS = ('t', 'y_e', 'psi', 'psi_d', 'delta', 'delta_c', 'leg', 'u', 'v', 'u_r')
-
-
 def scalar_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
                    approach_band: float = APPROACH_BAND,
                    settle_band: float = SETTLE_BAND) -> dict:
@@ -216,181 +209,19 @@ def scalar_metrics(ts: Mapping | object, delta_max: float = RUDDER_STOP_RAD,
     return {k: v for k, v in m.items() if k == 'missing' or not isinstance(v, dict)}
 
 
-def _batchable(ts: Any) -> bool:
-    """Return whether a series has every batch column, finite, and at least two samples."""
-    data = ts.data if hasattr(ts, 'data') else ts
-    if 'y_e_true' in data or not all(c in data for c in BATCH_COLUMNS):
-        return False
-    return len(data['t']) >= 2 and all(bool(np.all(np.isfinite(data[c])))
-                                       for c in BATCH_COLUMNS)
-
-
 def scalar_metrics_batch(series: Sequence[Any], delta_max: float = RUDDER_STOP_RAD,
                          approach_band: float = APPROACH_BAND,
                          settle_band: float = SETTLE_BAND,
                          loops: list[int | None] | None = None) -> list[dict]:
     """
-    :func:`scalar_metrics` of many series at once, on (runs x samples) arrays.
-
-    The same definitions (module docstring), computed over the runs of a batch together:
-    sums over each run's own samples (in another order than ``np.mean``: the same numbers to
-    about 1e-15 relative). A series that lacks a column of :data:`BATCH_COLUMNS`, has a
-    non-finite sample in one, has fewer than two samples or a true track (``y_e_true``) goes
-    through :func:`scalar_metrics` alone. The heading loops are 0 without counting for a run
-    whose absolute heading steps sum to less than 360 deg (no leg can then hold a loop);
-    the others are counted by :func:`heading_loops_per_leg`.
+    :func:`scalar_metrics` of many series (a campaign chunk's), and their heading loops.
 
     :param loops: filled with each run's heading loops (a list, one entry a run), if given
-    :returns: one dict a series, equal to :func:`scalar_metrics`' (tested)
+    :returns: one dict a series
     """
-    fast = [i for i, ts in enumerate(series) if _batchable(ts)]
-    out: list[dict] = [{} for _ in series]
-    for i in set(range(len(series))) - set(fast):
-        out[i] = scalar_metrics(series[i], delta_max, approach_band, settle_band)
+    out = [scalar_metrics(ts, delta_max, approach_band, settle_band) for ts in series]
     if loops is not None:
-        loops[:] = [None] * len(series)
-        for i, m in enumerate(out):
-            if m:
-                loops[i] = m.get('heading_loops')
-    for b in range(0, len(fast), BATCH_BLOCK):
-        block = fast[b:b + BATCH_BLOCK]
-        _metrics_block(out, block, [series[i] for i in block], delta_max, approach_band,
-                       settle_band, loops)
-    return out
-
-
-def _metrics_block(out: list[dict], fast: list[int], sel: list[Any], delta_max: float,
-                   approach_band: float, settle_band: float,
-                   loops: list[int | None] | None) -> None:
-    """Fill ``out[i]`` for the series ``sel`` (``i`` in ``fast``), as (runs x samples) arrays."""
-    datas = [ts.data if hasattr(ts, 'data') else ts for ts in sel]
-    ns = np.array([len(d['t']) for d in datas])
-    r_n, width = len(sel), int(ns.max())
-    rows = np.arange(r_n)
-    col = np.arange(width)
-    valid = col[None, :] < ns[:, None]
-    g = {}
-    for c in BATCH_COLUMNS:
-        a = np.zeros((r_n, width))
-        for j, d in enumerate(datas):
-            a[j, :ns[j]] = d[c]
-        g[c] = a
-    nf = ns.astype(float)
-    last = ns - 1
-
-    def mean(a: np.ndarray, mask: np.ndarray = valid, count: np.ndarray = nf) -> np.ndarray:
-        return np.where(mask, a, 0.0).sum(axis=1) / count
-
-    def top(a: np.ndarray, mask: np.ndarray = valid) -> np.ndarray:
-        return np.where(mask, a, -np.inf).max(axis=1)
-
-    t, y = g['t'], g['y_e']
-    t0, t_end = t[:, 0], t[rows, last]
-    ay = np.abs(y)
-    cte_rms = np.sqrt(mean(y * y))
-    cte_max = top(ay)
-    inside = (ay <= approach_band) & valid
-    has_in = inside.any(axis=1)
-    i0 = np.argmax(inside, axis=1)
-    after = valid & (col[None, :] >= i0[:, None])
-    n_after = np.maximum(ns - i0, 1).astype(float)
-    rms_after = np.sqrt(mean(y * y, after, n_after))
-    max_after = top(ay, after)
-    approach = t[rows, i0] - t0
-    psi, leg = g['psi'], g['leg']
-    err = wrap_to_pi(psi - g['psi_d'])
-    head_rms = np.sqrt(mean(err * err)) * math.degrees(1.0)
-    delta = g['delta']
-    rudder_abs = mean(np.abs(delta)) * math.degrees(1.0)
-    pairs = valid[:, 1:]
-    dt = np.diff(t, axis=1)
-    ok_rate = pairs & (dt > 0.0)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        rate = np.abs(np.diff(delta, axis=1) / np.where(ok_rate, dt, 1.0))
-    n_rate = ok_rate.sum(axis=1)
-    rate_mean = np.where(ok_rate, rate, 0.0).sum(axis=1) / np.maximum(n_rate, 1)
-    saturated = mean(np.abs(g['delta_c']) >= delta_max - SATURATION_TOLERANCE_RAD)
-    u, v, ur = g['u'], g['v'], g['u_r']
-    sog = mean(np.hypot(u, v))
-    crab = np.abs(crab_angle(u, v))
-    crab_mean = mean(crab) * math.degrees(1.0)
-    crab_max = top(crab) * math.degrees(1.0)
-    ur_mean = mean(ur)
-    ur_std = np.sqrt(mean((ur - ur_mean[:, None]) ** 2))
-    turning = np.where(pairs, np.abs(wrap_to_pi(np.diff(psi, axis=1))), 0.0).sum(axis=1)
-    no_loop = turning < TWO_PI - 1e-6
-    settle_missing = _settle_missing(y, leg, valid, ns, settle_band)
-    never = 'never within %g m of the path' % approach_band
-    for j, (i, ts, d) in enumerate(zip(fast, sel, datas)):
-        n = int(ns[j])
-        complete = bool(getattr(ts, 'complete', d.get('complete', False)))
-        m = _Metrics(complete=complete, samples=n)
-        m['duration_s'] = float(t_end[j] - t0[j])
-        if complete:
-            m['time_to_complete_s'] = float(t_end[j] - t0[j])
-        else:
-            reason = getattr(ts, 'reason', '')
-            m.put('time_to_complete_s', None,
-                  'the mission did not complete' + (' (%s)' % reason if reason else ''))
-        m['cte_rms_m'] = float(cte_rms[j])
-        m['cte_max_m'] = float(cte_max[j])
-        if has_in[j]:
-            m['approach_time_s'] = float(approach[j])
-            m['cte_rms_after_approach_m'] = float(rms_after[j])
-            m['cte_max_after_approach_m'] = float(max_after[j])
-        else:
-            for key in ('approach_time_s', 'cte_rms_after_approach_m',
-                        'cte_max_after_approach_m'):
-                m.put(key, None, never)
-        for key, why in settle_missing.get(j, {}).items():
-            m.put('settling_after_switch_s.' + key, None, why)
-        count = 0 if no_loop[j] else int(sum(heading_loops_per_leg(d['psi'], d['leg'])
-                                             .values()))
-        m['heading_loops'] = count
-        if loops is not None:
-            loops[i] = count
-        law = (getattr(ts, 'meta', None) or {}).get('guidance_law')
-        if law:
-            m['guidance_law'] = str(law)
-        m['heading_error_rms_deg'] = float(head_rms[j])
-        m['rudder_mean_abs_deg'] = float(rudder_abs[j])
-        m.put('rudder_rate_mean_abs_deg_s',
-              math.degrees(float(rate_mean[j])) if n_rate[j] else None,
-              'no two consecutive finite rudder samples with dt > 0 (of %d)' % n)
-        span = float(t_end[j] - t0[j])
-        m.put('rudder_reversals_per_min',
-              60.0 * rudder_reversals(turning_points(d['delta'])) / span
-              if t_end[j] > t0[j] else None,
-              needs_samples(2, n))
-        m['rudder_saturated_share'] = float(saturated[j])
-        m['speed_over_ground_mean_m_s'] = float(sog[j])
-        m['crab_angle_mean_abs_deg'] = float(crab_mean[j])
-        m['crab_angle_max_abs_deg'] = float(crab_max[j])
-        m['surge_through_water_mean_m_s'] = float(ur_mean[j])
-        m['surge_through_water_std_m_s'] = float(ur_std[j])
-        out[i] = dict(m)
-
-
-def _settle_missing(y: np.ndarray, leg: np.ndarray, valid: np.ndarray,
-                    ns: np.ndarray, band: float) -> dict[int, dict[str, str]]:
-    """
-    Return the settling entries compute_metrics lists as missing, on (runs x samples) arrays.
-
-    A switch at sample a (to the leg of sample a) has not settled when sample b - 1, the
-    last before the next switch b (or the series' end), is outside ``band``.
-    """
-    sw = np.zeros_like(valid)
-    sw[:, 1:] = (leg[:, 1:] != leg[:, :-1]) & valid[:, 1:]
-    outside = (np.abs(y) > band) & valid
-    r, a = np.nonzero(sw)
-    out: dict[int, dict[str, str]] = {}
-    for k in range(len(r)):
-        j, start = int(r[k]), int(a[k])
-        n = int(ns[j])
-        end = int(a[k + 1]) if k + 1 < len(r) and r[k + 1] == j else n
-        if outside[j, end - 1]:
-            out.setdefault(j, {})[str(int(leg[j, start]))] = 'still outside %g m at %s' % (
-                band, 'the next switch' if end < n else 'the end of the series')
+        loops[:] = [m.get('heading_loops') for m in out]
     return out
 
 
