@@ -69,8 +69,8 @@ def guide_step(x: Any, y: Any, u: Any, v: Any, dt: Any, pstate: PathState,
     Run the waypoint manager and the guidance on one measurement (one /odom).
 
     The path is queried at the ship's position (theta*, x_p, y_p, gamma_p: eqs. 5-7) and the
-    guidance law evaluated on it (y_e eq. 6, psi_d eqs. 13, 43 or another law). Floats with
-    ``path.query``, arrays with ``path.query_batch``.
+    guidance law evaluated on it (y_e eq. 6, psi_d eqs. 13, 43 or another law). Floats or
+    arrays, both with ``path.query``.
 
     :param x: ship north [m]
     :param y: ship east [m]
@@ -95,7 +95,7 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
     gives psi_d (:func:`guide_step`), the autopilot filters it and computes the rudder (eqs.
     21-24), and the governor and the plant advance to t + dt
     (:func:`ship_sim.esso_osaka.advance`). One ship (floats, ``query`` = ``path.query``) or
-    many (arrays, ``path.query_batch``) with the same code.
+    many (arrays, ``path.query`` too) with the same code.
 
     :param dt_k: time since the previous step [s], 0 on the first
     :param dt: control period [s] (the governor's and the plant's step)

@@ -154,7 +154,7 @@ def _step(st: _Static, params: tuple, carry: tuple, xs: tuple) -> tuple[tuple, A
     plant = make_plant(base.ship, base.ship.u0, current=(vc, beta_c))
     gparams = PerRunParams(base.guidance, delta=delta)
     row, reached, x_next, cs_new = control_step(t, dt_k, st.dt, x, cs, plant,
-                                                st.path.query_batch, gparams, base.autopilot)
+                                                st.path.query, gparams, base.autopilot)
     chk_new, infeasible = check_step(chk, first, alpha, judge, t, cs_new.path.leg, row[4],
                                      row[5], x.psi, x.u_r, st.gam, st.leg_ids, base.checks)
     failed = cs_new.path.failure & ~reached

@@ -5,7 +5,7 @@ Many missions stepped together: the in-process closed loop vectorised over runs 
 pose, current, Delta) as one batch: every state is a numpy array with one element per run, and
 each control step is :func:`ship_mission.closed_loop.control_step`, the step of ``run_batch``, on
 arrays (plant, governor, reference filter, SMC law and guidance laws are array-agnostic, see
-:mod:`ship_common.xp`; both paths have a vectorised ``query_batch``). The waypoint manager's
+:mod:`ship_common.xp`; both paths' ``query`` takes arrays). The waypoint manager's
 checks run as in ``run_batch`` (:class:`FleetChecks`: the current observer, the heading-loop
 counter and the confirmed feasibility verdict, with the functions of
 :mod:`waypoint_manager.mission_check` on arrays). Runs end at different times, where and why
@@ -353,7 +353,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t
         row, reached, x_next, cs = control_step(
-            t, dt_k, dt, x, cs, plant, path.query_batch, gparams, base.autopilot)
+            t, dt_k, dt, x, cs, plant, path.query, gparams, base.autopilot)
         for rec, (_, ci) in zip(seg, col):
             v = row[ci]
             rec.append(v if isinstance(v, np.ndarray) else np.full(len(idx), v))

@@ -117,7 +117,7 @@ def test_the_off_path_sentence_is_the_querys():
         ref, _ = path.query(x, y, PathState(leg=path_legs(path) - 1, theta=path.length - 1.0))
         assert ref.failure == path.off_path_reason(path_legs(path) - 1, x, y)
         assert ref.failure == 'passed waypoint 7 at 42 m off the path'
-        assert bool(path.query_batch(np.array([x]), np.array([y]), state)[0].failure[0])
+        assert bool(path.query(np.array([x]), np.array([y]), state)[0].failure[0])
 
 
 def path_legs(path):
@@ -179,7 +179,7 @@ def test_user_tangents_are_used():
 
 
 @pytest.mark.parametrize('path_type', ['straight', 'hermite'])
-def test_query_batch_equals_query_per_ship(path_type):
+def test_query_on_arrays_equals_query_per_ship(path_type):
     path = make_path(PathParams(path_type=path_type))
     rng = np.random.default_rng(3)
     n = 200
@@ -190,7 +190,7 @@ def test_query_batch_equals_query_per_ship(path_type):
     done = rng.random(n) < 0.1
     state = PathState(legs, thetas, done)
     assert batch_path_state(n).leg.shape == (n,)
-    ref, new = path.query_batch(x, y, state)
+    ref, new = path.query(x, y, state)
     for i in range(n):
         r, s = path.query(float(x[i]), float(y[i]),
                           PathState(int(legs[i]), float(thetas[i]), bool(done[i])))

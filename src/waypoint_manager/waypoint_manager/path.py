@@ -19,12 +19,14 @@ past its end) and switches no more: nothing is reported complete that was not do
 
 Both are pure and pass state explicitly: ``ref, state = path.query(x, y, state)``. Coordinates
 are NED (x north, y east) [m]; gamma_p is eq. (2), clockwise from North [rad].
-``query_batch`` answers for many ships at once, vectorised for both paths: the same fields, one
-array element per ship (each ship on its own leg); ``switched`` is not reported there.
+``query`` answers for one ship (floats) or many at once (arrays, :mod:`ship_common.xp`): the
+same code and fields, one array element per ship (each ship on its own leg); ``switched`` is not
+reported for arrays, and ``failure`` is a mask there.
 """
 
 import bisect
 import math
+import operator
 from dataclasses import dataclass, replace
 from typing import Any, NamedTuple, Protocol, Sequence
 
@@ -216,12 +218,12 @@ class Path(Protocol):
 
     length: float
 
-    def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
-        """Project the ship's position (north x, east y) [m] onto the path."""
+    def query(self, x: Any, y: Any, state: PathState) -> tuple[PathReference, PathState]:
+        """
+        Project the ship's position (north x, east y) [m] onto the path.
 
-    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
-                    state: PathState) -> tuple[PathReference, PathState]:
-        """Project many ships at once; ``state`` and the answer hold one element per ship."""
+        Floats for one ship; arrays for many, ``state`` and the answer one element per ship.
+        """
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
         """Return points (north, east) [m] along the path, about ``step`` apart."""
@@ -230,9 +232,16 @@ class Path(Protocol):
         """Return :meth:`query`'s failure sentence for a ship at (x, y) that failed on ``leg``."""
 
 
+def _logic(xp: Any) -> tuple[Any, Any]:
+    """Return (not, any) of masks for the namespace ``xp``: Python bools, or arrays of them."""
+    if xp is SCALAR:
+        return operator.not_, bool
+    return operator.invert, lambda m: m.any()
+
+
 def batch_path_state(n: int) -> PathState:
     """
-    Return the initial :class:`PathState` of ``n`` ships (arrays) for ``query_batch``.
+    Return the initial :class:`PathState` of ``n`` ships (arrays) for ``query``.
 
     In a batch, ``failure`` is a boolean array (a leg end passed off the path); the reason
     text of :func:`passed_off_reason` is the single-ship query's.
@@ -265,88 +274,70 @@ class StraightPath:
         self.cum = np.concatenate(([0.0], np.cumsum(self.leg_len)))
         self.length = float(self.cum[-1])
         self.n_legs = len(self.leg_len)
-        # The same numbers as Python floats for :meth:`query` (one ship): a float's arithmetic
-        # is that of a numpy scalar, without the cost of indexing arrays element by element.
-        self._legs = [(float(w[0]), float(w[1]), float(e[0]), float(e[1]), float(u[0]),
-                       float(u[1]), float(c), float(g))
-                      for w, e, u, c, g in zip(self.wps[:-1], self.wps[1:], self.unit,
-                                               self.cum[:-1], self.gamma)]
+        #: The legs' tables :meth:`query` indexes by leg: waypoint north, east, unit tangent
+        #: north, east, arc length at the leg's start, gamma_p. As arrays (many ships), and
+        #: the same numbers as Python lists of floats (one ship): a float's arithmetic is that
+        #: of a numpy scalar, without the cost of indexing arrays element by element.
+        self._tables = (self.wps[:, 0], self.wps[:, 1], self.unit[:, 0], self.unit[:, 1],
+                        self.cum, self.gamma)
+        self._lists = tuple([float(v) for v in a] for a in self._tables)
 
-    def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
-        """Project onto the active leg, switching legs by :func:`leg_end_rule`."""
-        k = min(max(state.leg, 0), self.n_legs - 1)
-        complete = state.complete
-        failure = state.failure
-        switched = ''
-        legs = self._legs
-        while not (complete or failure):
-            _, _, ex, ey, ux, uy, _, _ = legs[k]
-            rule, off = leg_end_rule(x - ex, y - ey, ux, uy, self.radius, self.bound)
-            if not rule:
-                break
-            if rule == 'off':
-                failure = passed_off_reason(k + 2, off)
-                break
-            if k == self.n_legs - 1:
-                complete = True
-                switched = rule
-                break
-            k += 1
-            switched = rule
-        wx, wy, _, _, ux, uy, cum, gamma = legs[k]
-        s = (x - wx) * ux + (y - wy) * uy
-        x_p = float(wx + s * ux)
-        y_p = float(wy + s * uy)
-        theta = float(cum + s)
-        progress = 1.0 if complete else min(max(theta / self.length, 0.0), 1.0)
-        ref = new_tuple(PathReference, (x_p, y_p, gamma, k, theta, progress, complete,
-                                        switched, failure))
-        return ref, new_tuple(PathState, (k, theta, complete, failure))
-
-    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
-                    state: PathState) -> tuple[PathReference, PathState]:
+    def query(self, x: Any, y: Any, state: PathState) -> tuple[PathReference, PathState]:
         """
-        :meth:`query` for many ships, each on its own leg (fancy indexing by leg).
+        Project onto the active leg, switching legs by :func:`leg_end_rule`.
 
-        The same rules in the same order: each pass switches every ship whose active leg's
-        circle or end it has reached, until none switches (at most one pass per leg).
+        One ship (floats; ``switched`` and the failure sentence reported) or many (arrays,
+        each ship on its own leg by indexing the tables with its leg; ``switched`` is '' and
+        ``failure`` a mask). Each pass switches every ship whose active leg's circle or end
+        it has reached, until none switches (at most one pass per leg).
         """
         xp = ops(x)
+        not_, any_ = _logic(xp)
+        scalar = xp is SCALAR
         take = xp.take
-        wx, wy, ux, uy = (self.wps[:, 0], self.wps[:, 1], self.unit[:, 0], self.unit[:, 1])
-        k = xp.clip(state.leg, 0, self.n_legs - 1)
-        complete = state.complete | False
-        failed = _failed(state, len(x))
+        wx, wy, ux, uy, cum, gamma = self._lists if scalar else self._tables
+        last_leg = self.n_legs - 1
+        k0 = xp.clip(state.leg, 0, last_leg)
+        failed = bool(state.failure) if scalar else _failed(state, len(x))
 
         def switch(s: tuple) -> tuple:
             # One pass: fail or switch every ship whose active leg's circle or end it reached.
-            k, complete, failed, _ = s
+            k, complete, failed, _, by_circle = s
             circle, past, off = leg_end_masks(x - take(wx, k + 1), y - take(wy, k + 1),
                                               take(ux, k), take(uy, k), self.radius)
-            open_ = ~complete & ~failed
-            failed = failed | (open_ & ~circle & past & (off > self.bound))
+            open_ = not_(complete) & not_(failed)
+            failed = failed | (open_ & not_(circle) & past & (off > self.bound))
             hit = open_ & (circle | (past & (off <= self.bound)))
-            last = k == self.n_legs - 1
-            return xp.where(hit & ~last, k + 1, k), complete | (hit & last), failed, hit
+            last = k == last_leg
+            return (xp.where(hit & not_(last), k + 1, k), complete | (hit & last), failed, hit,
+                    xp.where(hit, circle, by_circle))
 
         # Until a pass in which no ship switches (that pass changes nothing else: it fails
         # only ships that are past their leg's end, as the next would), at most one per leg.
-        k, complete, failed = xp.while_loop(lambda s: s[3].any(), switch,
-                                            (k, complete, failed, k == k))[:3]
+        k, complete, failed, _, by_circle = xp.while_loop(
+            lambda s: any_(s[3]), switch, (k0, state.complete | False, failed, k0 == k0,
+                                           k0 != k0))
         uxk, uyk, wxk, wyk = take(ux, k), take(uy, k), take(wx, k), take(wy, k)
         s = (x - wxk) * uxk + (y - wyk) * uyk
         x_p = wxk + s * uxk
         y_p = wyk + s * uyk
-        theta = take(self.cum, k) + s
+        theta = take(cum, k) + s
         progress = xp.where(complete, 1.0, xp.clip(theta / self.length, 0.0, 1.0))
-        ref = PathReference(x_p, y_p, take(self.gamma, k), k, theta, progress, complete, '',
-                            failed)
-        return ref, PathState(k, theta, complete, failed)
+        if not scalar:
+            ref = PathReference(x_p, y_p, take(gamma, k), k, theta, progress, complete, '',
+                                failed)
+            return ref, PathState(k, theta, complete, failed)
+        failure = state.failure or (self.off_path_reason(k, x, y) if failed else '')
+        moved = k != k0 or complete != state.complete     # the rule of the last switch
+        switched = ('circle' if by_circle else 'passed') if moved else ''
+        ref = new_tuple(PathReference, (x_p, y_p, gamma[k], k, theta, progress, complete,
+                                        switched, failure))
+        return ref, new_tuple(PathState, (k, theta, complete, failure))
 
     def off_path_reason(self, leg: int, x: float, y: float) -> str:
         """Return :meth:`query`'s failure sentence for a ship at (x, y) that failed on ``leg``."""
-        _, _, ex, ey, ux, uy, _, _ = self._legs[leg]
-        off = leg_end_masks(x - ex, y - ey, ux, uy, self.radius)[2]
+        wx, wy, ux, uy, _, _ = self._lists
+        off = leg_end_masks(x - wx[leg + 1], y - wy[leg + 1], ux[leg], uy[leg], self.radius)[2]
         return passed_off_reason(leg + 2, off)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
@@ -468,6 +459,9 @@ class HermitePath:
         self.n_seg = n - 1
         end_t = self.derivative(self.length)
         self.end_unit = end_t / math.hypot(*end_t)
+        #: The last waypoint and the unit tangent there, as floats: the end rule's numbers.
+        self._end = (float(self.wps[-1, 0]), float(self.wps[-1, 1]), float(self.end_unit[0]),
+                     float(self.end_unit[1]))
 
     def _locate(self, theta: Any) -> tuple[Any, Any, Any]:
         """
@@ -545,13 +539,20 @@ class HermitePath:
                 e00 * (x0 - x1) + e10 * mx0 + e11 * mx1,
                 e00 * (y0 - y1) + e10 * my0 + e11 * my1)
 
-    def _normal(self, theta: float, x: float, y: float) -> tuple[float, float]:
-        """f(theta) = (p - P) . p' of eq. (5) (zero on the normal line) and its derivative."""
-        px, py, dx, dy, ddx, ddy = self.eval_scalar(theta)
+    def _normal(self, theta: Any, x: Any, y: Any) -> tuple[Any, Any]:
+        """
+        f(theta) = (p - P) . p' of eq. (5) (zero on the normal line) and its derivative.
+
+        Floats (:meth:`eval_scalar`) or arrays, one theta per ship (:meth:`eval_array`).
+        """
+        if ops(x) is SCALAR:
+            px, py, dx, dy, ddx, ddy = self.eval_scalar(theta)
+        else:
+            px, py, dx, dy, ddx, ddy = self.eval_array(theta)
         return ((px - x) * dx + (py - y) * dy,
                 dx * dx + dy * dy + (px - x) * ddx + (py - y) * ddy)
 
-    def project(self, x: float, y: float, theta_prev: float, step: float = 0.5) -> float:
+    def project(self, x: Any, y: Any, theta_prev: Any, step: float = 0.5) -> Any:
         """
         Solve eq. (5)-(7) for theta*: the solution reached from the previous theta*.
 
@@ -561,66 +562,17 @@ class HermitePath:
         window ends (``search_window`` ahead, a quarter of it behind): so the candidate closest
         to the previous theta* is chosen and progress cannot jump to another part of a path
         that passes near itself. The bracket is refined by safeguarded Newton steps.
-        """
-        lo = max(theta_prev - 0.25 * self.window, 0.0)
-        hi = min(theta_prev + self.window, self.length)
-        th = min(max(theta_prev, lo), hi)
-        f0, _ = self._normal(th, x, y)
-        if f0 == 0.0:
-            return th
-        direction = -1.0 if f0 > 0.0 else 1.0
-        a = th
-        while True:
-            b = min(max(a + direction * step, lo), hi)
-            if b == a:
-                return a              # window or path end: the minimum lies beyond it
-            fb, _ = self._normal(b, x, y)
-            if fb == 0.0:
-                return b
-            if (fb > 0.0) == (f0 < 0.0):
-                break                 # sign change between a and b
-            a = b
-        lo_b, hi_b = (a, b) if a < b else (b, a)
-        th = 0.5 * (lo_b + hi_b)
-        for _ in range(PROJECTION_ITERATIONS):
-            f, df = self._normal(th, x, y)
-            if f == 0.0:
-                break
-            # Keep the bracket: f < 0 below the root, f > 0 above it.
-            if f < 0.0:
-                lo_b = th
-            else:
-                hi_b = th
-            new = th - f / df if df > 0.0 else 0.5 * (lo_b + hi_b)
-            if not lo_b < new < hi_b:
-                new = 0.5 * (lo_b + hi_b)
-            if abs(new - th) < 1e-10:
-                th = new
-                break
-            th = new
-        return th
 
-    def _normal_array(self, theta: npt.NDArray[np.float64], x: npt.NDArray[np.float64],
-                      y: npt.NDArray[np.float64]) -> tuple[npt.NDArray[np.float64], ...]:
-        """:meth:`_normal` elementwise."""
-        px, py, dx, dy, ddx, ddy = self.eval_array(theta)
-        return ((px - x) * dx + (py - y) * dy,
-                dx * dx + dy * dy + (px - x) * ddx + (py - y) * ddy)
-
-    def project_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
-                      theta_prev: npt.NDArray[np.float64],
-                      step: float = 0.5) -> npt.NDArray[np.float64]:
-        """
-        :meth:`project` for many ships, with the same steps: masks in place of branches.
-
-        Each ship leaves the bracket search and the Newton refinement on its own condition,
-        so each takes the iterations it takes in :meth:`project` (and gets its answer).
+        One ship (floats) or many (arrays, one element per ship): masks in place of branches,
+        each ship leaving the bracket search and the Newton refinement on its own condition,
+        so each takes the iterations it takes alone (and gets its answer).
         """
         xp = ops(x)
+        not_, any_ = _logic(xp)
         lo = xp.maximum(theta_prev - 0.25 * self.window, 0.0)
         hi = xp.minimum(theta_prev + self.window, self.length)
         th = xp.minimum(xp.maximum(theta_prev, lo), hi)
-        f0, _ = self._normal_array(th, x, y)
+        f0, _ = self._normal(th, x, y)
         direction = xp.where(f0 > 0.0, -1.0, 1.0)
 
         def search_step(s: tuple) -> tuple:
@@ -630,96 +582,88 @@ class HermitePath:
             # Window or path end: the answer is a (a NaN position ends the search too).
             end = search & ((bi == a) | (bi != bi))
             out = xp.where(end, a, out)
-            fb, _ = self._normal_array(bi, x, y)
-            zero = search & ~end & (fb == 0.0)
+            fb, _ = self._normal(bi, x, y)
+            searching = search & not_(end)
+            zero = searching & (fb == 0.0)
             out = xp.where(zero, bi, out)
-            change = search & ~end & ~zero & ((fb > 0.0) == (f0 < 0.0))
+            searching = searching & not_(zero)
+            change = searching & ((fb > 0.0) == (f0 < 0.0))
             b = xp.where(search, bi, b)
-            go_on = search & ~end & ~zero & ~change
+            go_on = searching & not_(change)
             return go_on, xp.where(go_on, bi, a), b, out, newton | change
 
         search, a, b, out, newton = xp.while_loop(
-            lambda s: s[0].any(), search_step, (f0 != 0.0, th, th, th, f0 != f0))
+            lambda s: any_(s[0]), search_step, (f0 != 0.0, th, th, th, f0 != f0))
         lo_b, hi_b = xp.minimum(a, b), xp.maximum(a, b)
 
         def newton_step(s: tuple) -> tuple:
             # One safeguarded Newton step of every ship still refining (masks).
             i, active, th, lo_b, hi_b = s
-            f, df = self._normal_array(th, x, y)
-            active = active & ~(f == 0.0)
+            f, df = self._normal(th, x, y)
+            active = active & not_(f == 0.0)
             below = active & (f < 0.0)
             lo_b = xp.where(below, th, lo_b)
-            hi_b = xp.where(active & ~below, th, hi_b)
-            with np.errstate(divide='ignore', invalid='ignore'):
-                new = xp.where(df > 0.0, th - f / df, 0.5 * (lo_b + hi_b))
-            new = xp.where((lo_b < new) & (new < hi_b), new, 0.5 * (lo_b + hi_b))
+            hi_b = xp.where(active & not_(below), th, hi_b)
+            rising = df > 0.0
+            mid = 0.5 * (lo_b + hi_b)
+            new = xp.where(rising, th - f / xp.where(rising, df, 1.0), mid)
+            new = xp.where((lo_b < new) & (new < hi_b), new, mid)
             conv = active & (xp.abs(new - th) < 1e-10)
-            return i + 1, active & ~conv, xp.where(active, new, th), lo_b, hi_b
+            return i + 1, active & not_(conv), xp.where(active, new, th), lo_b, hi_b
 
-        th = xp.while_loop(lambda s: (s[0] < PROJECTION_ITERATIONS) & s[1].any(), newton_step,
+        th = xp.while_loop(lambda s: (s[0] < PROJECTION_ITERATIONS) & any_(s[1]), newton_step,
                            (0, newton, 0.5 * (lo_b + hi_b), lo_b, hi_b))[2]
         return xp.where(newton, th, out)
 
-    def query(self, x: float, y: float, state: PathState) -> tuple[PathReference, PathState]:
+    def query(self, x: Any, y: Any, state: PathState) -> tuple[PathReference, PathState]:
         """
         Project onto the spline; complete by :func:`leg_end_rule` at the last waypoint.
 
         The end line (normal to the path at the last waypoint) counts only while theta* is on
-        the last segment, so a path that ends near its start does not end at once.
+        the last segment, so a path that ends near its start does not end at once. One ship
+        (floats; ``switched`` and the failure sentence reported) or many (arrays, the
+        vectorised :meth:`project`; ``switched`` is '' and ``failure`` a mask).
         """
-        complete = state.complete
-        failure = state.failure
-        theta = state.theta if complete else self.project(x, y, state.theta)
-        switched = ''
-        if not (complete or failure):
-            ex, ey = self.wps[-1]
-            rule, off = leg_end_rule(x - ex, y - ey, self.end_unit[0], self.end_unit[1],
-                                     self.radius, self.bound)
-            on_last = self.segment_of(theta) == self.n_seg - 1
-            if rule == 'circle' or (on_last and rule == 'passed'):
-                complete, switched = True, rule
-            elif on_last and rule == 'off':
-                failure = passed_off_reason(len(self.wps), off)
+        xp = ops(x)
+        not_, _ = _logic(xp)
+        scalar = xp is SCALAR
+        complete = state.complete | False
+        if scalar:
+            theta = state.theta if complete else self.project(x, y, state.theta)
+        elif xp.traced:       # no boolean indexing in a trace: project all, keep the open
+            theta = xp.where(not_(complete), self.project(x, y, state.theta), state.theta)
+        else:
+            theta = state.theta.copy()
+            open_ = ~complete
+            if open_.any():
+                theta[open_] = self.project(x[open_], y[open_], state.theta[open_])
+        ex, ey, ux, uy = self._end
+        seg = self.segment_of(theta) if scalar else self.segments_of(theta)
+        circle, past, off = leg_end_masks(x - ex, y - ey, ux, uy, self.radius)
+        failed = bool(state.failure) if scalar else _failed(state, len(x))
+        open_ = not_(complete) & not_(failed)
+        past = past & (seg == self.n_seg - 1)
+        failed = failed | (open_ & not_(circle) & past & (off > self.bound))
+        done = open_ & (circle | (past & (off <= self.bound)))
+        complete = complete | done
+        if not scalar:
+            px, py, dx, dy, _, _ = self.eval_array(theta)
+            progress = xp.where(complete, 1.0, theta / self.length)
+            ref = PathReference(px, py, xp.atan2(dy, dx), seg, theta, progress, complete, '',
+                                failed)
+            return ref, PathState(seg, theta, complete, failed)
         px, py, dx, dy, _, _ = self.eval_scalar(theta)
-        seg = self.segment_of(theta)
+        failure = state.failure or (passed_off_reason(len(self.wps), off) if failed else '')
+        switched = ('circle' if circle else 'passed') if done else ''
         progress = 1.0 if complete else theta / self.length
         ref = new_tuple(PathReference, (px, py, math.atan2(dy, dx), seg, float(theta),
                                         float(progress), complete, switched, failure))
         return ref, new_tuple(PathState, (seg, float(theta), complete, failure))
 
-    def query_batch(self, x: npt.NDArray[np.float64], y: npt.NDArray[np.float64],
-                    state: PathState) -> tuple[PathReference, PathState]:
-        """:meth:`query` for many ships (vectorised projection, :meth:`project_batch`)."""
-        xp = ops(x)
-        complete = state.complete | False
-        open_ = ~complete
-        if xp.traced:         # no boolean indexing in a trace: project all, keep the open
-            theta = xp.where(open_, self.project_batch(x, y, state.theta), state.theta)
-        else:
-            theta = state.theta.copy()
-            if open_.any():
-                theta[open_] = self.project_batch(x[open_], y[open_], state.theta[open_])
-        ex, ey = self.wps[-1]
-        on_last = self.segments_of(theta) == self.n_seg - 1
-        circle, past, off = leg_end_masks(x - ex, y - ey, self.end_unit[0], self.end_unit[1],
-                                          self.radius)
-        failed = _failed(state, len(x))
-        open_ = ~complete & ~failed
-        past = past & on_last
-        failed = failed | (open_ & ~circle & past & (off > self.bound))
-        complete = complete | (open_ & (circle | (past & (off <= self.bound))))
-        px, py, dx, dy, _, _ = self.eval_array(theta)
-        seg = self.segments_of(theta)
-        progress = xp.where(complete, 1.0, theta / self.length)
-        ref = PathReference(px, py, xp.atan2(dy, dx), seg, theta, progress, complete, '',
-                            failed)
-        return ref, PathState(seg, theta, complete, failed)
-
     def off_path_reason(self, leg: int, x: float, y: float) -> str:
         """Return :meth:`query`'s failure sentence for a ship at (x, y) that failed (any leg)."""
-        ex, ey = self.wps[-1]
-        off = leg_end_masks(x - float(ex), y - float(ey), float(self.end_unit[0]),
-                            float(self.end_unit[1]), self.radius)[2]
+        ex, ey, ux, uy = self._end
+        off = leg_end_masks(x - ex, y - ey, ux, uy, self.radius)[2]
         return passed_off_reason(len(self.wps), off)
 
     def sample(self, step: float) -> npt.NDArray[np.float64]:
