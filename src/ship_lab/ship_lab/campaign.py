@@ -51,7 +51,8 @@ from ship_common.scenario import read_yaml, resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS, scalar_metrics_batch
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                        NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
-from ship_mission.time_series import COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH, TIME_LIMIT
+from ship_mission.time_series import (COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH, REASON_KINDS,
+                                      TIME_LIMIT, UNKNOWN)
 from waypoint_manager.mission_check import heading_loops
 
 #: Axes a spec may vary: name -> (scenario section, parameter, kind).
@@ -81,8 +82,30 @@ AXES: dict[str, tuple[str, str, type]] = {
 }
 SPEC_KEYS = ('base', 'sampling', 'samples', 'seed', 'time_limit', 'chunk_size', 'max_runs',
              'axes')
-OUTCOMES = ('completed_on_path', 'completed_with_loops', 'off_path', 'infeasible', 'circling',
-            'no_progress', 'time_limit', 'diverged', 'unknown')
+#: The one home of the outcome vocabulary: the outcomes :func:`classify` gives for each
+#: reason kind of a mission (:data:`ship_mission.time_series.REASON_KINDS`, what ended it),
+#: each with its colour on the failure map. A reason kind without an entry (or an entry that
+#: is no reason kind) stops the import, so the two cannot drift apart.
+OUTCOMES_OF: dict[str, tuple[tuple[str, str], ...]] = {
+    COMPLETED: (('completed_on_path', 'tab:green'), ('completed_with_loops', 'tab:olive')),
+    OFF_PATH: ((OFF_PATH, 'tab:brown'),),
+    INFEASIBLE: ((INFEASIBLE, 'tab:blue'),),
+    TIME_LIMIT: (('circling', 'tab:red'), ('no_progress', 'tab:purple'),
+                 (TIME_LIMIT, 'tab:orange')),
+    DIVERGED: ((DIVERGED, 'black'),),
+    UNKNOWN: ((UNKNOWN, 'tab:gray'),),
+}
+if set(OUTCOMES_OF) != set(REASON_KINDS):
+    raise ImportError('campaign.OUTCOMES_OF maps %s, the reason kinds are %s'
+                      % (sorted(OUTCOMES_OF), sorted(REASON_KINDS)))
+#: Every outcome, in the order of the reason kinds.
+OUTCOMES = tuple(o for kind in REASON_KINDS for o, _ in OUTCOMES_OF[kind])
+#: The reason kind of each outcome.
+KIND_OF = {o: kind for kind in REASON_KINDS for o, _ in OUTCOMES_OF[kind]}
+#: The failure map's colour of each outcome; :data:`OTHER_COLOUR` for a kind outside
+#: :data:`OUTCOMES` (from a newer worker or table), drawn rather than refused.
+OUTCOME_COLOURS = {o: c for kind in REASON_KINDS for o, c in OUTCOMES_OF[kind]}
+OTHER_COLOUR = 'tab:pink'
 WINDOW_S = 300.0        # [s] final window judged for circling and progress
 PROGRESS_SHARE = 0.1    # [-] share of the desired speed that counts as progress
 #: Columns run_fleet records for the KPIs and the outcome.
@@ -292,15 +315,13 @@ def classify(ts: Any, desired_speed: float, window_s: float = WINDOW_S,
     kind = ts.reason_kind
     if kind == DIVERGED or not (np.all(np.isfinite(ts['x'])) and np.all(np.isfinite(ts['y']))
                                 and np.all(np.isfinite(psi))):
-        return 'diverged'
+        return DIVERGED
     if kind == COMPLETED:
         if loops is None:
             loops = heading_loops(psi, ts['leg'])
         return 'completed_with_loops' if loops else 'completed_on_path'
-    if kind in (OFF_PATH, INFEASIBLE):
-        return kind
-    if kind != TIME_LIMIT:
-        return 'unknown'
+    if kind != TIME_LIMIT:      # off_path, infeasible, unknown: the kind's one outcome
+        return OUTCOMES_OF.get(kind, OUTCOMES_OF[UNKNOWN])[0][0]
     last = t >= t[-1] - window_s
     turned = np.unwrap(psi[last])
     if float(np.max(turned) - np.min(turned)) > 2.0 * math.pi:
@@ -345,10 +366,10 @@ def _row(run_id: int, run: dict[str, Any], cfg: SuiteConfig, ts: Any,
 def _rows_batch(runs: Sequence[tuple[int, dict[str, Any]]], cfgs: Sequence[SuiteConfig],
                 series: Sequence[Any]) -> list[dict[str, Any]]:
     """
-    Return the rows of a batch: :func:`_row`'s, the KPIs computed over the runs together.
+    Return the rows of a batch: :func:`_row`'s, with the KPIs of the runs given to it.
 
     :func:`ship_mission.metrics.scalar_metrics_batch` per rudder limit (one in a fleet's
-    batch); its heading loops serve :func:`classify` too.
+    batch); its heading loops serve :func:`classify` too (not counted twice).
     """
     metrics: list[dict] = [{} for _ in cfgs]
     loops: list[int | None] = [None] * len(cfgs)
@@ -403,10 +424,9 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
     :param engine: 'compiled' (:func:`ship_mission.compiled_fleet.run_fleet_compiled`) or
         'numpy' (:func:`ship_mission.fleet.run_fleet`); runs with sensors or waves, or an
         autopilot wave filter on the compiled path, go through the fleet that models them,
-        and a worker without JAX runs the numpy fleet. The compiled fleet's rows take their
-        KPIs from :func:`ship_mission.metrics.scalar_metrics_batch` (all runs of the chunk
-        together); the others' from ``compute_metrics`` run by run, the reference that
-        test_campaign compares the two with.
+        and a worker without JAX runs the numpy fleet. Every row's KPIs are
+        :func:`ship_mission.metrics.compute_metrics`' (the compiled fleet's through
+        ``scalar_metrics_batch``, which also gives the heading loops).
     """
     from ship_mission.closed_loop import run_batch
     from ship_mission.fleet import run_fleet
@@ -565,9 +585,11 @@ def write_parquet(rows: list[dict[str, Any]], path: str) -> None:
     pq.write_table(pa.Table.from_pylist(rows), path)
 
 
-OUTCOME_COLOURS = {'completed_on_path': 'tab:green', 'completed_with_loops': 'tab:olive',
-                   'circling': 'tab:red', 'no_progress': 'tab:purple',
-                   'time_limit': 'tab:orange', 'diverged': 'black'}
+def outcomes_of(rows: Sequence[dict[str, Any]]) -> list[str]:
+    """Return :data:`OUTCOMES` and, after them, any other outcome of ``rows`` (sorted)."""
+    return list(OUTCOMES) + sorted({str(r['outcome']) for r in rows} - set(OUTCOMES))
+
+
 KPI_PLOTS = (('cte_rms_after_approach_m', 'cross-track RMS after approach [m]'),
              ('cte_max_m', 'max |y_e| [m]'), ('time_to_complete_s', 'time to complete [s]'),
              ('rudder_rate_mean_abs_deg_s', 'mean |rudder rate| [deg/s]'))
@@ -588,14 +610,14 @@ def plot_failure_map(rows: list[dict[str, Any]], path: str) -> None:
         ax.set_visible(False)
     for ax, law in zip(axes.flat, laws):
         mine = [r for r in rows if r['guidance_law'] == law]
-        for outcome in OUTCOMES:
+        for outcome in outcomes_of(rows):
             sel = [r for r in mine if r['outcome'] == outcome]
             if not sel:
                 continue
             d = np.array([r['current_direction_deg'] for r in sel], float)
             s = np.array([r['current_speed'] for r in sel], float)
             ax.scatter(d + rng.uniform(-3, 3, len(d)), s + rng.uniform(-0.01, 0.01, len(s)),
-                       s=14, alpha=0.7, color=OUTCOME_COLOURS[outcome],
+                       s=14, alpha=0.7, color=OUTCOME_COLOURS.get(outcome, OTHER_COLOUR),
                        label='%s (%d)' % (outcome, len(sel)))
         ax.set_title('%s: %d runs' % (law, len(mine)))
         ax.set_xlabel('current direction (toward, from North) [deg]')
@@ -631,13 +653,14 @@ def plot_kpis(rows: list[dict[str, Any]], path: str) -> None:
 
 
 def summary(rows: list[dict[str, Any]]) -> str:
-    """Outcome counts per law as a Markdown table."""
+    """Outcome counts per law as a Markdown table: every outcome of :func:`outcomes_of`."""
     laws = sorted({r['guidance_law'] for r in rows})
-    lines = ['| law | ' + ' | '.join(OUTCOMES) + ' |',
-             '|---|' + '---|' * len(OUTCOMES)]
+    outcomes = outcomes_of(rows)
+    lines = ['| law | ' + ' | '.join(outcomes) + ' |',
+             '|---|' + '---|' * len(outcomes)]
     for law in laws:
         counts = [sum(1 for r in rows if r['guidance_law'] == law and r['outcome'] == o)
-                  for o in OUTCOMES]
+                  for o in outcomes]
         lines.append('| %s | ' % law + ' | '.join(str(c) for c in counts) + ' |')
     return '\n'.join(lines)
 
