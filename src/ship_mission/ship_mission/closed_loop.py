@@ -138,6 +138,12 @@ def diverged_reason(t: float) -> str:
     return 'the plant state became NaN or infinite at %.1f s' % t
 
 
+def arithmetic_failure(exc: Exception) -> bool:
+    """True when ``exc`` is the math module giving up on a value (an overflow, inf, NaN)."""
+    return isinstance(exc, OverflowError) or str(exc) in ('math domain error',
+                                                          'math range error')
+
+
 def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: int = 0,
              t_prev: float | None = None, check: CheckState | None = None,
              sea: SeaSampler | None = None
@@ -146,7 +152,8 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
     Step one ship's closed loop from control step k until it ends.
 
     The end, in this order at each step: the mission completed; a leg end passed off the path;
-    a leg judged infeasible (with checks); the plant state not finite after the step; the
+    a leg judged infeasible (with checks); the plant state not finite after the step (or so
+    large within it that the math module gives up: diverged too, at the step's start); the
     time limit.
 
     :param x: plant state at step k
@@ -174,8 +181,14 @@ def run_loop(cfg: SuiteConfig, x: ShipState, cs: ControlState, limit: float, k: 
         dt_k = 0.0 if t_prev is None else t - t_prev
         t_prev = t
         obs = sea.sample(x.x, x.y, x.psi, *plant.over_ground(x), x.r) if sea else None
-        row, complete, x_next, cs = control_step(t, dt_k, dt, x, cs, plant, query,
-                                                 cfg.guidance, cfg.autopilot, obs)
+        try:
+            row, complete, x_next, cs = control_step(t, dt_k, dt, x, cs, plant, query,
+                                                     cfg.guidance, cfg.autopilot, obs)
+        except (ValueError, OverflowError) as exc:
+            if not arithmetic_failure(exc):
+                raise
+            # The state blew up inside the step (an RK4 stage reached inf: math.cos(inf)).
+            return rows, DIVERGED, diverged_reason(t), check
         rows.append(row)
         infeasible = False
         if check is not None:

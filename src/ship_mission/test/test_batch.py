@@ -108,3 +108,38 @@ def test_batch_run_refuses_a_bad_scenario_in_one_line_with_2(tmp_path, capsys):
     assert main(['--scenarios', 'short_two_legs', str(bad)]) == 2    # checked before any run
     out, err = capsys.readouterr()
     assert err == 'batch_run: delta: must be > 0, got -1\n' and out == ''
+
+
+BLOW_UP = """mission:
+  ros__parameters:
+    time_limit: 75.0
+    control_period: 1.0
+ship_sim:
+  ros__parameters:
+    model_variant: mmg
+    control_period: 1.0
+    integration_step: 1.0
+    u0: 5.0
+    desired_speed: 5.0
+    current_speed: 4.5
+    current_direction_deg: 0.0
+waypoint_manager:
+  ros__parameters:
+    waypoints_ned: [10.0, 5.0, 40.0, 5.0, 70.0, 5.0]
+"""
+
+
+def test_a_state_that_blows_up_inside_a_step_ends_the_run_as_diverged(tmp_path):
+    # 1 s RK4 steps of the MMG plant at 5 m/s in a 4.5 m/s current: an RK4 stage reaches
+    # inf and math.cos(inf) raised ValueError out of run_batch (and the fleet's scalar tail).
+    from ship_mission.fleet import run_fleet
+    path = tmp_path / 'blow_up.yaml'
+    path.write_text(BLOW_UP)
+    cfg = load_config(str(path))
+    ts = run_batch(cfg)
+    assert ts.reason_kind == 'diverged' and not ts.complete
+    assert ts.reason.startswith('the plant state became NaN or infinite at ')
+    assert 0.0 < ts.end_time < 75.0
+    (fleet,) = run_fleet([cfg])         # one run: the scalar tail from the start
+    assert (fleet.reason_kind, fleet.reason, fleet.end_time) == (ts.reason_kind, ts.reason,
+                                                                 ts.end_time)
