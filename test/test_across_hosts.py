@@ -26,7 +26,7 @@ import time
 import numpy as np
 import pytest
 
-from ship_bags.bag_to_series import load_series
+from ship_lab.replay import load_series
 from ship_bringup import processes
 from ship_bringup.run_mission import node_command, recorder_command, start_node, STOP_ORDER
 from ship_common.domains import claim_domain_id

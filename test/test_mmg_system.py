@@ -12,7 +12,7 @@ import subprocess
 import numpy as np
 
 from ship_bags.bag_reader import read_bag
-from ship_bags.bag_to_series import load_series
+from ship_lab.replay import load_series
 from ship_mission.closed_loop import run_batch
 from ship_mission.suite_config import load_config
 

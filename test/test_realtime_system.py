@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import yaml
 
-from ship_bags.bag_to_series import load_series
+from ship_lab.replay import load_series
 from ship_mission.closed_loop import run_batch
 from ship_mission.suite_config import load_config
 from waypoint_manager.path import leg_end_rule

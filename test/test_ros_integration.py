@@ -22,7 +22,7 @@ import pytest
 import yaml
 
 from ship_bags.bag_reader import read_bag
-from ship_bags.bag_to_series import load_series
+from ship_lab.replay import load_series
 from ship_common import domains
 from ship_mission.closed_loop import run_batch
 from ship_mission.suite_config import load_config

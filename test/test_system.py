@@ -26,7 +26,7 @@ from mcap.writer import Writer
 
 from ship_bags.bag_reader import read_bag
 from ship_bags.bag_recorder import TOPICS as RECORDED
-from ship_bags.bag_to_series import load_series, replay_guidance
+from ship_lab.replay import load_series, replay_guidance
 from ship_bags.msg_schema import message_definition, type_hash
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import compute_metrics

@@ -7,21 +7,18 @@
   <maintainer email="maintainers@vf-path-following.invalid">vf-path-following maintainers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>heading_autopilot</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_ros</exec_depend>
-  <exec_depend>ship_mission</exec_depend>
   <exec_depend>std_msgs</exec_depend>
-  <exec_depend>vf_guidance</exec_depend>
-  <exec_depend>waypoint_manager</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-rosbags</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>nav_msgs</test_depend>
+  <test_depend>ship_mission</test_depend>
   <test_depend>ship_testing</test_depend>
   <test_depend>python3-pytest</test_depend>
 

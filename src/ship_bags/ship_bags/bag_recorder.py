@@ -1,7 +1,8 @@
 """
 bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 
-``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE] [--lockstep] [--ros-args ...]``
+``ros2 run ship_bags bag_recorder --output DIR [--scenario FILE [--scenario-values JSON]]
+[--lockstep] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
 keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched; the
@@ -41,7 +42,6 @@ the mission; the bag stays readable up to its last complete chunk.
 """
 
 import argparse
-import dataclasses
 import json
 import os
 import subprocess
@@ -61,12 +61,9 @@ from ship_bags.cdr import decode_stamp_ns, message_class
 from ship_bags.placement import CLOCK, FirstState, STAMPED, STATE, StepPlacer
 from ship_common import __version__
 from ship_ros.node_support import LATCHED, MATCHED_TOPIC, run_node, STEADY
-from ship_common.params import ParameterError
 from ship_ros.qos_watch import QosWatch
 from ship_common.registry import (answer_topics, per_step_topics, recorded_topics,
                                   repeated_topics, step_topics)
-from ship_common.scenario import ScenarioError
-from ship_mission.suite_config import load_config
 
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
@@ -89,13 +86,19 @@ def git_revision() -> str:
         return ''
 
 
-def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
+#: The scenario values that custom_data (metadata.yaml) carries too.
+CUSTOM_VALUES = ('title', 'guidance_law', 'seed')
+
+
+def scenario_record(path: str | None, values: dict[str, str] | None = None
+                    ) -> tuple[dict[str, str], dict[str, str]]:
     """
     Return (MCAP metadata record, rosbag2 custom_data) describing the scenario.
 
-    The values are those the nodes run with: the scenario loaded and checked by
-    :func:`ship_mission.suite_config.load_config`, defaults included (one reading of the file).
-    A scenario that does not load is still stored as text, with why it did not.
+    The file's text, and ``values``: those the nodes run with, as text
+    (:func:`ship_mission.scenario_values.scenario_values`: the scenario loaded and checked,
+    defaults included, or ``scenario_error``, why it did not load). Without them the record
+    holds the text only (the analysis loads it again).
     """
     record = {'software': 'vf-path-following %s' % __version__, 'git_revision': git_revision()}
     custom = {'software_version': __version__}
@@ -106,24 +109,9 @@ def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
         record.update({'scenario_name': name, 'scenario_file': os.path.abspath(path),
                        'scenario_yaml': text})
         custom['scenario_name'] = name
-        try:
-            cfg = load_config(path)
-        except (ScenarioError, ParameterError, OSError) as exc:
-            record['scenario_error'] = ' '.join(str(exc).split())
-            return record, custom
-        record.update({'title': cfg.mission.title,
-                       'model_variant': cfg.ship.model_variant,
-                       'current_speed': repr(cfg.ship.current_speed),
-                       'current_direction_deg': repr(cfg.ship.current_direction_deg),
-                       'path_type': cfg.waypoints.path_type,
-                       'waypoints_ned': repr([float(v) for v in cfg.waypoints.waypoints_ned]),
-                       'guidance_law': cfg.guidance.guidance_law})
-        custom.update({'title': cfg.mission.title, 'guidance_law': cfg.guidance.guidance_law})
-        # The sensors and the sea the sim ran with, and the seed of their random numbers.
-        record.update({'seed': repr(cfg.sensors.seed),
-                       'sensors': json.dumps(dataclasses.asdict(cfg.sensors), sort_keys=True),
-                       'waves': json.dumps(dataclasses.asdict(cfg.waves), sort_keys=True)})
-        custom['seed'] = repr(cfg.sensors.seed)
+        values = values or {}
+        record.update(values)
+        custom.update({k: values[k] for k in CUSTOM_VALUES if k in values})
     return record, custom
 
 
@@ -131,9 +119,9 @@ class BagRecorder(Node):
     """Raw subscriptions to the suite's topics, written through :class:`BagWriter`."""
 
     def __init__(self, output: str, scenario: str | None, lockstep: bool = False,
-                 **node_kw: Any) -> None:
+                 scenario_values: dict[str, str] | None = None, **node_kw: Any) -> None:
         super().__init__('bag_recorder', **node_kw)
-        record, custom = scenario_record(scenario)
+        record, custom = scenario_record(scenario, scenario_values)
         if self.get_namespace() != '/':
             # Topics are stored under the suite's names (/odom), as the bag tools read them;
             # the namespace they were recorded in is stored beside them.
@@ -387,11 +375,23 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
     ap.add_argument('--output', required=True, help='bag folder to create')
     ap.add_argument('--scenario', default=None, help='scenario file to store in the bag')
+    ap.add_argument('--scenario-values', default=None, metavar='JSON',
+                    help="the scenario's checked values to store beside it, a JSON object of "
+                    'strings (run_mission gives them: ship_mission.scenario_values)')
     ap.add_argument('--lockstep', action='store_true', help='the sim runs in lockstep: every '
                     'state must have every per-step answer for placement: exact')
     args = ap.parse_args(remove_ros_args(argv)[1:])
+    values = None
+    if args.scenario_values is not None:
+        try:
+            values = json.loads(args.scenario_values)
+        except ValueError as exc:
+            ap.error('--scenario-values: not JSON: %s' % exc)
+        if not isinstance(values, dict) or not all(isinstance(v, str) for v in values.values()):
+            ap.error('--scenario-values: not a JSON object of strings')
     try:
-        return run_node(lambda: BagRecorder(args.output, args.scenario, args.lockstep), argv)
+        return run_node(lambda: BagRecorder(args.output, args.scenario, args.lockstep, values),
+                        argv)
     except (BagError, OSError) as exc:      # the bag folder cannot be created or written
         print('bag_recorder: cannot record to %s: %s' % (args.output, exc), file=sys.stderr)
         return 2

@@ -23,6 +23,7 @@ namespace only: two missions in two namespaces can share one ``--domain-id``.
 """
 
 import argparse
+import json
 import math
 import os
 import re
@@ -40,6 +41,7 @@ from ship_common.interrupts import interruptible, note, signal_name, signal_seen
 from ship_common.params import number_from_text, ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
 from ship_common.scenario import ScenarioError
+from ship_mission.scenario_values import scenario_values
 from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
                                        write_params_file)
 from ship_sim.settings import SimNodeSettings
@@ -87,9 +89,11 @@ DISCOVERY_RANGES = ('LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF')
 
 def recorder_command(bag: str, scenario_path: str, lockstep: bool = False,
                      namespace: str = '') -> list[str]:
-    """Command line of the bag recorder writing ``bag`` for the scenario file."""
+    """Command line of the bag recorder writing ``bag`` for the scenario file (and its values)."""
     return ([processes.executable('ship_bags', 'bag_recorder'), '--output', bag,
-             '--scenario', scenario_path] + (['--lockstep'] if lockstep else [])
+             '--scenario', scenario_path,
+             '--scenario-values', json.dumps(scenario_values(scenario_path))]
+            + (['--lockstep'] if lockstep else [])
             + ['--ros-args', '-p', 'use_sim_time:=true'] + namespace_args(namespace))
 
 

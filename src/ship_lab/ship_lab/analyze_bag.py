@@ -10,7 +10,7 @@ the paper's figures (overlaid when several bags are given) with ``--plot``, and 
 the largest differences from the recorded commands.
 
 Any rosbag2 bag (MCAP or sqlite3, any recorder) with /odom serves; ``--scenario`` gives the
-scenario of a bag that stores none (see :mod:`ship_bags.bag_to_series`). A metric the bag
+scenario of a bag that stores none (see :mod:`ship_lab.replay`). A metric the bag
 cannot give is printed (and written) as missing with what it needs, never as a number. A bag
 that cannot be read, or whose /odom is missing or undecodable, gives one line on stderr and
 exit code 2; a ``--replay`` that the bag cannot serve, exit code 1 after the metrics.
@@ -23,7 +23,7 @@ import sys
 
 from ship_bags.bag_format import BagError
 from ship_bags.bag_reader import closed_cleanly
-from ship_bags.bag_to_series import load_series, replay_guidance
+from ship_lab.replay import load_series, replay_guidance
 from ship_common.interrupts import interruptible
 from ship_common.limits import RUDDER_STOP_RAD
 from ship_common.params import ParameterError

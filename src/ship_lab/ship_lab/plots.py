@@ -15,7 +15,7 @@ from typing import Protocol, Sequence
 import matplotlib
 import numpy as np
 
-from ship_bags.bag_to_series import BagSeries
+from ship_lab.replay import BagSeries
 from ship_common.angles import wrap_to_pi
 from ship_mission.suite_config import SuiteConfig
 from ship_mission.time_series import TimeSeries

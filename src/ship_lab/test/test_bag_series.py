@@ -8,7 +8,7 @@ from nav_msgs.msg import Odometry
 from rclpy.serialization import serialize_message
 from std_msgs.msg import Bool, Float64
 
-from ship_bags.bag_to_series import load_series
+from ship_lab.replay import load_series
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_ros.ros_conversions import fill_odometry, heading_to_topic
 from ship_lab import analyze_bag

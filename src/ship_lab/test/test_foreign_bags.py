@@ -23,13 +23,14 @@ from ship_bags import play_bag
 from ship_bags.bag_format import MCAP_MAGIC
 from ship_bags.bag_reader import ROSBAGS
 from ship_bags.bag_recorder import scenario_record
-from ship_bags.bag_to_series import load_series, replay_guidance
+from ship_lab.replay import load_series, replay_guidance
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_common.timeutil import seconds_to_ns
 from ship_lab import analyze_bag
 from ship_lab.series_to_bag import series_messages, TOPIC_TYPES
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import compute_metrics, mark_missing
+from ship_mission.scenario_values import scenario_values
 from ship_mission.suite_config import load_config
 from ship_mission.time_series import TimeSeries
 
@@ -61,7 +62,7 @@ def run(tmp_path_factory):
     msgs = [(i, topic, serialize_message(m)) for i, topic, m in series_messages(longer, cfg)]
     base = tmp_path_factory.mktemp('foreign')
     ours = str(base / 'ours')
-    record, custom = scenario_record(cfg.path)
+    record, custom = scenario_record(cfg.path, scenario_values(cfg.path))
     w = BagWriter(ours, custom, record)
     for topic, ty in TOPIC_TYPES.items():
         w.add_topic(topic, ty, [qos_dict('reliable', 'transient_local' if topic in LATCHED

@@ -13,12 +13,13 @@ import pytest
 from rclpy.serialization import serialize_message
 
 from ship_bags.bag_recorder import scenario_record
-from ship_bags.bag_to_series import load_series, replay_guidance
+from ship_lab.replay import load_series, replay_guidance
 from ship_bags.bag_writer import BagWriter, qos_dict
 from ship_common.timeutil import seconds_to_ns
 from ship_lab import analyze_bag
 from ship_lab.series_to_bag import series_messages, TOPIC_TYPES
 from ship_mission.closed_loop import run_batch
+from ship_mission.scenario_values import scenario_values
 from ship_mission.suite_config import load_config
 
 GAP = range(20, 30)
@@ -29,7 +30,7 @@ def bag(tmp_path_factory):
     cfg = load_config('short_two_legs')
     ts = run_batch(cfg)
     folder = str(tmp_path_factory.mktemp('inexact') / 'bag')
-    record, custom = scenario_record(cfg.path)
+    record, custom = scenario_record(cfg.path, scenario_values(cfg.path))
     custom['placement'] = 'inexact'
     custom['placement_report'] = json.dumps({
         'lost': {'/heading_ref': len(GAP)}, 'uncertain': {}, 'holes_ns': [],

@@ -15,7 +15,7 @@ With sensors or waves on (``ship_sim`` keys of :mod:`ship_sim.sensors` and
 draws of the scenario's ``seed``, as the sim node does before it publishes /odom: the
 controllers and the checks see the measurement, the series keeps the truth beside it.
 The result is a table of time series (:class:`TimeSeries`) with the
-columns of :data:`COLUMNS`, the same table :func:`ship_bags.bag_to_series.load_series`
+columns of :data:`COLUMNS`, the same table :func:`ship_lab.replay.load_series`
 reads out of a bag.
 """
 
