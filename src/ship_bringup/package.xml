@@ -23,7 +23,6 @@
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>waypoint_manager</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>
-  <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
