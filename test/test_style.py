@@ -5,7 +5,7 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TARGETS = ['src', 'test', 'tools/ros2']
+TARGETS = ['src', 'test', 'tools/ros2', 'tools/bench', 'tools/bag_losses.py']
 # The pep257 settings (ament_pep257's ignore list) live in .flake8's [pydocstyle] section.
 CONFIG = os.path.join(ROOT, '.flake8')
 

@@ -8,11 +8,10 @@
   <license>Apache-2.0</license>
 
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>heading_autopilot</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
-  <exec_depend>rclpy</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ship_bags</exec_depend>
-  <exec_depend>ship_bringup</exec_depend>
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_ros</exec_depend>
   <exec_depend>ship_mission</exec_depend>
@@ -23,11 +22,11 @@
   <exec_depend>python3-distributed</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-psutil</exec_depend>
   <exec_depend>python3-pyarrow</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
+  <test_depend>rclpy</test_depend>
   <test_depend>ship_testing</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-rosbags</test_depend>

@@ -28,7 +28,6 @@ setup(
             'validate_plant = ship_lab.validate_plant:main',
             'plant_residuals = ship_lab.plant_residuals:main',
             'feasibility_sweep = ship_lab.feasibility_sweep:main',
-            'bag_losses = ship_lab.bag_losses:main',
         ],
     },
 )
