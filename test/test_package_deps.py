@@ -2,6 +2,7 @@
 
 import ast
 import os
+import re
 import sys
 import xml.etree.ElementTree as ET
 
@@ -119,3 +120,59 @@ def test_the_pure_import_closure_holds_no_rclpy():
     count, loaded = out.stdout.split(' ', 1)
     assert int(count) > 30, out.stdout
     assert loaded.strip() == '[]', out.stdout
+
+
+#: What a bag package must not import: the cores and the mission (the replay of the laws over a
+#: bag is the laboratory's, ship_lab.replay).
+NOT_FOR_BAGS = ('vf_guidance', 'heading_autopilot', 'waypoint_manager', 'ship_sim',
+                'ship_mission')
+
+
+def test_the_bag_package_imports_no_core_and_not_the_mission():
+    mods = imported_modules(os.path.join(SRC, 'ship_bags', 'ship_bags'))
+    assert mods & set(NOT_FOR_BAGS) == set()
+
+
+#: A token that may abbreviate a commit: 7 to 40 hex digits, with a digit and a letter in it
+#: (so that neither a number nor a word like ``deadbeef`` alone is taken for one).
+HEX_TOKEN = re.compile(r'(?<![0-9A-Za-z_])(?=[0-9a-fA-F]*[0-9])(?=[0-9a-fA-F]*[a-fA-F])'
+                       r'[0-9a-fA-F]{7,40}(?![0-9A-Za-z_])')
+
+
+def installed_sources() -> list[str]:
+    """Return every non-test file of the packages under src/ (what an install carries)."""
+    out = []
+    for pkg in PACKAGES:
+        for dirpath, dirs, files in os.walk(os.path.join(SRC, pkg)):
+            dirs[:] = [d for d in dirs if d != 'test' and not d.startswith('.')
+                       and d != '__pycache__']
+            out += [os.path.join(dirpath, f) for f in files]
+    return sorted(out)
+
+
+def test_nothing_installed_names_a_commit_of_this_repository():
+    """A commit id belongs in the history and the developer tools (tools/), not in a package."""
+    if not os.path.isdir(os.path.join(ROOT, '.git')) and not os.path.isfile(
+            os.path.join(ROOT, '.git')):
+        pytest.skip('no git checkout')
+    import subprocess
+    log = subprocess.run(['git', '-C', ROOT, 'log', '--all', '--format=%h %H'],
+                         capture_output=True, text=True, timeout=60)
+    if log.returncode != 0:
+        pytest.skip('no git history: %s' % log.stderr.strip())
+    known = set(log.stdout.split())
+    tokens: dict[str, set[str]] = {}
+    for path in installed_sources():
+        with open(path, encoding='utf-8', errors='replace') as f:
+            for tok in HEX_TOKEN.findall(f.read()):
+                tokens.setdefault(tok.lower(), set()).add(os.path.relpath(path, ROOT))
+    named = {}
+    for tok, where in sorted(tokens.items()):
+        hit = any(k.startswith(tok) for k in known)
+        if not hit:
+            hit = subprocess.run(['git', '-C', ROOT, 'rev-parse', '--verify', '--quiet',
+                                  tok + '^{commit}'], capture_output=True,
+                                 timeout=30).returncode == 0
+        if hit:
+            named[tok] = sorted(where)
+    assert named == {}, 'commits of this repository named in installed files: %s' % named
