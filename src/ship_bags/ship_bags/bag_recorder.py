@@ -1,7 +1,8 @@
 """
 bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 
-``ros2 run ship_bags bag_recorder --out DIR [--scenario FILE] [--lockstep] [--ros-args ...]``
+``ros2 run ship_bags bag_recorder --out DIR [--scenario FILE [--scenario-values JSON]]
+[--lockstep] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
 keep-last 5000 (lockstep loses nothing), transient-local where the publisher is latched; the
@@ -48,7 +49,6 @@ the mission; the bag stays readable up to its last complete chunk.
 """
 
 import argparse
-import dataclasses
 import json
 import os
 import subprocess
@@ -71,11 +71,9 @@ from ship_bags.recording import placement_summary, Recording
 from ship_common import __version__, cli, interrupts
 from ship_common.cdr_peek import NotCdr
 from ship_ros.node_support import LATCHED, make_executor, MATCHED_TOPIC, STEADY
-from ship_common.params import ParameterError
 from ship_ros.qos_watch import QosWatch
 from ship_common.registry import answer_topics, per_step_topics, recorded_topics
 from ship_common.scenario import resolve_scenario, ScenarioError
-from ship_mission.suite_config import load_config
 
 #: topic -> (type, latched), from ship_common.registry
 TOPICS = {t.name: (t.type_name, t.latched) for t in recorded_topics()}
@@ -100,13 +98,19 @@ def git_revision() -> str:
         return ''
 
 
-def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
+#: The scenario values that custom_data (metadata.yaml) carries too.
+CUSTOM_VALUES = ('title', 'guidance_law', 'seed')
+
+
+def scenario_record(path: str | None, values: dict[str, str] | None = None
+                    ) -> tuple[dict[str, str], dict[str, str]]:
     """
     Return (MCAP metadata record, rosbag2 custom_data) describing the scenario.
 
-    The values are those the nodes run with: the scenario loaded and checked by
-    :func:`ship_mission.suite_config.load_config`, defaults included (one reading of the file).
-    A scenario that does not load is still stored as text, with why it did not.
+    The file's text, and ``values``: those the nodes run with, as text
+    (:func:`ship_mission.scenario_values.scenario_values`: the scenario loaded and checked,
+    defaults included, or ``scenario_error``, why it did not load). Without them the record
+    holds the text only (the analysis loads it again).
     """
     record = {'software': 'vf-path-following %s' % __version__, 'git_revision': git_revision()}
     custom = {'software_version': __version__}
@@ -117,24 +121,9 @@ def scenario_record(path: str | None) -> tuple[dict[str, str], dict[str, str]]:
         record.update({'scenario_name': name, 'scenario_file': os.path.abspath(path),
                        'scenario_yaml': text})
         custom['scenario_name'] = name
-        try:
-            cfg = load_config(path)
-        except (ScenarioError, ParameterError, OSError) as exc:
-            record['scenario_error'] = ' '.join(str(exc).split())
-            return record, custom
-        record.update({'title': cfg.mission.title,
-                       'model_variant': cfg.ship.model_variant,
-                       'current_speed': repr(cfg.ship.current_speed),
-                       'current_direction_deg': repr(cfg.ship.current_direction_deg),
-                       'path_type': cfg.waypoints.path_type,
-                       'waypoints_ned': repr([float(v) for v in cfg.waypoints.waypoints_ned]),
-                       'guidance_law': cfg.guidance.guidance_law})
-        custom.update({'title': cfg.mission.title, 'guidance_law': cfg.guidance.guidance_law})
-        # The sensors and the sea the sim ran with, and the seed of their random numbers.
-        record.update({'seed': repr(cfg.sensors.seed),
-                       'sensors': json.dumps(dataclasses.asdict(cfg.sensors), sort_keys=True),
-                       'waves': json.dumps(dataclasses.asdict(cfg.waves), sort_keys=True)})
-        custom['seed'] = repr(cfg.sensors.seed)
+        values = values or {}
+        record.update(values)
+        custom.update({k: values[k] for k in CUSTOM_VALUES if k in values})
     return record, custom
 
 
@@ -142,9 +131,9 @@ class BagRecorder(Node):
     """Raw subscriptions to the suite's topics, written through :class:`BagWriter`."""
 
     def __init__(self, output: str, scenario: str | None, lockstep: bool = False,
-                 **node_kw: Any) -> None:
+                 scenario_values: dict[str, str] | None = None, **node_kw: Any) -> None:
         super().__init__('bag_recorder', **node_kw)
-        record, custom = scenario_record(scenario)
+        record, custom = scenario_record(scenario, scenario_values)
         if self.get_namespace() != '/':
             # Topics are stored under the suite's names (/odom), as the bag tools read them;
             # the namespace they were recorded in is stored beside them.
@@ -362,6 +351,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
     cli.add_out(ap, 'the bag, a folder to create', required=True, aliases=('--output',))
     cli.add_scenario(ap, what='stored in the bag')
+    ap.add_argument('--scenario-values', default=None, metavar='JSON',
+                    help="the scenario's checked values to store beside it, a JSON object of "
+                    'strings (run_mission gives them: ship_mission.scenario_values)')
     ap.add_argument('--lockstep', action='store_true', help='the sim runs in lockstep: every '
                     'state must have every per-step answer for placement: exact')
     return ap
@@ -403,6 +395,14 @@ def main(argv: list[str] | None = None) -> int:
     ap = build_parser()
     args = ap.parse_args(remove_ros_args(argv)[1:])
     cli.check_required(ap, args)
+    values = None
+    if args.scenario_values is not None:
+        try:
+            values = json.loads(args.scenario_values)
+        except ValueError as exc:
+            ap.error('--scenario-values: not JSON: %s' % exc)
+        if not isinstance(values, dict) or not all(isinstance(v, str) for v in values.values()):
+            ap.error('--scenario-values: not a JSON object of strings')
     scenario = args.scenario
     if scenario and not os.path.isfile(scenario):
         try:
@@ -410,7 +410,8 @@ def main(argv: list[str] | None = None) -> int:
         except ScenarioError:
             pass                                       # refused below, as a missing file
     try:
-        return run_recorder(lambda: BagRecorder(args.out, scenario, args.lockstep), argv)
+        return run_recorder(lambda: BagRecorder(args.out, scenario, args.lockstep, values),
+                            argv)
     except (BagError, OSError) as exc:      # the bag folder cannot be created or written
         print('bag_recorder: cannot record to %s: %s' % (args.out, exc), file=sys.stderr)
         return 2

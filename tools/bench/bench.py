@@ -1,13 +1,17 @@
 """
-Benchmarks as ``name: value unit`` lines (``make bench``); numbers, not assertions.
+Benchmarks as ``name: value unit`` lines (``make bench``, ``scripts/bench.sh [PARTS]``).
+
+A developer tool, run from the source tree with the suite installed and sourced; numbers, not
+assertions. The figures of earlier commits beside them come from :mod:`previous` (this folder:
+each commit taken from the git history into a temporary folder, left out where there is none).
 
 batch: the in-process closed loop on ``paper_straight`` (best of three runs), CPU time per
-control step, alternated with the same measurement of the code at commit :data:`PREVIOUS`
-``['batch']`` (c47665b, the release the single ship is compared with), taken from the git
-history into a temporary folder (left out, with a note, where there is no history).
+control step, alternated with the same measurement of the code at commit
+``previous.PREVIOUS['batch']`` (the release the single ship is compared with).
 fleet: :func:`ship_mission.fleet.run_fleet` (mission checks on) on batches of 16 to 4096
 variations of ``paper_straight`` for 60 s of sim time: ship control steps per CPU second per
-batch size, beside the same figure of the code before this laboratory work (250f29d); then the
+batch size, beside the same figure of the code before this laboratory work
+(``previous.PREVIOUS['fleet']``); then the
 compiled fleet (:mod:`ship_mission.compiled_fleet`, JAX) on the same batches: steps per CPU
 and per wall second after a first call, that first call (compile or disk-cache load) and a
 compile without the disk cache.
@@ -17,10 +21,12 @@ reads each node's memory and CPU time before stopping them.
 campaign: a 256-run campaign of ``paper_straight`` variations (initial heading, offset, current
 speed and direction) on a local Dask cluster, one worker per core; the cluster's start-up is
 timed apart from the runs, with the compiled fleet when JAX is installed (``campaign_*``) and
-with the numpy fleet (``campaign_numpy_*``); beside them the same campaign of 250f29d.
+with the numpy fleet (``campaign_numpy_*``); beside them the same campaign of
+``previous.PREVIOUS['campaign']``.
 ``campaign_large``: a 4096-run grid (8 x 8 x 8 x 8) with a 300 s time limit.
-``campaign_against`` (not in the default parts): both grids here and at 125f8f9 (before the
-batched KPIs), alternated, best of 2 rounds, with the load.
+``campaign_against`` (not in the default parts): both grids here and at
+``previous.PREVIOUS['campaign_against']`` (before the batched KPIs), alternated, best of 2
+rounds, with the load.
 wake: the cost of one rclpy publish of a Float64 (no subscriber) in a tight loop and after the
 process slept 0.1 ms and 1 ms, as each lockstep node does between two messages: on a virtual
 machine whose idle vCPUs halt, the cold call costs many times the hot one, and that, once per
@@ -30,16 +36,12 @@ but /diagnostics) written with the suite's writer, then read and analysed (metri
 """
 
 import argparse
-import glob
-import json
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
 import time
 from typing import Any
 
+import previous
 from ship_mission.closed_loop import run_batch
 from ship_mission.suite_config import load_config
 
@@ -58,46 +60,7 @@ def bench_batch(scenario: str = 'paper_straight', repeats: int = 3) -> dict[str,
             'batch_step_us': best / len(ts) * 1e6}
 
 
-#: The commits the figures are compared with: the release before the single ship slowed down,
-#: and the code before this laboratory work (issue 17).
-PREVIOUS = {'batch': 'c47665b', 'fleet': '250f29d', 'campaign': '250f29d',
-            'campaign_against': '125f8f9'}
-
-#: Measurements run in a subprocess on the tree under test (the same code for both trees).
-_BATCH_CODE = """
-import json, sys, time
-try:                     # the layout before ship_mission (c47665b)
-    from mission_tools.batch import run_batch
-    from mission_tools.mission import load_config
-except ImportError:
-    from ship_mission.closed_loop import run_batch
-    from ship_mission.suite_config import load_config
-cfg = load_config('paper_straight')
-best = 1e9
-for _ in range(int(sys.argv[1])):
-    t0 = time.process_time()
-    ts = run_batch(cfg)
-    best = min(best, time.process_time() - t0)
-print(json.dumps({'step_us': best / len(ts) * 1e6, 'steps': len(ts)}))
-"""
-
-_FLEET_CODE = """
-import json, sys, time
-from ship_mission.fleet import run_fleet
-from ship_mission.suite_config import load_config
-out = {}
-for n in [int(v) for v in sys.argv[1].split(',')]:
-    cfgs = [load_config('paper_straight', {'ship_sim': {
-        'psi0_deg': float(10 * (i % 9)), 'y0': float(i % 7), 'current_speed': 0.05 * (i % 5),
-        'current_direction_deg': float(30 * (i % 4))}}) for i in range(n)]
-    t0 = time.process_time()
-    series = run_fleet(cfgs, columns=('t', 'x', 'y', 'psi'), time_limit=60.0)
-    cpu = time.process_time() - t0
-    out[str(n)] = sum(len(ts) for ts in series) / cpu
-print(json.dumps(out))
-"""
-
-#: The compiled fleet on the same batches as _FLEET_CODE: the first call of each size (the
+#: The compiled fleet on the same batches as previous.FLEET_CODE: the first call of each size (the
 #: compile, or its load from JAX's disk cache) timed apart; argv[2] == 'cold': no disk cache.
 _COMPILED_FLEET_CODE = """
 import json, os, sys, time
@@ -121,85 +84,14 @@ for n in [int(v) for v in sys.argv[1].split(',')]:
 print(json.dumps(out))
 """
 
-_CAMPAIGN_CODE = """
-import json
-from ship_lab.bench import bench_campaign
-print(json.dumps(bench_campaign()))
-"""
-
 FLEET_SIZES = (16, 64, 256, 1024, 4096)
 
 
-def previous_tree(commit: str) -> str | None:
-    """
-    Check the ``src`` folder of ``commit`` out of the git history into a temporary folder.
-
-    :returns: the folder, or None when there is no git history with that commit here
-    """
-    try:
-        top = subprocess.run(['git', 'rev-parse', '--show-toplevel'], capture_output=True,
-                             text=True, check=True, timeout=30).stdout.strip()
-        tree = tempfile.mkdtemp(prefix='vf-bench-%s-' % commit)
-        archive = subprocess.run(['git', '-C', top, 'archive', commit, 'src', 'config'],
-                                 capture_output=True, check=True, timeout=120).stdout
-        subprocess.run(['tar', '-x', '-C', tree], input=archive, check=True, timeout=120)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return tree
-
-
-def _remove(tree: str | None) -> None:
-    """Remove a folder of :func:`previous_tree` (None: nothing)."""
-    if tree is not None:
-        shutil.rmtree(tree, ignore_errors=True)
-
-
-def _run_in(tree: str | None, code: str, *args: str, timeout: float = 1800.0) -> dict:
-    """Run a measurement snippet on ``tree``'s sources (None: the installed code)."""
-    env = dict(os.environ)
-    if tree is not None:
-        paths = sorted(glob.glob(os.path.join(tree, 'src', '*', '')))
-        env['PYTHONPATH'] = os.pathsep.join(paths + [env.get('PYTHONPATH', '')])
-        env['VF_SCENARIO_PATH'] = os.path.join(tree, 'config', 'scenarios')
-    proc = subprocess.run([sys.executable, '-c', code, *args], env=env, capture_output=True,
-                          text=True, timeout=timeout)
-    if proc.returncode != 0:
-        raise RuntimeError('bench: measurement on %s failed: %s' % (
-            tree or 'the installed code', (proc.stderr.strip().splitlines() or ['?'])[-1]))
-    return json.loads(proc.stdout.strip().splitlines()[-1])
-
-
-def bench_batch_against(commit: str = PREVIOUS['batch'], rounds: int = 3) -> dict[str, float]:
-    """CPU time per control step of run_batch here and at ``commit``, alternated (best of)."""
-    tree = previous_tree(commit)
-    best = {'here': float('inf'), 'then': float('inf')}
-    try:
-        for _ in range(rounds):
-            best['here'] = min(best['here'], _run_in(None, _BATCH_CODE, '2')['step_us'])
-            if tree is not None:
-                best['then'] = min(best['then'], _run_in(tree, _BATCH_CODE, '2')['step_us'])
-    finally:
-        _remove(tree)
-    out = {'batch_cpu_step_us': best['here']}
-    if tree is not None:
-        out['batch_cpu_step_us_%s' % commit] = best['then']
-    return out
-
-
-def bench_fleet(sizes: tuple[int, ...] = FLEET_SIZES,
-                commit: str = PREVIOUS['fleet']) -> dict[str, float]:
-    """Ship control steps per CPU second of run_fleet per batch size, here and at ``commit``."""
-    arg = ','.join(str(n) for n in sizes)
-    out = {'fleet_%d_ship_steps_per_cpu_s' % int(n): v
-           for n, v in _run_in(None, _FLEET_CODE, arg).items()}
-    tree = previous_tree(commit)
-    try:
-        if tree is not None:
-            out.update({'fleet_%d_ship_steps_per_cpu_s_%s' % (int(n), commit): v
-                        for n, v in _run_in(tree, _FLEET_CODE, arg).items()})
-    finally:
-        _remove(tree)
-    return out
+def bench_fleet(sizes: tuple[int, ...] = FLEET_SIZES) -> dict[str, float]:
+    """Ship control steps per CPU second of run_fleet per batch size (a process of its own)."""
+    return {'fleet_%d_ship_steps_per_cpu_s' % int(n): v
+            for n, v in previous.run_in(None, previous.FLEET_CODE,
+                                        ','.join(str(n) for n in sizes)).items()}
 
 
 def bench_compiled_fleet(sizes: tuple[int, ...] = FLEET_SIZES) -> dict[str, float]:
@@ -214,65 +106,14 @@ def bench_compiled_fleet(sizes: tuple[int, ...] = FLEET_SIZES) -> dict[str, floa
         print('bench: fleet: jax is not installed: no compiled fleet figures', file=sys.stderr)
         return {}
     out = {}
-    for n, (per_cpu, per_wall, first) in _run_in(None, _COMPILED_FLEET_CODE,
-                                                 ','.join(str(n) for n in sizes),
-                                                 'warm').items():
+    warm = previous.run_in(None, _COMPILED_FLEET_CODE, ','.join(str(n) for n in sizes), 'warm')
+    for n, (per_cpu, per_wall, first) in warm.items():
         out['compiled_fleet_%d_ship_steps_per_cpu_s' % int(n)] = per_cpu
         out['compiled_fleet_%d_ship_steps_per_s' % int(n)] = per_wall
         out['compiled_fleet_%d_first_call_s' % int(n)] = first
-    cold = _run_in(None, _COMPILED_FLEET_CODE, '256', 'cold')['256']
+    cold = previous.run_in(None, _COMPILED_FLEET_CODE, '256', 'cold')['256']
     out['compiled_fleet_256_compile_s'] = cold[2]
     return out
-
-
-_CAMPAIGN_SPEC_CODE = """
-import json, sys
-from ship_lab import bench
-spec = bench.LARGE_CAMPAIGN if sys.argv[1] == 'large' else bench.BENCH_CAMPAIGN
-print(json.dumps(bench.bench_campaign(spec)))
-"""
-
-
-def bench_campaign_against(commit: str = PREVIOUS['campaign_against'],
-                           rounds: int = 2) -> dict[str, float]:
-    """
-    Both bench campaigns here and at ``commit``, alternated, each in a process of its own.
-
-    Per grid (``campaign_against`` for the 256-run grid, ``campaign_large_against`` for the
-    4096-run one) and code (``here`` or the commit): the best of ``rounds`` wall rates and
-    CPU rates [ship steps/s], and the 1-minute load average before each first round.
-    Nothing for the commit without the git history.
-    """
-    tree = previous_tree(commit)
-    out: dict[str, float] = {}
-    try:
-        for grid, name in (('small', 'campaign_against'), ('large', 'campaign_large_against')):
-            for _ in range(rounds):
-                for code, where in (('here', None), (commit, tree)):
-                    if code == commit and tree is None:
-                        continue
-                    key = '%s_%s' % (name, code)
-                    out.setdefault(key + '_load', os.getloadavg()[0])
-                    r = _run_in(where, _CAMPAIGN_SPEC_CODE, grid)
-                    for k in ('steps_per_s', 'steps_per_cpu_s'):
-                        out['%s_%s' % (key, k)] = max(out.get('%s_%s' % (key, k), 0.0),
-                                                      r['campaign_' + k])
-    finally:
-        _remove(tree)
-    return out
-
-
-def bench_campaign_previous(commit: str = PREVIOUS['campaign']) -> dict[str, float]:
-    """Run the bench campaign on the code at ``commit`` (nothing without the git history)."""
-    tree = previous_tree(commit)
-    if tree is None:
-        return {}
-    try:
-        r = _run_in(tree, _CAMPAIGN_CODE)
-    finally:
-        _remove(tree)
-    return {'%s_%s' % (k, commit): v for k, v in r.items()
-            if k in ('campaign_steps_per_s', 'campaign_steps_per_cpu_s')}
 
 
 def _probe_node(name: str) -> tuple[dict[str, str], str, Any, Any]:
@@ -452,18 +293,19 @@ def bench_bag(scenario: str = 'no_current') -> dict[str, float]:
 
     from rclpy.serialization import serialize_message
 
-    from ship_bags.bag_to_series import load_series
-    from ship_bags.bag_writer import BagWriter, qos_dict
-    from ship_mission.metrics import compute_metrics
     from ship_bags.bag_recorder import scenario_record
+    from ship_bags.bag_writer import BagWriter, qos_dict
+    from ship_lab.replay import load_series
     from ship_lab.series_to_bag import series_messages, TOPIC_TYPES
+    from ship_mission.metrics import compute_metrics
+    from ship_mission.scenario_values import scenario_values
     from ship_common.registry import topic as topic_spec
     from ship_common.timeutil import seconds_to_ns
 
     cfg = load_config(scenario)
     ts = run_batch(cfg, time_limit=1000.0)
     folder = os.path.join(tempfile.mkdtemp(prefix='vf-bench-bag-'), 'bench')
-    record, custom = scenario_record(cfg.path)
+    record, custom = scenario_record(cfg.path, scenario_values(cfg.path))
     t0 = time.perf_counter()
     w = BagWriter(folder, custom, record)
     for t, ty in TOPIC_TYPES.items():
@@ -567,10 +409,10 @@ def main(argv: list[str] | None = None) -> int:
         r = bench_batch()
         print('batch_real_time_factor: %.0f x' % r['batch_real_time_factor'])
         print('batch_step_us: %.1f us' % r['batch_step_us'])
-        for name, value in bench_batch_against().items():
+        for name, value in previous.bench_batch_against().items():
             print('%s: %.1f us' % (name, value))
     if 'fleet' in args.parts:
-        for name, value in bench_fleet().items():
+        for name, value in {**bench_fleet(), **previous.fleet_previous(FLEET_SIZES)}.items():
             print('%s: %.0f steps/CPU s' % (name, value))
         for name, value in bench_compiled_fleet().items():
             print('%s: %.1f %s' % (name, value, _unit(name)))
@@ -580,10 +422,10 @@ def main(argv: list[str] | None = None) -> int:
         for name, value in bench_campaign(engine='numpy').items():
             name = name.replace('campaign_', 'campaign_numpy_', 1)
             print('%s: %.1f %s' % (name, value, _unit(name)))
-        for name, value in bench_campaign_previous().items():
+        for name, value in previous.bench_campaign_previous().items():
             print('%s: %.1f %s' % (name, value, _unit(name.rsplit('_', 1)[0])))
     if 'campaign_against' in args.parts:
-        for name, value in bench_campaign_against().items():
+        for name, value in previous.bench_campaign_against().items():
             unit = '' if name.endswith('_load') else _unit(name)
             print('%s: %.1f %s' % (name, value, unit))
     if 'campaign_large' in args.parts:

@@ -1,12 +1,17 @@
 """The benchmark's waits end: a dead child and a passed deadline are reported (issue 15)."""
 
+import os
 import sys
 import time
 
 import pytest
 
 from ship_bringup import processes
-from ship_lab.bench import _spin_until, BenchError
+
+# The benchmark is a developer tool in tools/bench, not an installed module.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                'tools', 'bench'))
+from bench import _spin_until, BenchError  # noqa: E402
 
 
 class _NoSpin:

@@ -1,8 +1,9 @@
 """
 Count bag losses: run a mission N times over DDS, read each bag back, judge what it says.
 
-``ros2 run ship_lab bag_losses --runs N [--scenario short_two_legs] [--loaded 0.5]
-[--busy 2] [--out DIR]`` runs ``run_mission`` N times (the share ``--loaded`` of them with
+``scripts/bag_losses.sh N [--scenario short_two_legs] [--loaded 0.5] [--busy 2] [--out DIR]``
+(``tools/bag_losses.py --runs N ...``: a developer tool, run from the source tree with the
+suite installed and sourced) runs ``run_mission`` N times (the share ``--loaded`` of them with
 ``--busy`` busy loops on the machine, alternating), and checks every bag against the
 in-process runner (:func:`ship_mission.closed_loop.run_batch`) and against itself:
 
