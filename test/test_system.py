@@ -26,6 +26,7 @@ from mcap.reader import make_reader
 from mcap.writer import Writer
 
 from ship_bags.bag_reader import read_bag
+from ship_bringup import dds_shm
 from ship_bags.bag_recorder import TOPICS as RECORDED
 from ship_lab.replay import load_series, replay_guidance
 from ship_bags.msg_schema import message_definition, type_hash
@@ -410,12 +411,18 @@ def test_killing_a_node_stops_the_mission_and_leaves_no_process(tmp_path):
     assert victim is not None, 'vf_guidance never started'
     time.sleep(4.0)                                     # mid-mission
     family = sup.children(recursive=True)
+    # Its Fast DDS shared-memory segment: a SIGKILL leaves it behind, the supervisor removes it.
+    segments = dds_shm.segments_held_by({victim.pid})
+    assert segments, 'vf_guidance holds no shared-memory segment'
     victim.kill()
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 1
     assert 'vf_guidance exited' in err
     gone, alive = psutil.wait_procs(family, timeout=10)
     assert not alive, [p.cmdline() for p in alive]
+    left = [s for s in segments if os.path.exists(os.path.join(dds_shm.SHM_DIR, s))
+            or os.path.exists(os.path.join(dds_shm.SHM_DIR, s + dds_shm.LOCK_SUFFIX))]
+    assert left == [], left
 
 
 def test_bad_scenario_value_is_refused_before_anything_starts(tmp_path):

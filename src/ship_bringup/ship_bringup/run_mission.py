@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import yaml
 
-from ship_bringup import processes
+from ship_bringup import dds_shm, processes
 from ship_common import cli, domains
 from ship_common.interrupts import interruptible, note, signal_name, signal_seen
 from ship_common.params import ParameterError, Spec, spec_of
@@ -428,6 +428,7 @@ def main(argv: list[str] | None = None) -> int:
     processes.adopt_dds_env(env)   # the monitor (rclpy in this process) joins the same set-up
     old = {s: signal.signal(s, _raise_interrupt) for s in (signal.SIGINT, signal.SIGTERM)}
     children: list[processes.Child] = []
+    segments: set[str] = set()      # the children's shared-memory segments (dds_shm)
     monitor = None
     status = 1
     drained = True
@@ -442,7 +443,7 @@ def main(argv: list[str] | None = None) -> int:
                  '' if args.discovery_range == 'LOCALHOST'
                  else ', discovery %s' % args.discovery_range, log_dir,
                  ', bag %s' % bag if bag else ''), flush=True)
-        status = supervise(monitor, children, guard, domain, args)
+        status = supervise(monitor, children, guard, domain, args, segments)
     except Interrupted as exc:
         print('\nrun_mission: %s: stopping' % exc, file=sys.stderr)
         status = 130
@@ -475,7 +476,10 @@ def main(argv: list[str] | None = None) -> int:
                 print('run_mission: the recorder did not confirm every answer to the last '
                       'state (t = %.1f s); the bag says what it lacks' % monitor.sim_time,
                       file=sys.stderr)
+        segments |= dds_shm.segments_held_by({c.proc.pid for c in children})
         processes.stop(order)
+        # What Fast DDS left in /dev/shm of children that did not shut down cleanly.
+        dds_shm.remove_dead(segments)
         if monitor is not None:
             monitor.close()
         for s, h in old.items():
@@ -548,8 +552,13 @@ def bag_tail_problem(bag: str, last_ns: int | None, control_period: float) -> st
 
 
 def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
-              args: argparse.Namespace) -> int:
-    """Wait for the graph, show progress, and decide how the mission ended."""
+              args: argparse.Namespace, segments: set[str] | None = None) -> int:
+    """
+    Wait for the graph, show progress, and decide how the mission ended.
+
+    ``segments`` gets the children's Fast DDS shared-memory segments once the graph is up
+    (:mod:`ship_bringup.dds_shm`: a child killed later leaves its own behind).
+    """
     tty = sys.stdout.isatty() and not args.quiet
     t0 = time.monotonic()
 
@@ -567,6 +576,8 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             return stop('the graph did not come up within %.0f s (missing: %s)'
                         % (args.startup_timeout, ', '.join(monitor.missing(SUITE_NODES))))
         monitor.spin(0.05)
+    if segments is not None:
+        segments |= dds_shm.segments_held_by({c.proc.pid for c in children})
     if not args.unmanaged:
         # Managed start: configure every node (each validates its parameters), then activate
         # them, the sim last (its start gate opens once the chain is active).
