@@ -265,7 +265,8 @@ def test_every_mission_bag_decodes_with_rosbags(missions):
                 reader.deserialize(raw, conn.msgtype)
                 counts[conn.topic] = counts.get(conn.topic, 0) + 1
             assert {c.topic: c.msgcount for c in reader.connections} == counts, key
-        assert set(counts) == set(RECORDED) and counts['/path'] == 1, key
+        # Every recorded topic but /outside_changes: nothing changed these missions from outside.
+        assert set(counts) == set(RECORDED) - {'/outside_changes'} and counts['/path'] == 1, key
 
 
 def test_scenario_is_stored_in_the_bag(missions):

@@ -1,7 +1,7 @@
 """
 bag_recorder node: records every suite topic to a rosbag2-layout MCAP bag.
 
-``ros2 run ship_bags bag_recorder --out DIR [--scenario FILE [--scenario-values JSON]]
+``ros2 run ship_bags bag_recorder --out DIR [--scenario FILE [--checked-values JSON]]
 [--lockstep] [--ros-args ...]``
 
 Subscribes raw (serialized CDR, no deserialization) to every topic of :data:`TOPICS`, reliable,
@@ -351,7 +351,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog='bag_recorder', description='Record the suite to a bag.')
     cli.add_out(ap, 'the bag, a folder to create', required=True, aliases=('--output',))
     cli.add_scenario(ap, what='stored in the bag')
-    ap.add_argument('--scenario-values', default=None, metavar='JSON',
+    ap.add_argument('--checked-values', default=None, metavar='JSON',
                     help="the scenario's checked values to store beside it, a JSON object of "
                     'strings (run_mission gives them: ship_mission.scenario_values)')
     ap.add_argument('--lockstep', action='store_true', help='the sim runs in lockstep: every '
@@ -396,13 +396,13 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(remove_ros_args(argv)[1:])
     cli.check_required(ap, args)
     values = None
-    if args.scenario_values is not None:
+    if args.checked_values is not None:
         try:
-            values = json.loads(args.scenario_values)
+            values = json.loads(args.checked_values)
         except ValueError as exc:
-            ap.error('--scenario-values: not JSON: %s' % exc)
+            ap.error('--checked-values: not JSON: %s' % exc)
         if not isinstance(values, dict) or not all(isinstance(v, str) for v in values.values()):
-            ap.error('--scenario-values: not a JSON object of strings')
+            ap.error('--checked-values: not a JSON object of strings')
     scenario = args.scenario
     if scenario and not os.path.isfile(scenario):
         try:

@@ -291,7 +291,7 @@ class BagWriter:
             f.flush()
 
     def _count(self, t: _Topic) -> int:
-        """A topic's count: read back from the finished file, else as written."""
+        """Return a topic's count: read back from the finished file, else as written."""
         return self.file.counts.get(t.name, 0) if self.file is not None else t.count
 
     def _metadata_text(self, clean: bool) -> str:

@@ -96,7 +96,7 @@ def recorder_command(bag: str, scenario_path: str, lockstep: bool = False,
     """Command line of the bag recorder writing ``bag`` for the scenario file (and its values)."""
     return ([processes.executable('ship_bags', 'bag_recorder'), '--out', bag,
              '--scenario', scenario_path,
-             '--scenario-values', json.dumps(scenario_values(scenario_path))]
+             '--checked-values', json.dumps(scenario_values(scenario_path))]
             + (['--lockstep'] if lockstep else [])
             + ['--ros-args', '-p', 'use_sim_time:=true'] + namespace_args(namespace))
 

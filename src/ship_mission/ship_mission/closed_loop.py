@@ -139,7 +139,7 @@ def diverged_reason(t: float) -> str:
 
 
 def arithmetic_failure(exc: Exception) -> bool:
-    """True when ``exc`` is the math module giving up on a value (an overflow, inf, NaN)."""
+    """Tell whether ``exc`` is the math module giving up on a value (an overflow, inf, NaN)."""
     return isinstance(exc, OverflowError) or str(exc) in ('math domain error',
                                                           'math range error')
 

@@ -3,7 +3,7 @@ The values a scenario runs with, as text: what a bag's scenario record stores be
 
 The scenario loaded and checked by :func:`ship_mission.suite_config.load_config` (one reading of
 the file), defaults included, so that a bag says what the nodes ran with and not only what the
-file gave. run_mission hands them to the bag recorder (``--scenario-values``), which stores them
+file gave. run_mission hands them to the bag recorder (``--checked-values``), which stores them
 (:func:`ship_bags.bag_recorder.scenario_record`) without loading the scenario itself.
 """
 
