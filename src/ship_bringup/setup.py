@@ -12,7 +12,8 @@ config = os.path.join(here, '..', '..', 'config')
 config_files = [('share/' + package_name + '/' + kind,
                  sorted(os.path.relpath(p, here)
                         for p in glob.glob(os.path.join(config, kind, '*.' + ext))))
-                for kind, ext in (('scenarios', 'yaml'), ('dds', 'xml'), ('campaigns', 'yaml'))]
+                for kind, ext in (('scenarios', 'yaml'), ('dds', 'xml'), ('campaigns', 'yaml'),
+                                  ('ships', 'yaml'))]
 
 setup(
     name=package_name,

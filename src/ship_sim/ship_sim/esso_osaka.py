@@ -56,6 +56,8 @@ class ShipParams:
                                'course-stable source model, consistent is course-unstable, mmg '
                                'is the MMG model of the 3.0 m Esso Osaka (ship_sim.mmg)',
                                choices=('literal', 'consistent', 'mmg'))
+    ship: str = param('', 'Ship file (config/ships/NAME.yaml, or a path) whose hull the mmg '
+                      'plant integrates; empty: the built-in Esso Osaka (ship_sim.ship_file)')
     scale: float = param(100.0, 'Froude scale ratio of the model (full scale / model)', '1',
                          1.0, 1000.0)
     current_speed: float = param(0.0, 'Ocean current speed V_c', 'm/s', 0.0, 10.0)

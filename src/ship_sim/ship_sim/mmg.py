@@ -43,6 +43,7 @@ run) through :mod:`ship_common.xp`.
 """
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 from ship_common.frames import rudder_from_sname
@@ -124,46 +125,125 @@ def cross_flow_n(a: Any, b: Any, xp: Ops) -> Any:
     return xp.where(same, xp.abs(a) * b / 6.0, (g(s1) - g(s0)) / (b_safe * b_safe))
 
 
-class MmgEssoOsaka(EssoOsaka):
-    """The MMG plant: masses and forces of the 3.0 m model scaled to L; the rest inherited."""
+@dataclass(frozen=True)
+class MmgHull:
+    """
+    One hull's MMG coefficients and particulars, lengths in L (a ship file's ``mmg`` section).
+
+    ``hull_form`` is ``crossflow`` (Yoshimura's low-speed form, the Esso Osaka of Miyauchi et
+    al.) or ``polynomial`` (Yasukawa and Yoshimura's standard method, e.g. the KVLCC2);
+    ``wake`` is ``miyauchi`` (1 - w_P0 + tau |beta_P| + C_P beta_P^2) or ``yasukawa``
+    ((1 - w_P0) (1 + (1 - exp(-C_1 |beta_P|)) (C_2 - 1)), Y&Y eq. 16). The flow-straightening
+    coefficient is ``gamma_pos`` where v + x_gamma L r >= 0, else ``gamma_neg``.
+    """
+
+    name: str = 'esso_osaka'
+    lpp_full: float = 325.0     #: full-scale length L_pp [m]; the plant's L is lpp_full / scale
+    b: float = B_L
+    d: float = D_L
+    mass: float = MASS
+    xg: float = XG
+    dp: float = DP_L
+    ar: float = AR_L2
+    lambda_r: float = LAMBDA_R
+    f_alpha: float = F_ALPHA
+    xr: float = XR
+    mx: float = MX
+    my: float = MY
+    ij: float = IJ              #: (I_zG + J_z)' on rho/2 L^4 d
+    hull_form: str = 'crossflow'
+    #: crossflow: X'_0F, X'_0A, X'_vr, Y'_v, Y'_r, N'_v, N'_r, C_D, C_rY, C_rN
+    x_0f: float = X_0F
+    x_0a: float = X_0A
+    x_vr: float = X_VR
+    y_v: float = Y_V
+    y_r: float = Y_R
+    n_v: float = N_V
+    n_r: float = N_R
+    c_d: float = C_D
+    c_ry: float = C_RY
+    c_rn: float = C_RN
+    #: polynomial (Y&Y eq. 8): X'_0 = -R'_0 and the higher-order derivatives
+    x_vv: float = 0.0
+    x_rr: float = 0.0
+    x_vvvv: float = 0.0
+    y_vvv: float = 0.0
+    y_vvr: float = 0.0
+    y_vrr: float = 0.0
+    y_rrr: float = 0.0
+    n_vvv: float = 0.0
+    n_vvr: float = 0.0
+    n_vrr: float = 0.0
+    n_rrr: float = 0.0
+    kt: tuple[float, float, float] = KT
+    t_p: float = T_P
+    w_p0: float = W_P0
+    wake: str = 'miyauchi'
+    tau_p: float = TAU_P
+    c_p: float = C_P
+    c_1: float = 0.0
+    c_2_pos: float = 1.0        #: C_2 where beta_P > 0
+    c_2_neg: float = 1.0
+    xp: float = XP
+    t_r: float = T_R
+    a_h: float = A_H
+    xh: float = XH
+    lr: float = LR
+    kappa: float = KX / EPS_R   #: Y&Y's kappa (Miyauchi's k_x / epsilon)
+    eps_r: float = EPS_R
+    gamma_pos: float = GAMMA_P
+    gamma_neg: float = GAMMA_N
+    x_gamma: float = XR         #: where the sign of the lateral inflow picks gamma, in L
+
+
+#: The Esso Osaka of Miyauchi et al. (2022), the numbers above (config/ships/esso_osaka_mmg.yaml).
+ESSO_OSAKA_HULL = MmgHull()
+
+
+class MmgShip(EssoOsaka):
+    """The MMG plant: masses and forces of an :class:`MmgHull` scaled to L; the rest inherited."""
 
     def __init__(self, p: ShipParams, u_equilibrium: float,
-                 current: tuple[Any, Any] | None = None) -> None:
+                 current: tuple[Any, Any] | None = None,
+                 hull: MmgHull = ESSO_OSAKA_HULL) -> None:
         """
-        Derive the dimensional constants at L = 325 m / ``scale``.
+        Derive the dimensional constants at L = ``hull.lpp_full`` / ``scale``.
 
         :param u_equilibrium: unused (kept for the plants' common signature)
         :param current: (V_c [m/s], beta_c [rad]) in place of the parameters' current, floats or
             arrays with one element per run
+        :param hull: the hull's coefficients (default: the Esso Osaka)
         """
         del u_equilibrium
+        h = self.h = hull
         self.p = p
         self.literal = False
-        self.L = L = 325.0 / p.scale
-        self.B = B_L * L
-        self.T = self.d = D_L * L
-        self.D = DP_L * L
+        self.L = L = h.lpp_full / p.scale
+        self.B = h.b * L
+        self.T = self.d = h.d * L
+        self.D = h.dp * L
         self.A_P = math.pi * (self.D / 2.0) ** 2
-        self.A_R = AR_L2 * L * L
-        self.H_R = math.sqrt(self.A_R * LAMBDA_R)
+        self.A_R = h.ar * L * L
+        self.H_R = math.sqrt(self.A_R * h.lambda_r)
         self.eta = self.D / self.H_R
-        self.xg = XG * L
-        self.x_R = XR * L
-        self.l_R = LR * L
-        self.x_H = XH * L
+        self.xg = h.xg * L
+        self.x_R = h.xr * L
+        self.l_R = h.lr * L
+        self.x_H = h.xh * L
+        self.x_gamma = h.x_gamma * L
         #: C_rY of the sway cross-flow integral: as published times the correction factor
-        self.c_ry = C_RY * p.mmg_crossflow_yaw_factor
+        self.c_ry = h.c_ry * p.mmg_crossflow_yaw_factor
         rho = RHO
         self.rho = rho
         q_m = 0.5 * rho * L * L * self.d           # rho/2 L^2 d
         self.q_f = 0.5 * rho * L * self.d          # force scale on a speed squared
         self.q_n = self.q_f * L                    # moment scale on a speed squared
-        m = MASS * q_m
-        self.m, self.mx, self.my = m, MX * q_m, MY * q_m
+        m = h.mass * q_m
+        self.m, self.mx, self.my = m, h.mx * q_m, h.my * q_m
         self.m11 = m + self.mx
         a = m + self.my
         b = c = self.xg * m
-        d = IJ * q_m * L * L + self.xg ** 2 * m
+        d = h.ij * q_m * L * L + self.xg ** 2 * m
         det = a * d - b * c
         self.inv = (d / det, -b / det, -c / det, a / det)
         self.set_environment(p, current)
@@ -177,24 +257,63 @@ class MmgEssoOsaka(EssoOsaka):
         K_T(J) n^2 D^2 with J = u_p / (n D) expanded (k0 n^2 D^2 + k1 n D u_p + k2 u_p^2), so
         that n = 0 needs no division.
         """
+        kt = self.h.kt
         nd = n * self.D
-        return KT[0] * nd * nd + KT[1] * nd * u_p + KT[2] * u_p * u_p
+        return kt[0] * nd * nd + kt[1] * nd * u_p + kt[2] * u_p * u_p
 
     def shaft_speed_for(self, u: float) -> float:
         """
         Shaft speed n [rev/s] that holds surge speed u [m/s] in steady straight motion.
 
-        X_H + X_P = 0 at v = r = delta = 0: rho/2 L d X'_0F u^2 + (1 - t_P) rho D^2
-        (k0 n^2 D^2 + k1 n D u_P + k2 u_P^2) = 0 with u_P = (1 - w_P0) u, solved for n > 0.
+        X_H + X_P = 0 at v = r = delta = 0: rho/2 L d X'_0 u^2 + (1 - t_P) rho D^2
+        (k0 n^2 D^2 + k1 n D u_P + k2 u_P^2) = 0 with u_P = (1 - w_P0) u, solved for n > 0
+        (X'_0 is X'_0F of the cross-flow form, -R'_0 of the polynomial one).
         """
+        h = self.h
         D = self.D
-        u_p = (1.0 - W_P0) * u
-        a = KT[0] * D * D
-        b = KT[1] * D * u_p
-        c = KT[2] * u_p * u_p + 0.5 * self.L * self.d * X_0F * u * u / ((1.0 - T_P) * D * D)
+        u_p = (1.0 - h.w_p0) * u
+        a = h.kt[0] * D * D
+        b = h.kt[1] * D * u_p
+        c = h.kt[2] * u_p * u_p + 0.5 * self.L * self.d * h.x_0f * u * u / ((1.0 - h.t_p) * D * D)
         return (-b + math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
 
     # --- dynamics -----------------------------------------------------------------------------
+    def hull_forces(self, u: Any, v: Any, rL: Any, U: Any, xp: Ops) -> tuple[Any, Any, Any]:
+        """Return the hull's X_H, Y_H [N] and N_H [N m] (``rL``: r L [m/s], U >= U_EPS)."""
+        h = self.h
+        if h.hull_form == 'crossflow':
+            beta = xp.abs(xp.atan2(v, u))
+            x0 = h.x_0f + (h.x_0a - h.x_0f) * beta / math.pi
+            XH = self.q_f * (x0 * u * U + h.x_vr * v * rL)
+            YH = self.q_f * (h.y_v * v * xp.abs(u) + h.y_r * rL * u
+                             - h.c_d * cross_flow_y(v, self.c_ry * rL, xp))
+            NH = self.q_n * (h.n_v * v * u + h.n_r * rL * xp.abs(u)
+                             - h.c_d * cross_flow_n(v, h.c_rn * rL, xp))
+            return XH, YH, NH
+        # Y&Y eq. (8): the hull forces as polynomials of v' = v / U and r' = r L / U.
+        vp, rp = v / U, rL / U
+        vv, rr = vp * vp, rp * rp
+        U2 = U * U
+        XH = self.q_f * U2 * (h.x_0f + h.x_vv * vv + h.x_vr * vp * rp + h.x_rr * rr
+                              + h.x_vvvv * vv * vv)
+        YH = self.q_f * U2 * (h.y_v * vp + h.y_r * rp + h.y_vvv * vv * vp + h.y_vvr * vv * rp
+                              + h.y_vrr * vp * rr + h.y_rrr * rr * rp)
+        NH = self.q_n * U2 * (h.n_v * vp + h.n_r * rp + h.n_vvv * vv * vp + h.n_vvr * vv * rp
+                              + h.n_vrr * vp * rr + h.n_rrr * rr * rp)
+        return XH, YH, NH
+
+    def wake(self, v: Any, rL: Any, U: Any, xp: Ops) -> Any:
+        """Return 1 - w_P in manoeuvring motion (the hull's ``wake`` model)."""
+        h = self.h
+        if h.wake == 'miyauchi':
+            beta_p = (v + h.xp * rL) / U
+            return xp.clip(1.0 - h.w_p0 + h.tau_p * xp.abs(beta_p) + h.c_p * beta_p * beta_p,
+                           1e-6, 1.0)
+        # Y&Y eq. (16): beta_P = beta - x'_P r', beta = atan(-v / u)
+        beta_p = -(v + h.xp * rL) / U
+        c_2 = xp.where(beta_p > 0.0, h.c_2_pos, h.c_2_neg)
+        return (1.0 - h.w_p0) * (1.0 + (1.0 - xp.exp(-h.c_1 * xp.abs(beta_p))) * (c_2 - 1.0))
+
     def forces(self, u: Any, v: Any, r: Any, delta: Any, n: Any,
                xp: Ops | None = None) -> tuple[Any, Any, Any]:
         """
@@ -206,42 +325,37 @@ class MmgEssoOsaka(EssoOsaka):
         and the sway-yaw mass matrix only.
         """
         xp = xp or ops(u)
+        h = self.h
         delta = rudder_from_sname(delta)
         L = self.L
         U = xp.maximum(xp.sqrt(u * u + v * v), U_EPS)
         rL = r * L
-        # Hull (Yoshimura's low-speed form).
-        beta = xp.abs(xp.atan2(v, u))
-        x0 = X_0F + (X_0A - X_0F) * beta / math.pi
-        XH = self.q_f * (x0 * u * U + X_VR * v * rL)
-        YH = self.q_f * (Y_V * v * xp.abs(u) + Y_R * rL * u
-                         - C_D * cross_flow_y(v, self.c_ry * rL, xp))
-        NH = self.q_n * (N_V * v * u + N_R * rL * xp.abs(u)
-                         - C_D * cross_flow_n(v, C_RN * rL, xp))
+        XH, YH, NH = self.hull_forces(u, v, rL, U, xp)
         # Propeller: wake in manoeuvring motion, thrust with the thrust deduction.
-        beta_p = (v + XP * rL) / U
-        one_w = xp.clip(1.0 - W_P0 + TAU_P * xp.abs(beta_p) + C_P * beta_p * beta_p,
-                        1e-6, 1.0)
-        u_p = u * one_w
+        u_p = u * self.wake(v, rL, U, xp)
         ktn2d2 = self.thrust_n2d2(u_p, n)
         D2 = self.D * self.D
-        XP_ = (1.0 - T_P) * self.rho * D2 * ktn2d2
+        XP_ = (1.0 - h.t_p) * self.rho * D2 * ktn2d2
         # Rudder: inflow with the propeller slipstream, flow straightening, normal force.
-        kappa = KX / EPS_R
+        kappa = h.kappa
         slip = xp.sqrt(xp.maximum(u_p * u_p + (8.0 / math.pi) * ktn2d2, 0.0))
         jet = u_p + kappa * xp.maximum(slip - u_p, 0.0)
-        u_R = EPS_R * xp.sqrt(self.eta * jet * jet + (1.0 - self.eta) * u_p * u_p)
-        gamma = xp.where(v + self.x_R * r >= 0.0, GAMMA_P, GAMMA_N)
+        u_R = h.eps_r * xp.sqrt(self.eta * jet * jet + (1.0 - self.eta) * u_p * u_p)
+        gamma = xp.where(v + self.x_gamma * r >= 0.0, h.gamma_pos, h.gamma_neg)
         v_R = -gamma * (v + self.l_R * r)
         alpha = delta - xp.atan2(v_R, u_R)
-        FN = 0.5 * self.rho * self.A_R * (u_R * u_R + v_R * v_R) * F_ALPHA * xp.sin(alpha)
+        FN = 0.5 * self.rho * self.A_R * (u_R * u_R + v_R * v_R) * h.f_alpha * xp.sin(alpha)
         sd, cd = xp.sin(delta), xp.cos(delta)
-        XR_ = -(1.0 - T_R) * FN * sd
-        YR_ = -(1.0 + A_H) * FN * cd
-        NR_ = -(self.x_R + A_H * self.x_H) * FN * cd
+        XR_ = -(1.0 - h.t_r) * FN * sd
+        YR_ = -(1.0 + h.a_h) * FN * cd
+        NR_ = -(self.x_R + h.a_h * self.x_H) * FN * cd
         mxg = self.xg * self.m
         ur = u * r
         X = XH + XP_ + XR_ + (self.m + self.my) * v * r + mxg * r * r
         Y = YH + YR_ - self.m11 * ur
         N = NH + NR_ - mxg * ur
         return X, Y, N
+
+
+#: The Esso Osaka's MMG plant (the default hull of :class:`MmgShip`).
+MmgEssoOsaka = MmgShip
