@@ -8,7 +8,8 @@ in two ways or explain it in two wordings:
 * :func:`add_out` ``--out DIR`` (an output folder), :func:`add_json` ``--json FILE`` (a file);
 * :func:`add_workers` ``--workers N``, :func:`add_quiet` ``--quiet``;
 * :func:`add_plant` ``--plant VARIANT``, :func:`add_plants` ``--plants VARIANT ...``;
-* :func:`add_seeds` ``--seeds N`` and ``--first-seed S``; :func:`add_laws` ``--laws LAW ...``.
+* :func:`add_seeds` ``--seeds N`` and ``--first-seed S``; :func:`add_laws` ``--laws LAW ...``;
+* :func:`add_ship` ``--ship NAME`` (a ship file, ship_sim.ship_file).
 
 Each returns the new :class:`argparse.Action`, marked with its concept (``action.concept``, a
 key of :data:`CONCEPTS`), which ``test/test_flag_table.py`` uses to check that a tool spells a
@@ -38,6 +39,7 @@ CONCEPTS = {
     'seeds': ('--seeds N', 'how many seeds every run is repeated with'),
     'first-seed': ('--first-seed S', 'the first of those seeds'),
     'laws': ('--laws LAW ...', 'the guidance laws to run'),
+    'ship': ('--ship NAME', 'the ship (hull, actuators, autopilot gains) of every run'),
 }
 #: The flags of the vocabulary, each with its concept (the ``concept`` of its action).
 FLAGS = {form.split()[0]: concept for concept, (form, _) in CONCEPTS.items()}
@@ -250,6 +252,18 @@ def add_laws(parser: argparse.ArgumentParser, choices: Sequence[str],
                               % (', '.join(choices), 'all' if tuple(default) == tuple(choices)
                                  else ' '.join(default)))
     return _mark(act, 'laws')
+
+
+SHIP_HELP = 'ship name (config/ships/NAME.yaml) or a YAML path'
+
+
+def add_ship(parser: argparse.ArgumentParser, what: str = 'every run',
+             default: str | None = None) -> argparse.Action:
+    """``--ship NAME``: the ship file of ``what`` (its hull, actuators and autopilot gains)."""
+    act = parser.add_argument('--ship', default=default, metavar='NAME',
+                              help='%s: the hull, actuator limits and autopilot gains of %s%s'
+                              % (SHIP_HELP, what, _default_note(default or "the scenario's")))
+    return _mark(act, 'ship')
 
 
 def number(spec: Spec, integer: bool = False) -> Callable[[str], float]:

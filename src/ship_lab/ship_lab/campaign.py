@@ -64,6 +64,7 @@ AXES: dict[str, tuple[str, str, type]] = {
     'current_direction_deg': (NODE_SHIP, 'current_direction_deg', float),
     'delta': (NODE_GUIDANCE, 'delta', float),
     'model_variant': (NODE_SHIP, 'model_variant', str),
+    'ship': (NODE_SHIP, 'ship', str),
     'path_type': (NODE_WAYPOINTS, 'path_type', str),
     'guidance_law': (NODE_GUIDANCE, 'guidance_law', str),
     # Sensors, sea state and the autopilot's wave filter (ship_sim.sensors, ship_sim.waves):
@@ -445,7 +446,7 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
 
 
 #: Axes whose values put runs in different batches (the fleet's per-run fields are the others).
-GROUP_AXES = ('model_variant', 'path_type', 'guidance_law')
+GROUP_AXES = ('model_variant', 'ship', 'path_type', 'guidance_law')
 
 
 def _validate_axis_values(base: str, runs: list[dict[str, Any]],

@@ -310,6 +310,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--set', dest='overrides', action='append', default=[],
                     metavar='NODE.KEY=VALUE', help='override a parameter in every run')
     cli.add_plant(ap, PLANT_VARIANTS, default_text="each scenario's", aliases=('--variant',))
+    cli.add_ship(ap)
     cli.add_out(ap, 'the KPI tables and figures', default_text='out/compare-<time>')
     cli.add_seeds(ap, "every law on every scenario, and report each KPI's mean with a 95 %% "
                   'interval and the significant differences between laws')
@@ -337,6 +338,8 @@ def main(argv: list[str] | None = None) -> int:
         args.overrides.append('%s.model_variant=%s' % (NODE_SHIP, args.plant))
     try:
         overrides = parse_set(args.overrides)
+        if args.ship:       # the ship file's values, beneath the other overrides
+            overrides.setdefault(NODE_SHIP, {})['ship'] = args.ship
         for s in args.scenarios:
             load_config(s, overrides)
     except (ParameterError, ScenarioError) as exc:

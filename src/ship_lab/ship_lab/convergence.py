@@ -70,8 +70,8 @@ class Case:
     lam: dict[int, float | None]   #: k -> largest lambda [1/s]
 
 
-def case_config(law: str, e0: float, base: str = 'no_current', variant: str | None = None
-                ) -> Any:
+def case_config(law: str, e0: float, base: str = 'no_current', variant: str | None = None,
+                ship_name: str | None = None) -> Any:
     """
     Return the configuration of one case; ParameterError when ``e0`` [m] cannot be run.
 
@@ -79,8 +79,11 @@ def case_config(law: str, e0: float, base: str = 'no_current', variant: str | No
     mission's own range of ``time_limit``.
 
     :param variant: plant model variant (None: the base scenario's)
+    :param ship_name: ship file (None: the base scenario's ship)
     """
     ship: dict[str, Any] = {'x0': 0.0, 'y0': float(e0), 'psi0_deg': 0.0, 'current_speed': 0.0}
+    if ship_name:
+        ship['ship'] = ship_name
     if variant:
         ship['model_variant'] = variant
     return load_config(base, {
@@ -91,10 +94,10 @@ def case_config(law: str, e0: float, base: str = 'no_current', variant: str | No
         NODE_GUIDANCE: {'guidance_law': law}})
 
 
-def run_case(law: str, e0: float, base: str = 'no_current', variant: str | None = None
-             ) -> TimeSeries:
+def run_case(law: str, e0: float, base: str = 'no_current', variant: str | None = None,
+             ship_name: str | None = None) -> TimeSeries:
     """Run ``law`` from ``e0`` m to starboard of a straight northbound line, no current."""
-    return run_batch(case_config(law, e0, base, variant))
+    return run_batch(case_config(law, e0, base, variant, ship_name))
 
 
 def largest_rate(t: np.ndarray, e: np.ndarray, e0: float, k: float) -> float | None:
@@ -177,7 +180,8 @@ def _fmt(v: Any, f: str = '%.4f') -> str:
     return 'none' if v is None else f % v
 
 
-def analyse(laws: list[str], errors: list[float], variant: str | None = None
+def analyse(laws: list[str], errors: list[float], variant: str | None = None,
+            ship_name: str | None = None
             ) -> tuple[list[dict], list[dict], list[str], dict[str, list[Case]]]:
     """Run and fit every case; return (case rows, ball rows, property lines, cases by law)."""
     base = load_config('no_current')
@@ -188,7 +192,7 @@ def analyse(laws: list[str], errors: list[float], variant: str | None = None
         props.append('%s: %s' % (law, property_check(law, params, max(errors))))
         cases[law] = []
         for e0 in errors:
-            c = fit_case(law, run_case(law, e0, variant=variant))
+            c = fit_case(law, run_case(law, e0, variant=variant, ship_name=ship_name))
             cases[law].append(c)
             row = {'law': law, 'y_e0_m': e0, 'window_end_s': c.t_w,
                    'max_ratio': c.max_ratio, 'lambda_k1': c.lam.get(1),
@@ -274,6 +278,7 @@ def build_parser() -> argparse.ArgumentParser:
                     % ' '.join('%g' % e for e in ERRORS))
     cli.add_plant(ap, spec_of(ShipParams, 'model_variant').choices,
                   default_text="the no_current scenario's", aliases=('--variant',))
+    cli.add_ship(ap, 'every case')
     cli.add_out(ap, 'convergence.md, convergence.json and the figures',
                 default_text='out/convergence-<time>')
     return ap
@@ -290,12 +295,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         for law in args.laws:
             for e0 in errors:
-                case_config(law, e0, variant=args.plant)
+                case_config(law, e0, variant=args.plant, ship_name=args.ship)
     except (ParameterError, ScenarioError) as exc:
         print('convergence: --errors %g cannot be run: %s' % (e0, exc), file=sys.stderr)
         return 2
     out = args.out or os.path.join('out', 'convergence-%s' % time.strftime('%Y%m%d-%H%M%S'))
-    case_rows, ball_rows, props, cases = analyse(args.laws, errors, args.plant)
+    case_rows, ball_rows, props, cases = analyse(args.laws, errors, args.plant, args.ship)
     text = tables(case_rows, ball_rows, props)
     print(text)
     unfit = [r for r in case_rows if r['window_end_s'] is None]

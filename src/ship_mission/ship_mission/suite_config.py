@@ -20,10 +20,11 @@ from ship_common.node_settings import LifecycleSettings
 from ship_common.params import coerce, from_mapping, param, ParameterError, validate_fields
 from ship_common.registry import NODES
 from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
-                                  SHARED_KEY, write_scenario)
+                                  ScenarioError, SHARED_KEY, write_scenario)
 from ship_common.timeutil import seconds_to_ns
 from ship_sim.esso_osaka import ShipParams
 from ship_sim.sensors import SeaModel, SensorParams
+from ship_sim.ship_file import load_ship, scenario_values, ShipFileError
 from ship_sim.settings import SimNodeSettings
 from ship_sim.waves import WaveParams
 from vf_guidance.guidance import GuidanceParams
@@ -133,6 +134,28 @@ def normalise(raw: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
     return out
 
 
+def with_ship(raw: dict[str, dict[str, Any]], overrides: dict[str, dict[str, Any]] | None
+              ) -> dict[str, dict[str, Any]]:
+    """
+    Put in the values of the ship a scenario names (``ship_sim.ship``, ship_sim.ship_file).
+
+    A ship named by the overrides (``--ship``) sets its values over the scenario's own; a ship
+    the scenario file names sets them beneath the file's own keys. Other overrides win both.
+    """
+    named = (overrides or {}).get(NODE_SHIP, {}).get('ship')
+    name = named or node_parameters(raw, NODE_SHIP).get('ship')
+    if not name:
+        return raw
+    try:
+        values = scenario_values(load_ship(str(name)), reference=str(name))
+    except ShipFileError as exc:
+        raise ScenarioError(str(exc)) from None
+    for section, vals in values.items():
+        own = raw.get(section, {})
+        raw[section] = {**own, **vals} if named else {**vals, **own}
+    return raw
+
+
 def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None = None
                 ) -> SuiteConfig:
     """
@@ -142,7 +165,7 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
     for a refused value (both name the offender).
     """
     path = resolve_scenario(name_or_path)
-    raw = load_scenario(path)
+    raw = with_ship(load_scenario(path), overrides)
     for node, values in (overrides or {}).items():
         raw.setdefault(node, {}).update(values)
     check_keys(raw, known_parameters(), path)
