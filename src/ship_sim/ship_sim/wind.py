@@ -18,8 +18,10 @@ and q = rho_a / 2 V_A^2 its dynamic pressure::
 The windage areas are those of the 3.0 m model of the free-running tests (FRT-DS-ESSO:
 transverse A_T = 0.135 m^2, lateral A_L = 0.520 m^2), as fractions of L^2, so that they scale
 with the plant's length (Froude similarity: a wind speed at the plant's scale gives forces in
-the ratio of the plant's); the centroid of the lateral area is taken at midship (s_L = 0: not
-published). The functions take floats or numpy arrays (:mod:`ship_common.xp`).
+the ratio of the plant's); the centroid of the lateral area is taken at midship (s_L = 0, a
+simplification: the authors' simulator publishes Fujiwara's geometry for this model, LCW
+-0.01299 m, config/ships/esso_osaka_mmg.yaml). The functions take floats or numpy arrays
+(:mod:`ship_common.xp`).
 """
 
 import math
