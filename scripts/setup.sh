@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Idempotent set-up: project venv with pinned packages, the minimal `ros2` front end, colcon build.
+# Idempotent set-up: project venv with pinned packages, the minimal `ros2` front end, colcon build
+# (the Python packages and the interface packages, see scripts/patch_ros_cmake.py).
 # Usage: scripts/setup.sh [--no-build]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -49,6 +50,23 @@ if [ "${1:-}" != "--no-build" ]; then
     # shellcheck disable=SC1091
     source "$venv/bin/activate"
     mkdir -p install && touch "$build_stamp.new"
+    # The interface packages (ament_cmake + rosidl) find the wheels' CMake files through these
+    # (a sourced ROS install, if any, stays first); the wheels' exports name their builder's
+    # include folders, which scripts/patch_ros_cmake.py points at this venv's.
+    export AMENT_PREFIX_PATH="${AMENT_PREFIX_PATH:+$AMENT_PREFIX_PATH:}$venv"
+    export CMAKE_PREFIX_PATH="${CMAKE_PREFIX_PATH:+$CMAKE_PREFIX_PATH:}$venv"
+    "$venv/bin/python" scripts/patch_ros_cmake.py "$venv"
+    # src/tf2_msgs stands in for tf2_msgs where there is none: a sourced ROS install's own
+    # (found in its ament index, outside this workspace) is used instead, and the stand-in is
+    # neither built nor left in install/, where it would shadow the real one.
+    skip=()
+    for p in ${AMENT_PREFIX_PATH//:/ }; do
+      case "$p" in "$root"/install*) continue ;; esac
+      if [ -f "$p/share/ament_index/resource_index/packages/tf2_msgs" ]; then
+        echo "setup: tf2_msgs from $p (the stand-in in src/tf2_msgs is not built)"
+        skip=(--packages-skip tf2_msgs); rm -rf install/tf2_msgs build/tf2_msgs; break
+      fi
+    done
     # colcon copies modules into build/ and install/ but never deletes one: a module moved or
     # removed under src/ would stay importable there. The Python package folders are built
     # afresh, and a package no longer under src/ leaves install/.
@@ -61,7 +79,8 @@ if [ "${1:-}" != "--no-build" ]; then
       rm -rf "build/$pkg/build" install/"$pkg"/lib/python3*/site-packages/"$pkg"
     done
     colcon --log-base log build --base-paths src --event-handlers console_cohesion- summary- \
-      > log/colcon-build.txt 2>&1 || { mkdir -p log; cat log/colcon-build.txt; exit 1; }
+      "${skip[@]}" > log/colcon-build.txt 2>&1 \
+      || { cat log/colcon-build.txt; exit 1; }
     mv "$build_stamp.new" "$build_stamp"     # the time the build started: a later edit counts
     echo "setup: colcon build ok ($(ls install | grep -cv -E '\.(sh|bash|zsh|ps1|py|dsv)$|COLCON_IGNORE') packages in install/)"
   fi
