@@ -65,7 +65,7 @@ def patch_text(text: str, want: str, path: str) -> str:
     value = lines[0][1]
     patched = MARK in text
     if not patched and not builder_value(value):
-        raise WheelsChanged('%s: include folders %r are not the wheel builder\'s' % (path, value))
+        raise WheelsChanged("%s: include folders %r are not the wheel builder's" % (path, value))
     if value == want:
         return text
     new = LINE.sub(lambda m: m.group(1) + '"%s"' % want, text)
@@ -88,7 +88,7 @@ def patch_prefix(prefix: str) -> tuple[int, int]:
     stray = [f for f in glob.glob(os.path.join(prefix, 'share', '*', 'cmake', '*.cmake'))
              if f not in files and BUILDER in open(f, encoding='utf-8').read()]
     if stray:
-        raise WheelsChanged('the wheel builder\'s %s is named in other CMake files too: %s'
+        raise WheelsChanged("the wheel builder's %s is named in other CMake files too: %s"
                             % (BUILDER, ', '.join(sorted(stray))))
     changed = 0
     for path in files:

@@ -10,8 +10,10 @@ import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SRC = os.path.join(ROOT, 'src')
+# The Python packages (the interface packages, ament_cmake, import nothing: their package.xml
+# names what rosidl generates from).
 PACKAGES = sorted(p for p in os.listdir(SRC)
-                  if os.path.isfile(os.path.join(SRC, p, 'package.xml')))
+                  if os.path.isfile(os.path.join(SRC, p, 'setup.py')))
 
 #: Python module -> rosdep key, for the modules that are not ament packages of their own name.
 ROSDEP = {

@@ -12,7 +12,9 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_ros</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
 

@@ -14,6 +14,8 @@
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_ros</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>vf_guidance</exec_depend>
+  <exec_depend>vf_interfaces</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>rcl_interfaces</test_depend>

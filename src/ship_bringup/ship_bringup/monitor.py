@@ -15,7 +15,10 @@ another process is a change from outside, and it is kept in :attr:`Monitor.chang
 local: the bag records it): a parameter set (``/parameter_events``, which rclpy publishes for
 every node), a lifecycle transition (each node's ``transition_event``), a pause or a resume of
 the guidance (``guidance_paused``), and a route on /waypoints (the waypoint manager's
-``waypoints_verdict``, accepted or refused). A locked suite (run_mission --locked) refuses
+``waypoints_verdict``, accepted or refused). With ``routes_expected`` (run_mission
+--await-goal) routes are the suite's input, not changes: neither a route on /waypoints nor
+the waypoint manager's route parameters (``waypoints_ned``, ``path_type``, which a
+/follow_path goal sets) is listed. A locked suite (run_mission --locked) refuses
 them; what a node refuses changes nothing and is not listed.
 
 The per-step topics it watches (/odom for the sim time, /cross_track_error for the progress
@@ -53,6 +56,8 @@ from waypoint_manager import diag_keys as K
 SIM_STATUS = 'ship_sim: plant'
 #: Topics that exactly one node of a mission publishes: the state and the control chain.
 SINGLE_PUBLISHER = ('/clock', '/odom', '/path_reference', '/heading_ref', '/rudder_cmd')
+#: The waypoint manager's parameters that carry a route (a /waypoints route, a goal).
+ROUTE_PARAMETERS = ('waypoints_ned', 'path_type')
 #: The primary state each lifecycle transition ends in (its id in lifecycle_msgs/State).
 GOAL_STATE = {'configure': State.PRIMARY_STATE_INACTIVE, 'activate': State.PRIMARY_STATE_ACTIVE,
               'deactivate': State.PRIMARY_STATE_INACTIVE,
@@ -100,7 +105,8 @@ class Monitor:
     """A small rclpy node in the supervisor process (its own context)."""
 
     def __init__(self, namespace: str = '',
-                 nodes: tuple[str, ...] = tuple(n.name for n in NODES)) -> None:
+                 nodes: tuple[str, ...] = tuple(n.name for n in NODES),
+                 routes_expected: bool = False) -> None:
         self.context = rclpy.Context()
         rclpy.init(args=[], context=self.context,
                    signal_handler_options=SignalHandlerOptions.NO)
@@ -131,6 +137,7 @@ class Monitor:
         # Changes from outside (module docstring), from the first state past the start on.
         self.changes: list[Change] = []
         self.armed = False
+        self.routes_expected = routes_expected
         prefix = self.namespace.rstrip('/') + '/'
         self._suite = {prefix + n: n for n in nodes}
         self.pub_changes = self.node.create_publisher(String, 'outside_changes', CHANGES_QOS)
@@ -161,9 +168,11 @@ class Monitor:
 
     def _param_event(self, msg: ParameterEvent) -> None:
         # Only values changed: declarations (new_parameters) come with a node's start.
-        if msg.node in self._suite and msg.changed_parameters:
-            self._change(msg.node, 'parameter',
-                         ', '.join(parameter_text(p) for p in msg.changed_parameters))
+        changed = msg.changed_parameters
+        if self.routes_expected and self._suite.get(msg.node) == 'waypoint_manager':
+            changed = [p for p in changed if p.name not in ROUTE_PARAMETERS]
+        if msg.node in self._suite and changed:
+            self._change(msg.node, 'parameter', ', '.join(parameter_text(p) for p in changed))
 
     def _transition(self, node: str, msg: TransitionEvent) -> None:
         # One per transition: the event that ends in a primary state (lifecycle_msgs/State).
@@ -178,6 +187,8 @@ class Monitor:
                          'guidance paused' if self.paused else 'guidance resumed')
 
     def _route(self, msg: DiagnosticStatus) -> None:
+        if self.routes_expected:
+            return
         self._change(msg.hardware_id or 'waypoint_manager', 'route',
                      'a route on /waypoints: %s' % msg.message)
 

@@ -20,6 +20,14 @@ configured (each validates its parameters) and then activated, the sim last, thr
 puts the whole suite (nodes, topics, services, the recorder and the monitor) under ``/NAME``,
 locks (domain, namespace) instead of the domain, and watches for duplicate publishers in that
 namespace only: two missions in two namespaces can share one ``--domain-id``.
+
+``--await-goal``: the suite comes up without a route (the ship holds its heading) and follows
+the routes it is sent through the ``/follow_path`` action (vf_interfaces/action/FollowPath) or
+on ``/waypoints``, holding its course between them; a route that completes or fails ends its
+goal, not the run, and routes are expected input (not reported as changes from outside, taken
+even with ``--locked``). Each goal may take the scenario's time limit; the run has none. It
+runs until Ctrl-C or SIGTERM (exit status 0 when its one bag, of the whole run, is complete),
+``--wall-limit``, or a fault.
 """
 
 import argparse
@@ -62,9 +70,9 @@ def namespace_args(namespace: str) -> list[str]:
 
 
 def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | None = None,
-                 namespace: str = '', managed: bool = False, locked: bool = False
-                 ) -> list[str]:
-    """Command line of one suite node with the scenario file (and ship_sim's overrides)."""
+                 namespace: str = '', managed: bool = False, locked: bool = False,
+                 overrides: dict[str, dict[str, str]] | None = None) -> list[str]:
+    """Command line of one suite node with the scenario file (ship_sim's and others' overrides)."""
     spec = node_spec(node)
     cmd = [processes.executable(spec.package, spec.executable), '--ros-args', '--params-file',
            scenario_path] + namespace_args(namespace)
@@ -75,7 +83,21 @@ def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | Non
     if node == 'ship_sim':
         for key, value in (sim_params or {}).items():
             cmd += ['-p', '%s:=%s' % (key, value)]
+    for key, value in (overrides or {}).get(node, {}).items():
+        cmd += ['-p', '%s:=%s' % (key, value)]
     return cmd
+
+
+def await_goal_overrides(time_limit: float) -> dict[str, dict[str, str]]:
+    """
+    Parameters of ``--await-goal``: a route's end ends its goal, not the run.
+
+    The waypoint manager starts without a route and gives each goal the scenario's time limit;
+    the sim neither halts at a route's completion or failure nor at a time limit.
+    """
+    return {'waypoint_manager': {'await_goal': 'true',
+                                 'goal_time_limit': repr(float(time_limit))},
+            'ship_sim': {'halt_on_mission_complete': 'false', 'time_limit': '0.0'}}
 
 
 #: Managed start: the order of activation (the producer of time last).
@@ -340,6 +362,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help='the nodes refuse every change from outside while the mission runs '
                     '(parameter sets, lifecycle transitions, pause and resume, new routes); '
                     'without it such changes are taken, and reported')
+    ap.add_argument('--await-goal', action='store_true',
+                    help='come up without a route and follow the routes sent through the '
+                    '/follow_path action (or /waypoints) until Ctrl-C; one bag for the run')
     cli.add_quiet(ap, 'progress line')
     return ap
 
@@ -406,8 +431,10 @@ def main(argv: list[str] | None = None) -> int:
         # The checked scenario, each value in its parameter's type, is what the nodes read.
         params_file = namespace_params_file(
             write_params_file(cfg, os.path.join(log_dir, 'params.yaml')), args.namespace)
+        overrides = await_goal_overrides(time_limit) if args.await_goal else None
         commands = [(node, node_command(node, params_file, sim_params, args.namespace,
-                                        managed=not args.unmanaged, locked=args.locked))
+                                        managed=not args.unmanaged, locked=args.locked,
+                                        overrides=overrides))
                     for node in SUITE_NODES]
         if bag:
             recorder = recorder_command(bag, cfg.path, args.mode == 'lockstep', args.namespace)
@@ -418,10 +445,9 @@ def main(argv: list[str] | None = None) -> int:
     except (UsageError, FileNotFoundError, OSError) as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         return 2
-    guard = Guard(time_limit,
-                  args.wall_limit or default_wall_limit(time_limit, args.mode,
-                                                        args.real_time_factor,
-                                                        args.startup_timeout),
+    guard = Guard(math.inf if args.await_goal else time_limit,
+                  args.wall_limit or (WALL_LIMIT.high if args.await_goal else default_wall_limit(
+                      time_limit, args.mode, args.real_time_factor, args.startup_timeout)),
                   args.stall_timeout or default_stall_timeout(
                       args.mode, args.real_time_factor, cfg.mission.control_period))
     env = processes.local_dds_env(domain, log_dir, args.discovery_range)
@@ -434,7 +460,7 @@ def main(argv: list[str] | None = None) -> int:
     drained = True
     try:
         from ship_bringup.monitor import Monitor
-        monitor = Monitor(args.namespace)
+        monitor = Monitor(args.namespace, routes_expected=args.await_goal)
         for name, cmd in commands:
             children.append(start_node(name, cmd, env, log_dir))
         print('run_mission: %s (%s), %s mode, ROS_DOMAIN_ID=%d%s%s, logs in %s%s'
@@ -446,7 +472,7 @@ def main(argv: list[str] | None = None) -> int:
         status = supervise(monitor, children, guard, domain, args, segments)
     except Interrupted as exc:
         print('\nrun_mission: %s: stopping' % exc, file=sys.stderr)
-        status = 130
+        status = 0 if args.await_goal else 130     # the end of an --await-goal run
     except FileNotFoundError as exc:
         print('run_mission: %s' % exc, file=sys.stderr)
         status = 2
@@ -465,8 +491,8 @@ def main(argv: list[str] | None = None) -> int:
         if bag and monitor is not None and order:
             # The producer of time first (a halted sim makes no more states; one still
             # stepping would), then every answer to the last state into the bag, then the rest.
-            halted = (monitor.sim_halted or monitor.complete or bool(monitor.failure)
-                      or monitor.sim_time >= time_limit)
+            halted = monitor.sim_halted or (not args.await_goal and (
+                monitor.complete or bool(monitor.failure) or monitor.sim_time >= time_limit))
             if not halted:
                 processes.stop([c for c in order if c.name == 'ship_sim'])
             wait = (RECORDER_DRAIN_TIMEOUT_INTERRUPTED if status == 130
@@ -616,6 +642,11 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             print(line, flush=True)
             last_print = monitor.sim_time
         reason = guard.check(monitor.sim_time, time.monotonic() - t0)
+        if args.await_goal:
+            # A route's end ends its goal (the waypoint manager says so in the result).
+            if reason:
+                return stop(reason)
+            continue
         if reason or monitor.complete:
             # The sim halts at the final state (or at the time limit): let the last messages
             # reach the recorder, and the verdict on that state reach the monitor, so that a

@@ -68,6 +68,9 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/speed_through_water', 'std_msgs/msg/Float64', 'ship_sim',
               'surge speed through the water u_r [m/s], as a log measures it', each_state=True,
               sensor=True),
+    TopicSpec('/tf', 'tf2_msgs/msg/TFMessage', 'ship_sim',
+              'map -> base_link of each state, the pose of /odom (ENU); in a namespace NS the '
+              'child frame is NS/base_link, map is shared', each_state=True),
     TopicSpec('/path', 'nav_msgs/msg/Path', 'waypoint_manager', 'planned path in map (ENU)',
               latched=True),
     TopicSpec('/path_reference', 'geometry_msgs/msg/PoseStamped', 'waypoint_manager',

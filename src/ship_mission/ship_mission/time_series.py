@@ -10,6 +10,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+# The outcome kinds (COMPLETED ... UNKNOWN, REASON_KINDS) have their home in ship_common.outcomes,
+# which the FollowPath action shares; they are importable from here as before.
+from ship_common.outcomes import (COMPLETED, DIVERGED, INFEASIBLE, OFF_PATH,  # noqa: F401
+                                  REASON_KINDS, TIME_LIMIT, UNKNOWN)
+
 #: Columns of a mission's time series (NED, SI units, radians; rudder positive to starboard).
 #: x, y, psi, u, v, r are the true motion (with the waves' share, ship_sim.sensors); the *_m
 #: columns are what the sensors delivered (/odom), y_e is the guidance's cross-track error of
@@ -18,15 +23,6 @@ import numpy as np
 COLUMNS = ('t', 'x', 'y', 'psi', 'u', 'v', 'r', 'delta_c', 'delta', 'y_e', 'chi_d', 'psi_d',
            'beta', 'leg', 'theta', 'progress', 'u_r', 'n', 's', 'saturated',
            'x_m', 'y_m', 'psi_m', 'u_m', 'v_m', 'r_m', 'y_e_true')
-
-COMPLETED = 'completed'     #: the last waypoint was reached
-OFF_PATH = 'off_path'       #: a leg end was passed farther off the path than the bound
-INFEASIBLE = 'infeasible'   #: a leg was judged infeasible in the estimated current
-TIME_LIMIT = 'time_limit'   #: the sim-time limit came first
-DIVERGED = 'diverged'       #: the state became NaN or infinite
-UNKNOWN = 'unknown'         #: not recorded (e.g. a bag without the end of its mission)
-#: Why a mission ended, as data (``TimeSeries.reason_kind``).
-REASON_KINDS = (COMPLETED, OFF_PATH, INFEASIBLE, TIME_LIMIT, DIVERGED, UNKNOWN)
 
 
 @dataclass

@@ -200,6 +200,30 @@ def fill_path_reference(msg: PoseStamped, stamp_ns: int, x_p: float, y_p: float,
     return msg
 
 
+def fill_transform(msg: Any, stamp_ns: int, x: float, y: float, psi: float, parent: str,
+                   child: str) -> Any:
+    """Fill a geometry_msgs/TransformStamped ``parent -> child`` from a NED pose; return it."""
+    msg.header.stamp.sec, msg.header.stamp.nanosec = split_ns(stamp_ns)
+    msg.header.frame_id = parent
+    msg.child_frame_id = child
+    enu = pose_enu_from_ned(PoseNED(float(x), float(y), float(psi)))
+    t, r = msg.transform.translation, msg.transform.rotation
+    t.x, t.y, t.z = float(enu.x), float(enu.y), 0.0
+    r.x, r.y, r.z, r.w = (float(c) for c in quaternion_from_yaw(enu.yaw))
+    return msg
+
+
+def frame_prefix(namespace: str) -> str:
+    """
+    Return the frame prefix of a node in ``namespace``: ``/v1`` -> ``v1/``, ``/`` -> ''.
+
+    The frames of a vessel (base_link) are prefixed so that the trees of several vessels can
+    share one /tf; the world frame (map) is shared and never prefixed.
+    """
+    ns = namespace.strip('/')
+    return ns + '/' if ns else ''
+
+
 def _fill_pose(msg: PoseStamped, enu: PoseENU) -> None:
     p, o = msg.pose.position, msg.pose.orientation
     p.x, p.y, p.z = float(enu.x), float(enu.y), 0.0

@@ -20,6 +20,9 @@ Publishes
     ``/shaft_speed`` (std_msgs/Float64): propeller shaft speed set by the governor [rev/s].
     ``/speed_through_water`` (std_msgs/Float64): surge speed through the water u_r [m/s] of
     the state at t_k, as a ship's log measures it (the current observer's input).
+    ``/tf`` (tf2_msgs/TFMessage): ``map -> base_link`` of the state at t_k, the pose /odom
+    carries (ENU, stamp = sim time of the state); in a namespace the child frame is prefixed
+    (``/v1``: ``v1/base_link``), ``map`` is shared (:func:`ship_ros.ros_conversions.frame_prefix`).
 Also subscribes
     ``/mission_complete`` (std_msgs/Bool, transient local): with ``halt_on_mission_complete``
     the sim stops stepping at the final state.
@@ -67,7 +70,9 @@ from rclpy.clock import Clock
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
+from geometry_msgs.msg import TransformStamped
 from std_msgs.msg import Bool, Float64, String
+from tf2_msgs.msg import TFMessage
 
 from ship_ros.lifecycle import ManagedNode
 from ship_ros.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
@@ -75,7 +80,7 @@ from ship_ros.node_support import (Diagnostics, fast_publisher, fast_subscriptio
 from ship_common.params import ParameterError
 from ship_ros.qos_watch import QosWatch
 from ship_ros.ros_conversions import (fill_clock, fill_odometry, fill_odometry_covariance,
-                                      float64_msg)
+                                      fill_transform, float64_msg, frame_prefix)
 from ship_common.timeutil import seconds_to_ns, split_ns, to_seconds
 from ship_sim.esso_osaka import advance, GovernorState, initial_state, ShipParams
 from ship_sim.plants import make_plant
@@ -136,6 +141,8 @@ class ShipSimNode(ManagedNode):
         self.pub_rudder = fast_publisher(self, Float64, 'rudder_angle')
         self.pub_shaft = fast_publisher(self, Float64, 'shaft_speed')
         self.pub_log = fast_publisher(self, Float64, 'speed_through_water', sensor)
+        self.pub_tf = fast_publisher(self, TFMessage, 'tf')
+        self.base_frame = frame_prefix(self.get_namespace()) + self.settings.value.child_frame_id
         self.diag = Diagnostics(self, 'ship_sim: plant')
         self.qos = QosWatch(self, self.diag)
         fast_subscription(self, Float64, 'rudder_cmd', self.on_cmd)
@@ -194,6 +201,8 @@ class ShipSimNode(ManagedNode):
         self.pub_rudder.publish(float64_msg(self.x.delta))
         # The log last: it is off the control chain's path (the observer takes the latest).
         self.pub_log.publish(float64_msg(self.x.u_r))
+        self.pub_tf.publish(TFMessage(transforms=[fill_transform(
+            TransformStamped(), self.t_ns, m[0], m[1], m[2], s.frame_id, self.base_frame)]))
         self.pub_truth.publish(fill_odometry(Odometry(), self.t_ns, *true, s.frame_id,
                                              s.child_frame_id))
         self.sent_at = time.monotonic()

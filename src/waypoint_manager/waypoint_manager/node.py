@@ -38,6 +38,20 @@ Publishes
     feasibility of the remaining legs (ERROR when one is infeasible, WARN when slow), heading
     loops (WARN), the failure reason (ERROR). Keys: waypoint_manager.diag_keys.
 
+Action server
+    ``/follow_path`` (vf_interfaces/action/FollowPath): a route as a goal (poses in ``map``,
+    ENU, validated as /waypoints is, and an optional path type); feedback every
+    ``feedback_period`` of sim time (leg, cross-track error, distance remaining, time to go,
+    the current estimate, the pose); the result names the outcome kind
+    (:mod:`ship_common.outcomes`) and why. A new goal, a route on /waypoints or a
+    ``waypoints_ned`` set ends the running goal as ``preempted`` (the new route is followed
+    at once); a cancel ends it as ``cancelled``, and then, as after any end of a route in
+    ``await_goal`` mode, the ship holds its course (:mod:`waypoint_manager.route_goal`).
+    Locked (run_mission --locked) goals are refused, except with ``await_goal``, where goals
+    are the way routes come in. In ``await_goal`` mode the node starts without a route,
+    holding the heading of the first odometry, and a route's completion or failure does not
+    end the mission: the next goal is awaited.
+
 Topic names are relative: ``-r __ns:=/NS`` moves them to ``/NS/...``. /odom and
 /speed_through_water are subscribed reliable or best effort as ``odom_reliability`` and
 ``speed_through_water_reliability`` say (``auto``: ship_ros.qos_watch). It is a managed node
@@ -56,6 +70,8 @@ from typing import Any
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped, Vector3Stamped
 from nav_msgs.msg import Odometry, Path as PathMsg
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action.server import GoalEvent
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
@@ -64,6 +80,7 @@ from std_msgs.msg import Bool, Float64, String
 from ship_common.cdr_peek import header_and_sequence_length, NotCdr
 from ship_common.inputs import DataClock, is_stale
 from ship_common.stamp_guard import MAX_CLOCK_LEAD, StampGuard
+from ship_common import outcomes
 from ship_ros.lifecycle import ManagedNode
 from ship_ros.node_support import (Diagnostics, ERROR, fast_publisher, LATCHED, OK,
                                    ParamBinding, run_node, WARN)
@@ -77,7 +94,10 @@ from waypoint_manager.mission_check import (CheckParams, CheckState, INFEASIBLE,
                                             leg_directions, LoopState, mission_check, SLOW)
 from waypoint_manager.path import (check_waypoint_count, make_path, PathParams, PathState,
                                    sample_step_within)
+from waypoint_manager.route_goal import (feedback, GOAL_PATH_TYPES, GoalRun, hold_reference,
+                                         HoldLine, outcome)
 from waypoint_manager.settings import WaypointNodeSettings
+from vf_interfaces.action import FollowPath
 
 #: /waypoints: reliable and volatile, so both volatile and transient-local publishers match.
 WAYPOINTS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
@@ -135,11 +155,137 @@ class WaypointManagerNode(ManagedNode):
         self.infeasible_sent = False
         self.diag.set(OK, 'waiting for /odom', legs=self._n_legs(),
                       path_length_m=self.path.length, path_type=self.params.value.path_type)
+        # /follow_path: the running goal, its route, the course held between routes.
+        self.goal: Any = None
+        self.goal_run: GoalRun | None = None
+        self.taking_goal = False
+        self.goal_ends: dict[int, tuple] = {}   # id(goal handle) -> (kind, result) to send
+        self.feedback_due = 0.0
+        self.last_pose: tuple[float, float, float, int] | None = None  # x, y, gamma_p, leg
+        self.hold: HoldLine | None = None
+        self.hold_first = s.await_goal       # hold the heading of the first odometry
+        self.action = ActionServer(self, FollowPath, 'follow_path',
+                                   execute_callback=self._goal_result,
+                                   goal_callback=self._goal_request,
+                                   handle_accepted_callback=self._goal_accepted,
+                                   cancel_callback=self._cancel_request)
+
+    def refuse_if_locked(self, what: str) -> str:
+        """Let the route of an accepted goal through (await_goal); else as a managed node."""
+        return '' if getattr(self, 'taking_goal', False) else super().refuse_if_locked(what)
+
+    def on_inactive(self) -> None:
+        """Deactivated: a running goal ends as aborted."""
+        if self.goal is not None:
+            self._end_goal(outcomes.ABORTED, 'the waypoint manager was deactivated')
+
+    def _goal_request(self, goal: Any) -> GoalResponse:
+        """Accept a goal while active (locked: only with await_goal); its route is checked next."""
+        if not self.active:
+            self.get_logger().warn('refused a /follow_path goal: the node is not active')
+            return GoalResponse.REJECT
+        if not self.settings.value.await_goal and self.refuse_if_locked('a /follow_path goal'):
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
+
+    def _cancel_request(self, goal_handle: Any) -> CancelResponse:
+        """Cancel the running goal (ended right after rclpy marks it canceling)."""
+        if goal_handle is not self.goal:
+            return CancelResponse.REJECT
+        if not self.settings.value.await_goal and self.refuse_if_locked('a /follow_path cancel'):
+            return CancelResponse.REJECT
+        self.executor.create_task(self._cancelled, goal_handle)
+        return CancelResponse.ACCEPT
+
+    def _cancelled(self, goal_handle: Any) -> None:
+        if goal_handle is self.goal:
+            self._end_goal(outcomes.CANCELLED, 'cancelled by the client')
+
+    def _goal_accepted(self, goal_handle: Any) -> None:
+        """Follow the goal's route at once (the running goal is preempted), or refuse it."""
+        # Executing from now on; the result is produced when the route ends (_end_goal), so
+        # that no coroutine waits in the executor the whole route long (LeanExecutor).
+        goal_handle._update_state(GoalEvent.EXECUTE)
+        req = goal_handle.request
+        frames = {p.header.frame_id for p in req.poses}
+        reason = self._refusal(frames.pop() if len(frames) == 1 else '%d frames' % len(frames),
+                               len(req.poses))
+        if not reason and req.path_type not in GOAL_PATH_TYPES:
+            reason = 'path_type %r is none of %s' % (req.path_type, ', '.join(
+                repr(t) for t in GOAL_PATH_TYPES))
+        if not reason:
+            msg = PathMsg(poses=list(req.poses))
+            pts = path_to_points_ned(msg)
+            params = [Parameter('waypoints_ned', value=[c for p in pts for c in p])]
+            if req.path_type:
+                params.append(Parameter('path_type', value=req.path_type))
+            self.taking_goal = True
+            try:
+                res = self.set_parameters_atomically(params)
+            finally:
+                self.taking_goal = False
+            reason = '' if res.successful else ' '.join(res.reason.split())
+        if reason:
+            self.get_logger().warn('refused a /follow_path route: %s' % reason)
+            self._finish(goal_handle, outcomes.REFUSED, 'refused: %s' % reason, 0.0, 0)
+            return
+        if self.goal is not None:
+            self._end_goal(outcomes.PREEMPTED, 'replaced by a newer /follow_path goal')
+        self.goal = goal_handle
+        self.goal_run = GoalRun(self._now(), self._n_legs(), self.settings.value.goal_time_limit)
+        self.feedback_due = -1.0
+        self.get_logger().info('following a /follow_path route: %d legs' % self._n_legs())
+
+    def _goal_result(self, goal_handle: Any) -> Any:
+        """Execute callback: set the terminal state chosen by _finish; return its result."""
+        kind, result = self.goal_ends.pop(id(goal_handle))
+        if kind == outcomes.COMPLETED:
+            goal_handle.succeed()
+        elif kind == outcomes.CANCELLED:
+            goal_handle.canceled()
+        else:
+            goal_handle.abort()
+        return result
+
+    def _finish(self, goal_handle: Any, kind: str, reason: str, elapsed: float,
+                legs: int) -> None:
+        """Produce the result of ``goal_handle`` (through the execute callback)."""
+        result = FollowPath.Result(outcome=kind, reason=reason, elapsed=float(elapsed),
+                                   legs_completed=int(legs))
+        self.goal_ends[id(goal_handle)] = (kind, result)
+        self.action.notify_execute(goal_handle, None)
+
+    def _end_goal(self, kind: str, reason: str) -> None:
+        """End the running goal with ``kind``; hold the course unless a new route follows."""
+        gh, run = self.goal, self.goal_run
+        self.goal = self.goal_run = None
+        t = self._now()
+        done = run.legs if kind == outcomes.COMPLETED else (
+            self.last_pose[3] if self.last_pose else 0)
+        self.get_logger().info('/follow_path goal ended: %s (%s)' % (kind, reason))
+        self._finish(gh, kind, reason, t - run.start_t, done)
+        if kind != outcomes.PREEMPTED:
+            self._hold('after a route that ended %s' % kind)
+
+    def _hold(self, why: str) -> None:
+        """Hold the course: a straight line from the last pose along its leg's direction."""
+        if self.last_pose is None:
+            self.hold_first = True
+            return
+        x, y, gamma, _leg = self.last_pose
+        self.hold = HoldLine(x, y, gamma, why)
+        self.get_logger().info('holding the course %.1f deg from (%.1f, %.1f) m NED %s'
+                               % (math.degrees(gamma) % 360.0, x, y, why))
 
     def _n_legs(self) -> int:
         return len(self.params.value.waypoints_ned) // 2 - 1
 
     def _new_path(self, params: PathParams) -> None:
+        if self.goal is not None and not self.taking_goal:
+            self._end_goal(outcomes.PREEMPTED, 'replaced by a route on /waypoints or a '
+                           'waypoints_ned set')
+        self.hold = None
+        self.hold_first = False
         self.path = make_path(params)
         self.gammas = leg_directions(params.waypoints())
         self.state = PathState()
@@ -275,9 +421,23 @@ class WaypointManagerNode(ManagedNode):
         self.clock.saw(m.t)
         if not self.active:
             return      # inactive (lifecycle): no path reference, no verdicts
+        frame = self.settings.value.frame_id
+        if self.hold_first:
+            self.hold_first = False
+            self.hold = HoldLine(m.x, m.y, m.psi, 'before the first route')
+        if self.hold is not None:
+            # No route (await_goal): the course held, answered as any leg.
+            x_p, y_p, gamma_p = hold_reference(self.hold, m.x, m.y)
+            self.pub_ref.publish(fill_path_reference(PoseStamped(), m.stamp_ns, x_p, y_p,
+                                                     gamma_p, frame))
+            if not self.diag.message.startswith('holding'):
+                self.diag.set(OK, 'holding the course %.1f deg %s, awaiting a route'
+                              % (math.degrees(self.hold.gamma) % 360.0, self.hold.why))
+                self.diag.publish()
+            return
         was_complete, was_failed = self.state.complete, self.state.failure
         ref, self.state = self.path.query(m.x, m.y, self.state)
-        frame = self.settings.value.frame_id
+        self.last_pose = (m.x, m.y, float(ref.gamma_p), int(ref.leg))
         self.pub_ref.publish(fill_path_reference(PoseStamped(), m.stamp_ns, ref.x_p, ref.y_p,
                                                  ref.gamma_p, frame))
         check, self.cstate = mission_check(self.cstate, m.t, ref.leg, m.u, m.v, m.psi,
@@ -319,6 +479,31 @@ class WaypointManagerNode(ManagedNode):
         if ref.complete and not was_complete:
             self.get_logger().info('mission complete at t = %.1f s' % m.t)
             self.pub_done.publish(Bool(data=True))
+        failure = ref.failure or ('infeasible %s' % check.message
+                                  if check.verdict == INFEASIBLE else '')
+        if self.goal is not None:
+            self._goal_step(m, ref, cur, failure)
+        elif self.settings.value.await_goal and (ref.complete or failure):
+            self._hold('after a route on /waypoints that ended %s'
+                       % ('completed' if ref.complete else 'failed'))
+
+    def _goal_step(self, m: Any, ref: Any, cur: Any, failure: str) -> None:
+        """Feedback of the running goal every feedback_period; its end, once it has ended."""
+        run = self.goal_run
+        if m.t >= self.feedback_due:
+            self.feedback_due = m.t + self.settings.value.feedback_period
+            f = feedback(run, m.x, m.y, m.u, m.v, ref, self.path.length, cur.v_n, cur.v_e)
+            msg = FollowPath.Feedback(leg=f.leg, legs=f.legs,
+                                      cross_track_error=f.cross_track_error,
+                                      distance_remaining=f.distance_remaining,
+                                      time_to_go=f.time_to_go, current_north=f.current_north,
+                                      current_east=f.current_east)
+            fill_path_reference(msg.current_pose, m.stamp_ns, m.x, m.y, m.psi,
+                                self.settings.value.frame_id)
+            self.goal.publish_feedback(msg)
+        end = outcome(run, m.t, ref.complete, failure)
+        if end is not None:
+            self._end_goal(*end)
 
     def _status(self, ref: Any, check: Any) -> tuple[bytes, str]:
         """Level and message of /diagnostics: failure, then infeasible, slow, loops."""

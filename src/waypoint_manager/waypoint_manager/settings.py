@@ -26,6 +26,14 @@ class WaypointNodeSettings:
     odom_reliability: str = reliability_param()
     speed_through_water_reliability: str = reliability_param(
         'the /speed_through_water subscription')
+    await_goal: bool = param(False, 'Start without a route, holding the heading, and follow the '
+                             'routes of /follow_path goals (and /waypoints), holding the course '
+                             'between them; goals are taken even when locked (run_mission '
+                             '--await-goal)')
+    feedback_period: float = param(1.0, 'Sim time between two feedback messages of a '
+                                   '/follow_path goal', 's', 0.0, 3600.0, low_open=True)
+    goal_time_limit: float = param(0.0, 'Sim time a /follow_path goal may take before it ends '
+                                   'with outcome time_limit (0: no limit)', 's', 0.0, 1e7)
 
     def __post_init__(self) -> None:
         """Validate every field."""
