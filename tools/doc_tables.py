@@ -30,6 +30,7 @@ import sys
 from typing import Any, Callable
 
 from ship_common import registry
+from ship_common.params import fixed_choices
 
 BLOCK = re.compile(r'(<!-- BEGIN GENERATED: ([\w-]+) -->\n)(.*?)(<!-- END GENERATED: \2 -->)',
                    re.S)
@@ -82,8 +83,8 @@ def _default(v: Any) -> str:
 
 
 def _range(spec: Any) -> str:
-    if spec.choices:
-        return ', '.join('`%s`' % c for c in spec.choices)
+    if spec.choices:    # the project's own (a plugin law installed here is not listed)
+        return ', '.join('`%s`' % c for c in fixed_choices(spec.choices))
     if spec.low is None and spec.high is None:
         return ''
     lo = '-inf' if spec.low is None else '%g' % spec.low

@@ -23,7 +23,8 @@ import argparse
 import sys
 from typing import Any, Callable, Sequence
 
-from ship_common.params import number_from_text, ParameterError, Spec
+from ship_common.params import (fixed_choices, number_from_text, OpenChoices, ParameterError,
+                                Spec)
 
 #: The vocabulary: concept -> (the flag as typed, what it means), in the order of docs/tools.md.
 CONCEPTS = {
@@ -229,12 +230,17 @@ class _Names(argparse.Action):
     def __init__(self, option_strings: list[str], dest: str, names: Sequence[str],
                  **kwargs: Any) -> None:
         super().__init__(option_strings, dest, **kwargs)
-        self.names = tuple(names)
+        # Open choices (plugin laws) stay open: looked up when a name is given, not now.
+        self.names = names if isinstance(names, OpenChoices) else tuple(names)
 
     def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
                  values: Any, option_string: str | None = None) -> None:
         out = [v for text in values for v in text.split(',') if v]
         bad = [v for v in out if v not in self.names]
+        why = (self.names.refusal(bad[0]) if bad and isinstance(self.names, OpenChoices)
+               else None)
+        if why:
+            parser.error('argument %s: %s' % (option_string, why))
         if bad or not out:
             parser.error('argument %s: invalid choice: %r (choose from %s)'
                          % (option_string, ','.join(bad or values), ', '.join(self.names)))
@@ -243,11 +249,21 @@ class _Names(argparse.Action):
 
 def add_laws(parser: argparse.ArgumentParser, choices: Sequence[str],
              default: Sequence[str]) -> argparse.Action:
-    """``--laws LAW ...``: the guidance laws to run (space- or comma-separated)."""
+    """
+    ``--laws LAW ...``: the guidance laws to run (space- or comma-separated).
+
+    ``choices`` may be open (:class:`ship_common.params.OpenChoices`: the built-in laws and
+    those plugins register); the help lists the fixed ones, so it does not depend on what is
+    installed.
+    """
+    fixed = fixed_choices(choices) or ()
+    plugins = (' or a law a package registers (entry points vf_guidance.laws)'
+               if isinstance(choices, OpenChoices) else '')
     act = parser.add_argument('--laws', nargs='+', action=_Names, names=choices,
                               default=list(default), metavar='LAW',
-                              help='guidance laws, of %s (default: %s)'
-                              % (', '.join(choices), 'all' if tuple(default) == tuple(choices)
+                              help='guidance laws, of %s%s (default: %s)'
+                              % (', '.join(fixed), plugins,
+                                 ('all built-in' if plugins else 'all') if tuple(default) == fixed
                                  else ' '.join(default)))
     return _mark(act, 'laws')
 

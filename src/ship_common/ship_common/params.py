@@ -20,7 +20,7 @@ import dataclasses
 import math
 import re
 from dataclasses import dataclass
-from typing import Any, Sequence, TypeVar
+from typing import Any, Callable, Iterator, Sequence, TypeVar
 
 T = TypeVar('T')
 
@@ -42,6 +42,62 @@ class ParameterError(ValueError):
         self.reason = reason
 
 
+class OpenChoices(Sequence[str]):
+    """
+    The choices of a parameter: fixed names, then those ``more()`` finds at run time.
+
+    For a parameter whose values may come from outside the project (the guidance laws that
+    plugins register): ``fixed`` are the project's own (what the generated docs list),
+    ``more`` is called only when a value is not among them or the whole list is asked for
+    (so a look-up of a fixed name costs nothing), and ``refusal(value)``, when given, says why
+    a value that ``more`` left out was refused (e.g. a plugin that is not a law).
+    """
+
+    def __init__(self, fixed: Sequence[str], more: Callable[[], Sequence[str]],
+                 refusal: Callable[[str], str | None] | None = None) -> None:
+        self.fixed = tuple(fixed)
+        self._more = more
+        self._refusal = refusal
+
+    def _all(self) -> tuple[str, ...]:
+        return self.fixed + tuple(m for m in self._more() if m not in self.fixed)
+
+    def __contains__(self, value: object) -> bool:
+        """Tell whether ``value`` is a fixed name or one found at run time."""
+        return value in self.fixed or value in self._more()
+
+    def __iter__(self) -> Iterator[str]:
+        """Iterate over the fixed names, then those found at run time."""
+        return iter(self._all())
+
+    def __bool__(self) -> bool:
+        """Tell whether there are choices (the fixed ones; asks ``more`` nothing)."""
+        return bool(self.fixed)
+
+    def __len__(self) -> int:
+        """Count the names, fixed and found."""
+        return len(self._all())
+
+    def __getitem__(self, i: Any) -> Any:
+        """Index the names, fixed first."""
+        return self._all()[i]
+
+    def __repr__(self) -> str:
+        """Name the fixed choices."""
+        return 'OpenChoices(%r, ...)' % (self.fixed,)
+
+    def refusal(self, value: str) -> str | None:
+        """Why ``value`` was refused beyond not being a choice (None: no more to say)."""
+        return self._refusal(value) if self._refusal is not None else None
+
+
+def fixed_choices(choices: Sequence[str] | None) -> tuple[str, ...] | None:
+    """The choices that do not depend on what is installed (all of a plain tuple)."""
+    if isinstance(choices, OpenChoices):
+        return choices.fixed
+    return None if choices is None else tuple(choices)
+
+
 @dataclass(frozen=True)
 class Spec:
     """What a parameter means and which values it takes."""
@@ -52,7 +108,7 @@ class Spec:
     high: float | None = None
     low_open: bool = False
     high_open: bool = False
-    choices: tuple[str, ...] | None = None
+    choices: Sequence[str] | None = None   #: a tuple, or :class:`OpenChoices`
     min_length: int = 0
     read_only: bool = False
     max_length: int = 0     #: most values of a list parameter (0: no bound)
@@ -87,8 +143,10 @@ def param(default: Any, description: str, unit: str = '', low: float | None = No
     :param read_only: the node applies the value only at start-up (declared read-only)
     :param max_length: a list parameter takes at most this many values (0: no bound)
     """
-    spec = Spec(description, unit, low, high, low_open, high_open,
-                tuple(choices) if choices else None, min_length, read_only, max_length)
+    if not isinstance(choices, OpenChoices):
+        choices = tuple(choices) if choices else None
+    spec = Spec(description, unit, low, high, low_open, high_open, choices, min_length,
+                read_only, max_length)
     if isinstance(default, (list, tuple)):
         default = tuple(default)
     return dataclasses.field(default=default, metadata={'spec': spec})
@@ -169,7 +227,9 @@ def check_value(name: str, value: Any, default: Any, spec: Spec) -> None:
         if not isinstance(value, str):
             raise ParameterError(name, 'must be a string, got %r' % (value,))
         if spec.choices and value not in spec.choices:
-            raise ParameterError(name, 'must be one of %s, got %r'
+            why = (spec.choices.refusal(value) if isinstance(spec.choices, OpenChoices)
+                   else None)
+            raise ParameterError(name, why or 'must be one of %s, got %r'
                                  % (', '.join(spec.choices), value))
     elif isinstance(default, tuple):
         if not isinstance(value, SEQUENCES):

@@ -45,7 +45,7 @@ from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANC
 from ship_mission.time_series import TimeSeries
 from ship_sim.esso_osaka import ShipParams
 from ship_sim.sensors import MAX_SEED
-from vf_guidance.guidance import LAW_NAMES
+from vf_guidance.guidance import GuidanceParams, LAW_NAMES
 
 #: The plant variants ``--plant`` accepts.
 PLANT_VARIANTS = spec_of(ShipParams, 'model_variant').choices
@@ -306,7 +306,7 @@ def build_parser() -> argparse.ArgumentParser:
     """Return the command-line parser of ``compare_laws``."""
     ap = argparse.ArgumentParser(prog='compare_laws', description=__doc__.splitlines()[1])
     cli.add_scenarios(ap, default=DEFAULT_SCENARIOS)
-    cli.add_laws(ap, LAW_NAMES, default=LAW_NAMES)
+    cli.add_laws(ap, spec_of(GuidanceParams, 'guidance_law').choices, default=LAW_NAMES)
     ap.add_argument('--set', dest='overrides', action='append', default=[],
                     metavar='NODE.KEY=VALUE', help='override a parameter in every run')
     cli.add_plant(ap, PLANT_VARIANTS, default_text="each scenario's", aliases=('--variant',))

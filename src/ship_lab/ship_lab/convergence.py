@@ -49,7 +49,7 @@ from ship_mission.suite_config import (load_config, NODE_GUIDANCE, NODE_MISSION,
 from ship_mission.time_series import TimeSeries
 from ship_sim.esso_osaka import ShipParams
 from vf_guidance.guidance import (check_theta, GuidanceParams, initial_guidance_state,
-                                  LAW_NAMES, LAWS)
+                                  law_function, LAW_NAMES, LawInputs)
 
 ERRORS = (1.0, 5.0, 20.0, 50.0, 100.0)   #: initial cross-track errors [m]
 FLOOR = 1e-3                              #: window ends when e stays below FLOOR e0
@@ -129,7 +129,8 @@ def fit_case(law: str, ts: TimeSeries) -> Case:
 def approach_angle(law: str, y: np.ndarray, params: GuidanceParams) -> np.ndarray:
     """alpha(y) = gamma_p - chi_d [rad] of a stateless law on a northbound line (no crab)."""
     p = replace(params, guidance_law=law, crab_source='none')
-    res = LAWS[law](y, 0.0 * y, 0.0 * y, initial_guidance_state(len(y)), p, 0.0)
+    res = law_function(law)(LawInputs(y, 0.0 * y, 0.0 * y, initial_guidance_state(len(y)), p,
+                                      0.0))
     return -np.asarray(res.chi_d)
 
 
@@ -268,7 +269,7 @@ def draw(cases: dict[str, list[Case]], out_dir: str) -> list[str]:
 def build_parser() -> argparse.ArgumentParser:
     """Return the command-line parser of ``convergence``."""
     ap = argparse.ArgumentParser(prog='convergence', description=__doc__.splitlines()[1])
-    cli.add_laws(ap, LAW_NAMES, default=LAW_NAMES)
+    cli.add_laws(ap, spec_of(GuidanceParams, 'guidance_law').choices, default=LAW_NAMES)
     ap.add_argument('--errors', nargs='+', type=float, default=list(ERRORS), metavar='M',
                     help='initial cross-track errors [m] (default: %s)'
                     % ' '.join('%g' % e for e in ERRORS))

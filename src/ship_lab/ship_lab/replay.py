@@ -271,7 +271,8 @@ def replay_guidance(bs: BagSeries) -> dict[str, float]:
         t, x, y, psi = d['t'][i], d['x'][i], d['y'][i], d['psi'][i]
         _, g, pst, lst = guide_step(float(x), float(y), float(d['u'][i]), float(d['v'][i]),
                                     0.0 if t_prev_g is None else float(t) - t_prev_g, pst,
-                                    lst, path_core.query, cfg.guidance)
+                                    lst, path_core.query, cfg.guidance, float(psi),
+                                    float(d['r'][i]))
         t_prev_g = float(t)
         rec_h = d['psi_d'][i]
         if not math.isfinite(rec_h):

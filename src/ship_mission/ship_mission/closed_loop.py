@@ -64,7 +64,8 @@ class ControlState(NamedTuple):
 
 
 def guide_step(x: Any, y: Any, u: Any, v: Any, dt: Any, pstate: PathState,
-               gstate: GuidanceState, query: PathQuery, gparams: GuidanceParams
+               gstate: GuidanceState, query: PathQuery, gparams: GuidanceParams,
+               psi: Any = math.nan, r: Any = math.nan
                ) -> tuple[PathReference, GuidanceOutput, PathState, GuidanceState]:
     """
     Run the waypoint manager and the guidance on one measurement (one /odom).
@@ -78,10 +79,13 @@ def guide_step(x: Any, y: Any, u: Any, v: Any, dt: Any, pstate: PathState,
     :param u: surge speed over ground [m/s]
     :param v: sway speed over ground [m/s], positive to starboard
     :param dt: time since the guidance's previous measurement [s], 0 on the first
+    :param psi: measured heading [rad] and
+    :param r: measured yaw rate [rad/s], for the laws that use them (NaN: not measured)
     :returns: (path reference, guidance output, new path state, new guidance state)
     """
     ref, pstate = query(x, y, pstate)
-    g, gstate = guidance(x, y, u, v, ref.x_p, ref.y_p, ref.gamma_p, gstate, gparams, dt)
+    g, gstate = guidance(x, y, u, v, ref.x_p, ref.y_p, ref.gamma_p, gstate, gparams, dt, psi,
+                         r)
     return ref, g, pstate, gstate
 
 
@@ -115,7 +119,8 @@ def control_step(t: float, dt_k: float, dt: float, x: ShipState, cs: ControlStat
         tx, ty, tpsi, tu, tv, tr = obs.truth
         mx, my, mpsi, mu, mv, mr = obs.meas
     p_path, p_guid, p_auto, p_gov = cs
-    ref, g, pstate, lstate = guide_step(mx, my, mu, mv, dt_k, p_path, p_guid, query, gparams)
+    ref, g, pstate, lstate = guide_step(mx, my, mu, mv, dt_k, p_path, p_guid, query, gparams,
+                                        mpsi, mr)
     y_e, _, chi_d, beta, psi_d = g
     out, astate = autopilot_step(p_auto, mpsi, mr, psi_d, dt_k, aparams)
     delta_c, _, s, _, _, _, saturated = out

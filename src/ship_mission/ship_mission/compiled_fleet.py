@@ -44,7 +44,7 @@ from ship_mission.time_series import (COLUMNS, COMPLETED, DIVERGED, INFEASIBLE, 
                                       TIME_LIMIT, TimeSeries)
 from ship_sim.esso_osaka import GovernorState, ShipState
 from ship_sim.plants import make_plant
-from vf_guidance.guidance import initial_guidance_state
+from vf_guidance.guidance import initial_guidance_state, is_plugin_law
 from waypoint_manager.current_observer import observer_gain
 from waypoint_manager.mission_check import leg_directions
 from waypoint_manager.path import batch_path_state, make_path
@@ -231,7 +231,8 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
     :param columns: the columns to record
     :param time_limit: in place of the configurations' own (shared) time limit [s]
     :param steps_per_call: control steps per compiled call
-    :raises ValueError: as run_fleet does, and for an autopilot wave filter
+    :raises ValueError: as run_fleet does, for an autopilot wave filter, and for a plugin
+        guidance law that JAX cannot trace (one written with ``math``)
     :raises RuntimeError: JAX is not installed
     """
     _setup()
@@ -278,7 +279,7 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
         sl = slice(call * steps_per_call, (call + 1) * steps_per_call)
         xs = tuple(jnp.asarray(a[sl]) for a in clock)
         alive_before = np.asarray(carry[3])
-        carry, rec = fn(params, carry, xs)
+        carry, rec = _call(fn, params, carry, xs, base.guidance.guidance_law)
         rec = np.asarray(rec)                       # (batch, steps, columns)
         host = jax.tree.map(np.asarray, carry)
         alive, end = host[3], host[4]
@@ -323,6 +324,19 @@ def run_fleet_compiled(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COL
              'current_estimate_ned': (float(chk.v_n), float(chk.v_e))},
             reason, kind))
     return out
+
+
+def _call(fn: Any, params: tuple, carry: tuple, xs: tuple, law: str) -> tuple:
+    """Call the compiled function; a plugin law that JAX cannot trace is refused by name."""
+    try:
+        return fn(params, carry, xs)
+    except (TypeError, jax.errors.JAXTypeError) as exc:
+        if not is_plugin_law(law):
+            raise
+        raise ValueError('compiled fleet: the guidance law %r (a plugin) cannot be traced by '
+                         'JAX (%s: %s); write it with ship_common.xp.ops of its inputs, or '
+                         'use run_fleet or run_batch'
+                         % (law, type(exc).__name__, str(exc).splitlines()[0])) from None
 
 
 def _pick(host: tuple, j: int) -> tuple:

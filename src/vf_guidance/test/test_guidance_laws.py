@@ -8,7 +8,8 @@ import pytest
 
 from ship_common.params import ParameterError
 from vf_guidance.guidance import (CRAB_SOURCES, guidance, GuidanceParams, GuidanceState,
-                                  initial_guidance_state, LAW_NAMES, LAWS, law_alos, law_ilos)
+                                  initial_guidance_state, LAW_NAMES, LAWS, law_alos, law_ilos,
+                                  LawInputs)
 
 D = 6.5  # Delta [m]
 
@@ -81,11 +82,11 @@ def test_ilos_integrates_and_its_denominator_winds_down():
     assert out.psi_d == pytest.approx(-0.789230, abs=1e-6)
     assert out.beta == pytest.approx(0.003831, abs=1e-6)
     # Anti-windup of the source: at y_e = 1000 m the rate is D/y_e = 0.0065, not y_e/D = 154.
-    res = law_ilos(1000.0, 0.0, 0.0, GuidanceState(), p, 1.0)
+    res = law_ilos(LawInputs(1000.0, 0.0, 0.0, GuidanceState(), p, 1.0))
     assert res.state.y_int == pytest.approx(6.5 * 1000.0 / (42.25 + 1e6), rel=1e-12)
     assert res.state.y_int < 0.0066
     # Negative side: the integral goes the other way.
-    res = law_ilos(-6.5, 0.0, 0.0, GuidanceState(), p, 1.0)
+    res = law_ilos(LawInputs(-6.5, 0.0, 0.0, GuidanceState(), p, 1.0))
     assert res.state.y_int == pytest.approx(-0.5)
 
 
@@ -97,8 +98,10 @@ def test_alos_adapts_and_is_projected():
     assert st.beta_hat == pytest.approx(0.0110309, abs=1e-7)
     assert out.psi_d == pytest.approx(-math.pi / 4 - 0.0110309, abs=1e-7)
     # Projection onto [-1.2, 1.2] rad (anti-windup), both sides.
-    assert law_alos(100.0, 0.0, 0.0, GuidanceState(beta_hat=1.19), p, 10.0).beta == 1.2
-    assert law_alos(-100.0, 0.0, 0.0, GuidanceState(beta_hat=-1.19), p, 10.0).beta == -1.2
+    assert law_alos(LawInputs(100.0, 0.0, 0.0, GuidanceState(beta_hat=1.19), p,
+                              10.0)).beta == 1.2
+    assert law_alos(LawInputs(-100.0, 0.0, 0.0, GuidanceState(beta_hat=-1.19), p,
+                              10.0)).beta == -1.2
 
 
 @pytest.mark.parametrize('name', ['ilos', 'alos'])

@@ -6,15 +6,22 @@ cross-track error y_e is positive when the ship is to starboard of the path (eq.
 
 Every law is one pure function with the same signature (:data:`LawFunction`)::
 
-    law(y_e, gamma_p, beta_c, state, params, dt) -> LawResult(chi_d, beta, theta, state)
+    law(inputs: LawInputs) -> LawResult(chi_d, beta, theta, state)
 
-    y_e      cross-track error, eq. (6) [m]
-    gamma_p  path-tangential angle, eq. (2) [rad]
-    beta_c   crab angle from the chosen crab-angle source [rad] (laws that estimate their own
-             compensation ignore it)
-    state    GuidanceState before this evaluation (integral / adaptive / filter states)
-    params   GuidanceParams
-    dt       time since the previous evaluation [s] (0 on the first one)
+    inputs.y_e      cross-track error, eq. (6) [m]
+    inputs.gamma_p  path-tangential angle, eq. (2) [rad]
+    inputs.beta_c   crab angle from the chosen crab-angle source [rad] (laws that estimate
+                    their own compensation ignore it)
+    inputs.state    GuidanceState before this evaluation (integral / adaptive / filter states)
+    inputs.params   GuidanceParams
+    inputs.dt       integration step since the previous evaluation [s] (0 on the first one
+                    and across a gap)
+    inputs.x, y     measured position, north and east [m]
+    inputs.psi      measured heading [rad]
+    inputs.u, v     measured surge and sway over ground [m/s]
+    inputs.r        measured yaw rate [rad/s]
+    inputs.chi      course over ground psi + atan2(v, u) [rad], not wrapped
+    inputs.U        speed over ground hypot(u, v) [m/s]
     chi_d    desired course [rad] (not wrapped)
     beta     crab-angle compensation the law applies [rad]: psi_d = wrap(chi_d - beta)
     theta    exponent of the vector field [-] (1 for the line-of-sight laws, NaN for Nelson's)
@@ -24,11 +31,15 @@ with the elementwise operations of :func:`ship_common.xp.ops` (numpy's ufuncs fo
 ``math`` for floats, which is faster on one value) and arithmetic masks instead of a
 Python ``if`` on values, so one code path serves the suite's single ship and a vectorised
 batch of ships.
-:data:`LAWS` maps ``guidance_law`` names to the functions; :func:`guidance` evaluates eq. (6),
-the crab-angle source and the chosen law in one step, and is what both the guidance node and
-the in-process runner call::
+:data:`LAWS` maps the built-in ``guidance_law`` names to the functions; laws of other
+packages come in through the entry-point group ``vf_guidance.laws`` (:mod:`vf_guidance.plugins`)
+and :func:`law_function` finds either. :func:`guidance` evaluates eq. (6), the crab-angle
+source and the chosen law in one step, and is what both the guidance node and the in-process
+runners call::
 
-    output, state = guidance(x, y, u, v, x_p, y_p, gamma_p, state, params, dt)
+    output, state = guidance(x, y, u, v, x_p, y_p, gamma_p, state, params, dt, psi, r)
+
+(psi and r default to NaN, and so then does chi: a caller without a heading gives a law none.)
 
 The laws (psi_d = chi_d - beta):
 
@@ -80,8 +91,9 @@ from typing import Any, Callable, NamedTuple
 import numpy as np
 
 from ship_common.angles import wrap_to_pi
-from ship_common.params import ParameterError, param, validate_fields
+from ship_common.params import OpenChoices, ParameterError, param, validate_fields
 from ship_common.xp import new_tuple, ops
+from vf_guidance import plugins
 
 #: The guidance laws, by ``guidance_law`` name (the first is the default).
 LAW_NAMES = ('vector_field', 'los', 'ilos', 'alos', 'nelson')
@@ -109,7 +121,10 @@ class GuidanceParams:
     """Parameters of the guidance core; defaults are the paper's (section 6)."""
 
     guidance_law: str = param('vector_field', "Guidance law: the paper's time-varying vector "
-                              'field (eqs. 13, 43) or a baseline', choices=LAW_NAMES)
+                              'field (eqs. 13, 43), a baseline, or a law a package registers '
+                              '(entry points vf_guidance.laws)',
+                              choices=OpenChoices(LAW_NAMES, plugins.plugin_law_names,
+                                                  plugins.refusal))
     delta: float = param(6.5, 'Look-ahead distance Delta of eq. (13), LOS, ILOS and ALOS '
                          '(paper: 2 Lpp)', 'm', 0.0, 1e4, low_open=True)
     theta_0: float = param(1.0, 'vector_field: theta(t, 0) of the exponent theta(t, y_e) = '
@@ -265,37 +280,60 @@ class LawResult(NamedTuple):
     state: GuidanceState   #: state after this evaluation
 
 
-LawFunction = Callable[[Value, Value, Value, GuidanceState, GuidanceParams, Value], LawResult]
+class LawInputs(NamedTuple):
+    """
+    What a law is given: the path quantities, its state and parameters, the measured motion.
+
+    Floats for one ship, arrays of shape (N,) for a batch (JAX arrays in the compiled fleet):
+    a law written with :func:`ship_common.xp.ops` of its inputs serves all three. The first
+    six fields are what the built-in laws use; the measured state is there for the others
+    (a speed-dependent lookahead, a yaw-rate term). NaN where the caller has no heading.
+    """
+
+    y_e: Value              #: cross-track error, eq. (6) [m]
+    gamma_p: Value          #: path-tangential angle, eq. (2) [rad]
+    beta_c: Value           #: crab angle of the chosen crab-angle source [rad]
+    state: GuidanceState    #: the law's state before this evaluation
+    params: GuidanceParams  #: the guidance's parameters
+    dt: Value               #: integration step [s] (0 on the first evaluation, across a gap)
+    x: Value = math.nan     #: measured position north [m]
+    y: Value = math.nan     #: measured position east [m]
+    psi: Value = math.nan   #: measured heading [rad]
+    u: Value = math.nan     #: measured surge over ground [m/s]
+    v: Value = math.nan     #: measured sway over ground [m/s], positive to starboard
+    r: Value = math.nan     #: measured yaw rate [rad/s]
+    chi: Value = math.nan   #: course over ground, psi + atan2(v, u) [rad], not wrapped
+    U: Value = math.nan     #: speed over ground, hypot(u, v) [m/s]
 
 
-def law_vector_field(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
-                     params: GuidanceParams, dt: Value) -> LawResult:
+LawFunction = Callable[[LawInputs], LawResult]
+
+
+def law_vector_field(inputs: LawInputs) -> LawResult:
     """
     Paper eq. (13) with crab compensation (43): chi_d = gamma_p - sgn(y_e) atan((|y_e|/D)^th).
 
     theta(t, y_e) = theta_0 + theta_gain |y_e| (the paper: 1 + 0.4 |y_e|); beta = beta_c.
     """
-    del dt
+    y_e, gamma_p, beta_c, state, params = inputs[:5]
     th = vector_field_theta(y_e, params.theta_0, params.theta_gain)
     return new_tuple(LawResult, (gamma_p - vector_field_angle(y_e, params.delta, th), beta_c,
                                  th, state))
 
 
-def law_los(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
-            params: GuidanceParams, dt: Value) -> LawResult:
+def law_los(inputs: LawInputs) -> LawResult:
     """
     Proportional line of sight: chi_d = gamma_p - atan(y_e / Delta), beta = beta_c.
 
     Fossen (2011), Handbook of Marine Craft Hydrodynamics and Motion Control, Wiley
     (lookahead-based LOS steering); the paper's eq. (13) with theta = 1.
     """
-    del dt
+    y_e, gamma_p, beta_c, state, params = inputs[:5]
     return LawResult(gamma_p - ops(y_e).atan(y_e / params.delta), beta_c, 1.0 + 0.0 * y_e,
                      state)
 
 
-def law_ilos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
-             params: GuidanceParams, dt: Value) -> LawResult:
+def law_ilos(inputs: LawInputs) -> LawResult:
     """
     Integral LOS (Borhaug, Pavlov and Pettersen 2008): psi_d = gamma_p - atan(Kp (y_e + k y_int)).
 
@@ -304,7 +342,7 @@ def law_ilos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     implied compensation beta = atan(Kp (y_e + kappa y_int)) - atan(y_e/Delta). beta_c is not
     used (the integral compensates the drift).
     """
-    del beta_c
+    y_e, gamma_p, _, state, params, dt = inputs[:6]
     xp = ops(y_e)
     d, kappa = params.delta, params.ilos_kappa
     y_int = state.y_int
@@ -314,8 +352,7 @@ def law_ilos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     return LawResult(gamma_p - los, beta, 1.0 + 0.0 * y_e, state._replace(y_int=y_int))
 
 
-def law_alos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
-             params: GuidanceParams, dt: Value) -> LawResult:
+def law_alos(inputs: LawInputs) -> LawResult:
     """
     Adaptive LOS (Fossen, Pettersen and Galeazzi 2015): psi_d = gamma_p - b_hat - atan(y_e/D).
 
@@ -323,7 +360,7 @@ def law_alos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
     projected onto [-alos_beta_max, alos_beta_max]; restarts from 0 on a leg switch. beta_c
     is not used (beta_hat estimates the crab angle).
     """
-    del beta_c
+    y_e, gamma_p, _, state, params, dt = inputs[:6]
     xp = ops(y_e)
     d, bmax = params.delta, params.alos_beta_max
     b = state.beta_hat + dt * params.alos_gamma * d * y_e / xp.sqrt(d * d + y_e * y_e)
@@ -332,15 +369,14 @@ def law_alos(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
                      state._replace(beta_hat=b))
 
 
-def law_nelson(y_e: Value, gamma_p: Value, beta_c: Value, state: GuidanceState,
-               params: GuidanceParams, dt: Value) -> LawResult:
+def law_nelson(inputs: LawInputs) -> LawResult:
     """
     Nelson et al. (2007) straight-line vector field: chi_d = gamma_p - chi_inf (2/pi) atan(k y_e).
 
     Nelson, Barber, McLain and Beard, IEEE Trans. Robotics 23(3), the straight-line course
     field (their sliding-mode course loop is replaced by the suite's autopilot); beta = beta_c.
     """
-    del dt
+    y_e, gamma_p, beta_c, state, params = inputs[:5]
     chi = params.nelson_chi_inf * (2.0 / math.pi) * ops(y_e).atan(params.nelson_k * y_e)
     return LawResult(gamma_p - chi, beta_c, math.nan + 0.0 * y_e, state)
 
@@ -353,6 +389,32 @@ LAWS: dict[str, LawFunction] = {
     'alos': law_alos,
     'nelson': law_nelson,
 }
+
+
+def law_function(name: str) -> LawFunction:
+    """
+    Return the law called ``name``: a built-in (:data:`LAWS`) or a plugin's.
+
+    :raises ParameterError: no such law, or a plugin of that name was refused (the reason,
+        naming its distribution: :mod:`vf_guidance.plugins`)
+    """
+    law = LAWS.get(name)
+    if law is None:
+        law = plugins.plugin_laws().get(name)
+    if law is None:
+        raise ParameterError('guidance_law', plugins.refusal(name) or 'no law %r (laws: %s)'
+                             % (name, ', '.join(law_names())))
+    return law
+
+
+def law_names() -> tuple[str, ...]:
+    """Return every law's name: the built-ins (:data:`LAW_NAMES`), then the plugins' sorted."""
+    return LAW_NAMES + plugins.plugin_law_names()
+
+
+def is_plugin_law(name: str) -> bool:
+    """Tell whether ``name`` is a law a plugin registered (not a built-in)."""
+    return name not in LAWS and name in plugins.plugin_laws()
 
 
 def crab_from_source(u: Value, v: Value, u_f: Value, v_f: Value, params: GuidanceParams,
@@ -389,8 +451,8 @@ class GuidanceOutput(NamedTuple):
 
 
 def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gamma_p: Value,
-             state: GuidanceState, params: GuidanceParams,
-             dt: Value) -> tuple[GuidanceOutput, GuidanceState]:
+             state: GuidanceState, params: GuidanceParams, dt: Value, psi: Value = math.nan,
+             r: Value = math.nan) -> tuple[GuidanceOutput, GuidanceState]:
     """
     Evaluate eq. (6), the crab-angle source and the chosen law; return output and new state.
 
@@ -404,6 +466,8 @@ def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gam
     :param state: the state returned by the previous call (or :func:`initial_guidance_state`)
     :param dt: time since the previous call [s], 0 on the first; the states integrate over
         :func:`integration_step` of it (frozen across a gap longer than max_integration_step)
+    :param psi: measured heading [rad] (NaN: none; the law then gets NaN for psi and chi)
+    :param r: measured yaw rate [rad/s] (NaN: none)
     """
     dt = integration_step(dt, params.max_integration_step)
     y_e = cross_track_error(x, y, x_p, y_p, gamma_p)
@@ -412,10 +476,11 @@ def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gam
         keep = 1.0 - (abs(wrap_to_pi(gamma_p - state.gamma_prev)) > params.leg_switch_angle)
         y_int, beta_hat = y_int * keep, beta_hat * keep
     beta_c, u_f, v_f = crab_from_source(u, v, state.u_f, state.v_f, params, dt)
-    res = LAWS[params.guidance_law](y_e, gamma_p, beta_c,
-                                    new_tuple(GuidanceState, (y_int, beta_hat, u_f, v_f, gamma_p)),
-                                    params,
-                                    dt)
+    law = LAWS.get(params.guidance_law) or law_function(params.guidance_law)
+    xp = ops(u)
+    res = law(new_tuple(LawInputs, (
+        y_e, gamma_p, beta_c, new_tuple(GuidanceState, (y_int, beta_hat, u_f, v_f, gamma_p)),
+        params, dt, x, y, psi, u, v, r, psi + xp.atan2(v, u), xp.hypot(u, v))))
     chi_d = wrap_to_pi(res.chi_d)
     out = new_tuple(GuidanceOutput, (y_e, res.theta, chi_d, res.beta,
                                      wrap_to_pi(chi_d - res.beta)))
@@ -423,7 +488,8 @@ def guidance(x: Value, y: Value, u: Value, v: Value, x_p: Value, y_p: Value, gam
 
 
 __all__ = ['CRAB_SOURCES', 'GuidanceOutput', 'GuidanceParams', 'GuidanceState', 'LAWS',
-           'LAW_NAMES', 'LawFunction', 'LawResult', 'check_theta', 'crab_angle',
+           'LAW_NAMES', 'LawFunction', 'LawInputs', 'LawResult', 'check_theta', 'crab_angle',
            'crab_from_source', 'cross_track_error', 'guidance', 'initial_guidance_state',
-           'integration_step', 'law_alos', 'law_ilos', 'law_los', 'law_nelson',
-           'law_vector_field', 'vector_field_angle', 'vector_field_theta']
+           'integration_step', 'is_plugin_law', 'law_alos', 'law_function', 'law_ilos',
+           'law_los', 'law_names', 'law_nelson', 'law_vector_field', 'vector_field_angle',
+           'vector_field_theta']

@@ -215,7 +215,7 @@ class GuidanceNode(ManagedNode):
             return
         dt = 0.0 if self.law_t is None else max(m.t - self.law_t, 0.0)
         out, law_state = guidance(m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p,
-                                  self.law_state, self.params.value, dt)
+                                  self.law_state, self.params.value, dt, m.psi, m.r)
         psi_d = heading_to_topic(out.psi_d)
         if not (math.isfinite(out.y_e) and math.isfinite(psi_d)):
             self._drop('result of the law: y_e = %r, psi_d = %r' % (out.y_e, psi_d))
