@@ -27,7 +27,8 @@ def test_there_are_the_four_scenarios():
 def test_scenario_values_equal_code_defaults(path):
     cfg = load_config(path)
     name = os.path.basename(path)[:-5]
-    allowed = CHOICES | DEPARTURES.get(name, set())
+    # The suite's own departures in a sea (suite_config.SEA_DEFAULTS), listed by the config.
+    allowed = CHOICES | DEPARTURES.get(name, set()) | {k for _, k, _ in cfg.sea_defaults}
     for section in (cfg.mission, cfg.ship, cfg.waypoints, cfg.guidance, cfg.autopilot,
                     cfg.observer, cfg.checks):
         for f in dataclasses.fields(section):

@@ -57,7 +57,7 @@ vf_guidance:
     delta: 6.5                  # [m] Delta = 2 Lpp
     theta_0: 1.0                # theta(t, y_e) = theta_0 + theta_gain |y_e|  (paper: 1 + 0.4 |y_e|)
     theta_gain: 0.4             # [1/m]
-    crab_source: measured       # measured | filtered | none (eq. 43: atan2(v, u) over ground)
+    # crab_source: filtered over 3 s in this sea (ship_mission.suite_config.SEA_DEFAULTS)
 
 heading_autopilot:
   ros__parameters:
@@ -66,5 +66,6 @@ heading_autopilot:
     k_d: 0.4                    # paper
     eta: 1.0                    # [rad/s] paper
     lam: 0.1                    # [rad/s] paper lambda
-    phi: 1.0                    # [rad/s] tanh boundary layer
+    # In this sea the suite turns on the wave filter (notch at wave_peak_period, low-pass at
+    # 0.3 rad/s), phi 20 rad/s and crab_source filtered (3 s): ship_mission.suite_config.SEA_DEFAULTS.
     delta_max: 0.6108652381980153   # [rad] 35 deg

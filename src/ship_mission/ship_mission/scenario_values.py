@@ -35,4 +35,7 @@ def scenario_values(path: str) -> dict[str, str]:
             # The sensors and the sea the sim ran with, and the seed of their random numbers.
             'seed': repr(cfg.sensors.seed),
             'sensors': json.dumps(dataclasses.asdict(cfg.sensors), sort_keys=True),
-            'waves': json.dumps(dataclasses.asdict(cfg.waves), sort_keys=True)}
+            'waves': json.dumps(dataclasses.asdict(cfg.waves), sort_keys=True),
+            # What the sea turned on that the file did not set (suite_config.SEA_DEFAULTS).
+            'sea_defaults': json.dumps({'%s.%s' % (sec, k): v
+                                        for sec, k, v in cfg.sea_defaults}, sort_keys=True)}

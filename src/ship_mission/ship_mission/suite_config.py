@@ -7,6 +7,13 @@ says which parameter classes each section of a scenario configures: a key that n
 has is refused (a typo would otherwise run the default), and values are normalised to their
 parameter's type (``delta: 6`` -> 6.0) so that the nodes, whose parameters rclpy types
 strictly, get exactly what was checked here (:func:`write_params_file`).
+
+A scenario with first-order waves or sensor noise runs with the autopilot's wave filter and
+boundary layer and the guidance's crab-angle filter of :data:`SEA_DEFAULTS` (the notch at the
+sea's own peak period), each unless the scenario (or an override) sets that key itself: they
+are written into the scenario's values here, so the nodes, the in-process runners and the
+bag's scenario record (``SuiteConfig.sea_defaults``) all see them. Calm scenarios are
+untouched. The tuning behind them: docs/sensors_and_waves.md.
 """
 
 import dataclasses
@@ -42,6 +49,40 @@ SUITE_NODES = tuple(n.name for n in NODES)   # start order (ship_common.registry
 
 #: Parameters rclpy declares on every node itself; allowed in any node's section and in /**.
 ROS_BUILTIN = ('use_sim_time',)
+
+
+#: What a scenario with first-order waves or sensor noise runs with unless it sets the key:
+#: the notch (at ``wave_peak_period``, infinitely deep, zeta_d = 4) cascaded with a low-pass
+#: at 0.3 rad/s, a boundary layer phi = 20 rad/s, and the crab angle of eq. (43) from the
+#: velocity low-passed over 3 s (docs/sensors_and_waves.md, "The autopilot in a sea").
+SEA_DEFAULTS: dict[str, dict[str, Any]] = {
+    'heading_autopilot': {'wave_filter': 'notch_lowpass', 'wave_filter_depth': 0.0,
+                          'wave_filter_width': 4.0, 'wave_filter_cutoff': 0.3, 'phi': 20.0},
+    'vf_guidance': {'crab_source': 'filtered', 'crab_filter_tau': 3.0},
+}
+
+
+def sea_defaults(raw: dict[str, dict[str, Any]], sensors: SensorParams, waves: WaveParams
+                 ) -> dict[str, dict[str, Any]]:
+    """
+    Return {section: {key: value}} of :data:`SEA_DEFAULTS` a scenario runs with ({} when calm).
+
+    Only where the sea has first-order waves (yaw or sway) or the sensors are noisy, and only
+    the keys the scenario does not set (its section or ``/**``); ``wave_filter_period``
+    follows the sea's ``wave_peak_period``.
+    """
+    if not (sensors.sensor_noise or waves.wave_yaw_rms_deg > 0.0 or waves.wave_sway_rms > 0.0):
+        return {}
+    out: dict[str, dict[str, Any]] = {}
+    for section, values in SEA_DEFAULTS.items():
+        given = node_parameters(raw, section)
+        wanted = dict(values)
+        if section == 'heading_autopilot':
+            wanted['wave_filter_period'] = waves.wave_peak_period
+        new = {k: v for k, v in wanted.items() if k not in given}
+        if new:
+            out[section] = new
+    return out
 
 
 #: Why a run ended at a leg end passed off the path, when the waypoint is not known (a batch).
@@ -97,6 +138,8 @@ class SuiteConfig:
     checks: CheckParams = CheckParams()           #: and its feasibility check
     sensors: SensorParams = SensorParams()        #: the sim's sensors (ship_sim.sensors)
     waves: WaveParams = WaveParams()              #: the sim's sea state (ship_sim.waves)
+    #: the :data:`SEA_DEFAULTS` this scenario runs with, ((section, key, value), ...)
+    sea_defaults: tuple = ()
 
 
 def section_classes(section: str) -> tuple[type, ...]:
@@ -148,6 +191,10 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
     check_keys(raw, known_parameters(), path)
     raw = normalise(raw)
     ship_vals = node_parameters(raw, NODE_SHIP)
+    sea = sea_defaults(raw, from_mapping(SensorParams, ship_vals),
+                       from_mapping(WaveParams, ship_vals))
+    for section, values in sea.items():
+        raw[section] = {**raw.get(section, {}), **values}
     mission_vals = dict(node_parameters(raw, NODE_MISSION))
     if 'control_period' in ship_vals:
         mission_vals['control_period'] = ship_vals['control_period']
@@ -163,7 +210,8 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
         observer=from_mapping(ObserverParams, node_parameters(raw, NODE_WAYPOINTS)),
         checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)),
         sensors=from_mapping(SensorParams, ship_vals),
-        waves=from_mapping(WaveParams, ship_vals))
+        waves=from_mapping(WaveParams, ship_vals),
+        sea_defaults=tuple((sec, k, v) for sec, vals in sea.items() for k, v in vals.items()))
     try:    # the bounds that need the control period (the sim node checks the same)
         SeaModel(cfg.sensors, cfg.waves, seconds_to_ns(cfg.mission.control_period) * 1e-9)
     except ValueError as exc:
