@@ -92,7 +92,7 @@ class OpenChoices(Sequence[str]):
 
 
 def fixed_choices(choices: Sequence[str] | None) -> tuple[str, ...] | None:
-    """The choices that do not depend on what is installed (all of a plain tuple)."""
+    """Return the choices that do not depend on what is installed (all of a plain tuple)."""
     if isinstance(choices, OpenChoices):
         return choices.fixed
     return None if choices is None else tuple(choices)
