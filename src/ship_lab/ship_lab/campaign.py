@@ -47,6 +47,7 @@ import numpy as np
 from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError
+from ship_common.progress import Progress
 from ship_common.scenario import read_yaml, resolve_scenario, ScenarioError
 from ship_mission.metrics import compute_metrics, SCALAR_METRICS, scalar_metrics_batch
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
@@ -416,8 +417,8 @@ def _compiled_here() -> bool:
 
 
 def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
-              time_limit: float | None, engine: str = 'numpy'
-              ) -> tuple[list[dict[str, Any]], float]:
+              time_limit: float | None, engine: str = 'numpy',
+              progress_topic: str | None = None) -> tuple[list[dict[str, Any]], float]:
     """
     One Dask task: run these runs as one batch; return their rows and the CPU time [s].
 
@@ -427,21 +428,50 @@ def run_chunk(base: str, runs: list[tuple[int, dict[str, Any]]],
         and a worker without JAX runs the numpy fleet. Every row's KPIs are
         :func:`ship_mission.metrics.compute_metrics`' (the compiled fleet's through
         ``scalar_metrics_batch``, which also gives the heading loops).
+    :param progress_topic: the Dask event topic to which the runs ended so far are logged as
+        they end (:func:`_progress_reporter`; the compiled fleet reports at the chunk's end)
     """
     from ship_mission.closed_loop import run_batch
     from ship_mission.fleet import run_fleet
     cpu0 = time.process_time()
     cfgs = configs_for(base, [run for _, run in runs], time_limit)
+    report = _progress_reporter(progress_topic, runs)
     if any(c.sensors.active or c.waves.active for c in cfgs):
-        series = [run_batch(c) for c in cfgs]     # sensors and waves: one by one
+        series = []
+        for c in cfgs:                            # sensors and waves: one by one
+            series.append(run_batch(c))
+            if report is not None:
+                report(len(series))
     elif engine == 'compiled' and cfgs[0].autopilot.wave_filter == 'none' and _compiled_here():
         from ship_mission.compiled_fleet import run_fleet_compiled
         series = run_fleet_compiled(cfgs, RECORD)
         return _rows_batch(runs, cfgs, series), time.process_time() - cpu0
     else:
-        series = run_fleet(cfgs, RECORD)
+        series = run_fleet(cfgs, RECORD, on_end=report)
     rows = [_row(i, run, cfg, ts) for (i, run), cfg, ts in zip(runs, cfgs, series)]
     return rows, time.process_time() - cpu0
+
+
+def _progress_reporter(topic: str | None, runs: Sequence[tuple[int, dict[str, Any]]]
+                       ) -> Any:
+    """
+    Return a callback that logs a chunk's runs ended so far to the Dask event ``topic``.
+
+    The event is ``(first run number of the chunk, runs ended)``; None without a topic or
+    outside a Dask worker (a chunk run in-process).
+    """
+    if topic is None or not runs:
+        return None
+    try:
+        from distributed import get_worker
+        worker = get_worker()
+    except (ImportError, ValueError):
+        return None
+    first = int(runs[0][0])
+
+    def report(ended: int) -> None:
+        worker.log_event(topic, (first, int(ended)))
+    return report
 
 
 #: Axes whose values put runs in different batches (the fleet's per-run fields are the others).
@@ -541,40 +571,56 @@ def run_campaign(client: Any, base: str, runs: list[dict[str, Any]], opts: dict[
     control steps per second of the tasks' own CPU time (what one free core would give,
     whatever else the machine runs).
     """
-    from distributed import as_completed
+    import queue
+    import uuid
     workers = max(len(client.scheduler_info()['workers']), 1)
     chunks = plan_chunks(base, runs, opts['time_limit'], opts['chunk_size'], workers)
     engine, notice = pick_engine(opts.get('engine', 'auto'))
     if notice and progress:
         print(notice, file=sys.stderr)
+    bar = Progress('campaign', len(runs), enabled=progress)
+    # Runs ended per chunk (keyed by its first run), from the chunks' events as their runs
+    # end and, as the authority, from each finished chunk.
+    events: queue.Queue = queue.Queue()
+    topic = 'ship_lab-campaign-%s' % uuid.uuid4().hex if progress else None
+    if topic is not None:
+        client.subscribe_topic(topic, lambda event: events.put(event[1]))
     t0 = time.perf_counter()
-    futures = [client.submit(run_chunk, base, c, opts['time_limit'], engine, pure=False)
-               for c in chunks]
+    futures = {client.submit(run_chunk, base, c, opts['time_limit'], engine, topic,
+                             pure=False): c for c in chunks}
+    ended: dict[int, int] = {}
     rows: list[dict[str, Any]] = []
     cpu = 0.0
-    for fut in as_completed(futures):
-        chunk_rows, chunk_cpu = fut.result()
-        rows.extend(chunk_rows)
-        cpu += chunk_cpu
-        if progress:
-            _progress(len(rows), len(runs), time.perf_counter() - t0)
+    pending = set(futures)
+    try:
+        while pending:
+            try:        # every event that came, in order, before the chunks that finished
+                event = events.get(timeout=0.2)
+                while True:
+                    first, n = event
+                    ended[first] = max(ended.get(first, 0), n)
+                    bar.update(sum(ended.values()))
+                    event = events.get_nowait()
+            except queue.Empty:
+                pass
+            for fut in [f for f in pending if f.done()]:
+                pending.discard(fut)
+                chunk_rows, chunk_cpu = fut.result()
+                rows.extend(chunk_rows)
+                cpu += chunk_cpu
+                ended[futures[fut][0][0]] = len(chunk_rows)
+                bar.update(sum(ended.values()))
+    finally:
+        if topic is not None:
+            client.unsubscribe_topic(topic)
     wall = time.perf_counter() - t0
-    if progress:
-        sys.stderr.write('\n')
+    bar.close()
     rows.sort(key=lambda r: r['run'])
     steps = float(sum(r['samples'] for r in rows))
     return rows, {'engine': engine, 'wall_s': wall, 'runs': float(len(rows)), 'steps': steps,
                   'runs_per_s': len(rows) / wall, 'steps_per_s': steps / wall,
                   'tasks': float(len(chunks)), 'cpu_s': cpu, 'steps_per_cpu_s': steps / cpu,
                   'workers': float(workers)}
-
-
-def _progress(done: int, total: int, elapsed: float) -> None:
-    width = 30
-    fill = int(width * done / max(total, 1))
-    sys.stderr.write('\rcampaign: [%s%s] %d/%d runs, %.1f s' % (
-        '#' * fill, '.' * (width - fill), done, total, elapsed))
-    sys.stderr.flush()
 
 
 # --- outputs -------------------------------------------------------------------------------

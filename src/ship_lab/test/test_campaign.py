@@ -2,6 +2,7 @@
 
 import math
 import os
+import re
 import shutil
 import socket
 import subprocess
@@ -347,3 +348,21 @@ def test_the_compiled_and_the_numpy_fleet_give_the_same_rows():
                 assert abs(value - b[key]) <= 1e-9, key
             else:
                 assert value == b[key] or (value != value and b[key] != b[key]), key
+
+
+def test_a_campaign_reports_progress_per_run_not_per_chunk(tmp_path, capsys):
+    # 24 runs in calm water, started 0, 10, ..., 230 m behind the first waypoint at 5 m/s:
+    # each ends 2 s (two control steps) after the one before, so no two end on one step; in
+    # 3 chunks of 8 (dealt out in turn), on the numpy fleet.
+    base = tmp_path / 'every_end.yaml'
+    base.write_text(EVERY_END_BASE)
+    spec = tmp_path / 'progress.yaml'
+    spec.write_text('base: %s\ntime_limit: 75.0\nchunk_size: 8\naxes:\n  x0: [%s]\n'
+                    % (base, ', '.join('%.1f' % (-10.0 * i) for i in range(24))))
+    assert main([str(spec), '--out', str(tmp_path / 'out'), '--workers', '1',
+                 '--engine', 'numpy']) == 0
+    err = capsys.readouterr().err
+    counts = [int(m) for m in re.findall(r'campaign: (\d+)/24 runs', err)]
+    assert counts == sorted(counts) and counts[-1] == 24
+    assert len(set(counts)) >= 8, err
+    assert 'left' in err

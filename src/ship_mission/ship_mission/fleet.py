@@ -294,7 +294,8 @@ SCALAR_TAIL = 6
 
 def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
               time_limit: float | None = None,
-              scalar_tail: int = SCALAR_TAIL) -> list[TimeSeries]:
+              scalar_tail: int = SCALAR_TAIL,
+              on_end: Callable[[int], None] | None = None) -> list[TimeSeries]:
     """
     Run missions that share a :func:`batch_key` together; return their time series in order.
 
@@ -302,6 +303,7 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
     :param columns: the columns to record (a subset of :data:`ship_mission.time_series.COLUMNS`)
     :param time_limit: in place of the configurations' own (shared) time limit [s]
     :param scalar_tail: with this many runs or fewer left, go on one run at a time
+    :param on_end: called with the number of runs ended so far, whenever runs end (progress)
     :raises ValueError: for configurations that differ elsewhere, an unknown column, or
         sensors or waves on (run_batch models them)
     """
@@ -348,6 +350,8 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
                 assert cstate is not None
                 meta[i] = {'heading_loops': cstate.loops.loops,
                            'current_estimate_ned': (cstate.observer.v_n, cstate.observer.v_e)}
+                if on_end is not None:
+                    on_end(n - len(idx) + j + 1)
             break
         t = to_seconds(*split_ns(k * period_ns))   # as the nodes read their stamps
         dt_k = 0.0 if t_prev is None else t - t_prev
@@ -387,6 +391,8 @@ def run_fleet(cfgs: Sequence[SuiteConfig], columns: Sequence[str] = COLUMNS,
                            'current_estimate_ned': (float(checks.v_n[j]),
                                                     float(checks.v_e[j]))}
             keep = ~done
+            if on_end is not None:
+                on_end(n - int(keep.sum()))
             if not keep.any():
                 break
             x_next, cs = _take((x_next, cs), keep)
