@@ -7,7 +7,10 @@ step together (same plant variant, path type and law), cut into chunks, and each
 Dask task on a local cluster (one single-threaded worker process per core) or on an existing
 cluster (``--scheduler tcp://host:port``). Each run gives one row: its inputs, its outcome
 (:func:`classify`) and its KPIs (:func:`ship_mission.metrics.compute_metrics`), written as
-``runs.parquet``, with a failure map and KPI distributions per law (PNG).
+``runs.parquet``, with a failure map and KPI distributions per law (PNG), and ``report.html``:
+one self-contained page with what was run (the command, the spec, the base scenario), the
+outcome counts, the figures embedded and every run that did not complete on the path, with
+its reason kind and reason. Progress per run on stderr (``--quiet``: none).
 
 Outcomes, precisely (docs/campaigns.md), from the run's ``reason_kind`` (what ended it, as
 ``run_batch`` and the fleet record it) and, for runs that reached the time limit, its series:
@@ -711,6 +714,33 @@ def summary(rows: list[dict[str, Any]]) -> str:
     return '\n'.join(lines)
 
 
+def failed_rows(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Return the rows of the runs that did not complete on the path (every outcome but one)."""
+    return [r for r in rows if r['outcome'] != 'completed_on_path']
+
+
+def html_report(title: str, info: list, spec_text: str, rows: list[dict[str, Any]],
+                axes: Sequence[str], figures: Sequence[str]) -> str:
+    """Return the campaign's page: what was run, outcome counts, figures, every failed run."""
+    from ship_lab import report
+    present = [o for o in outcomes_of(rows) if any(r['outcome'] == o for r in rows)]
+    bad = failed_rows(rows)
+    parts = [
+        report.section('The spec', report.pre(spec_text)),
+        report.section('Outcomes: runs per law (every outcome; present here: %s)'
+                       % ', '.join(present), report.markdown(summary(rows))),
+        report.section('Figures', *(report.figure(p) for p in figures)),
+        report.section(
+            'Runs that did not complete on the path (%d of %d)' % (len(bad), len(rows)),
+            report.table(['run'] + list(axes) + ['outcome', 'reason kind', 'reason'],
+                         [[r['run']] + [r.get(a) for a in axes]
+                          + [r['outcome'], r['reason_kind'], r['reason'] or '']
+                          for r in bad]) if bad else report.paragraph(
+                'Every run completed on the path.')),
+    ]
+    return report.page(title, info, parts)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the command-line parser: campaign SPEC.yaml [--scheduler ADDRESS] [--out DIR]."""
     ap = argparse.ArgumentParser(prog='campaign', description=__doc__.splitlines()[1])
@@ -731,9 +761,13 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Command line: campaign SPEC.yaml [--scheduler ADDRESS] [--out DIR]."""
     import yaml
+    from ship_lab import report
     args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
     try:
         with open(args.spec, encoding='utf-8') as f:
+            spec_text = f.read()
+            f.seek(0)
             spec = read_yaml(f)     # as scenario files: 2e2 a number, a key twice refused
         base, runs, opts = expand_spec(spec)
         if not runs:
@@ -781,14 +815,23 @@ def main(argv: list[str] | None = None) -> int:
             cluster.close()
     os.makedirs(out, exist_ok=True)
     write_parquet(rows, os.path.join(out, 'runs.parquet'))
-    plot_failure_map(rows, os.path.join(out, 'failure_map.png'))
-    plot_kpis(rows, os.path.join(out, 'kpis_per_law.png'))
+    figures = [os.path.join(out, 'failure_map.png'), os.path.join(out, 'kpis_per_law.png')]
+    plot_failure_map(rows, figures[0])
+    plot_kpis(rows, figures[1])
+    axes = list(spec.get('axes') or {})
+    info = report.run_info('campaign', argv, spec=args.spec, base_scenario=base,
+                           runs=len(rows), axes=', '.join(axes) or 'none',
+                           engine='%s fleet' % engine, workers=workers,
+                           wall_time='%.1f s' % stats['wall_s'])
+    page = report.write(out, html_report('campaign: %s' % os.path.basename(args.spec), info,
+                                         spec_text, rows, axes, figures))
     print(summary(rows))
     print('campaign: %d runs, %d control steps in %.1f s on %d workers (%s fleet): '
           '%.1f runs/s, %.0f steps/s' % (stats['runs'], stats['steps'], stats['wall_s'],
                                          workers, engine, stats['runs_per_s'],
                                          stats['steps_per_s']))
     print('campaign: wrote %s (runs.parquet, failure_map.png, kpis_per_law.png)' % out)
+    print('campaign: wrote %s' % page)
     return 0
 
 

@@ -8,7 +8,17 @@ for each (scenario, law) with the law as an override of the scenario
 ``ship_sim.model_variant=consistent``, which ``--plant consistent`` is short for), prints the
 KPI table as Markdown and writes ``kpi.md``, ``kpi.csv``, ``kpi.json`` and, per scenario,
 ``<scenario>_trajectory.png`` and ``<scenario>_cte_rudder.png`` (the laws overlaid) into DIR
-(default ``out/compare-<time>``).
+(default ``out/compare-<time>``), and ``report.html``: all of it on one self-contained page
+(what was run, the tables, the outcome counts, every run that did not complete with its
+reason, the figures embedded). Progress per run on stderr (``--quiet``: none).
+
+``--seeds N`` runs every law on N seeds of each scenario whose seed changes anything (sensor
+noise, GNSS losses, waves: :attr:`ship_sim.sensors.SensorParams.random`,
+:attr:`ship_sim.waves.WaveParams.random`); a scenario without randomness gets one run per law
+and a notice on stderr (N copies would be the same run). Seeds mode writes ``seeds.md`` and
+``seeds.json`` (each KPI's mean with its 95 % interval, the paired tests) and, per seeded
+scenario, ``<scenario>_seeds.png`` (each KPI per law, one dot a seed, with its mean and
+interval).
 
 KPIs (:mod:`ship_mission.metrics`): outcome (what ended the run, from its ``reason_kind``:
 completed, off path, infeasible, time limit or diverged, with the sim time; the full reason,
@@ -36,13 +46,15 @@ import yaml
 from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError, spec_of
+from ship_common.progress import Progress
 from ship_common.scenario import ScenarioError
+from ship_lab import report
 from ship_lab.seed_stats import Interval, interval, LEVEL, pairwise
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import compute_metrics
 from ship_mission.suite_config import (load_config, NODE_AUTOPILOT, NODE_GUIDANCE, NODE_MISSION,
                                        NODE_SHIP, NODE_WAYPOINTS, SuiteConfig)
-from ship_mission.time_series import TimeSeries
+from ship_mission.time_series import REASON_KINDS, TimeSeries
 from ship_sim.esso_osaka import ShipParams
 from ship_sim.sensors import MAX_SEED
 from vf_guidance.guidance import LAW_NAMES
@@ -78,6 +90,7 @@ class Run:
     series: TimeSeries | None    #: None when only the KPIs were kept (``--seeds``)
     config: SuiteConfig
     kpis: dict[str, Any]
+    seeded: bool = False         #: one of the seeds of ``--seeds``
 
 
 def parse_set(items: list[str]) -> dict[str, dict[str, Any]]:
@@ -139,6 +152,11 @@ def run_one(scenario: str, law: str, overrides: dict[str, dict[str, Any]],
     return Run(cfg.name, law, ts, cfg, kpis)
 
 
+def has_randomness(cfg: SuiteConfig) -> bool:
+    """Return whether the seed changes a run of ``cfg`` (sensor noise, GNSS losses, waves)."""
+    return cfg.sensors.random or cfg.waves.random
+
+
 def outcome_label(ts: TimeSeries) -> str:
     """Short outcome of a run for the table: its reason kind and when, e.g. 'infeasible (70 s)'."""
     if ts.complete:
@@ -146,47 +164,58 @@ def outcome_label(ts: TimeSeries) -> str:
     return '%s (%.0f s)' % (ts.reason_kind.replace('_', ' '), ts.end_time)
 
 
+def _what(r: Run) -> str:
+    return '%s / %s%s' % (r.scenario, r.law, ' / seed %s' % r.kpis['seed'] if r.seeded else '')
+
+
 def reason_notes(runs: list[Run]) -> str:
     """Return one line per run that did not complete: what ended it, in full."""
-    return '\n'.join('%s / %s: %s' % (r.scenario, r.law, r.kpis['reason'] or r.kpis['outcome'])
+    return '\n'.join('%s: %s' % (_what(r), r.kpis['reason'] or r.kpis['outcome'])
                      for r in runs if r.kpis['reason_kind'] != 'completed')
 
 
-def _job(job: tuple[str, str, int | None], overrides: dict[str, dict[str, Any]],
-         keep_series: bool) -> tuple[Run | None, str, float]:
+def _job(job: tuple[str, str, int | None], overrides: dict[str, dict[str, Any]]
+         ) -> tuple[Run | None, str, float]:
     """Run one (scenario, law, seed); return (run or None, why not, wall time [s])."""
     t0 = time.perf_counter()
     try:
         run = run_one(*job[:2], overrides, job[2])
     except (ArithmeticError, ValueError) as exc:
         return None, str(exc), time.perf_counter() - t0
-    if not keep_series:       # --seeds draws no figures; the KPIs are what travels back
+    if job[2] is not None:    # seeded runs are drawn from their KPIs: those travel back
         run.series = None
+        run.seeded = True
     return run, '', time.perf_counter() - t0
 
 
 def _run_all(jobs: list[tuple[str, str, int | None]], overrides: dict[str, dict[str, Any]],
-             workers: int, keep_series: bool) -> Iterator[tuple[Run | None, str, float]]:
+             workers: int) -> Iterator[tuple[Run | None, str, float]]:
     """Run the jobs in order, in ``workers`` processes (1: in this one); yield their results."""
     if workers <= 1 or len(jobs) < 2:
         for job in jobs:
-            yield _job(job, overrides, keep_series)
+            yield _job(job, overrides)
         return
     from concurrent.futures import ProcessPoolExecutor
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        yield from pool.map(_job, jobs, [overrides] * len(jobs), [keep_series] * len(jobs))
+        yield from pool.map(_job, jobs, [overrides] * len(jobs))
 
 
 def _cell(v: Any, fmt: str) -> str:
     return 'n/a' if v is None else fmt % v
 
 
-def markdown_table(runs: list[Run]) -> str:
-    """Return the KPI table as Markdown, one row per (scenario, law)."""
-    head = ['scenario', 'law', 'outcome'] + [title for _, title, _ in KPIS]
+def seed_cell(r: Run) -> str:
+    """Return the seed of a run for the tables: '-' where the seed changes nothing."""
+    return str(r.kpis['seed']) if has_randomness(r.config) else '-'
+
+
+def markdown_table(runs: list[Run], seeds: bool = False) -> str:
+    """Return the KPI table as Markdown, one row per run (``seeds``: with a seed column)."""
+    head = ['scenario', 'law'] + (['seed'] if seeds else []) + ['outcome'] + [
+        title for _, title, _ in KPIS]
     lines = ['| ' + ' | '.join(head) + ' |', '|' + '---|' * len(head)]
     for r in runs:
-        cells = [r.scenario, r.law, r.kpis['outcome']]
+        cells = [r.scenario, r.law] + ([seed_cell(r)] if seeds else []) + [r.kpis['outcome']]
         cells += [_cell(r.kpis[key], fmt) for key, _, fmt in KPIS]
         lines.append('| ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines)
@@ -201,13 +230,13 @@ def missing_notes(runs: list[Run]) -> str:
 
 def write_outputs(runs: list[Run], out_dir: str, figures: bool = True) -> list[str]:
     """Write kpi.md, kpi.csv, kpi.json and (``figures``) the figures; return the paths."""
-    from ship_lab.plots import draw_comparison
+    from ship_lab.plots import draw_comparison, draw_seed_spread
     os.makedirs(out_dir, exist_ok=True)
     paths = []
     p = os.path.join(out_dir, 'kpi.md')
     with open(p, 'w', encoding='utf-8') as f:
         notes = '\n'.join(n for n in (reason_notes(runs), missing_notes(runs)) if n)
-        f.write(markdown_table(runs) + '\n' + ('\n' + notes + '\n' if notes else ''))
+        f.write(markdown_table(runs, seeds=True) + '\n' + ('\n' + notes + '\n' if notes else ''))
     paths.append(p)
     cols = (['scenario', 'law', 'seed', 'outcome', 'reason_kind', 'reason']
             + [key for key, _, _ in KPIS])
@@ -226,7 +255,12 @@ def write_outputs(runs: list[Run], out_dir: str, figures: bool = True) -> list[s
     for r in runs if figures else []:
         by_scenario.setdefault(r.scenario, []).append(r)
     for name, group in by_scenario.items():
-        paths += draw_comparison(group, out_dir, name, group[0].config.mission.title or name)
+        title = group[0].config.mission.title or name
+        if not any(r.seeded for r in group):
+            paths += draw_comparison(group, out_dir, name, title)
+        else:
+            paths.append(draw_seed_spread([r.kpis for r in group], SEED_PLOTS, out_dir, name,
+                                          title))
     return paths
 
 
@@ -234,6 +268,8 @@ def write_outputs(runs: list[Run], out_dir: str, figures: bool = True) -> list[s
 SEED_KPIS = ('cte_rms_after_approach_m', 'cte_max_after_approach_m', 'time_to_complete_s',
              'rudder_rate_mean_abs_deg_s', 'rudder_reversals_per_min',
              'rudder_saturated_share')
+#: (KPI, panel title) of the seeds figure: the KPIs of :data:`SEED_KPIS`.
+SEED_PLOTS = tuple((k, t) for k, t, _ in KPIS if k in SEED_KPIS)
 
 
 def _iv_cell(iv: Interval, fmt: str, n_seeds: int) -> str:
@@ -312,8 +348,11 @@ def build_parser() -> argparse.ArgumentParser:
     cli.add_plant(ap, PLANT_VARIANTS, default_text="each scenario's", aliases=('--variant',))
     cli.add_out(ap, 'the KPI tables and figures', default_text='out/compare-<time>')
     cli.add_seeds(ap, "every law on every scenario, and report each KPI's mean with a 95 %% "
-                  'interval and the significant differences between laws')
+                  'interval, the significant differences between laws and a figure of the '
+                  'spread over the seeds; a scenario without randomness (no sensor noise, '
+                  'GNSS losses or waves) is run once per law, with a notice')
     cli.add_workers(ap, 1, '1', note='the results do not depend on it', aliases=('--jobs',))
+    cli.add_quiet(ap, 'progress on stderr')
     return ap
 
 
@@ -321,6 +360,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``compare_laws``."""
     args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
     if args.seeds < 0 or args.seeds > MAX_SEEDS:
         print('compare_laws: --seeds must be between 1 and %d, got %d' % (MAX_SEEDS, args.seeds),
               file=sys.stderr)
@@ -345,54 +385,131 @@ def main(argv: list[str] | None = None) -> int:
     out = args.out or os.path.join('out', 'compare-%s' % time.strftime('%Y%m%d-%H%M%S'))
     runs: list[Run] = []
     failed = []
-    seeds_of: dict[str, list[int | None]] = {}
+    seeds_of: dict[str, list[int]] = {}       # the seeded scenarios' seeds
     for s in args.scenarios:
-        first = (args.first_seed if args.first_seed is not None
-                 else load_config(s, overrides).sensors.seed)
-        seeds_of[s] = list(range(first, first + args.seeds)) if args.seeds else [None]
+        cfg = load_config(s, overrides)
+        if not args.seeds:
+            continue
+        if not has_randomness(cfg):
+            print('compare_laws: %s has no randomness (no sensor noise, GNSS losses or waves): '
+                  'one run per law, not %d seeds' % (s, args.seeds), file=sys.stderr)
+            continue
+        first = args.first_seed if args.first_seed is not None else cfg.sensors.seed
+        seeds_of[s] = list(range(first, first + args.seeds))
     t_all = time.perf_counter()
-    jobs = [(s, law, seed) for s in args.scenarios for law in args.laws for seed in seeds_of[s]]
-    for (s, law, seed), (run, error, wall) in zip(jobs, _run_all(jobs, overrides, args.workers,
-                                                                 keep_series=not args.seeds)):
+    jobs = [(s, law, seed) for s in args.scenarios for law in args.laws
+            for seed in seeds_of.get(s, [None])]
+    bar = Progress('compare_laws', len(jobs), enabled=not args.quiet)
+    for (s, law, seed), (run, error, wall) in zip(jobs, _run_all(jobs, overrides, args.workers)):
         what = '%s / %s%s' % (s, law, '' if seed is None else ' / seed %d' % seed)
         if run is None:
-            failed.append('%s: %s' % (what, error))
+            failed.append((what, error))
             print('compare_laws: %s could not be computed: %s' % (what, error),
                   file=sys.stderr)
+            bar.advance()
             continue
         runs.append(run)
-        print('  %s: %s in %.1f s' % (what, run.kpis['outcome'], wall), file=sys.stderr)
+        bar.advance(what='%s: %s in %.1f s' % (what, run.kpis['outcome'], wall))
+    bar.close()
     if not runs:
         print('compare_laws: no run could be computed', file=sys.stderr)
         return 1
     if overrides:
         print('Overrides in every run: %s' % ', '.join(args.overrides))
-    if args.seeds:
-        text, summary = seed_summary(runs, seeds_of)
-        print(text)
+    seeded = [r for r in runs if r.seeded]
+    single = [r for r in runs if not r.seeded]
+    seed_text, summary = seed_summary(seeded, seeds_of) if seeded else ('', {})
+    if seeded:
+        print(seed_text)
         print('\n%d runs in %.0f s wall' % (len(runs), time.perf_counter() - t_all))
-        try:
-            os.makedirs(out, exist_ok=True)
-            for name, body in (('seeds.md', text + '\n'),
+    if single:
+        if seeded:
+            print()
+        print(markdown_table(single))
+        notes = '\n'.join(n for n in (reason_notes(single), missing_notes(single)) if n)
+        if notes:
+            print('\n' + notes)
+    try:
+        os.makedirs(out, exist_ok=True)
+        if seeded:
+            for name, body in (('seeds.md', seed_text + '\n'),
                                ('seeds.json', json.dumps(summary, indent=2))):
                 with open(os.path.join(out, name), 'w', encoding='utf-8') as f:
                     f.write(body)
                 print('written: %s' % os.path.join(out, name))
-        except OSError as exc:
-            print('compare_laws: cannot write output: %s' % exc, file=sys.stderr)
-            return 1
-    else:
-        print(markdown_table(runs))
-        notes = '\n'.join(n for n in (reason_notes(runs), missing_notes(runs)) if n)
-        if notes:
-            print('\n' + notes)
-    try:
-        for p in write_outputs(runs, out, figures=not args.seeds):
+        paths = write_outputs(runs, out)
+        for p in paths:
             print('written: %s' % p)
+        info = report.run_info(
+            'compare_laws', argv, scenarios=', '.join(args.scenarios), laws=', '.join(args.laws),
+            plant_variant=plant_text(args.plant, runs), seeds=seeds_text(args, seeds_of),
+            overrides=', '.join(args.overrides) or 'none', workers=args.workers,
+            runs=len(jobs), wall_time='%.1f s' % (time.perf_counter() - t_all))
+        print('written: %s' % report.write(out, html_report(
+            info, runs, seed_text, failed, [p for p in paths if p.endswith('.png')])))
     except OSError as exc:
         print('compare_laws: cannot write output: %s' % exc, file=sys.stderr)
         return 1
     return 1 if failed else 0
+
+
+def plant_text(plant: str | None, runs: list[Run]) -> str:
+    """Return the plant variant of the runs: the one asked for, or each scenario's."""
+    if plant:
+        return plant
+    return ', '.join(sorted({'%s: %s' % (r.scenario, r.config.ship.model_variant)
+                             for r in runs}))
+
+
+def seeds_text(args: argparse.Namespace, seeds_of: dict[str, list[int]]) -> str:
+    """Return which seeds ran: per seeded scenario, and the scenarios without randomness."""
+    if not args.seeds:
+        return "none asked for (each scenario's own seed)"
+    parts = ['%s: %d seeds, %d..%d' % (s, len(v), v[0], v[-1]) for s, v in seeds_of.items()]
+    plain = [s for s in args.scenarios if s not in seeds_of]
+    if plain:
+        parts.append('no randomness, one run per law: %s' % ', '.join(plain))
+    return '; '.join(parts)
+
+
+def outcome_counts(runs: list[Run]) -> tuple[list[str], list[list[Any]]]:
+    """Return (head, rows): per scenario and law, how many runs ended in each reason kind."""
+    kinds = list(REASON_KINDS) + sorted({r.kpis['reason_kind'] for r in runs}
+                                        - set(REASON_KINDS))
+    kinds = [k for k in kinds if any(r.kpis['reason_kind'] == k for r in runs)]
+    groups: dict[tuple[str, str], list[Run]] = {}
+    for r in runs:
+        groups.setdefault((r.scenario, r.law), []).append(r)
+    rows = [[s, law] + [sum(1 for r in g if r.kpis['reason_kind'] == k) for k in kinds]
+            for (s, law), g in groups.items()]
+    return ['scenario', 'law'] + kinds, rows
+
+
+def html_report(info: list, runs: list[Run], seed_text: str, failed: list[tuple[str, str]],
+                figures: list[str]) -> str:
+    """Return the study's page: what was run, the tables, the outcomes, the failures, figures."""
+    parts = []
+    if seed_text:
+        parts.append(report.section(
+            'KPIs over the seeds: mean [95 % interval], and the paired tests',
+            report.markdown(seed_text)))
+    head, rows = outcome_counts(runs)
+    parts.append(report.section('Outcomes: runs per reason kind', report.table(head, rows)))
+    bad = [r for r in runs if r.kpis['reason_kind'] != 'completed']
+    parts.append(report.section(
+        'Runs that did not complete (%d) and runs that could not be computed (%d)'
+        % (len(bad), len(failed)),
+        report.table(['run', 'seed', 'reason kind', 'reason'],
+                     [[r.scenario + ' / ' + r.law, seed_cell(r), r.kpis['reason_kind'],
+                       r.kpis['reason'] or r.kpis['outcome']] for r in bad]
+                     + [[what, '', 'not computed', error] for what, error in failed])
+        if bad or failed else report.paragraph('Every run completed.')))
+    missing = missing_notes(runs)
+    parts.append(report.section(
+        'Every run', report.markdown(markdown_table(runs, seeds=True)),
+        report.pre(missing) if missing else ''))
+    parts.append(report.section('Figures', *(report.figure(p) for p in figures)))
+    return report.page('compare_laws: guidance laws compared', info, parts)
 
 
 if __name__ == '__main__':

@@ -8,7 +8,10 @@ current (the ``no_current`` scenario's ship, autopilot and plant), the ship star
 ball the envelope fit defined below, checks the Property of theta (Definition and Property
 before eq. 32; :func:`vf_guidance.guidance.check_theta`) on the law's parameters, writes
 ``convergence.md`` / ``convergence.json`` and draws ``convergence_<law>.png`` (|y_e| on a log
-scale with the envelopes) into DIR (default ``out/convergence-<time>``).
+scale with the envelopes) into DIR (default ``out/convergence-<time>``), with ``report.html``:
+one self-contained page of what was run, the Property check, the tables, every case that
+could not be fitted or did not complete (with its reason) and the figures embedded. Progress
+per run on stderr (``--quiet``: none).
 
 The fit (e(t) = |y_e(t)|, e0 = e(0)):
 
@@ -41,7 +44,9 @@ import numpy as np
 from ship_common import cli
 from ship_common.interrupts import interruptible
 from ship_common.params import ParameterError, spec_of
+from ship_common.progress import Progress
 from ship_common.scenario import ScenarioError
+from ship_lab import report
 from ship_mission.closed_loop import run_batch
 from ship_mission.metrics import jsonable
 from ship_mission.suite_config import (load_config, NODE_GUIDANCE, NODE_MISSION, NODE_SHIP,
@@ -177,9 +182,14 @@ def _fmt(v: Any, f: str = '%.4f') -> str:
     return 'none' if v is None else f % v
 
 
-def analyse(laws: list[str], errors: list[float], variant: str | None = None
+def analyse(laws: list[str], errors: list[float], variant: str | None = None,
+            progress: Progress | None = None
             ) -> tuple[list[dict], list[dict], list[str], dict[str, list[Case]]]:
-    """Run and fit every case; return (case rows, ball rows, property lines, cases by law)."""
+    """
+    Run and fit every case; return (case rows, ball rows, property lines, cases by law).
+
+    Each case row also holds what ended its run (``reason_kind``, ``reason``).
+    """
     base = load_config('no_current')
     params, u = base.guidance, base.ship.desired_speed
     case_rows, ball_rows, props = [], [], []
@@ -188,11 +198,15 @@ def analyse(laws: list[str], errors: list[float], variant: str | None = None
         props.append('%s: %s' % (law, property_check(law, params, max(errors))))
         cases[law] = []
         for e0 in errors:
-            c = fit_case(law, run_case(law, e0, variant=variant))
+            ts = run_case(law, e0, variant=variant)
+            c = fit_case(law, ts)
             cases[law].append(c)
             row = {'law': law, 'y_e0_m': e0, 'window_end_s': c.t_w,
                    'max_ratio': c.max_ratio, 'lambda_k1': c.lam.get(1),
-                   'lambda_k2': c.lam.get(2)}
+                   'lambda_k2': c.lam.get(2), 'reason_kind': ts.reason_kind,
+                   'reason': ts.reason}
+            if progress is not None:
+                progress.advance(what='%s from %g m: %s' % (law, e0, ts.reason_kind))
             if law in STATELESS and c.t_w is not None:
                 w = c.t <= c.t_w
                 cs = nominal_rate(law, e0, u, params)
@@ -265,6 +279,26 @@ def draw(cases: dict[str, list[Case]], out_dir: str) -> list[str]:
     return paths
 
 
+def html_report(info: list, text: str, case_rows: list[dict], figures: list[str]) -> str:
+    """Return the study's page: what was run, the tables, the cases not fitted, the figures."""
+    bad = [r for r in case_rows if r['window_end_s'] is None or r['reason_kind'] != 'completed']
+    return report.page('convergence: the exponential bound, measured', info, [
+        report.section('Property of theta and the fitted rates', report.markdown(text)),
+        report.section(
+            'Outcomes: runs per reason kind',
+            report.table(['reason kind', 'runs'], [
+                [k, sum(1 for r in case_rows if r['reason_kind'] == k)]
+                for k in dict.fromkeys(r['reason_kind'] for r in case_rows)])),
+        report.section(
+            'Cases not fitted or not completed (%d of %d)' % (len(bad), len(case_rows)),
+            report.table(['law', 'y_e0 [m]', 'reason kind', 'reason', 'fit'], [
+                [r['law'], '%g' % r['y_e0_m'], r['reason_kind'], r['reason'],
+                 'no envelope: never stayed within %g %% of y_e0' % (100.0 * FLOOR)
+                 if r['window_end_s'] is None else 'fitted'] for r in bad])
+            if bad else report.paragraph('Every case completed and was fitted.')),
+        report.section('Figures', *(report.figure(p) for p in figures))])
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the command-line parser of ``convergence``."""
     ap = argparse.ArgumentParser(prog='convergence', description=__doc__.splitlines()[1])
@@ -274,8 +308,9 @@ def build_parser() -> argparse.ArgumentParser:
                     % ' '.join('%g' % e for e in ERRORS))
     cli.add_plant(ap, spec_of(ShipParams, 'model_variant').choices,
                   default_text="the no_current scenario's", aliases=('--variant',))
-    cli.add_out(ap, 'convergence.md, convergence.json and the figures',
+    cli.add_out(ap, 'convergence.md, convergence.json, the figures and report.html',
                 default_text='out/convergence-<time>')
+    cli.add_quiet(ap, 'progress on stderr')
     return ap
 
 
@@ -283,6 +318,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Command line of ``convergence``."""
     args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
     if not all(math.isfinite(e) and e > 0.0 for e in args.errors):
         print('convergence: --errors must be finite and > 0', file=sys.stderr)
         return 2
@@ -295,7 +331,10 @@ def main(argv: list[str] | None = None) -> int:
         print('convergence: --errors %g cannot be run: %s' % (e0, exc), file=sys.stderr)
         return 2
     out = args.out or os.path.join('out', 'convergence-%s' % time.strftime('%Y%m%d-%H%M%S'))
-    case_rows, ball_rows, props, cases = analyse(args.laws, errors, args.plant)
+    t0 = time.perf_counter()
+    bar = Progress('convergence', len(args.laws) * len(errors), enabled=not args.quiet)
+    case_rows, ball_rows, props, cases = analyse(args.laws, errors, args.plant, bar)
+    bar.close()
     text = tables(case_rows, ball_rows, props)
     print(text)
     unfit = [r for r in case_rows if r['window_end_s'] is None]
@@ -309,9 +348,17 @@ def main(argv: list[str] | None = None) -> int:
         with open(os.path.join(out, 'convergence.json'), 'w', encoding='utf-8') as f:
             json.dump(jsonable({'cases': case_rows, 'balls': ball_rows, 'property': props,
                                 'floor': FLOOR}), f, indent=2)
-        for p in draw(cases, out):
+        figures = draw(cases, out)
+        for p in figures:
             print('written: %s' % p)
         print('written: %s' % os.path.join(out, 'convergence.md'))
+        info = report.run_info(
+            'convergence', argv, laws=', '.join(args.laws),
+            initial_errors='%s m' % ', '.join('%g' % e for e in errors),
+            base_scenario='no_current (a %g m straight line, no current)' % LINE_LENGTH,
+            plant_variant=args.plant or load_config('no_current').ship.model_variant,
+            runs=len(case_rows), wall_time='%.1f s' % (time.perf_counter() - t0))
+        print('written: %s' % report.write(out, html_report(info, text, case_rows, figures)))
     except OSError as exc:
         print('convergence: cannot write output: %s' % exc, file=sys.stderr)
         return 1

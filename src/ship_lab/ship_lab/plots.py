@@ -65,6 +65,48 @@ def draw_comparison(runs: Sequence[Plotted], out_dir: str, name: str, title: str
     return paths
 
 
+def draw_seed_spread(kpis: Sequence[dict], panels: Sequence[tuple[str, str]], out_dir: str,
+                     name: str, title: str) -> str:
+    """
+    Draw the spread over the seeds: per KPI a panel, per law one dot a seed, mean and interval.
+
+    :param kpis: one dict per run with ``law`` and the KPIs (None: the run has none)
+    :param panels: (KPI key, panel title) in order
+    :returns: the PNG path (``<name>_seeds.png``)
+    """
+    from ship_lab.seed_stats import interval
+    os.makedirs(out_dir, exist_ok=True)
+    laws = list(dict.fromkeys(k['law'] for k in kpis))
+    cols = min(3, len(panels))
+    nrows = math.ceil(len(panels) / cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.4 * nrows + 0.6),
+                             squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    rng = np.random.default_rng(0)   # horizontal jitter only, the values are as measured
+    for ax, (key, label) in zip(axes.flat, panels):
+        for i, law in enumerate(laws):
+            vals = [k.get(key) for k in kpis if k['law'] == law]
+            v = np.array([x for x in vals if x is not None and math.isfinite(x)], float)
+            c = COLORS[i % len(COLORS)]
+            ax.scatter(i + rng.uniform(-0.12, 0.12, len(v)), v, s=14, alpha=0.6, color=c)
+            iv = interval(list(v))
+            if iv.mean is not None:
+                lo = iv.mean if iv.lo is None else iv.lo
+                hi = iv.mean if iv.hi is None else iv.hi
+                ax.errorbar([i + 0.3], [iv.mean], yerr=[[iv.mean - lo], [hi - iv.mean]],
+                            fmt='o', color='k', ms=4, capsize=4)
+            if len(v) < len(vals):
+                ax.annotate('%d n/a' % (len(vals) - len(v)), (i, 0.02),
+                            xycoords=('data', 'axes fraction'), fontsize=7, ha='center')
+        ax.set_xticks(range(len(laws)), laws, rotation=20, fontsize=8)
+        ax.set_xlim(-0.6, len(laws) - 0.4)
+        ax.set_title(label, fontsize=9)
+        ax.grid(True, alpha=0.3)
+    fig.suptitle('%s: one dot a seed; black: mean and 95 %% interval' % title, fontsize=10)
+    return _save(fig, out_dir, '%s_seeds.png' % name)
+
+
 def _fig5(series: Sequence[Plotted], out_dir: str,
           title: str = 'Fig. 5: path following with the time-varying vector field',
           name: str = 'fig5_trajectory.png') -> str:

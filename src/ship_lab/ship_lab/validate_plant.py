@@ -43,6 +43,7 @@ import numpy as np
 
 from ship_common import cli
 from ship_common.interrupts import interruptible
+from ship_common.progress import Progress
 from ship_sim.esso_osaka import ShipParams, ShipState
 from ship_sim.plants import make_plant
 
@@ -518,10 +519,12 @@ def draw(name: str, meas: Run, sims: dict[str, Run], length: float, out_dir: str
 
 
 def validate(paths: list[str], variants: list[str], model_length: float = MODEL_LENGTH,
-             base: ShipParams | None = None, out_dir: str | None = None, wind: str = 'none'
-             ) -> list[dict[str, Any]]:
+             base: ShipParams | None = None, out_dir: str | None = None, wind: str = 'none',
+             progress: Progress | None = None) -> list[dict[str, Any]]:
     """
     Read, scale and compare every record; raise RecordError on the first bad one.
+
+    :param progress: advanced by each (record, variant) simulated
 
     :param wind: ``measured`` drives the plants with each record's true wind, ``none`` without
         a wind force
@@ -544,6 +547,8 @@ def validate(paths: list[str], variants: list[str], model_length: float = MODEL_
                                                wind=wind == 'measured')
             res['wind'] = wind
             results.append(res)
+            if progress is not None:
+                progress.advance(what='%s, %s' % (rec.name, variant))
         if out_dir is not None and meas is not None:
             draw(rec.name, meas, sims, length, out_dir)
     return results
@@ -569,6 +574,7 @@ def build_parser() -> argparse.ArgumentParser:
                     'as published; 0.4 fits the speed loss in 35-deg turns)')
     cli.add_json(ap, 'the per-test results')
     cli.add_out(ap, 'the figures and validation.md', default_text='none written')
+    cli.add_quiet(ap, 'progress on stderr')
     return ap
 
 
@@ -593,12 +599,17 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return 2
     t0 = time.perf_counter()
+    variants = list(dict.fromkeys(args.plants))
+    bar = Progress('validate_plant', len(args.files) * len(variants), unit='simulations',
+                   enabled=not args.quiet)
     try:
-        results = validate(args.files, list(dict.fromkeys(args.plants)), args.model_length,
-                           base=base, out_dir=args.out, wind=args.wind)
+        results = validate(args.files, variants, args.model_length,
+                           base=base, out_dir=args.out, wind=args.wind, progress=bar)
     except RecordError as exc:
         print('validate_plant: %s' % exc, file=sys.stderr)
         return 2
+    finally:
+        bar.close()
     text = markdown_table(results)
     notes = missing_notes(results)
     print(text)

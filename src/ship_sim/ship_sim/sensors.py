@@ -110,6 +110,11 @@ class SensorParams:
         return (self.sensor_noise or self.sensor_delay > 0.0 or self.gnss_loss_probability > 0.0
                 or self.gnss_outage_rate > 0.0)
 
+    @property
+    def random(self) -> bool:
+        """True when the seed changes the measurements (noise, GNSS losses or outages)."""
+        return self.sensor_noise or self.gnss_loss_probability > 0.0 or self.gnss_outage_rate > 0.0
+
 
 class Motion(NamedTuple):
     """Pose in NED and velocity over ground in the body frame: true or measured."""

@@ -81,6 +81,12 @@ class WaveParams:
         return (self.wave_yaw_rms_deg > 0.0 or self.wave_sway_rms > 0.0
                 or self.drift_speed > 0.0 or self.drift_speed_std > 0.0)
 
+    @property
+    def random(self) -> bool:
+        """True when the seed changes the sea (waves or a fluctuating drift; a steady one not)."""
+        return (self.wave_yaw_rms_deg > 0.0 or self.wave_sway_rms > 0.0
+                or self.drift_speed_std > 0.0)
+
 
 def second_order_wave(sigma: float, w0: float, lam: float, dt: float
                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
