@@ -99,6 +99,10 @@ def draw_seed_spread(kpis: Sequence[dict], panels: Sequence[tuple[str, str]], ou
             if len(v) < len(vals):
                 ax.annotate('%d n/a' % (len(vals) - len(v)), (i, 0.02),
                             xycoords=('data', 'axes fraction'), fontsize=7, ha='center')
+        if not any(k.get(key) is not None for k in kpis):
+            ax.text(0.5, 0.5, 'no run has this KPI', transform=ax.transAxes, ha='center',
+                    va='center', fontsize=9, color='0.4')
+            ax.set_yticks([])
         ax.set_xticks(range(len(laws)), laws, rotation=20, fontsize=8)
         ax.set_xlim(-0.6, len(laws) - 0.4)
         ax.set_title(label, fontsize=9)

@@ -50,14 +50,18 @@ def _is_number(text: str) -> bool:
     return True
 
 
-def table(head: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
-    """Return an HTML table: ``head`` the column titles, each row its cells (escaped)."""
+def table(head: Sequence[str], rows: Iterable[Sequence[Any]], numbers: bool = True) -> str:
+    """
+    Return an HTML table: ``head`` the column titles, each row its cells (escaped).
+
+    :param numbers: right-align the cells that start with a number
+    """
     out = ['<table>', '<tr>' + ''.join('<th>%s</th>' % esc(h) for h in head) + '</tr>']
     for row in rows:
         cells = []
         for c in row:
             text = esc(c)
-            cls = ' class="num"' if text and _is_number(text) else ''
+            cls = ' class="num"' if numbers and text and _is_number(text) else ''
             cells.append('<td%s>%s</td>' % (cls, text))
         out.append('<tr>' + ''.join(cells) + '</tr>')
     out.append('</table>')
@@ -66,7 +70,7 @@ def table(head: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
 
 def key_values(items: Iterable[tuple[str, Any]]) -> str:
     """Return a two-column table of (what, value)."""
-    return table(('', ''), items).replace('<tr><th></th><th></th></tr>\n', '', 1)
+    return table(('', ''), items, numbers=False).replace('<tr><th></th><th></th></tr>\n', '', 1)
 
 
 def _cells(line: str) -> list[str]:
