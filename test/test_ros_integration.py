@@ -455,6 +455,8 @@ def test_a_protocol_client_receives_odom_from_live_view_as_the_bag_has_it(tmp_pa
             proc.kill()
             proc.communicate()
     assert proc.returncode == 0, (stdout, stderr)
+    # run_mission says where the live view listens, once it does.
+    assert 'run_mission: live view on ws://127.0.0.1:%d' % port in stdout, stdout
     assert proto == 'foxglove.sdk.v1'
     mcap_file = sorted(f for f in os.listdir(bag) if f.endswith('.mcap'))[0]
     with open(os.path.join(bag, mcap_file), 'rb') as f:

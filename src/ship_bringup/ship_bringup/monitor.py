@@ -27,6 +27,7 @@ rclpy's executor and whole messages, docs/benchmarks.md).
 """
 
 import json
+import math
 import time
 from typing import Any, Callable, NamedTuple
 
@@ -94,6 +95,12 @@ def parameter_text(p: Any) -> str:
               'double_array_value', 'string_array_value')
     n = max(len(getattr(v, a)) for a in arrays)
     return '%s = [%d values]' % (p.name, n)
+
+
+def progress_text(sim_time: float, leg: str, y_e: float) -> str:
+    """Return the progress line: sim time, leg, cross-track error ('-' until one is known)."""
+    ye = '%+7.2f' % y_e if math.isfinite(y_e) else '%7s' % '-'
+    return 't = %7.1f s   leg %-5s   y_e = %s m' % (sim_time, leg, ye)
 
 
 class Monitor:
@@ -246,8 +253,8 @@ class Monitor:
         return self.sim_time if self.halt_time is None else max(self.halt_time, self.sim_time)
 
     def progress_line(self) -> str:
-        """One line: sim time, leg, cross-track error."""
-        return 't = %7.1f s   leg %-5s   y_e = %+7.2f m' % (self.sim_time, self.leg, self.y_e)
+        """One line: sim time, leg, cross-track error (:func:`progress_text`)."""
+        return progress_text(self.sim_time, self.leg, self.y_e)
 
     def _call(self, srv_type: type, service: str, request: object, timeout: float,
               settled: Callable[[], Any] | None = None) -> Any:

@@ -151,6 +151,20 @@ def live_view_command(scenario_path: str, port: int, namespace: str = '') -> lis
 NAMESPACE_RE = re.compile(r'^/?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
 
 
+#: The live view's log line that says where it listens (ship_bringup.live_view).
+LIVE_ADDRESS = re.compile(r'Foxglove WebSocket server on (ws://[0-9.]+:\d+)')
+
+
+def live_address(log_path: str) -> str | None:
+    """Return the ws:// address the live view listens on, from its log (None: not yet)."""
+    try:
+        with open(log_path, encoding='utf-8', errors='replace') as f:
+            found = LIVE_ADDRESS.search(f.read())
+    except FileNotFoundError:
+        return None
+    return found.group(1) if found else None
+
+
 def namespace_arg(text: str) -> str:
     """Argparse type: a ROS namespace, returned as '/a/b' ('' or '/' for none)."""
     if text.strip('/') == '':
@@ -443,7 +457,8 @@ def main(argv: list[str] | None = None) -> int:
                  '' if args.discovery_range == 'LOCALHOST'
                  else ', discovery %s' % args.discovery_range, log_dir,
                  ', bag %s' % bag if bag else ''), flush=True)
-        status = supervise(monitor, children, guard, domain, args, segments)
+        status = supervise(monitor, children, guard, domain, args, segments,
+                           os.path.join(log_dir, 'live_view.log') if args.live else None)
     except Interrupted as exc:
         print('\nrun_mission: %s: stopping' % exc, file=sys.stderr)
         status = 130
@@ -552,9 +567,12 @@ def bag_tail_problem(bag: str, last_ns: int | None, control_period: float) -> st
 
 
 def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
-              args: argparse.Namespace, segments: set[str] | None = None) -> int:
+              args: argparse.Namespace, segments: set[str] | None = None,
+              live_log: str | None = None) -> int:
     """
     Wait for the graph, show progress, and decide how the mission ended.
+
+    With ``live_log`` (the live view's log), its ws:// address is printed once it listens.
 
     ``segments`` gets the children's Fast DDS shared-memory segments once the graph is up
     (:mod:`ship_bringup.dds_shm`: a child killed later leaves its own behind).
@@ -603,6 +621,14 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
             reason = publisher_fault(monitor.publisher_counts(), domain, args.namespace)
             if reason:
                 return stop(reason)
+        if live_log is not None:
+            address = live_address(live_log)
+            if address is not None:
+                live_log = None
+                if tty:
+                    print()
+                print('run_mission: live view on %s (Foxglove: Open connection, Foxglove '
+                      'WebSocket)' % address, flush=True)
         for change in monitor.changes[reported:]:
             if tty:
                 print()

@@ -139,3 +139,19 @@ def test_discovery_range_is_set_and_static_peers_pass_through(monkeypatch):
                                   .discovery_range)
     assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SUBNET'
     assert os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SUBNET'  # the caller's untouched
+
+
+def test_the_progress_line_shows_no_cross_track_error_until_one_is_known():
+    from ship_bringup.monitor import progress_text
+    assert progress_text(0.0, '-', float('nan')) == 't =     0.0 s   leg -       y_e =       - m'
+    assert progress_text(12.5, '1/2', -3.25) == 't =    12.5 s   leg 1/2     y_e =   -3.25 m'
+
+
+def test_the_live_views_address_is_read_from_its_log(tmp_path):
+    log = tmp_path / 'live_view.log'
+    assert run_mission.live_address(str(log)) is None           # not started yet
+    log.write_text('[INFO] [live_view]: starting\n')
+    assert run_mission.live_address(str(log)) is None           # not listening yet
+    log.write_text('[INFO] [1.5] [live_view]: Foxglove WebSocket server on '
+                   'ws://127.0.0.1:40123 (subprotocol foxglove.sdk.v1)\n')
+    assert run_mission.live_address(str(log)) == 'ws://127.0.0.1:40123'
