@@ -36,10 +36,12 @@ SEQUENCES = (list, tuple, array.array)
 class ParameterError(ValueError):
     """A parameter value was refused; ``name`` is the offending parameter."""
 
-    def __init__(self, name: str, reason: str) -> None:
-        super().__init__('%s: %s' % (name, reason))
+    def __init__(self, name: str, reason: str, where: str = '') -> None:
+        """``where``: the file and section the value came from, e.g. 'scenario F: ship_sim'."""
+        super().__init__('%s%s: %s' % ('%s.' % where if where else '', name, reason))
         self.name = name
         self.reason = reason
+        self.where = where
 
 
 @dataclass(frozen=True)

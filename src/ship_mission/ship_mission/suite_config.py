@@ -152,22 +152,31 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
     if 'control_period' in ship_vals:
         mission_vals['control_period'] = ship_vals['control_period']
     name = os.path.splitext(os.path.basename(path))[0]
+
+    def section(cls: type, node: str, values: dict[str, Any] | None = None) -> Any:
+        """The parameters of one section; a refused value names the file and the section."""
+        try:
+            return from_mapping(cls, node_parameters(raw, node) if values is None else values)
+        except ParameterError as exc:
+            raise ParameterError(exc.name, exc.reason,
+                                 'scenario %s: %s' % (path, node)) from None
     cfg = SuiteConfig(
         name=name, path=path,
-        mission=from_mapping(MissionParams, mission_vals),
-        ship=from_mapping(ShipParams, ship_vals),
-        waypoints=from_mapping(PathParams, node_parameters(raw, NODE_WAYPOINTS)),
-        guidance=from_mapping(GuidanceParams, node_parameters(raw, NODE_GUIDANCE)),
-        autopilot=from_mapping(AutopilotParams, node_parameters(raw, NODE_AUTOPILOT)),
+        mission=section(MissionParams, NODE_MISSION, mission_vals),
+        ship=section(ShipParams, NODE_SHIP, ship_vals),
+        waypoints=section(PathParams, NODE_WAYPOINTS),
+        guidance=section(GuidanceParams, NODE_GUIDANCE),
+        autopilot=section(AutopilotParams, NODE_AUTOPILOT),
         raw=raw,
-        observer=from_mapping(ObserverParams, node_parameters(raw, NODE_WAYPOINTS)),
-        checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)),
-        sensors=from_mapping(SensorParams, ship_vals),
-        waves=from_mapping(WaveParams, ship_vals))
+        observer=section(ObserverParams, NODE_WAYPOINTS),
+        checks=section(CheckParams, NODE_WAYPOINTS),
+        sensors=section(SensorParams, NODE_SHIP, ship_vals),
+        waves=section(WaveParams, NODE_SHIP, ship_vals))
     try:    # the bounds that need the control period (the sim node checks the same)
         SeaModel(cfg.sensors, cfg.waves, seconds_to_ns(cfg.mission.control_period) * 1e-9)
     except ValueError as exc:
-        raise ParameterError('sensor_delay', str(exc)) from None
+        raise ParameterError('sensor_delay', str(exc), 'scenario %s: %s' % (path, NODE_SHIP)
+                             ) from None
     return cfg
 
 

@@ -104,3 +104,14 @@ def test_an_unknown_key_is_refused_before_any_value_is_read(tmp_path):
         load_config(_scenario(tmp_path, text))
     with pytest.raises(ScenarioError, match="unknown section 'shipsim'"):
         load_config(_scenario(tmp_path, MINIMAL + 'shipsim:\n  ros__parameters: {x0: 1}\n'))
+
+
+def test_a_refused_value_names_the_file_and_the_section_as_an_unknown_key_does(tmp_path):
+    path = _scenario(tmp_path, MINIMAL + 'ship_sim:\n  ros__parameters:\n'
+                     '    current_speed: fast\n')
+    with pytest.raises(ParameterError) as info:
+        load_config(path)
+    assert str(info.value) == ('scenario %s: ship_sim.current_speed: must be a number, got '
+                               "'fast'" % path)
+    assert (info.value.name, info.value.where) == ('current_speed', 'scenario %s: ship_sim'
+                                                   % path)
