@@ -41,6 +41,14 @@ def tracked_files() -> list[str]:
     return [f for f in out.stdout.splitlines() if os.path.isfile(os.path.join(ROOT, f))]
 
 
+def test_every_shipped_scenario_is_in_the_table_of_scenarios():
+    folder = os.path.join(ROOT, 'config', 'scenarios')
+    shipped = {os.path.splitext(f)[0] for f in os.listdir(folder) if f.endswith('.yaml')}
+    with open(os.path.join(ROOT, 'docs', 'scenarios.md'), encoding='utf-8') as f:
+        listed = set(re.findall(r'^\| `([a-z0-9_]+)` \|', f.read(), re.M))
+    assert shipped - listed == set()
+
+
 def test_readme_is_short():
     with open(os.path.join(ROOT, 'README.md'), encoding='utf-8') as f:
         assert len(f.read().splitlines()) <= 150
