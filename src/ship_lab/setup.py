@@ -28,6 +28,7 @@ setup(
             'validate_plant = ship_lab.validate_plant:main',
             'plant_residuals = ship_lab.plant_residuals:main',
             'feasibility_sweep = ship_lab.feasibility_sweep:main',
+            'run_figures = ship_lab.run_figures:main',
         ],
     },
 )

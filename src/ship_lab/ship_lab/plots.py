@@ -35,8 +35,9 @@ class Plotted(Protocol):
 
 
 def _label(bs: Plotted) -> str:
+    """The run's short name in a legend: its label, else its scenario (the title is long)."""
     meta = bs.series.meta
-    return meta.get('label') or meta.get('title') or meta.get('scenario') or 'bag'
+    return meta.get('label') or meta.get('scenario') or meta.get('title') or 'bag'
 
 
 def draw_figures(series: Sequence[BagSeries], out_dir: str) -> list[str]:
@@ -142,9 +143,14 @@ def _fig5(series: Sequence[Plotted], out_dir: str,
             ax.annotate('', xy=(y0 + scale * math.sin(b), x0 + scale * math.cos(b)),
                         xytext=(y0, x0), arrowprops={'arrowstyle': '->', 'lw': 2.0,
                                                      'color': 'tab:cyan'})
-            ax.text(y0 + 2.0, x0 - 12.0, 'current %.2f m/s\ntoward %.0f deg'
-                    % (ship.current_speed, ship.current_direction_deg), fontsize=8,
-                    color='tab:cyan')
+            # The label at the arrow's tail, on the side away from the arrow.
+            ax.annotate('current %.2f m/s\ntoward %.0f deg'
+                        % (ship.current_speed, ship.current_direction_deg), (y0, x0),
+                        textcoords='offset points',
+                        xytext=(-10.0 * math.sin(b), -10.0 * math.cos(b)), fontsize=8,
+                        color='tab:cyan', ha='center' if abs(math.sin(b)) < 0.5
+                        else ('right' if math.sin(b) > 0 else 'left'),
+                        va='top' if math.cos(b) > -0.5 else 'bottom')
     ax.set_xlabel('East y [m]')
     ax.set_ylabel('North x [m]')
     ax.set_aspect('equal', adjustable='datalim')
