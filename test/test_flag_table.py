@@ -18,7 +18,7 @@ PARSERS = {name: parser for name, _, parser in FOUND}
 #: The command-line tools of the suite (console scripts that are not nodes).
 TOOLS = {'run_mission', 'send_waypoints', 'live_view', 'bag_recorder', 'play_bag',
          'analyze_bag', 'compare_laws', 'convergence', 'campaign', 'validate_plant',
-         'plant_residuals', 'feasibility_sweep', 'batch_run'}
+         'plant_residuals', 'feasibility_sweep', 'run_figures', 'batch_run'}
 
 
 def _options():
