@@ -281,7 +281,9 @@ def draw(cases: dict[str, list[Case]], out_dir: str) -> list[str]:
 
 def html_report(info: list, text: str, case_rows: list[dict], figures: list[str]) -> str:
     """Return the study's page: what was run, the tables, the cases not fitted, the figures."""
-    bad = [r for r in case_rows if r['window_end_s'] is None or r['reason_kind'] != 'completed']
+    # A case's run ends at its time limit by design (the line is long): not a failure.
+    bad = [r for r in case_rows if r['window_end_s'] is None
+           or r['reason_kind'] not in ('completed', 'time_limit')]
     return report.page('convergence: the exponential bound, measured', info, [
         report.section('Property of theta and the fitted rates', report.markdown(text)),
         report.section(
@@ -290,12 +292,14 @@ def html_report(info: list, text: str, case_rows: list[dict], figures: list[str]
                 [k, sum(1 for r in case_rows if r['reason_kind'] == k)]
                 for k in dict.fromkeys(r['reason_kind'] for r in case_rows)])),
         report.section(
-            'Cases not fitted or not completed (%d of %d)' % (len(bad), len(case_rows)),
+            'Cases not fitted, or ended before their time limit (%d of %d)'
+            % (len(bad), len(case_rows)),
             report.table(['law', 'y_e0 [m]', 'reason kind', 'reason', 'fit'], [
                 [r['law'], '%g' % r['y_e0_m'], r['reason_kind'], r['reason'],
                  'no envelope: never stayed within %g %% of y_e0' % (100.0 * FLOOR)
                  if r['window_end_s'] is None else 'fitted'] for r in bad])
-            if bad else report.paragraph('Every case completed and was fitted.')),
+            if bad else report.paragraph('Every case was fitted; each run ran to its time limit '
+                                         '(600 s + 8 s per m of y_e0) or completed.')),
         report.section('Figures', *(report.figure(p) for p in figures))])
 
 
