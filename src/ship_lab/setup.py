@@ -29,6 +29,7 @@ setup(
             'plant_residuals = ship_lab.plant_residuals:main',
             'feasibility_sweep = ship_lab.feasibility_sweep:main',
             'manoeuvring_report = ship_lab.manoeuvring_report:main',
+            'run_figures = ship_lab.run_figures:main',
         ],
     },
 )

@@ -98,7 +98,7 @@ def test_every_shared_option_is_marked_with_its_concept():
     made = [cli.add_scenario(ap), cli.add_scenarios(ap), cli.add_out(ap, 'x'),
             cli.add_json(ap, 'x'), cli.add_workers(ap, 1, '1'), cli.add_quiet(ap, 'x'),
             cli.add_plant(ap, ('a',)), cli.add_plants(ap, ('a',)), *cli.add_seeds(ap, 'x'),
-            cli.add_laws(ap, ('a',), ('a',))]
+            cli.add_laws(ap, ('a',), ('a',)), cli.add_ship(ap)]
     assert {a.option_strings[0]: a.concept for a in made} == cli.FLAGS
     assert list(cli.FLAGS.values()) == list(cli.CONCEPTS)
 

@@ -35,8 +35,9 @@ class Plotted(Protocol):
 
 
 def _label(bs: Plotted) -> str:
+    """The run's short name in a legend: its label, else its scenario (the title is long)."""
     meta = bs.series.meta
-    return meta.get('label') or meta.get('title') or meta.get('scenario') or 'bag'
+    return meta.get('label') or meta.get('scenario') or meta.get('title') or 'bag'
 
 
 def draw_figures(series: Sequence[BagSeries], out_dir: str) -> list[str]:
@@ -63,6 +64,52 @@ def draw_comparison(runs: Sequence[Plotted], out_dir: str, name: str, title: str
                      '%s_cte_rudder.png' % name)]
     plt.close('all')
     return paths
+
+
+def draw_seed_spread(kpis: Sequence[dict], panels: Sequence[tuple[str, str]], out_dir: str,
+                     name: str, title: str) -> str:
+    """
+    Draw the spread over the seeds: per KPI a panel, per law one dot a seed, mean and interval.
+
+    :param kpis: one dict per run with ``law`` and the KPIs (None: the run has none)
+    :param panels: (KPI key, panel title) in order
+    :returns: the PNG path (``<name>_seeds.png``)
+    """
+    from ship_lab.seed_stats import interval
+    os.makedirs(out_dir, exist_ok=True)
+    laws = list(dict.fromkeys(k['law'] for k in kpis))
+    cols = min(3, len(panels))
+    nrows = math.ceil(len(panels) / cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.4 * nrows + 0.6),
+                             squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    rng = np.random.default_rng(0)   # horizontal jitter only, the values are as measured
+    for ax, (key, label) in zip(axes.flat, panels):
+        for i, law in enumerate(laws):
+            vals = [k.get(key) for k in kpis if k['law'] == law]
+            v = np.array([x for x in vals if x is not None and math.isfinite(x)], float)
+            c = COLORS[i % len(COLORS)]
+            ax.scatter(i + rng.uniform(-0.12, 0.12, len(v)), v, s=14, alpha=0.6, color=c)
+            iv = interval(list(v))
+            if iv.mean is not None:
+                lo = iv.mean if iv.lo is None else iv.lo
+                hi = iv.mean if iv.hi is None else iv.hi
+                ax.errorbar([i + 0.3], [iv.mean], yerr=[[iv.mean - lo], [hi - iv.mean]],
+                            fmt='o', color='k', ms=4, capsize=4)
+            if len(v) < len(vals):
+                ax.annotate('%d n/a' % (len(vals) - len(v)), (i, 0.02),
+                            xycoords=('data', 'axes fraction'), fontsize=7, ha='center')
+        if not any(k.get(key) is not None for k in kpis):
+            ax.text(0.5, 0.5, 'no run has this KPI', transform=ax.transAxes, ha='center',
+                    va='center', fontsize=9, color='0.4')
+            ax.set_yticks([])
+        ax.set_xticks(range(len(laws)), laws, rotation=20, fontsize=8)
+        ax.set_xlim(-0.6, len(laws) - 0.4)
+        ax.set_title(label, fontsize=9)
+        ax.grid(True, alpha=0.3)
+    fig.suptitle('%s: one dot a seed; black: mean and 95 %% interval' % title, fontsize=10)
+    return _save(fig, out_dir, '%s_seeds.png' % name)
 
 
 def _fig5(series: Sequence[Plotted], out_dir: str,
@@ -96,9 +143,14 @@ def _fig5(series: Sequence[Plotted], out_dir: str,
             ax.annotate('', xy=(y0 + scale * math.sin(b), x0 + scale * math.cos(b)),
                         xytext=(y0, x0), arrowprops={'arrowstyle': '->', 'lw': 2.0,
                                                      'color': 'tab:cyan'})
-            ax.text(y0 + 2.0, x0 - 12.0, 'current %.2f m/s\ntoward %.0f deg'
-                    % (ship.current_speed, ship.current_direction_deg), fontsize=8,
-                    color='tab:cyan')
+            # The label at the arrow's tail, on the side away from the arrow.
+            ax.annotate('current %.2f m/s\ntoward %.0f deg'
+                        % (ship.current_speed, ship.current_direction_deg), (y0, x0),
+                        textcoords='offset points',
+                        xytext=(-10.0 * math.sin(b), -10.0 * math.cos(b)), fontsize=8,
+                        color='tab:cyan', ha='center' if abs(math.sin(b)) < 0.5
+                        else ('right' if math.sin(b) > 0 else 'left'),
+                        va='top' if math.cos(b) > -0.5 else 'bottom')
     ax.set_xlabel('East y [m]')
     ax.set_ylabel('North x [m]')
     ax.set_aspect('equal', adjustable='datalim')
