@@ -20,7 +20,7 @@ ROSDEP = {
     'rosbags': 'python3-rosbags', 'dask': 'python3-dask', 'distributed': 'python3-distributed',
     'pyarrow': 'python3-pyarrow', 'pytest': 'python3-pytest',
     'foxglove': 'python3-foxglove-sdk-pip', 'websockets': 'python3-websockets',
-    'jax': 'python3-jax-pip',
+    'jax': 'python3-jax-pip', 'pymap3d': 'python3-pymap3d-pip',
 }
 #: Modules that come with the ones declared (rclpy brings its own extensions).
 IMPLIED = {'rclpy'}

@@ -7,6 +7,7 @@
   <maintainer email="maintainers@vf-path-following.invalid">vf-path-following maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>python3-pymap3d-pip</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 

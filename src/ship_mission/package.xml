@@ -7,6 +7,7 @@
   <maintainer email="maintainers@vf-path-following.invalid">vf-path-following maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>ship_navsat</exec_depend>
   <exec_depend>heading_autopilot</exec_depend>
   <exec_depend>ship_common</exec_depend>
   <exec_depend>ship_sim</exec_depend>

@@ -16,12 +16,14 @@ from typing import Any
 
 from heading_autopilot.settings import AutopilotNodeSettings
 from heading_autopilot.smc import AutopilotParams
+from ship_common.geodesy import DATUM_KEYS, Datum, GEODETIC_WAYPOINTS_KEY, waypoints_to_ned
 from ship_common.node_settings import LifecycleSettings
 from ship_common.params import coerce, from_mapping, param, ParameterError, validate_fields
 from ship_common.registry import NODES
 from ship_common.scenario import (check_keys, load_scenario, node_parameters, resolve_scenario,
-                                  SHARED_KEY, write_scenario)
+                                  ScenarioError, SHARED_KEY, write_scenario)
 from ship_common.timeutil import seconds_to_ns
+from ship_navsat.settings import NavsatSettings
 from ship_sim.esso_osaka import ShipParams
 from ship_sim.sensors import SeaModel, SensorParams
 from ship_sim.settings import SimNodeSettings
@@ -38,6 +40,7 @@ NODE_WAYPOINTS = 'waypoint_manager'
 NODE_GUIDANCE = 'vf_guidance'
 NODE_AUTOPILOT = 'heading_autopilot'
 NODE_MISSION = 'mission'
+NODE_NAVSAT = 'navsat_adapter'    #: started only when the sim publishes GNSS (publish_fix)
 SUITE_NODES = tuple(n.name for n in NODES)   # start order (ship_common.registry)
 
 #: Parameters rclpy declares on every node itself; allowed in any node's section and in /**.
@@ -73,12 +76,18 @@ class MissionParams:
 #: settings live beside the cores (``*.settings``), so loading a scenario imports no rclpy.
 SECTION_CLASSES: dict[str, tuple[type, ...]] = {
     NODE_MISSION: (MissionParams,),
-    NODE_SHIP: (ShipParams, SimNodeSettings, SensorParams, WaveParams, LifecycleSettings),
+    NODE_SHIP: (ShipParams, SimNodeSettings, SensorParams, WaveParams, Datum,
+                LifecycleSettings),
     NODE_WAYPOINTS: (PathParams, WaypointNodeSettings, ObserverParams, CheckParams,
                      LifecycleSettings),
     NODE_GUIDANCE: (GuidanceParams, GuidanceNodeSettings, LifecycleSettings),
     NODE_AUTOPILOT: (AutopilotParams, AutopilotNodeSettings, LifecycleSettings),
+    NODE_NAVSAT: (Datum, NavsatSettings),
 }
+
+#: Keys read when the scenario is loaded and turned into node parameters there: no node
+#: declares them (:func:`resolve_geodetic`).
+LOAD_TIME_KEYS: dict[str, set[str]] = {NODE_WAYPOINTS: {GEODETIC_WAYPOINTS_KEY}}
 
 
 @dataclass(frozen=True)
@@ -97,6 +106,7 @@ class SuiteConfig:
     checks: CheckParams = CheckParams()           #: and its feasibility check
     sensors: SensorParams = SensorParams()        #: the sim's sensors (ship_sim.sensors)
     waves: WaveParams = WaveParams()              #: the sim's sea state (ship_sim.waves)
+    datum: Datum | None = None                    #: origin of map, when the scenario gives one
 
 
 def section_classes(section: str) -> tuple[type, ...]:
@@ -115,9 +125,54 @@ def section_defaults(section: str) -> dict[str, Any]:
 def known_parameters() -> dict[str, set[str]]:
     """Return {section: names it may hold} for :func:`ship_common.scenario.check_keys`."""
     known = {s: set(section_defaults(s)) for s in SECTION_CLASSES}
-    for s in SUITE_NODES:
+    for s in SUITE_NODES + (NODE_NAVSAT,):
         known[s] |= set(ROS_BUILTIN)
     return known
+
+
+def resolve_geodetic(raw: dict[str, dict[str, Any]], path: str) -> Datum | None:
+    """
+    Check the datum and turn ``waypoints_geodetic`` into ``waypoints_ned`` (in ``raw``).
+
+    The one place where a scenario's latitudes and longitudes become metres, so that the nodes
+    and the in-process runner get the same NED points. The datum lives in the shared ``/**``
+    section (every node that reads it sees one origin); ``datum_lat_deg`` and
+    ``datum_lon_deg`` are given both or neither. ``waypoints_geodetic`` needs the datum and
+    excludes ``waypoints_ned``; the sim's ``publish_fix`` needs the datum. Returns the datum,
+    or None when the scenario gives none.
+
+    :raises ScenarioError: a datum key outside ``/**``
+    :raises ParameterError: half a datum, a value out of range, both waypoint forms, a
+        geodetic route or a fix without a datum
+    """
+    for section, values in raw.items():
+        for key in DATUM_KEYS:
+            if section != SHARED_KEY and key in values:
+                raise ScenarioError('scenario %s: %s.%s: give the datum in the shared /** '
+                                    'section (one origin for every node)' % (path, section, key))
+    shared = raw.get(SHARED_KEY, {})
+    given = [k for k in DATUM_KEYS[:2] if k in shared]
+    if len(given) == 1:
+        raise ParameterError(DATUM_KEYS[1] if given[0] == DATUM_KEYS[0] else DATUM_KEYS[0],
+                             'missing: %s is given, the datum needs both latitude and '
+                             'longitude' % given[0])
+    datum = from_mapping(Datum, shared) if given else None
+    wp = raw.get(NODE_WAYPOINTS, {})
+    if GEODETIC_WAYPOINTS_KEY in wp:
+        if datum is None:
+            raise ParameterError(GEODETIC_WAYPOINTS_KEY, 'needs the datum (datum_lat_deg, '
+                                 'datum_lon_deg in the /** section)')
+        if 'waypoints_ned' in wp:
+            raise ParameterError(GEODETIC_WAYPOINTS_KEY, 'give waypoints_geodetic or '
+                                 'waypoints_ned, not both')
+        geo = wp.pop(GEODETIC_WAYPOINTS_KEY)
+        if not isinstance(geo, (list, tuple)):
+            raise ParameterError(GEODETIC_WAYPOINTS_KEY, 'must be a list [lat, lon, ...] [deg]')
+        wp['waypoints_ned'] = waypoints_to_ned(geo, datum)
+    if node_parameters(raw, NODE_SHIP).get('publish_fix') and datum is None:
+        raise ParameterError('publish_fix', 'needs the datum (datum_lat_deg, datum_lon_deg in '
+                             'the /** section): the fix is placed there')
+    return datum
 
 
 def normalise(raw: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -145,8 +200,12 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
     raw = load_scenario(path)
     for node, values in (overrides or {}).items():
         raw.setdefault(node, {}).update(values)
-    check_keys(raw, known_parameters(), path)
+    known = known_parameters()
+    for section, keys in LOAD_TIME_KEYS.items():
+        known[section] = known[section] | keys
+    check_keys(raw, known, path)
     raw = normalise(raw)
+    datum = resolve_geodetic(raw, path)
     ship_vals = node_parameters(raw, NODE_SHIP)
     mission_vals = dict(node_parameters(raw, NODE_MISSION))
     if 'control_period' in ship_vals:
@@ -163,7 +222,8 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
         observer=from_mapping(ObserverParams, node_parameters(raw, NODE_WAYPOINTS)),
         checks=from_mapping(CheckParams, node_parameters(raw, NODE_WAYPOINTS)),
         sensors=from_mapping(SensorParams, ship_vals),
-        waves=from_mapping(WaveParams, ship_vals))
+        waves=from_mapping(WaveParams, ship_vals),
+        datum=datum)
     try:    # the bounds that need the control period (the sim node checks the same)
         SeaModel(cfg.sensors, cfg.waves, seconds_to_ns(cfg.mission.control_period) * 1e-9)
     except ValueError as exc:
