@@ -268,3 +268,28 @@ def test_odom_timeout_is_judged_from_stamps_with_no_clock_and_from_a_clock_ahead
     _pair(odom, ref, 102_100_000_000)
     assert h.spin_until(lambda: len(heading) == 5)
     assert not h.node.stale and h.node.diag.message == 'guiding'
+
+
+def test_a_law_switch_at_run_time_is_bumpless_and_says_so(h):
+    # 2 m to starboard of a path north, no crab: vector field psi = -atan((2/6.5)^1.8), LOS
+    # psi = -atan(2/6.5) (NED). After the switch the first command is the vector field's,
+    # then the offset ramps out over change_ramp_time = 1 s (steps of 0.1 s: 10 % a step).
+    from diagnostic_msgs.msg import DiagnosticArray
+    diags = h.listen(DiagnosticArray, '/diagnostics')
+    odom, ref, heading, cte = _inputs(h)
+    assert h.node.set_parameters([Parameter('change_ramp_time', value=1.0),
+                                  Parameter('crab_source', value='none')])[0].successful
+    vf, los = -math.atan((2.0 / 6.5) ** 1.8), -math.atan(2.0 / 6.5)
+    want = [vf, vf, vf] + [los + (1.0 - 0.1 * k) * (vf - los) for k in range(1, 11)] + [los]
+    for k in range(len(want)):
+        if k == 2:
+            assert h.node.set_parameters([Parameter('guidance_law', value='los')])[0].successful
+        t_ns = (k + 1) * 100_000_000
+        odom.publish(fill_odometry(Odometry(), t_ns, 0.0, 2.0, 0.0, 0.41, 0.0, 0.0))
+        ref.publish(fill_path_reference(PoseStamped(), t_ns, 0.0, 0.0, 0.0))
+        assert h.spin_until(lambda: len(heading) > k)
+    # ENU yaw = pi/2 - psi (NED). The switch's own step has dt = 0 (the new law's first).
+    got = [0.5 * math.pi - m.data for m in heading]
+    assert got == pytest.approx(want, abs=1e-9)
+    assert h.spin_until(lambda: any('ramped from the old set-up over 1 s' in
+                                    d.get('law_change', '') for d in _diag_values(diags)))

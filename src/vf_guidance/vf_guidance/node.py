@@ -28,8 +28,12 @@ so; output resumes when good input returns.
 
 The law (``guidance_law``) and its parameters are ROS parameters (see
 :class:`vf_guidance.guidance.GuidanceParams`). The law's state (ILOS integral, ALOS estimate,
-crab-angle filter) lives here between evaluations; a run-time change of ``guidance_law`` or
-``crab_source`` restarts it from zero and says so on /diagnostics. Across a gap (a pause, a
+crab-angle filter) lives here between evaluations; a run-time change of ``guidance_law``
+restarts the new law's own state from zero (the crab-angle filter is kept unless
+``crab_source`` changed too). Any run-time change of these parameters is bumpless
+(:mod:`vf_guidance.transition`): the first heading command after it is the one the old set-up
+gives, and the difference to the new one ramps out over ``change_ramp_time``; /diagnostics
+says so (``law_change``, ``ramp_offset_deg``, ``ramp_remaining_s``). Across a gap (a pause, a
 stale period, an odometry outage: a step since the last evaluation longer than
 ``max_integration_step``) the state is frozen, not integrated over the gap (the gap rule of
 :mod:`vf_guidance.guidance`).
@@ -61,9 +65,9 @@ from ship_ros.ros_conversions import (float64_msg, heading_to_topic, Measurement
                                       path_reference_to_ned, PathPose,
                                       quaternion_normalised)
 from ship_common.stamp_guard import StampGuard
-from vf_guidance.guidance import (check_theta, guidance, GuidanceParams,
-                                  initial_guidance_state)
+from vf_guidance.guidance import check_theta, GuidanceParams, initial_guidance_state
 from vf_guidance.settings import GuidanceNodeSettings
+from vf_guidance.transition import Before, bumpless_guidance, NO_TRANSITION
 
 
 class GuidanceNode(ManagedNode):
@@ -85,6 +89,9 @@ class GuidanceNode(ManagedNode):
                                    check=lambda p: check_theta(p.theta()))
         self.law_state = initial_guidance_state()
         self.law_t: float | None = None   # stamp of the last evaluation [s]
+        self.last_params = self.params.value   # the parameters of the last evaluation
+        self.before: Before | None = None      # their set-up, once they changed since
+        self.ramp = NO_TRANSITION              # the heading ramp after a change
         self.pairs: StampPairer[Measurement, PathPose] = StampPairer(keep=50)
         self.clock = DataClock()      # .stamp: the newest accepted odometry stamp [s]
         self.dropped = 0
@@ -148,15 +155,24 @@ class GuidanceNode(ManagedNode):
         self.diag.publish()
 
     def on_params(self, new: GuidanceParams) -> None:
-        """Restart the law's state when the law or the crab-angle source changed."""
+        """Take a run-time change bumplessly: keep the old set-up for the next evaluation."""
+        if self.law_t is not None and self.before is None:
+            self.before = Before(self.last_params, self.law_state)
         active = (new.guidance_law, new.crab_source)
-        if active == self.active_law:
-            return
-        what = 'guidance law %s -> %s, crab source %s -> %s: state reset' % (
-            self.active_law[0], active[0], self.active_law[1], active[1])
-        self.active_law = active
-        self.law_state = initial_guidance_state()
-        self.law_t = None
+        old_law, old_crab = self.active_law
+        if active != self.active_law:
+            fresh = initial_guidance_state()
+            if new.crab_source == old_crab:
+                s = self.law_state
+                fresh = fresh._replace(u_f=s.u_f, v_f=s.v_f, gamma_prev=s.gamma_prev)
+            self.law_state = fresh
+            self.law_t = None      # the new law's states start with a step of 0
+            self.active_law = active
+        what = 'guidance law %s -> %s, crab source %s -> %s' % (
+            old_law, active[0], old_crab, active[1])
+        if self.before is not None:
+            what += ': heading command ramped from the old set-up over %g s' % (
+                self.settings.value.change_ramp_time)
         self.get_logger().info(what)
         self.diag.set(OK, what, guidance_law=new.guidance_law, law_change=what)
         self.diag.publish()
@@ -214,13 +230,18 @@ class GuidanceNode(ManagedNode):
         if self.paused or not self.active or self._is_stale(m.t):
             return
         dt = 0.0 if self.law_t is None else max(m.t - self.law_t, 0.0)
-        out, law_state = guidance(m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p,
-                                  self.law_state, self.params.value, dt)
+        params = self.params.value
+        out, law_state, ramp = bumpless_guidance(
+            m.x, m.y, m.u, m.v, ref.x_p, ref.y_p, ref.gamma_p, self.law_state, params, dt,
+            self.ramp, self.settings.value.change_ramp_time, self.before)
         psi_d = heading_to_topic(out.psi_d)
         if not (math.isfinite(out.y_e) and math.isfinite(psi_d)):
             self._drop('result of the law: y_e = %r, psi_d = %r' % (out.y_e, psi_d))
             return
-        self.law_state, self.law_t = law_state, m.t
+        if self.before is not None:
+            self.diag.set(OK, self.diag.message, ramp_offset_deg=math.degrees(ramp.offset))
+        self.law_state, self.law_t, self.ramp = law_state, m.t, ramp
+        self.last_params, self.before = params, None
         self.pub_cte.publish(float64_msg(out.y_e))
         self.pub_heading.publish(float64_msg(psi_d))
         if self.stale:
@@ -229,7 +250,8 @@ class GuidanceNode(ManagedNode):
         self.diag.set(OK, 'guiding', guidance_law=self.params.value.guidance_law,
                       y_e_m=out.y_e, theta=out.theta if math.isfinite(out.theta) else 'n/a',
                       beta_rad=out.beta, chi_d_rad=out.chi_d,
-                      psi_d_rad=out.psi_d, dropped_messages=self.dropped)
+                      psi_d_rad=out.psi_d, dropped_messages=self.dropped,
+                      ramp_remaining_s=ramp.remaining)
 
     def _now(self) -> float:
         return self.clock.now(self.get_clock().now().nanoseconds * 1e-9)

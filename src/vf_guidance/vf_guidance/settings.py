@@ -18,6 +18,10 @@ class GuidanceNodeSettings:
                             'ahead, or going backwards, is dropped', 's', 0.0, 3600.0,
                             low_open=True)
     odom_reliability: str = reliability_param()
+    change_ramp_time: float = param(
+        10.0, 'A run-time change of the law or its parameters ramps the heading command from '
+        "the old set-up's to the new one's over this sim time (vf_guidance.transition; 0: at "
+        'once, a step)', 's', 0.0, 3600.0)
 
     def __post_init__(self) -> None:
         """Validate every field."""
