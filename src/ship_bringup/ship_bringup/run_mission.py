@@ -40,11 +40,11 @@ from ship_common import cli, domains
 from ship_common.interrupts import interruptible, note, signal_name, signal_seen
 from ship_common.params import ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
-from ship_common.scenario import ScenarioError
+from ship_common.scenario import node_parameters, ScenarioError
 from ship_common.timeutil import seconds_to_ns
 from ship_mission.scenario_values import scenario_values
-from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
-                                       write_params_file)
+from ship_mission.suite_config import (load_config, MissionParams, NODE_SHIP, SUITE_NODES,
+                                       time_limit_reason, write_params_file)
 from ship_sim.settings import SimNodeSettings
 
 
@@ -76,6 +76,12 @@ def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | Non
         for key, value in (sim_params or {}).items():
             cmd += ['-p', '%s:=%s' % (key, value)]
     return cmd
+
+
+def navsat_command(scenario_path: str, namespace: str = '') -> list[str]:
+    """Command line of the navsat_adapter (the scenario's datum in its ``/**`` section)."""
+    return ([processes.executable('ship_navsat', 'navsat_adapter'), '--ros-args',
+             '--params-file', scenario_path] + namespace_args(namespace))
 
 
 #: Managed start: the order of activation (the producer of time last).
@@ -409,6 +415,10 @@ def main(argv: list[str] | None = None) -> int:
         commands = [(node, node_command(node, params_file, sim_params, args.namespace,
                                         managed=not args.unmanaged, locked=args.locked))
                     for node in SUITE_NODES]
+        if node_parameters(cfg.raw, NODE_SHIP).get('publish_fix'):
+            # The sim publishes the GNSS, not /odom: the adapter makes /odom (the sim's gate
+            # waits for its /fix subscription).
+            commands.append(('navsat_adapter', navsat_command(params_file, args.namespace)))
         if bag:
             recorder = recorder_command(bag, cfg.path, args.mode == 'lockstep', args.namespace)
             commands.insert(0, ('bag_recorder', recorder))

@@ -68,6 +68,16 @@ TOPICS: tuple[TopicSpec, ...] = (
     TopicSpec('/speed_through_water', 'std_msgs/msg/Float64', 'ship_sim',
               'surge speed through the water u_r [m/s], as a log measures it', each_state=True,
               sensor=True),
+    TopicSpec('/fix', 'sensor_msgs/msg/NavSatFix', 'ship_sim',
+              'with publish_fix, instead of /odom: GNSS position (WGS 84) of the measured '
+              'state; navsat_adapter turns it into /odom at the datum', sensor=True,
+              recorded=False),
+    TopicSpec('/heading', 'sensor_msgs/msg/Imu', 'ship_sim',
+              'with publish_fix: GNSS compass, orientation = heading as ENU yaw, '
+              'angular_velocity.z = yaw rate (z up)', sensor=True, recorded=False),
+    TopicSpec('/fix_velocity', 'geometry_msgs/msg/TwistWithCovarianceStamped', 'ship_sim',
+              'with publish_fix: velocity over ground in ENU [m/s]', sensor=True,
+              recorded=False),
     TopicSpec('/path', 'nav_msgs/msg/Path', 'waypoint_manager', 'planned path in map (ENU)',
               latched=True),
     TopicSpec('/path_reference', 'geometry_msgs/msg/PoseStamped', 'waypoint_manager',
@@ -182,7 +192,7 @@ NODES: tuple[NodeSpec, ...] = (
 )
 
 #: Shutdown order: the producer of time first, the recorder last (it flushes the bag).
-STOP_ORDER: tuple[str, ...] = ('ship_sim', 'heading_autopilot', 'vf_guidance',
+STOP_ORDER: tuple[str, ...] = ('ship_sim', 'navsat_adapter', 'heading_autopilot', 'vf_guidance',
                                'waypoint_manager', 'live_view', 'bag_recorder')
 
 

@@ -20,6 +20,12 @@ Publishes
     ``/shaft_speed`` (std_msgs/Float64): propeller shaft speed set by the governor [rev/s].
     ``/speed_through_water`` (std_msgs/Float64): surge speed through the water u_r [m/s] of
     the state at t_k, as a ship's log measures it (the current observer's input).
+    With ``publish_fix`` the GNSS instead of /odom, each of the measured state, stamped with
+    its time, at the datum of the scenario's ``/**`` section (ship_common.geodesy):
+    ``/heading`` (sensor_msgs/Imu, the compass: orientation as ENU yaw, yaw rate),
+    ``/fix_velocity`` (geometry_msgs/TwistWithCovarianceStamped, velocity over ground in
+    ENU) and ``/fix`` (sensor_msgs/NavSatFix), in that order; the navsat_adapter turns them
+    into /odom. The start gate then also waits for a /fix subscriber.
 Also subscribes
     ``/mission_complete`` (std_msgs/Bool, transient local): with ``halt_on_mission_complete``
     the sim stops stepping at the final state.
@@ -62,17 +68,21 @@ import math
 import time
 from typing import Any
 
+from geometry_msgs.msg import TwistWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock
 from rclpy.parameter import Parameter
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import Imu, NavSatFix
 from std_msgs.msg import Bool, Float64, String
 
 from ship_ros.lifecycle import ManagedNode
 from ship_ros.node_support import (Diagnostics, fast_publisher, fast_subscription, LATCHED, OK,
                                    ParamBinding, run_node, STEADY, STEP_DEPTH, WARN)
+from ship_common.geodesy import Datum, gnss_from_state, NedState
 from ship_common.params import ParameterError
+from ship_ros.gnss_messages import fill_gnss
 from ship_ros.qos_watch import QosWatch
 from ship_ros.ros_conversions import (fill_clock, fill_odometry, fill_odometry_covariance,
                                       float64_msg)
@@ -131,7 +141,14 @@ class ShipSimNode(ManagedNode):
                             if self.settings.value.sensor_reliability == 'best_effort'
                             else ReliabilityPolicy.RELIABLE)
         self.pub_clock = fast_publisher(self, ClockMsg, 'clock')
-        self.pub_odom = fast_publisher(self, Odometry, 'odom', sensor)
+        self.datum = ParamBinding(self, Datum)
+        if self.settings.value.publish_fix:
+            self.pub_gnss = (fast_publisher(self, NavSatFix, 'fix', sensor),
+                             fast_publisher(self, Imu, 'heading', sensor),
+                             fast_publisher(self, TwistWithCovarianceStamped, 'fix_velocity',
+                                            sensor))
+        else:
+            self.pub_odom = fast_publisher(self, Odometry, 'odom', sensor)
         self.pub_truth = fast_publisher(self, Odometry, 'ground_truth')
         self.pub_rudder = fast_publisher(self, Float64, 'rudder_angle')
         self.pub_shaft = fast_publisher(self, Float64, 'shaft_speed')
@@ -184,10 +201,13 @@ class ShipSimNode(ManagedNode):
             cov = None
         else:
             m, true, cov = self.obs.meas, self.obs.truth, self.obs.cov
-        odom = fill_odometry(Odometry(), self.t_ns, *m, s.frame_id, s.child_frame_id)
-        if cov is not None:
-            fill_odometry_covariance(odom, *cov)
-        self.pub_odom.publish(odom)
+        if s.publish_fix:
+            self._publish_gnss(m)
+        else:
+            odom = fill_odometry(Odometry(), self.t_ns, *m, s.frame_id, s.child_frame_id)
+            if cov is not None:
+                fill_odometry_covariance(odom, *cov)
+            self.pub_odom.publish(odom)
         period_ns = seconds_to_ns(s.clock_publish_period)
         if self.clock_sent_ns is None or self.t_ns - self.clock_sent_ns >= period_ns:
             self.publish_clock()
@@ -200,6 +220,16 @@ class ShipSimNode(ManagedNode):
         t = to_seconds(*split_ns(self.t_ns))      # as the nodes and run_batch read it
         if s.time_limit > 0.0 and t >= s.time_limit:
             self._halt('time limit', '%g s' % s.time_limit)
+
+    def _publish_gnss(self, m: tuple) -> None:
+        """Publish the measured state as the GNSS: heading, velocity, then the fix."""
+        fix, heading, velocity = NavSatFix(), Imu(), TwistWithCovarianceStamped()
+        fill_gnss(fix, heading, velocity, self.t_ns,
+                  gnss_from_state(NedState(*(float(v) for v in m)), self.datum.value))
+        pub_fix, pub_heading, pub_velocity = self.pub_gnss
+        pub_heading.publish(heading)
+        pub_velocity.publish(velocity)
+        pub_fix.publish(fix)
 
     def publish_clock(self) -> None:
         """Publish /clock at the current state's sim time (once per state at most)."""
@@ -271,9 +301,10 @@ class ShipSimNode(ManagedNode):
         """Step the start gate; log what it waits for every few seconds; start when open."""
         s = self.settings.value
         gs = GateSettings(s.mode == 'lockstep', s.lockstep_min_subscribers, s.wait_for_recorder,
-                          s.start_delay)
+                          s.start_delay, s.publish_fix)
         inputs = GateInputs(self.count_subscribers('odom'),
-                            self.count_publishers('rudder_cmd'), self.recorder_ready)
+                            self.count_publishers('rudder_cmd'), self.recorder_ready,
+                            self.count_subscribers('fix') if s.publish_fix else 0)
         now = time.monotonic()
         self.gate = gate_step(self.gate, now, inputs, gs)
         if self.gate.phase == WAITING:

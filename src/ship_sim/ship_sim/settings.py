@@ -37,6 +37,10 @@ class SimNodeSettings:
                                            'ends at the final state')
     frame_id: str = param('map', 'World frame of /odom (ENU)')
     child_frame_id: str = param('base_link', 'Body frame of /odom twist (FLU)')
+    publish_fix: bool = param(
+        False, 'Publish the GNSS (fix, heading, fix_velocity at the datum of /**) instead of '
+        '/odom: a navsat_adapter then makes /odom, as on a vessel (run_mission starts it)',
+        read_only=True)
     sensor_reliability: str = param(
         'reliable', 'Reliability of the /odom and /speed_through_water publishers: reliable, or '
         'best_effort as a sensor driver with sensor-data QoS publishes (REP 2003)',

@@ -22,6 +22,7 @@ class GateInputs:
     odom_subscribers: int     #: matched subscribers of /odom
     rudder_publishers: int    #: publishers of /rudder_cmd
     recorder_ready: bool      #: /recorder_ready was true
+    fix_subscribers: int = 0  #: matched subscribers of /fix (the GNSS's, with publish_fix)
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,7 @@ class GateSettings:
     min_subscribers: int = 3       #: /odom subscribers to wait for
     wait_for_recorder: bool = False  #: also wait for /recorder_ready
     start_delay: float = 0.5       #: wall time from ready to the first state [s]
+    gnss: bool = False             #: the sim publishes /fix: also wait for its adapter
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,8 @@ def waiting_for(inputs: GateInputs, settings: GateSettings) -> list[str]:
     if inputs.odom_subscribers < settings.min_subscribers:
         missing.append('%d /odom subscribers (have %d)'
                        % (settings.min_subscribers, inputs.odom_subscribers))
+    if settings.gnss and inputs.fix_subscribers < 1:
+        missing.append('a /fix subscriber, the navsat_adapter (have none)')
     if inputs.rudder_publishers < 1:
         missing.append('a /rudder_cmd publisher (have none)')
     if settings.wait_for_recorder and not inputs.recorder_ready:

@@ -36,3 +36,11 @@ def test_zero_delay_starts_on_the_first_ready_tick_and_realtime_needs_no_graph()
     assert st == GateState(SETTLING, 2.0)
     assert gate_step(st, 2.9, GateInputs(0, 0, False), rt).phase == SETTLING
     assert gate_step(st, 3.0, GateInputs(0, 0, False), rt).phase == RUNNING
+
+
+def test_a_sim_publishing_the_gnss_also_waits_for_the_adapter():
+    gnss = GateSettings(gnss=True)
+    ready = GateInputs(3, 1, False)
+    assert waiting_for(ready, gnss) == ['a /fix subscriber, the navsat_adapter (have none)']
+    assert waiting_for(GateInputs(3, 1, False, fix_subscribers=1), gnss) == []
+    assert waiting_for(ready, GateSettings()) == []

@@ -1,0 +1,1 @@
+"""The vessel's GNSS into the suite's odometry (navsat_adapter)."""
