@@ -18,6 +18,14 @@ live_view node: the running mission served to Foxglove over its WebSocket protoc
 * ``path_markers`` (visualization_msgs/MarkerArray, transient local): the path and the waypoints
   with their circles, for RViz.
 
+Latched topics reach late clients (foxglove-sdk has no latching of its own): the last message
+of each latched topic (/path, /mission_complete, /mission_failed, /guidance_paused,
+/outside_changes) and the static part of /scene (path, waypoints) are kept, and logged again,
+at their own log times, whenever a client subscribes to their channel (a ``ServerListener``'s
+``on_subscribe``; the server has one sink for all clients, so clients subscribed before get
+the copy too: the same message again). Their channels carry the metadata ``durability:
+transient_local``. A layout for Foxglove ships as ``docs/foxglove_layout.json``.
+
 Topic names are relative (``-r __ns:=/NS``); the channels carry the suite's names (/odom).
 """
 
@@ -105,6 +113,17 @@ def _line(points: list[tuple[float, float]], color: Color, thickness: float = 0.
                          points=[Point3(x=px, y=py, z=0.0) for px, py in points])
 
 
+class _Subscribed(foxglove.ServerListener):
+    """Calls ``on_subscribe(topic)`` of the live view when a client subscribes to a channel."""
+
+    def __init__(self, on_subscribe: Any) -> None:
+        self.on_subscribe_topic = on_subscribe
+
+    def on_subscribe(self, client: Any, channel: Any) -> None:
+        """Give the new subscriber the latched message of the channel, if any."""
+        self.on_subscribe_topic(channel.topic)
+
+
 class LiveView(Node):
     """Raw subscriptions to the suite's topics, served through foxglove-sdk."""
 
@@ -118,9 +137,13 @@ class LiveView(Node):
         plant = EssoOsaka(cfg.ship, cfg.ship.u0)
         self.length = plant.L
         self.beam = plant.L / 6.0
+        # Latched: topic -> (CDR, log time) of its last message; the static scene likewise.
+        self.latest: dict[str, tuple[bytes, int]] = {}
+        self.latest_scene: tuple[SceneUpdate, int] | None = None
         self.server = foxglove.start_server(name='vf-path-following', host='127.0.0.1',
                                             port=self.settings.value.port,
-                                            capabilities=[foxglove.Capability.Time])
+                                            capabilities=[foxglove.Capability.Time],
+                                            server_listener=_Subscribed(self.on_subscribe))
         self.get_logger().info('Foxglove WebSocket server on ws://127.0.0.1:%d'
                                % self.server.port)
         self.sim_ns = 0
@@ -128,11 +151,13 @@ class LiveView(Node):
         self.current = (0.0, 0.0)
         self.channels: dict[str, Any] = {}
         self.qos = QosWatch(self)
+        self.latched = {t.name for t in recorded_topics() if t.latched}
         for t in recorded_topics():
             schema = foxglove.Schema(name=t.type_name, encoding='ros2msg',
                                      data=message_definition(t.type_name).encode())
-            self.channels[t.name] = foxglove.Channel(t.name, schema=schema,
-                                                     message_encoding='cdr')
+            self.channels[t.name] = foxglove.Channel(
+                t.name, schema=schema, message_encoding='cdr',
+                metadata={'durability': 'transient_local' if t.latched else 'volatile'})
             cb = (lambda data, name=t.name: self.on_message(name, bytes(data)))
             if t.sensor:
                 self.qos.sensor_subscription(message_class(t.type_name), t.relative, cb,
@@ -157,7 +182,10 @@ class LiveView(Node):
             self.server.broadcast_time(stamp)
         # /odom and /clock at their own stamps (the executor may hand a /clock before the
         # /odom of the state before it); the others at the newest sim time seen.
-        self.channels[topic].log(data, log_time=self.sim_ns if stamp is None else stamp)
+        log_time = self.sim_ns if stamp is None else stamp
+        if topic in self.latched:
+            self.latest[topic] = (data, log_time)
+        self.channels[topic].log(data, log_time=log_time)
         try:
             self._update_scene(topic, data)
         except Exception as exc:      # noqa: B902 - the scene must not stop the forwarding
@@ -183,7 +211,18 @@ class LiveView(Node):
                           lines=[_line(circle(x, y, self.radius),
                                        Color(r=1.0, g=0.6, b=0.1, a=1.0), 0.3)
                                  for x, y in self.waypoints])
-        self.scene.log(SceneUpdate(entities=[path, wps]), log_time=self.sim_ns)
+        update = SceneUpdate(entities=[path, wps])
+        self.latest_scene = (update, self.sim_ns)
+        self.scene.log(update, log_time=self.sim_ns)
+
+    def on_subscribe(self, topic: str) -> None:
+        """A client subscribed to ``topic``: log its latched message again (server thread)."""
+        if topic == '/scene' and self.latest_scene is not None:
+            update, log_time = self.latest_scene
+            self.scene.log(update, log_time=log_time)
+        elif topic in self.latest:
+            data, log_time = self.latest[topic]
+            self.channels[topic].log(data, log_time=log_time)
 
     def _ship(self, data: bytes) -> None:
         odom = deserialize_message(data, message_class('nav_msgs/msg/Odometry'))
