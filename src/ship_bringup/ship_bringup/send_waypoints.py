@@ -7,9 +7,13 @@ Waypoints are given as numbers on the command line, in pairs, or in a YAML file:
   topics (REP 103);
 * ``send_waypoints --ned N1 E1 N2 E2 ...``: NED pairs (north, east) [m], as ``waypoints_ned``
   in the scenario files;
+* ``send_waypoints --geodetic LAT1 LON1 LAT2 LON2 ... --datum LAT,LON[,ALT]`` (or
+  ``--scenario NAME`` for the scenario's datum): latitude, longitude pairs [deg] (WGS 84),
+  turned into metres about the datum, the origin of ``map`` (:mod:`ship_common.geodesy`);
 * ``send_waypoints --file WP.yaml``: a YAML file with ``waypoints_ned`` or ``waypoints_enu``
-  (a flat list or a list of pairs), or a scenario file (its waypoint_manager's
-  ``waypoints_ned``).
+  (a flat list or a list of pairs), or ``waypoints_geodetic`` with the datum
+  (``datum_lat_deg``, ``datum_lon_deg``, ``datum_alt_m`` beside it, or ``--datum``), or a
+  scenario file (its waypoint_manager's waypoints, geodetic ones about its datum).
 
 The tool reports the waypoint manager's verdict, not its own guess:
 
@@ -40,8 +44,11 @@ from typing import Any
 import numpy as np
 import yaml
 
+from ship_common import cli
+from ship_common.geodesy import DATUM_KEYS, Datum, GEODETIC_WAYPOINTS_KEY, waypoints_to_ned
 from ship_common.interrupts import interruptible
 from ship_common.params import from_mapping, ParameterError
+from ship_common.scenario import ScenarioError
 from waypoint_manager import diag_keys as K
 from waypoint_manager.path import (check_waypoints, MAX_WAYPOINTS_LIMIT, PathParams,
                                    waypoints_verdict)
@@ -66,7 +73,20 @@ def _pairs(values: Any, what: str) -> list[tuple[float, float]]:
     return [(flat[i], flat[i + 1]) for i in range(0, len(flat), 2)]
 
 
-def waypoints_from_file(path: str) -> list[tuple[float, float]]:
+def geodetic_pairs(flat: Any, datum: Datum | None, what: str) -> list[tuple[float, float]]:
+    """Turn latitude, longitude values [deg] into (north, east) pairs [m] about ``datum``."""
+    if datum is None:
+        raise InputError('%s: geodetic waypoints need a datum (--datum LAT,LON or '
+                         '--scenario with one)' % what)
+    pairs = _pairs(flat, what)
+    try:
+        ned = waypoints_to_ned([c for p in pairs for c in p], datum)
+    except ParameterError as exc:
+        raise InputError('%s: %s' % (what, exc)) from None
+    return [(ned[i], ned[i + 1]) for i in range(0, len(ned), 2)]
+
+
+def waypoints_from_file(path: str, datum: Datum | None = None) -> list[tuple[float, float]]:
     """Read (north, east) pairs [m] from a YAML waypoint or scenario file."""
     try:
         with open(path, encoding='utf-8') as f:
@@ -77,6 +97,9 @@ def waypoints_from_file(path: str) -> list[tuple[float, float]]:
     except (OSError, yaml.YAMLError) as exc:
         raise InputError('cannot read %s: %s' % (path, ' '.join(str(exc).split()))) from exc
     if isinstance(doc, dict) and 'waypoint_manager' in doc:
+        if GEODETIC_WAYPOINTS_KEY in ((doc['waypoint_manager'] or {}).get('ros__parameters')
+                                      or {}):
+            return _scenario_waypoints(path)
         doc = (doc['waypoint_manager'] or {}).get('ros__parameters', {})
     if not isinstance(doc, dict):
         raise InputError('%s: expected a mapping with waypoints_ned or waypoints_enu' % path)
@@ -84,7 +107,34 @@ def waypoints_from_file(path: str) -> list[tuple[float, float]]:
         return _pairs(doc['waypoints_ned'], path)
     if 'waypoints_enu' in doc:
         return [(n, e) for e, n in _pairs(doc['waypoints_enu'], path)]
-    raise InputError('%s: no waypoints_ned or waypoints_enu' % path)
+    if GEODETIC_WAYPOINTS_KEY in doc:
+        given = {k: doc[k] for k in DATUM_KEYS if k in doc}
+        if given and datum is None:
+            try:
+                datum = from_mapping(Datum, given)
+            except (ParameterError, TypeError) as exc:
+                raise InputError('%s: %s' % (path, exc)) from None
+        return geodetic_pairs(doc[GEODETIC_WAYPOINTS_KEY], datum, path)
+    raise InputError('%s: no waypoints_ned, waypoints_enu or waypoints_geodetic' % path)
+
+
+def _scenario_waypoints(path: str) -> list[tuple[float, float]]:
+    """The waypoints of a scenario file as it loads (geodetic ones about its datum)."""
+    from ship_mission.suite_config import load_config
+    try:
+        flat = load_config(path).waypoints.waypoints_ned
+    except (ScenarioError, ParameterError) as exc:
+        raise InputError(' '.join(str(exc).split())) from None
+    return [(flat[i], flat[i + 1]) for i in range(0, len(flat), 2)]
+
+
+def scenario_datum(name: str) -> Datum | None:
+    """The datum of a scenario (None when it gives none)."""
+    from ship_mission.suite_config import load_config
+    try:
+        return load_config(name).datum
+    except (ScenarioError, ParameterError) as exc:
+        raise InputError(' '.join(str(exc).split())) from None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -96,7 +146,10 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--ned', action='store_true', help='the pairs are (north, east), as '
                     'waypoints_ned in the scenario files')
     ap.add_argument('--file', metavar='FILE',
-                    help='YAML file with waypoints_ned / waypoints_enu, or a scenario file')
+                    help='YAML file with waypoints_ned / waypoints_enu / waypoints_geodetic, '
+                    'or a scenario file')
+    cli.add_geodetic(ap, 'the VALUEs')
+    cli.add_scenario(ap, what='its datum, for --geodetic')
     ap.add_argument('--frame-id', default='map', metavar='FRAME',
                     help='frame of the Path (default: map)')
     ap.add_argument('--namespace', default='', metavar='NS',
@@ -115,8 +168,15 @@ def parse_waypoints(argv: list[str] | None) -> tuple[list[tuple[float, float]], 
     args = build_parser().parse_args(argv)
     if args.file and args.values:
         raise InputError('give waypoints on the command line or with --file, not both')
+    if args.geodetic and args.ned:
+        raise InputError('give --geodetic or --ned, not both')
+    datum = args.datum
+    if datum is None and args.scenario:
+        datum = scenario_datum(args.scenario)
     if args.file:
-        pts = waypoints_from_file(args.file)
+        pts = waypoints_from_file(args.file, datum)
+    elif args.geodetic:
+        pts = geodetic_pairs(args.values, datum, 'waypoints')
     else:
         pairs = _pairs(args.values, 'waypoints')
         pts = pairs if args.ned else [(n, e) for e, n in pairs]

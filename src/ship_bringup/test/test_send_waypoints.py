@@ -156,3 +156,44 @@ def test_a_namespaced_manager_gets_them_and_its_verdict_comes_back(capsys):
                 'in map' in out)
         assert h.node.params.value.waypoints_ned == (10.0, 5.0, 40.0, 5.0)
         assert h.spin_until(lambda: verdicts and verdicts[-1].level == DiagnosticStatus.OK)
+
+
+def test_geodetic_pairs_about_a_datum_or_a_scenario_datum(tmp_path):
+    from ship_common.geodesy import Datum, waypoints_to_geodetic
+    from ship_mission.suite_config import load_config
+    d = Datum(53.5615, 10.005, 0.0)
+    geo = waypoints_to_geodetic([10.0, 5.0, 40.0, 5.0], d)
+    args = ['--geodetic'] + ['%.12f' % v for v in geo]
+
+    def flat(argv):
+        return [c for p in parse_waypoints(argv)[0] for c in p]
+    want = pytest.approx([10.0, 5.0, 40.0, 5.0], abs=1e-6)
+    assert flat(args + ['--datum', '53.5615,10.005']) == want
+    # The scenario's datum: paper_straight_geodetic's is the same point.
+    assert flat(args + ['--scenario', 'paper_straight_geodetic']) == want
+    f = tmp_path / 'wp.yaml'
+    f.write_text('datum_lat_deg: 53.5615\ndatum_lon_deg: 10.005\nwaypoints_geodetic: [%s]\n'
+                 % ', '.join('%.12f' % v for v in geo))
+    assert flat(['--file', str(f)]) == want
+    # A geodetic scenario file: its waypoints as it loads.
+    cfg = load_config('paper_straight_geodetic')
+    assert flat(['--file', cfg.path]) == list(cfg.waypoints.waypoints_ned)
+
+
+@pytest.mark.parametrize('argv, reason', [
+    (['--geodetic', '53.56', '10.0', '53.57', '10.0'], 'need a datum'),
+    (['--geodetic', '--scenario', 'paper_straight', '53.56', '10.0', '53.57', '10.0'],
+     'need a datum'),
+    (['--geodetic', '--datum', '53.5,10', '91', '10.0', '53.57', '10.0'], 'latitude'),
+    (['--geodetic', '--ned', '--datum', '53.5,10', '53.56', '10.0', '53.57', '10.0'],
+     'not both'),
+])
+def test_bad_geodetic_input_is_refused_before_sending(argv, reason):
+    with pytest.raises(InputError, match=reason):
+        parse_waypoints(argv)
+
+
+def test_a_bad_datum_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit):
+        parse_waypoints(['--geodetic', '--datum', '95,10', '1', '2', '3', '4'])
+    assert 'datum_lat_deg' in capsys.readouterr().err

@@ -8,7 +8,8 @@ in two ways or explain it in two wordings:
 * :func:`add_out` ``--out DIR`` (an output folder), :func:`add_json` ``--json FILE`` (a file);
 * :func:`add_workers` ``--workers N``, :func:`add_quiet` ``--quiet``;
 * :func:`add_plant` ``--plant VARIANT``, :func:`add_plants` ``--plants VARIANT ...``;
-* :func:`add_seeds` ``--seeds N`` and ``--first-seed S``; :func:`add_laws` ``--laws LAW ...``.
+* :func:`add_seeds` ``--seeds N`` and ``--first-seed S``; :func:`add_laws` ``--laws LAW ...``;
+* :func:`add_geodetic` ``--geodetic`` and ``--datum LAT,LON[,ALT]`` (:func:`datum_from_text`).
 
 Each returns the new :class:`argparse.Action`, marked with its concept (``action.concept``, a
 key of :data:`CONCEPTS`), which ``test/test_flag_table.py`` uses to check that a tool spells a
@@ -38,6 +39,8 @@ CONCEPTS = {
     'seeds': ('--seeds N', 'how many seeds every run is repeated with'),
     'first-seed': ('--first-seed S', 'the first of those seeds'),
     'laws': ('--laws LAW ...', 'the guidance laws to run'),
+    'geodetic': ('--geodetic', 'positions given as latitude, longitude [deg] (WGS 84)'),
+    'datum': ('--datum LAT,LON[,ALT]', 'the origin of map for latitudes and longitudes'),
 }
 #: The flags of the vocabulary, each with its concept (the ``concept`` of its action).
 FLAGS = {form.split()[0]: concept for concept, (form, _) in CONCEPTS.items()}
@@ -250,6 +253,43 @@ def add_laws(parser: argparse.ArgumentParser, choices: Sequence[str],
                               % (', '.join(choices), 'all' if tuple(default) == tuple(choices)
                                  else ' '.join(default)))
     return _mark(act, 'laws')
+
+
+def add_geodetic(parser: argparse.ArgumentParser,
+                 what: str) -> tuple[argparse.Action, argparse.Action]:
+    """
+    ``--geodetic`` (``what`` are latitude, longitude pairs) and ``--datum LAT,LON[,ALT]``.
+
+    The datum is parsed by :func:`datum_from_text` (``args.datum``: a Datum or None).
+    """
+    geo = parser.add_argument('--geodetic', action='store_true',
+                              help='%s are (latitude, longitude) pairs [deg], WGS 84, placed '
+                              'in map about --datum (ship_common.geodesy)' % what)
+    datum = parser.add_argument('--datum', type=_datum_type, default=None,
+                                metavar='LAT,LON[,ALT]',
+                                help='origin of map [deg, deg, m above the ellipsoid] for '
+                                '--geodetic (default: the datum of --scenario or of the file)')
+    return _mark(geo, 'geodetic'), _mark(datum, 'datum')
+
+
+def datum_from_text(text: str) -> Any:
+    """Parse ``LAT,LON[,ALT]`` into a :class:`ship_common.geodesy.Datum` (ParameterError)."""
+    from ship_common.geodesy import Datum
+    parts = [p.strip() for p in text.split(',')]
+    if len(parts) not in (2, 3):
+        raise ParameterError('datum', 'expected LAT,LON or LAT,LON,ALT, got %r' % text)
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise ParameterError('datum', 'numbers expected, got %r' % text) from None
+    return Datum(*values)
+
+
+def _datum_type(text: str) -> Any:
+    try:
+        return datum_from_text(text)
+    except ParameterError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def number(spec: Spec, integer: bool = False) -> Callable[[str], float]:
