@@ -157,6 +157,20 @@ def live_view_command(scenario_path: str, port: int, namespace: str = '') -> lis
 NAMESPACE_RE = re.compile(r'^/?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*$')
 
 
+#: What the live view logs once it listens (ship_bringup.live_view).
+LIVE_LISTENING = re.compile(r'Foxglove WebSocket server on (ws://127\.0\.0\.1:\d+)')
+
+
+def live_address(log_path: str) -> str | None:
+    """Return the ws:// address the live view named in its log, or None before it listens."""
+    try:
+        with open(log_path, encoding='utf-8', errors='replace') as f:
+            found = LIVE_LISTENING.search(f.read())
+    except OSError:
+        return None
+    return found.group(1) if found else None
+
+
 def namespace_arg(text: str) -> str:
     """Argparse type: a ROS namespace, returned as '/a/b' ('' or '/' for none)."""
     if text.strip('/') == '':
@@ -399,6 +413,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = parse_args(argv)
         cfg, domain, log_dir, bag = preflight(args)
+        args.log_dir_used = log_dir
         # Subscribers of /odom the sim waits for: the three nodes, the monitor, the recorder,
         # the live view.
         n_subs = 4 + (1 if bag else 0) + (1 if args.live else 0)
@@ -600,8 +615,17 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
     last_print = -1e9
     last_graph = -1e9
     reported = 0        # changes from outside printed so far
+    live_log = (os.path.join(args.log_dir_used, 'live_view.log')
+                if args.live and getattr(args, 'log_dir_used', None) else None)
     while True:
         monitor.spin(0.05)
+        if live_log:
+            address = live_address(live_log)
+            if address:
+                print('%srun_mission: live view on %s (Foxglove: Open connection, Foxglove '
+                      'WebSocket; layout: docs/foxglove_layout.json)'
+                      % ('\n' if tty else '', address), flush=True)
+                live_log = None
         dead = [c for c in children if c.proc.poll() is not None]
         if dead:
             if tty:
