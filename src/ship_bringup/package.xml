@@ -26,6 +26,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 
+  <test_depend>python3-websockets</test_depend>
   <test_depend>ship_testing</test_depend>
   <test_depend>python3-pytest</test_depend>
 

@@ -21,7 +21,7 @@ setup(
     extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
-            'navsat_adapter = ship_navsat.node:main',
+            'navsat_adapter_node = ship_navsat.node:main',
         ],
     },
 )

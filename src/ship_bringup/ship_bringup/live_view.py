@@ -216,7 +216,7 @@ class LiveView(Node):
         self.scene.log(update, log_time=self.sim_ns)
 
     def on_subscribe(self, topic: str) -> None:
-        """A client subscribed to ``topic``: log its latched message again (server thread)."""
+        """Log the latched message of ``topic`` again: a client subscribed (server thread)."""
         if topic == '/scene' and self.latest_scene is not None:
             update, log_time = self.latest_scene
             self.scene.log(update, log_time=log_time)

@@ -80,7 +80,7 @@ def node_command(node: str, scenario_path: str, sim_params: dict[str, str] | Non
 
 def navsat_command(scenario_path: str, namespace: str = '') -> list[str]:
     """Command line of the navsat_adapter (the scenario's datum in its ``/**`` section)."""
-    return ([processes.executable('ship_navsat', 'navsat_adapter'), '--ros-args',
+    return ([processes.executable('ship_navsat', 'navsat_adapter_node'), '--ros-args',
              '--params-file', scenario_path] + namespace_args(namespace))
 
 

@@ -119,7 +119,7 @@ def waypoints_from_file(path: str, datum: Datum | None = None) -> list[tuple[flo
 
 
 def _scenario_waypoints(path: str) -> list[tuple[float, float]]:
-    """The waypoints of a scenario file as it loads (geodetic ones about its datum)."""
+    """Return the waypoints of a scenario file as it loads (geodetic ones about its datum)."""
     from ship_mission.suite_config import load_config
     try:
         flat = load_config(path).waypoints.waypoints_ned
@@ -129,7 +129,7 @@ def _scenario_waypoints(path: str) -> list[tuple[float, float]]:
 
 
 def scenario_datum(name: str) -> Datum | None:
-    """The datum of a scenario (None when it gives none)."""
+    """Return the datum of a scenario (None when it gives none)."""
     from ship_mission.suite_config import load_config
     try:
         return load_config(name).datum

@@ -96,7 +96,7 @@ class NavsatAdapter(Node):
 
 
 def main(args: list[str] | None = None) -> int:
-    """Entry point of ``ros2 run ship_navsat navsat_adapter``."""
+    """Entry point of ``ros2 run ship_navsat navsat_adapter_node``."""
     return run_node(NavsatAdapter, args)
 
 
