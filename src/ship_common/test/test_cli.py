@@ -5,7 +5,7 @@ import argparse
 import pytest
 
 from ship_common import cli
-from ship_common.params import Spec
+from ship_common.params import ParameterError, Spec
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -98,7 +98,7 @@ def test_every_shared_option_is_marked_with_its_concept():
     made = [cli.add_scenario(ap), cli.add_scenarios(ap), cli.add_out(ap, 'x'),
             cli.add_json(ap, 'x'), cli.add_workers(ap, 1, '1'), cli.add_quiet(ap, 'x'),
             cli.add_plant(ap, ('a',)), cli.add_plants(ap, ('a',)), *cli.add_seeds(ap, 'x'),
-            cli.add_laws(ap, ('a',), ('a',))]
+            cli.add_laws(ap, ('a',), ('a',)), *cli.add_geodetic(ap, 'x')]
     assert {a.option_strings[0]: a.concept for a in made} == cli.FLAGS
     assert list(cli.FLAGS.values()) == list(cli.CONCEPTS)
 
@@ -110,3 +110,14 @@ def test_number_checks_the_range_and_wholeness():
         with pytest.raises(argparse.ArgumentTypeError):
             port(bad)
     assert cli.number(Spec('t', 's', 0.0, 10.0))('2.5') == 2.5
+
+
+def test_a_datum_is_lat_lon_and_an_optional_height():
+    from ship_common.geodesy import Datum
+    assert cli.datum_from_text('53.5615, 10.005') == Datum(53.5615, 10.005, 0.0)
+    assert cli.datum_from_text('-33.9,18.4,12') == Datum(-33.9, 18.4, 12.0)
+    for bad, name in (('53.5', 'datum'), ('1,2,3,4', 'datum'), ('x,1', 'datum'),
+                      ('91,0', 'datum_lat_deg'), ('0,181', 'datum_lon_deg')):
+        with pytest.raises(ParameterError) as exc:
+            cli.datum_from_text(bad)
+        assert exc.value.name == name, bad
