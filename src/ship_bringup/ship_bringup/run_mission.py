@@ -48,11 +48,11 @@ from ship_common import cli, domains
 from ship_common.interrupts import interruptible, note, signal_name, signal_seen
 from ship_common.params import ParameterError, Spec, spec_of
 from ship_common.registry import node as node_spec, STOP_ORDER
-from ship_common.scenario import ScenarioError
+from ship_common.scenario import node_parameters, ScenarioError
 from ship_common.timeutil import seconds_to_ns
 from ship_mission.scenario_values import scenario_values
-from ship_mission.suite_config import (load_config, MissionParams, SUITE_NODES, time_limit_reason,
-                                       write_params_file)
+from ship_mission.suite_config import (load_config, MissionParams, NODE_SHIP, SUITE_NODES,
+                                       time_limit_reason, write_params_file)
 from ship_sim.settings import SimNodeSettings
 
 
@@ -98,6 +98,12 @@ def await_goal_overrides(time_limit: float) -> dict[str, dict[str, str]]:
     return {'waypoint_manager': {'await_goal': 'true',
                                  'goal_time_limit': repr(float(time_limit))},
             'ship_sim': {'halt_on_mission_complete': 'false', 'time_limit': '0.0'}}
+
+
+def navsat_command(scenario_path: str, namespace: str = '') -> list[str]:
+    """Command line of the navsat_adapter (the scenario's datum in its ``/**`` section)."""
+    return ([processes.executable('ship_navsat', 'navsat_adapter_node'), '--ros-args',
+             '--params-file', scenario_path] + namespace_args(namespace))
 
 
 #: Managed start: the order of activation (the producer of time last).
@@ -432,6 +438,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = parse_args(argv)
         cfg, domain, log_dir, bag = preflight(args)
+        args.log_dir_used = log_dir
         # Subscribers of /odom the sim waits for: the three nodes, the monitor, the recorder,
         # the live view.
         n_subs = 4 + (1 if bag else 0) + (1 if args.live else 0)
@@ -450,6 +457,10 @@ def main(argv: list[str] | None = None) -> int:
                                         managed=not args.unmanaged, locked=args.locked,
                                         overrides=overrides))
                     for node in SUITE_NODES]
+        if node_parameters(cfg.raw, NODE_SHIP).get('publish_fix'):
+            # The sim publishes the GNSS, not /odom: the adapter makes /odom (the sim's gate
+            # waits for its /fix subscription).
+            commands.append(('navsat_adapter', navsat_command(params_file, args.namespace)))
         if bag:
             recorder = recorder_command(bag, cfg.path, args.mode == 'lockstep', args.namespace)
             commands.insert(0, ('bag_recorder', recorder))
@@ -634,8 +645,17 @@ def supervise(monitor: 'object', children: list, guard: Guard, domain: int,
     last_print = -1e9
     last_graph = -1e9
     reported = 0        # changes from outside printed so far
+    live_log = (os.path.join(args.log_dir_used, 'live_view.log')
+                if args.live and getattr(args, 'log_dir_used', None) else None)
     while True:
         monitor.spin(0.05)
+        if live_log:
+            address = live_address(live_log)
+            if address:
+                print('%srun_mission: live view on %s (Foxglove: Open connection, Foxglove '
+                      'WebSocket; layout: docs/foxglove_layout.json)'
+                      % ('\n' if tty else '', address), flush=True)
+                live_log = None
         dead = [c for c in children if c.proc.poll() is not None]
         if dead:
             if tty:
