@@ -112,7 +112,7 @@ def crossing(a: np.ndarray, level: float, *cols: np.ndarray) -> tuple[float, ...
 
 
 def turning(p: ShipParams, L: float, side: int, rudder_deg: float = 35.0) -> dict[str, Any]:
-    """Turning circle with ``rudder_deg`` to ``side`` (+1 starboard, -1 port); lengths in L."""
+    """Run a turning circle with ``rudder_deg`` to ``side`` (+1 starboard, -1 port); in L."""
     d = side * math.radians(rudder_deg)
     r = run(p, lambda t, psi: d, lambda psi: side * psi >= math.radians(360.0), 200.0 * L / p.u0)
     turn = side * r['psi']
@@ -231,7 +231,7 @@ def criteria(rep: dict[str, Any]) -> dict[str, dict[str, Any]]:
 
 
 def report(ship: ShipFile, speed: float, name: str | None = None) -> dict[str, Any]:
-    """Run every manoeuvre of ``ship`` at ``speed`` [m/s]; return the report (with series)."""
+    """Run every manoeuvre of ``ship`` at ``speed`` [m/s]; return the results, with series."""
     p = ship_params(ship, speed, name)
     L = make_plant(p, p.u0).L
     scale = p.scale

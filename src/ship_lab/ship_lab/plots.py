@@ -35,7 +35,7 @@ class Plotted(Protocol):
 
 
 def _label(bs: Plotted) -> str:
-    """The run's short name in a legend: its label, else its scenario (the title is long)."""
+    """Return the run's short name in a legend: its label, else its scenario (not the title)."""
     meta = bs.series.meta
     return meta.get('label') or meta.get('scenario') or meta.get('title') or 'bag'
 

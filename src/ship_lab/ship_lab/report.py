@@ -134,7 +134,7 @@ def pre(text: str) -> str:
 
 
 def paragraph(text: str, note: bool = False) -> str:
-    """Return a paragraph (``note``: in the notes' smaller, grey type)."""
+    """Return a paragraph; ``note``: in the smaller, grey type of the notes."""
     return '<p%s>%s</p>' % (' class="note"' if note else '', esc(text))
 
 
@@ -150,7 +150,7 @@ def command_line(tool: str, argv: Sequence[str] | None) -> str:
 
 
 def version() -> str:
-    """Return the suite's version (the ship_common package's)."""
+    """Return the suite's version: that of the ship_common package."""
     from ship_common import __version__
     return __version__
 

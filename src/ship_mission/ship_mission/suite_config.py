@@ -283,7 +283,7 @@ def load_config(name_or_path: str, overrides: dict[str, dict[str, Any]] | None =
     name = os.path.splitext(os.path.basename(path))[0]
 
     def section(cls: type, node: str, values: dict[str, Any] | None = None) -> Any:
-        """The parameters of one section; a refused value names the file and the section."""
+        """Return the parameters of one section; a refused value names the file and section."""
         try:
             return from_mapping(cls, node_parameters(raw, node) if values is None else values)
         except ParameterError as exc:
