@@ -10,7 +10,8 @@ STEP = 100_000_000           # 0.1 s of sim time per step [ns]
 #: (topic, source time after the state's /odom [ns]) in lockstep order; /shaft_speed is sent
 #: by the step to the next state, after the answers.
 ORDER = (('/odom', 0), ('/clock', 2_000), ('/rudder_angle', 3_000),
-         ('/speed_through_water', 3_500), ('/ground_truth', 3_800), ('/path_reference', 150_000),
+         ('/speed_through_water', 3_500), ('/tf', 3_600), ('/ground_truth', 3_800),
+         ('/path_reference', 150_000),
          ('/current_estimate', 151_000), ('/heading_ref', 170_000),
          ('/cross_track_error', 171_000), ('/rudder_cmd', 300_000), ('/shaft_speed', 400_000))
 STAMPED = ('/odom', '/clock', '/ground_truth', '/path_reference', '/current_estimate')

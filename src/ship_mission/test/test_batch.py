@@ -107,7 +107,9 @@ def test_batch_run_refuses_a_bad_scenario_in_one_line_with_2(tmp_path, capsys):
     bad.write_text('vf_guidance:\n  ros__parameters: {delta: -1.0}\n')
     assert main(['--scenarios', 'short_two_legs', str(bad)]) == 2    # checked before any run
     out, err = capsys.readouterr()
-    assert err == 'batch_run: delta: must be > 0, got -1\n' and out == ''
+    # The refused value names its file and section (and its parameter), on one line.
+    assert err == 'batch_run: scenario %s: vf_guidance.delta: must be > 0, got -1\n' % bad
+    assert out == ''
 
 
 BLOW_UP = """mission:
